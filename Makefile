@@ -1,0 +1,47 @@
+# Two commands do all the set-up on a fresh machine:
+#   make book   -> .venv from requirements.txt, vendored JS, executed notebooks, HTML in _build/html
+#   make test   -> the same set-up and build, then the whole test suite (incl. the figure-drift gate)
+SHELL := /bin/bash
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.sam-installed
+PIP := $(PY) -m pip --disable-pip-version-check
+NODE_STAMP := node_modules/.sam-installed
+
+.PHONY: venv node book test baselines explore lab bench clean
+
+venv: $(STAMP)
+
+$(STAMP): requirements.txt pyproject.toml
+	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PIP) install -q -r requirements.txt
+	$(PIP) install -q --no-deps --no-build-isolation -e .
+	@touch $(STAMP)
+
+node: $(NODE_STAMP)
+
+$(NODE_STAMP): package.json package-lock.json
+	npm ci --no-audit --no-fund --loglevel=error
+	@touch $(NODE_STAMP)
+
+book: $(STAMP) $(NODE_STAMP)
+	$(PY) -m sam.bookbuild
+
+test: book
+	$(PY) -m pytest
+
+baselines: book
+	$(PY) -m sam.drift --regenerate
+
+explore: $(STAMP)
+	$(PY) -m sam.explorer serve
+
+lab: $(STAMP)
+	$(VENV)/bin/jupyter lab --ip=127.0.0.1 --no-browser notebooks/
+
+bench: $(STAMP)
+	@for b in benchmarks/*.py; do echo "== $$b"; $(PY) $$b || exit 1; done
+
+clean:
+	rm -rf _build book/generated

@@ -1,0 +1,67 @@
+# The figure catalogue: the ONLY place figure parameters live.
+# Every entry is executed by papermill from notebooks/trajectory.ipynb into
+# book/generated/<id>.ipynb by `make book`, checked by the drift gate, and
+# listed in _toc.yml (a test checks _toc.yml against this file).
+#
+# Units: theta0 and thetadot0 in degrees and degrees/s (as in the paper's
+# captions); r0 in m; rdot0 in m/s; t_max, dt in s; threshold a fraction of r0;
+# g in m/s^2. Omitted parameters take the paper's defaults (`defaults:` below).
+# The notebook integrates the state as given and draws it with the paper's
+# sign convention, so "theta0: 90" reproduces a paper caption "theta0 = 90.000".
+
+defaults:
+  r0: 1.0
+  rdot0: 0.0
+  thetadot0: 0.0
+  t_max: 80.0
+  dt: 0.001
+  threshold: 0.01
+  g: 9.8
+
+groups:
+  wikipedia-comparison:
+    title: The paper's reproductions of Wikipedia's figures
+    source: "Seed paper, section 'Wikipedia Images' / 'My Images' (parameters from the paper's captions)"
+  paper-own:
+    title: The paper's own trajectories
+    source: "Seed paper, the images after the comparisons (parameters from the paper's captions)"
+  wikipedia-gallery:
+    title: Wikipedia's gallery of non-singular orbits, not reproduced by the paper
+    source: "Wikipedia, 'Swinging Atwood's machine', gallery; parameters INFERRED (mu from the gallery, from rest at 90 deg), not read from the article"
+  pivot:
+    title: Orbits launched from the pivot
+    source: "Wikipedia's singular and mu = 3 collision orbits (Tufillaro's Type B); launch parameters chosen here, not read from the article"
+
+figures:
+  # --- the paper's six Wikipedia comparisons --------------------------------
+  - {id: wiki-mu21,    group: wikipedia-comparison, title: "mu = 21, theta0 = +90 deg",    mu: 21.0,  theta0: 90.0}
+  - {id: wiki-mu24,    group: wikipedia-comparison, title: "mu = 24, theta0 = +90 deg",    mu: 24.0,  theta0: 90.0}
+  - {id: wiki-mu1.667, group: wikipedia-comparison, title: "mu = 1.667, theta0 = +90 deg", mu: 1.667, theta0: 90.0}
+  - {id: wiki-mu2.394, group: wikipedia-comparison, title: "mu = 2.394, theta0 = +90 deg", mu: 2.394, theta0: 90.0}
+  - {id: wiki-mu1.173, group: wikipedia-comparison, title: "mu = 1.173, theta0 = -90 deg", mu: 1.173, theta0: -90.0}
+  - {id: wiki-mu1.555, group: wikipedia-comparison, title: "mu = 1.555, theta0 = -90 deg", mu: 1.555, theta0: -90.0}
+  # --- the paper's own six ----------------------------------------------------
+  - {id: paper-mu10,   group: paper-own, title: "mu = 10, theta0 = -90 deg",  mu: 10.0, theta0: -90.0}
+  - {id: paper-mu25,   group: paper-own, title: "mu = 25, theta0 = -90 deg",  mu: 25.0, theta0: -90.0}
+  - {id: paper-mu8.3,  group: paper-own, title: "mu = 8.3, theta0 = -90 deg", mu: 8.3,  theta0: -90.0}
+  - {id: paper-mu8.6,  group: paper-own, title: "mu = 8.6, theta0 = -90 deg", mu: 8.6,  theta0: -90.0}
+  - {id: paper-mu8.9,  group: paper-own, title: "mu = 8.9, theta0 = -90 deg", mu: 8.9,  theta0: -90.0}
+  - {id: paper-mu0.9,  group: paper-own, title: "mu = 0.9, theta0 = -90 deg, t_max = 20", mu: 0.9, theta0: -90.0, t_max: 20.0}
+  # --- Wikipedia's non-singular gallery (parameters inferred) -----------------
+  - {id: gallery-mu2,  group: wikipedia-gallery, title: "mu = 2, theta0 = +90 deg",  mu: 2.0,  theta0: 90.0}
+  - {id: gallery-mu3,  group: wikipedia-gallery, title: "mu = 3, theta0 = +90 deg",  mu: 3.0,  theta0: 90.0}
+  - {id: gallery-mu5,  group: wikipedia-gallery, title: "mu = 5, theta0 = +90 deg",  mu: 5.0,  theta0: 90.0}
+  - {id: gallery-mu6,  group: wikipedia-gallery, title: "mu = 6, theta0 = +90 deg",  mu: 6.0,  theta0: 90.0}
+  - {id: gallery-mu16, group: wikipedia-gallery, title: "mu = 16, theta0 = +90 deg", mu: 16.0, theta0: 90.0}
+  - {id: gallery-mu19, group: wikipedia-gallery, title: "mu = 19, theta0 = +90 deg", mu: 19.0, theta0: 90.0}
+  # --- launched from the pivot ------------------------------------------------
+  # A trajectory through r = 0 cannot start at r = 0 (the equations divide by
+  # r), so it starts at r0 = 0.01 m moving outward at rdot0 = 3 m/s with no
+  # angular velocity: its Tufillaro invariant is g r0^2 sin(t/2) cos^2(t/2),
+  # at most 4e-4 of a typical value at r ~ 1, so at mu = 3 it is a collision
+  # orbit to that accuracy. dt = 1e-4 s resolves the fast passage near the
+  # pivot; threshold 0.5 stops the run when it comes back within r0/2.
+  - {id: pivot-mu3-teardrop, group: pivot, title: "mu = 3 collision orbit, teardrop (launch 30 deg)", mu: 3.0, theta0: 30.0,  r0: 0.01, rdot0: 3.0, t_max: 3.0, dt: 0.0001, threshold: 0.5}
+  - {id: pivot-mu3-heart,    group: pivot, title: "mu = 3 collision orbit, heart (launch 120 deg)",   mu: 3.0, theta0: 120.0, r0: 0.01, rdot0: 3.0, t_max: 3.0, dt: 0.0001, threshold: 0.5}
+  - {id: pivot-mu2,          group: pivot, title: "mu = 2 singular orbit from the pivot (launch 45 deg)", mu: 2.0, theta0: 45.0, r0: 0.01, rdot0: 3.0, t_max: 5.0, dt: 0.0001, threshold: 0.5}
+  - {id: pivot-mu6,          group: pivot, title: "mu = 6 singular orbit from the pivot (launch 45 deg)", mu: 6.0, theta0: 45.0, r0: 0.01, rdot0: 3.0, t_max: 5.0, dt: 0.0001, threshold: 0.5}

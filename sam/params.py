@@ -1,0 +1,134 @@
+"""Validated, immutable parameters of a SAM run.
+
+Every public entry point (``sam.simulate``, ``sam.simulate_reference``, the
+command line, the notebook templates) builds these objects, so a bad value is
+rejected in one place with a message that names the parameter and the allowed
+range, before any work is done.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+__all__ = [
+    "MAX_POINTS",
+    "SAMParams",
+    "InitialState",
+    "RunConfig",
+    "check_finite",
+]
+
+#: Largest time grid (number of points) a single run may allocate. Five float64
+#: arrays of this length take 800 MB; beyond it, use a larger ``dt``.
+MAX_POINTS = 20_000_000
+
+
+def check_finite(name: str, value) -> float:
+    """Return ``value`` as a float, or raise ``ValueError`` naming ``name``."""
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a real number (got {value!r})") from None
+    if not math.isfinite(x):
+        raise ValueError(f"{name} must be finite (got {value!r})")
+    return x
+
+
+def _positive(name: str, value) -> float:
+    x = check_finite(name, value)
+    if x <= 0:
+        raise ValueError(f"{name} must be > 0 (got {value!r}); allowed range: (0, inf)")
+    return x
+
+
+@dataclass(frozen=True)
+class SAMParams:
+    """Physical parameters of the pulley-less SAM.
+
+    Parameters
+    ----------
+    mu : float
+        Mass ratio ``M/m`` (counterweight over swinging mass), ``mu > 0``.
+    g : float
+        Gravitational acceleration in m/s^2, ``g > 0``. The paper uses 9.8.
+    """
+
+    mu: float
+    g: float = 9.8
+
+    def __post_init__(self):
+        object.__setattr__(self, "mu", _positive("mu", self.mu))
+        object.__setattr__(self, "g", _positive("g", self.g))
+
+
+@dataclass(frozen=True)
+class InitialState:
+    """Initial state ``[r0, rdot0, theta0, thetadot0]`` (SI units, radians).
+
+    ``r0 > 0``; the other components are any finite numbers. The state is
+    integrated as given: the paper's sign flip of the angles belongs to the
+    figure layer (:func:`sam.figures.paper_figure`).
+    """
+
+    r0: float = 1.0
+    rdot0: float = 0.0
+    theta0: float = 0.0
+    thetadot0: float = 0.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "r0", _positive("r0", self.r0))
+        for name in ("rdot0", "theta0", "thetadot0"):
+            object.__setattr__(self, name, check_finite(name, getattr(self, name)))
+
+    def as_tuple(self):
+        return (self.r0, self.rdot0, self.theta0, self.thetadot0)
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """Algorithmic parameters of the paper's fixed-step RK4.
+
+    Parameters
+    ----------
+    t_max : float
+        Maximum time in s, ``t_max > 0``. The grid has ``int(t_max / dt)``
+        points ``t_i = i * dt``, exactly as in the paper's Program 1.
+    dt : float
+        Step size in s, ``0 < dt < t_max``.
+    threshold : float
+        Singularity threshold as a fraction of ``r0``, ``0 <= threshold < 1``:
+        the run stops before a step when ``r <= threshold * r0``.
+    """
+
+    t_max: float = 20.0
+    dt: float = 0.001
+    threshold: float = 0.01
+
+    def __post_init__(self):
+        t_max = _positive("t_max", self.t_max)
+        dt = _positive("dt", self.dt)
+        if dt >= t_max:
+            raise ValueError(
+                f"dt must be < t_max (got dt={self.dt!r}, t_max={self.t_max!r}); "
+                f"allowed range: 0 < dt < t_max"
+            )
+        threshold = check_finite("threshold", self.threshold)
+        if not 0.0 <= threshold < 1.0:
+            raise ValueError(
+                f"threshold must be in [0, 1) (got {self.threshold!r}); it is a fraction of r0"
+            )
+        n = int(t_max / dt)
+        if n > MAX_POINTS:
+            raise ValueError(
+                f"t_max/dt gives {n:,} grid points, more than the cap of {MAX_POINTS:,} "
+                f"(sam.params.MAX_POINTS); use a larger dt (at least {t_max / MAX_POINTS:.3g} s) "
+                f"or a shorter t_max"
+            )
+        object.__setattr__(self, "t_max", t_max)
+        object.__setattr__(self, "dt", dt)
+        object.__setattr__(self, "threshold", threshold)
+
+    @property
+    def n_points(self) -> int:
+        """Number of grid points, ``int(t_max / dt)`` as in the paper."""
+        return int(self.t_max / self.dt)

@@ -1,0 +1,179 @@
+"""The result of one integration: arrays on the time grid, outcome, parameters."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import model
+from .params import InitialState, RunConfig, SAMParams
+
+__all__ = ["Trajectory", "STATUSES", "paper_message"]
+
+#: Outcomes of a run. ``completed``: the whole grid was integrated;
+#: ``singular``: ``r <= threshold * r0`` was reached (the paper stops there);
+#: ``overflow``: a floating-point overflow or invalid value ended the run.
+STATUSES = ("completed", "singular", "overflow")
+
+
+def paper_message(status: str, t_end: float, config: RunConfig, r0: float) -> str:
+    """The message the paper's Program 1 prints for an outcome."""
+    if status == "singular":
+        return (
+            "The trajectory came within the threshold for identifying a singularity "
+            f"({config.threshold * r0 * 100:.4f}% of r0). The program has finished early "
+            f"({t_end:.2f} s) to avoid infinities."
+        )
+    if status == "overflow":
+        return (
+            "A Runtime Warning was triggered, indicating infinities as r->0. "
+            "Increase the singularity threshold. As a result, plotting procedures "
+            "have been abandoned to avoid an erroneous display."
+        )
+    return "Calculation was successful."
+
+
+def _frozen(a) -> np.ndarray:
+    a = np.ascontiguousarray(a, dtype=np.float64)
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True, eq=False)
+class Trajectory:
+    """A trajectory of the SAM on the paper's time grid.
+
+    Attributes
+    ----------
+    t, r, rdot, theta, thetadot : ndarray
+        float64 arrays of equal length, one entry per grid point actually
+        computed, starting at ``t = 0``. Read-only.
+    status : str
+        One of :data:`STATUSES`.
+    t_end : float
+        Time reached: the last grid time for ``completed``; the time of the
+        grid point where the threshold test fired for ``singular``; the time
+        of the last good point for ``overflow``.
+    params, initial, config
+        The parameters the run was made with.
+    method : str
+        ``"rk4-paper"`` or ``"dop853"``.
+    message : str
+        The paper's message for the outcome.
+    """
+
+    t: np.ndarray
+    r: np.ndarray
+    rdot: np.ndarray
+    theta: np.ndarray
+    thetadot: np.ndarray
+    status: str
+    t_end: float
+    params: SAMParams
+    initial: InitialState
+    config: RunConfig
+    method: str = "rk4-paper"
+    message: str = field(default="")
+
+    def __post_init__(self):
+        for name in ("t", "r", "rdot", "theta", "thetadot"):
+            object.__setattr__(self, name, _frozen(getattr(self, name)))
+        n = len(self.t)
+        if any(len(getattr(self, k)) != n for k in ("r", "rdot", "theta", "thetadot")):
+            raise ValueError("trajectory arrays must have equal lengths")
+        if self.status not in STATUSES:
+            raise ValueError(f"status must be one of {STATUSES} (got {self.status!r})")
+        if not self.message:
+            object.__setattr__(
+                self, "message", paper_message(self.status, self.t_end, self.config, self.initial.r0)
+            )
+
+    # -- convenience -------------------------------------------------------
+    @property
+    def mu(self) -> float:
+        return self.params.mu
+
+    @property
+    def g(self) -> float:
+        return self.params.g
+
+    @property
+    def state(self) -> np.ndarray:
+        """The states as an array of shape (4, n)."""
+        return np.vstack([self.r, self.rdot, self.theta, self.thetadot])
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    def energy(self) -> np.ndarray:
+        """Energy per unit swinging mass at every point (J/kg)."""
+        return model.energy(self.state, self.params)
+
+    def tufillaro_invariant(self) -> np.ndarray:
+        """Tufillaro's invariant at every point (conserved only at mu = 3)."""
+        return model.tufillaro_invariant(self.state, self.params)
+
+    def string_tension(self) -> np.ndarray:
+        """String tension per unit swinging mass at every point (N/kg)."""
+        return model.string_tension(self.state, self.params)
+
+    def energy_bound(self) -> float:
+        """Largest r allowed by energy conservation (``inf`` for mu <= 1)."""
+        return model.energy_bound(np.array(self.initial.as_tuple()), self.params)
+
+    def energy_drift(self) -> float:
+        """Largest relative energy error ``max |E - E0| / |E0|`` (absolute if E0 = 0)."""
+        e = self.energy()
+        e0 = e[0]
+        scale = abs(e0) if e0 != 0 else 1.0
+        return float(np.max(np.abs(e - e0)) / scale) if len(e) else math.nan
+
+    def summary(self) -> str:
+        """One line: outcome, time reached, r range, energy drift."""
+        return (
+            f"mu={self.mu:g} status={self.status} t_end={self.t_end:.3f} s "
+            f"points={len(self)} r=[{self.r.min():.4g}, {self.r.max():.4g}] "
+            f"bound={self.energy_bound():.4g} energy_drift={self.energy_drift():.3g}"
+        )
+
+    def to_dict(self) -> dict:
+        """Plain data: arrays and scalar metadata (for npz and csv writers)."""
+        return {
+            "t": self.t,
+            "r": self.r,
+            "rdot": self.rdot,
+            "theta": self.theta,
+            "thetadot": self.thetadot,
+            "status": self.status,
+            "t_end": self.t_end,
+            "mu": self.mu,
+            "g": self.g,
+            "r0": self.initial.r0,
+            "rdot0": self.initial.rdot0,
+            "theta0": self.initial.theta0,
+            "thetadot0": self.initial.thetadot0,
+            "t_max": self.config.t_max,
+            "dt": self.config.dt,
+            "threshold": self.config.threshold,
+            "method": self.method,
+        }
+
+    def save_npz(self, path) -> None:
+        """Write the arrays and the outcome to ``path`` (numpy ``.npz``)."""
+        np.savez(path, **{k: np.asarray(v) for k, v in self.to_dict().items()})
+
+    def save_csv(self, path) -> None:
+        """Write ``t, r, rdot, theta, thetadot`` with a commented header."""
+        d = self.to_dict()
+        header = "\n".join(
+            [f"{k} = {d[k]}" for k in d if k not in ("t", "r", "rdot", "theta", "thetadot")]
+            + ["t,r,rdot,theta,thetadot"]
+        )
+        np.savetxt(
+            path,
+            np.column_stack([self.t, self.r, self.rdot, self.theta, self.thetadot]),
+            delimiter=",",
+            header=header,
+            fmt="%.17g",
+        )
