@@ -137,7 +137,7 @@ def build_run(mu, theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold):
     return params, initial, config
 
 
-def _warn_equilibrium(initial: InitialState) -> None:
+def _warn_equilibrium(initial: InitialState, stacklevel: int) -> None:
     # The paper's test, on the angle as given.
     if (initial.theta0 == 0 and initial.thetadot0 == 0) or initial.theta0 == math.pi:
         warnings.warn(
@@ -145,7 +145,7 @@ def _warn_equilibrium(initial: InitialState) -> None:
             f"(theta0={initial.theta0!r}, thetadot0={initial.thetadot0!r}). "
             "Results may be unintended.",
             EquilibriumWarning,
-            stacklevel=3,
+            stacklevel=stacklevel,
         )
 
 
@@ -200,11 +200,12 @@ def simulate(
         When the initial state is an equilibrium, as the paper does.
     """
     params, initial, config = build_run(mu, theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold)
-    return _simulate(params, initial, config)
+    return _simulate(params, initial, config, _stacklevel=4)
 
 
-def _simulate(params: SAMParams, initial: InitialState, config: RunConfig) -> Trajectory:
-    _warn_equilibrium(initial)
+def _simulate(params: SAMParams, initial: InitialState, config: RunConfig, _stacklevel: int = 3) -> Trajectory:
+    """Run the compiled loop on validated parameters."""
+    _warn_equilibrium(initial, _stacklevel)
     n = config.n_points
     out, m, code = _rk4_paper(
         initial.r0,
@@ -269,7 +270,7 @@ def simulate_reference(
     for name, tol in (("rtol", rtol), ("atol", atol)):
         if not (isinstance(tol, (int, float)) and math.isfinite(tol) and 0 < tol < 1):
             raise ValueError(f"{name} must be in (0, 1) (got {tol!r})")
-    _warn_equilibrium(initial)
+    _warn_equilibrium(initial, 3)
     n = config.n_points
     grid = np.arange(n) * config.dt
     r_stop = config.threshold * initial.r0
