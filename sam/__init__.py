@@ -9,6 +9,7 @@ Public API::
     sam.energy(y, params), sam.tufillaro_invariant(y, params)
     sam.paper_figure(traj)        # the paper's polar figure
 """
+from . import _jit  # noqa: F401  (first: keys numba's cache by the package sources)
 from .integrate import EquilibriumWarning, simulate, simulate_reference
 from .model import (
     energy,

@@ -33,13 +33,28 @@ __all__ = [
 
 
 @numba.njit(cache=True, inline="always")
+def _paper_square(x, mu):
+    """``x ** 2`` exactly as numpy computes it on a float64 scalar.
+
+    numpy evaluates ``np.float64 ** 2`` with libm's ``pow``, which on this
+    glibc is not always correctly rounded: for 16 of 20,000 random values it
+    differs from ``x * x`` in the last bit. numba lowers ``x ** 2`` to
+    ``x * x`` and LLVM rewrites ``pow(x, 2.0)`` with a constant exponent into
+    ``x * x`` too, so the exponent is made a run-time value: ``mu - mu`` is
+    not folded to 0 without fast-math (it is NaN for infinite ``mu``, which
+    validation excludes), and ``pow`` is called as numpy does.
+    """
+    return x ** (mu - mu + 2.0)
+
+
+@numba.njit(cache=True, inline="always")
 def accel(radius, radiusdot, theta, thetadot, mu, g):
     """Time derivative of the state, in the paper's operation order.
 
-    Returns ``(rdot, rddot, thetadot, thetaddot)``. ``x ** 2`` (not ``x * x``)
-    reproduces numpy's scalar square bit for bit.
+    Returns ``(rdot, rddot, thetadot, thetaddot)``. Bit-identical to the
+    paper's ``RKaccel`` evaluated with numpy scalars (see :func:`_paper_square`).
     """
-    radiusdotdot = ((radius / (1 + mu)) * ((thetadot) ** 2)) + (
+    radiusdotdot = ((radius / (1 + mu)) * _paper_square(thetadot, mu)) + (
         ((g * math.cos(theta)) - (g * mu)) / (1 + mu)
     )
     thetadotdot = -((g * math.sin(theta)) / radius) - (2 * ((radiusdot) * (thetadot)) / radius)
@@ -82,7 +97,9 @@ def energy(y, params: SAMParams):
     """
     r, rd, th, thd = _columns(y)
     mu, g = params.mu, params.g
-    return 0.5 * (1 + mu) * rd**2 + 0.5 * r**2 * thd**2 + g * r * (mu - np.cos(th))
+    # The last points before an overflow are finite but huge: their energy is inf.
+    with np.errstate(over="ignore", invalid="ignore"):
+        return 0.5 * (1 + mu) * rd**2 + 0.5 * r**2 * thd**2 + g * r * (mu - np.cos(th))
 
 
 def tufillaro_invariant(y, params: SAMParams):
