@@ -82,44 +82,58 @@ def rhs(t, y, params: SAMParams):
     return np.array(accel(r, rd, th, thd, params.mu, params.g))
 
 
+def _params(y, params):
+    if params is None:
+        params = getattr(y, "params", None)
+        if params is None:
+            raise ValueError("params (a sam.SAMParams) is required unless y is a Trajectory")
+    return params
+
+
 def _columns(y):
+    """``(r, rdot, theta, thetadot)`` of a state (4,), a stack (4, n) or a Trajectory."""
+    if hasattr(y, "state") and hasattr(y, "params"):
+        y = y.state
     y = np.asarray(y, dtype=float)
     if y.shape[0] != 4:
         raise ValueError(f"state must have 4 rows [r, rdot, theta, thetadot] (got shape {y.shape})")
     return y[0], y[1], y[2], y[3]
 
 
-def energy(y, params: SAMParams):
+def energy(y, params: SAMParams | None = None):
     """Energy per unit swinging mass, ``E/m``, in J/kg.
 
     ``E = 1/2 (1+mu) r'^2 + 1/2 r^2 theta'^2 + g r (mu - cos theta)``.
-    ``y`` is a state of shape (4,) or a stack of states of shape (4, n).
+    ``y`` is a state of shape (4,), a stack of states of shape (4, n), or a
+    :class:`sam.Trajectory` (then ``params`` defaults to its own).
     """
     r, rd, th, thd = _columns(y)
+    params = _params(y, params)
     mu, g = params.mu, params.g
     # The last points before an overflow are finite but huge: their energy is inf.
     with np.errstate(over="ignore", invalid="ignore"):
         return 0.5 * (1 + mu) * rd**2 + 0.5 * r**2 * thd**2 + g * r * (mu - np.cos(th))
 
 
-def tufillaro_invariant(y, params: SAMParams):
+def tufillaro_invariant(y, params: SAMParams | None = None):
     """Tufillaro's second integral (conserved at ``mu = 3`` only), per unit mass.
 
     ``I = r^2 theta' (r' cos(theta/2) - (r theta'/2) sin(theta/2))
     + g r^2 sin(theta/2) cos^2(theta/2)``, evaluated on the unwrapped angle.
     """
     r, rd, th, thd = _columns(y)
-    g = params.g
+    g = _params(y, params).g
     h = th / 2
     return r**2 * thd * (rd * np.cos(h) - 0.5 * r * thd * np.sin(h)) + g * r**2 * np.sin(h) * np.cos(h) ** 2
 
 
-def tufillaro_invariant_rate(y, params: SAMParams):
+def tufillaro_invariant_rate(y, params: SAMParams | None = None):
     """Closed-form ``dI/dt`` along the flow (physics notes):
 
     ``dI/dt = -(mu - 3)/(4 (mu + 1)) r^2 theta' cos(theta/2) (2 g cos^2(theta/2) + r theta'^2)``.
     """
     r, rd, th, thd = _columns(y)
+    params = _params(y, params)
     mu, g = params.mu, params.g
     c = np.cos(th / 2)
     return -(mu - 3) / (4 * (mu + 1)) * r**2 * thd * c * (2 * g * c**2 + r * thd**2)
@@ -140,7 +154,7 @@ def energy_bound(y0, params: SAMParams) -> float:
     return e0 / (params.g * (params.mu - 1))
 
 
-def string_tension(y, params: SAMParams):
+def string_tension(y, params: SAMParams | None = None):
     """String tension per unit swinging mass, ``T/m``, in N/kg.
 
     From the counterweight's equation ``M r'' = T - M g`` (its height is
@@ -148,5 +162,6 @@ def string_tension(y, params: SAMParams):
     motion: ``T/m = mu/(1+mu) (r theta'^2 + g cos theta + g)``.
     """
     r, rd, th, thd = _columns(y)
+    params = _params(y, params)
     mu, g = params.mu, params.g
     return mu / (1 + mu) * (r * thd**2 + g * np.cos(th) + g)

@@ -94,3 +94,11 @@ def test_string_tension_at_rest_hanging():
     # plain Atwood machine: T = 2 M m g / (M + m), per unit m: 2 mu g / (1 + mu)
     p = sam.SAMParams(mu=2.0)
     assert sam.string_tension(np.array([1.0, 0.0, 0.0, 0.0]), p) == pytest.approx(2 * 2.0 * 9.8 / 3.0)
+
+
+def test_invariants_accept_a_trajectory():
+    traj = sam.simulate(3.0, theta0=1.0, t_max=1.0)
+    np.testing.assert_array_equal(sam.energy(traj), sam.energy(traj.state, traj.params))
+    np.testing.assert_array_equal(sam.tufillaro_invariant(traj), traj.tufillaro_invariant())
+    with pytest.raises(ValueError, match="params"):
+        sam.energy(traj.state)
