@@ -1,0 +1,227 @@
+"""The explorer: its pure parts, the widgets in process, and the notebook in a real kernel."""
+from __future__ import annotations
+
+import hashlib
+import html
+import json
+import math
+import re
+import sys
+
+import nbformat
+import pytest
+
+import sam
+from sam import explorer as ex
+from sam.catalogue import load_catalogue
+from sam.trajectory import paper_message
+
+# mu = 6 launched at 30 deg with no threshold overflows at the pivot.
+OVERFLOW = dict(mu=6.0, theta0=30.0, threshold=0.0)
+
+
+def _values(**kw):
+    return {**ex.Explorer.from_figure(ex.DEFAULT_FIGURE).values(), **kw}
+
+
+def _simulate(v):
+    """A fresh ``sam.simulate`` of explorer values (degrees), written out here."""
+    return sam.simulate(
+        v["mu"],
+        theta0=math.radians(v["theta0"]),
+        r0=v["r0"],
+        rdot0=v["rdot0"],
+        thetadot0=math.radians(v["thetadot0"]),
+        g=v["g"],
+        t_max=v["t_max"],
+        dt=v["dt"],
+        threshold=v["threshold"],
+    )
+
+
+def _field(readout: str, name: str) -> str:
+    m = re.search(rf'<tr data-field="{name}">.*?<td class="sam-value">(.*?)</td>', readout)
+    assert m, f"no {name!r} row in the readout"
+    return html.unescape(m.group(1))
+
+
+# --- pure parts -------------------------------------------------------------------
+
+
+def test_every_catalogue_figure_fits_the_sliders():
+    for entry in load_catalogue():
+        for spec in ex.SLIDERS:
+            spec.check(getattr(entry, spec.name))
+
+
+def test_slider_range_check_names_the_parameter():
+    spec = {s.name: s for s in ex.SLIDERS}
+    with pytest.raises(ValueError, match="mu must be in"):
+        spec["mu"].check(1000.0)
+    with pytest.raises(ValueError, match="dt must be one of"):
+        spec["dt"].check(0.003)
+    with pytest.raises(ValueError, match="theta0"):
+        ex.Explorer.from_figure(ex.DEFAULT_FIGURE, theta0=400.0)
+
+
+def test_compute_agrees_with_simulate():
+    v = _values(mu=3.3, theta0=-45.0, t_max=30.0)
+    out = ex.compute(v)
+    ref = _simulate(v)
+    assert out.error == ""
+    assert out.trajectory.status == ref.status and out.trajectory.t_end == ref.t_end
+    assert (out.trajectory.state == ref.state).all()
+    fields = ex.readout_fields(out)
+    assert fields["status"][1] == ref.status
+    assert fields["t_end"][1].startswith(f"{ref.t_end:.3f} s")
+    assert fields["message"][1] == ref.message
+    assert fields["energy_drift"][1] == f"{ref.energy_drift():.3e}"
+
+
+def test_invalid_combination_goes_to_the_readout_not_a_traceback():
+    out = ex.compute(_values(t_max=0.001, dt=0.01))
+    assert out.trajectory is None
+    assert "dt must be < t_max" in out.error
+    fields = ex.readout_fields(out)
+    assert fields["status"][1] == "invalid parameters"
+    assert "dt must be < t_max" in fields["error"][1]
+    assert "dt must be &lt; t_max" in ex.readout_html(out)  # escaped
+    png = ex.FigureRenderer().render(out)  # draws a note, does not raise
+    assert png.startswith(b"\x89PNG")
+
+
+def test_overflow_shows_the_papers_message_and_no_curve():
+    v = _values(**OVERFLOW)
+    out = ex.compute(v)
+    assert out.trajectory.status == "overflow"
+    msg = paper_message("overflow", out.trajectory.t_end, out.trajectory.config, v["r0"])
+    assert ex.readout_fields(out)["message"][1] == msg
+    renderer = ex.FigureRenderer()
+    renderer.render(out)
+    assert len(renderer.ax.lines) == 0  # plotting abandoned, as in the paper
+    renderer.render(ex.compute(_values()))
+    assert len(renderer.ax.lines) == 1
+
+
+def test_equilibrium_warning_is_shown():
+    out = ex.compute(_values(theta0=0.0, thetadot0=0.0))
+    assert "equilibrium" in ex.readout_fields(out)["warnings"][1]
+
+
+def test_reused_figure_draws_the_same_bytes_as_a_fresh_one():
+    renderer = ex.FigureRenderer()
+    a, b = ex.compute(_values()), ex.compute(_values(mu=8.3, theta0=-90.0))
+    renderer.render(a)
+    assert renderer.render(b) == ex.FigureRenderer().render(b)
+    assert renderer.render(a) != renderer.render(b)
+
+
+# --- widgets in this process ------------------------------------------------------
+
+
+def test_widget_update_in_process():
+    e = ex.Explorer.from_figure(ex.DEFAULT_FIGURE)
+    assert e.updates == 1
+    png0, html0 = e.png(), e.readout.value
+    e.sliders["dt"].value = 0.002
+    assert e.updates == 2 and e.outcome.trajectory.config.dt == 0.002
+    assert e.png() != png0 and e.readout.value != html0
+    e.sliders["threshold"].value = 0.0
+    e.sliders["theta0"].value = OVERFLOW["theta0"]
+    e.sliders["mu"].value = OVERFLOW["mu"]
+    assert _field(e.readout.value, "status") == "overflow"
+    bundle = e._repr_mimebundle_()
+    assert "application/vnd.jupyter.widget-view+json" in bundle and "image/png" in bundle
+
+
+# --- the Voila launcher (no server started here) ------------------------------------
+
+
+def test_voila_command_and_template():
+    cmd = ex.voila_command(12345)
+    assert "--Voila.ip=127.0.0.1" in cmd and "--port=12345" in cmd and "--no-browser" in cmd
+    assert f"--template={ex.VOILA_TEMPLATE}" in cmd and str(ex.NOTEBOOK) in cmd
+    tpl = ex.VOILA_DATA_DIR / "voila" / "templates" / ex.VOILA_TEMPLATE / "index.html.j2"
+    assert "cdn.jsdelivr.net" in tpl.read_text()  # the links it filters out
+    assert ex.voila_env({"JUPYTER_PATH": "/x"})["JUPYTER_PATH"].split(":") == [str(ex.VOILA_DATA_DIR), "/x"]
+    with pytest.raises(ValueError, match="port"):
+        ex.voila_command(0)
+
+
+def test_serve_rejects_a_bad_port():
+    with pytest.raises(SystemExit) as exc:
+        ex.main(["serve", "--port", "70000"])
+    assert exc.value.code == 2
+
+
+def test_free_port_prefers_the_given_one():
+    p = ex.free_port()
+    assert ex.free_port(p) == p
+
+
+# --- the notebook in a real kernel -------------------------------------------------
+
+
+_QUERY = """
+import hashlib as _h, json as _j
+print(_j.dumps({"readout": explorer.readout.value, "png": _h.sha256(explorer.image.value).hexdigest(),
+                "values": explorer.values(), "updates": explorer.updates}))
+"""
+
+
+def _in_kernel(client, nb, code):
+    """Run ``code`` + a state query in the notebook's kernel; return the query's JSON."""
+    cell = nbformat.v4.new_code_cell(code + "\n" + _QUERY)
+    nb.cells.append(cell)
+    client.execute_cell(cell, len(nb.cells) - 1)
+    errors = [o for o in cell.outputs if o.output_type == "error"]
+    assert not errors, errors
+    text = "".join(o.text for o in cell.outputs if o.output_type == "stream" and o.name == "stdout")
+    return json.loads(text.strip().splitlines()[-1])
+
+
+@pytest.mark.slow
+def test_notebook_sliders_in_a_live_kernel():
+    from nbclient import NotebookClient
+
+    nb = nbformat.read(ex.NOTEBOOK, as_version=4)
+    client = NotebookClient(
+        nb, timeout=120, kernel_name="python3", resources={"metadata": {"path": str(ex.NOTEBOOK.parent)}}
+    )
+    with client.setup_kernel():
+        for i, cell in enumerate(list(nb.cells)):
+            if cell.cell_type == "code":
+                client.execute_cell(cell, i)
+                assert not [o for o in cell.outputs if o.output_type == "error"]
+        shown = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs if o.output_type == "execute_result"]
+        assert any("application/vnd.jupyter.widget-view+json" in o.data for o in shown)
+
+        start = _in_kernel(client, nb, "")
+        assert start["updates"] == 1
+        changed = _in_kernel(client, nb, "explorer.sliders['mu'].value = 3.3")
+        overflow = _in_kernel(
+            client,
+            nb,
+            "explorer.sliders['threshold'].value = 0.0\n"
+            f"explorer.sliders['theta0'].value = {OVERFLOW['theta0']}\n"
+            f"explorer.sliders['mu'].value = {OVERFLOW['mu']}",
+        )
+        client.set_widgets_metadata()
+    # The kernel reported widget state (what the book embeds).
+    assert "application/vnd.jupyter.widget-state+json" in nb.metadata["widgets"]
+
+    for got in (start, changed, overflow):
+        v = got["values"]
+        ref = _simulate(v)  # a fresh run in this process
+        assert _field(got["readout"], "status") == ref.status
+        assert _field(got["readout"], "t_end").startswith(f"{ref.t_end:.3f} s")
+        assert _field(got["readout"], "message") == ref.message
+        expected = ex.compute(v)
+        assert got["readout"] == ex.readout_html(expected)
+        assert got["png"] == hashlib.sha256(ex.FigureRenderer().render(expected)).hexdigest()
+
+    assert changed["values"] == {**start["values"], "mu": 3.3}
+    assert changed["updates"] == 2
+    assert changed["png"] != start["png"] and changed["readout"] != start["readout"]
+    assert _field(overflow["readout"], "status") == "overflow"
+    assert overflow["png"] != changed["png"]
