@@ -1,0 +1,816 @@
+"""The SAM with massive pulleys (Pujol et al., Physica D 239 (2010) 1067).
+
+Model
+-----
+Two identical pulleys of radius ``R`` and moment of inertia ``I_p``; massless
+inextensible string, no slip, no friction. The swinging mass ``m`` hangs from
+the free string segment of length ``r`` that leaves its pulley tangentially;
+``theta`` is the angle of that segment from the downward vertical, positive
+on the side *away* from the counterweight's pulley (the convention of the
+physics notes; ``R != 0`` breaks the ``theta -> -theta`` symmetry). With the
+pulley's centre at the origin the mass is at
+``(R cos theta + r sin theta, R sin theta - r cos theta)``. When the mass
+swings, string winds onto / off the pulley, so the counterweight's height is
+``r - R theta + const`` and both pulleys turn at ``(r' - R theta') / R``.
+
+With ``mu = M/m``, ``M_t = M + m + 2 I_p / R^2`` and ``mu_t = M_t / m``::
+
+    mu_t (r'' - R theta'') = r theta'^2 + g (cos theta - mu)
+    r theta''              = -2 r' theta' + R theta'^2 - g sin theta
+
+The system is triangular, so the explicit form (:func:`pulley_accel`, the one
+home of these formulas) is ``theta''`` from the second line and then
+``r'' = R theta'' + (r theta'^2 + g (cos theta - mu)) / mu_t``. The SymPy
+derivation from the Lagrangian is :func:`sam.symbolic_extensions.pulley_equations`.
+Energy (conserved, in J)::
+
+    E = 1/2 M_t (r' - R theta')^2 + 1/2 m r^2 theta'^2 + g r (M - m cos theta)
+        + g R (m sin theta - M theta)
+
+``R = 0``: a point pulley has no rotational kinetic energy, so ``I_p`` must be
+0 and ``M_t = M + m`` (``I_p > 0`` with ``R = 0`` is rejected). **The R = 0
+case is dispatched to :func:`sam.simulate`** with ``mu = M/m``, so it is
+bit-identical to the pulley-less SAM by construction; the pulley formula
+itself converges to it as ``R -> 0`` (``kernel="pulley"`` forces it; both are
+tested in ``tests/test_pulleys.py``).
+
+Integration: :func:`simulate_pulleys` uses a compiled sibling of the paper's
+RK4 (:func:`sam.integrate.simulate`): the same grid ``t_i = i dt``,
+``n = int(t_max/dt)``, the same stage arithmetic (tableau divisors imported
+from :mod:`sam.integrate`), the same threshold test (stop before a step when
+``r <= threshold * r0``) and the same overflow rule. :func:`simulate_pulleys_reference`
+is the DOP853 cross-check. :func:`section_crossings`, :func:`return_map` and
+:func:`find_fixed_points` give the Poincaré section ``theta = 0 mod 2 pi``,
+``theta' > 0`` in ``(r, p_r)``, ``p_r = M_t (r' - R theta')``.
+"""
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass, field
+
+import numba
+import numpy as np
+
+from .integrate import RK4_STAGE_DIVISORS, RK4_WEIGHT_DIVISORS, EquilibriumWarning
+from .params import InitialState, RunConfig, check_finite
+from .trajectory import STATUSES, paper_message
+
+__all__ = [
+    "PulleyParams",
+    "PulleyTrajectory",
+    "pulley_accel",
+    "pulley_rhs",
+    "pulley_energy",
+    "momentum_r",
+    "mass_position",
+    "simulate_pulleys",
+    "simulate_pulleys_reference",
+    "section_crossings",
+    "section_state",
+    "section_bounds",
+    "reduced_energy",
+    "return_map",
+    "scan_return_map",
+    "seeds_from_scan",
+    "find_fixed_points",
+    "register",
+]
+
+_A2, _A3, _A4 = RK4_STAGE_DIVISORS
+_B1, _B2, _B3, _B4 = RK4_WEIGHT_DIVISORS
+_STATUS = ("completed", "singular", "overflow")
+TWO_PI = 2.0 * math.pi
+
+
+def _nonnegative(name, value):
+    x = check_finite(name, value)
+    if x < 0:
+        raise ValueError(f"{name} must be >= 0 (got {value!r}); allowed range: [0, inf)")
+    return x
+
+
+def _positive(name, value):
+    x = check_finite(name, value)
+    if x <= 0:
+        raise ValueError(f"{name} must be > 0 (got {value!r}); allowed range: (0, inf)")
+    return x
+
+
+@dataclass(frozen=True)
+class PulleyParams:
+    """Physical parameters of the SAM with two massive pulleys.
+
+    Parameters
+    ----------
+    m : float
+        Swinging mass in kg, ``> 0``.
+    M : float
+        Counterweight in kg, ``> 0``.
+    R : float, default 0
+        Pulley radius in m, ``>= 0``.
+    I_p : float, default 0
+        Moment of inertia of each pulley in kg m^2, ``>= 0``; must be 0 when
+        ``R = 0`` (a point pulley carries no rotational energy).
+    g : float, default 9.8
+        Gravity in m/s^2, ``> 0``.
+    """
+
+    m: float
+    M: float
+    R: float = 0.0
+    I_p: float = 0.0
+    g: float = 9.8
+
+    def __post_init__(self):
+        object.__setattr__(self, "m", _positive("m", self.m))
+        object.__setattr__(self, "M", _positive("M", self.M))
+        object.__setattr__(self, "R", _nonnegative("R", self.R))
+        object.__setattr__(self, "I_p", _nonnegative("I_p", self.I_p))
+        object.__setattr__(self, "g", _positive("g", self.g))
+        if self.R == 0 and self.I_p != 0:
+            raise ValueError(
+                f"I_p must be 0 when R = 0 (got I_p={self.I_p!r}): a pulley of zero radius "
+                "has no rotational kinetic energy; allowed range with R = 0: I_p = 0"
+            )
+
+    @property
+    def mu(self) -> float:
+        """Mass ratio ``M/m``."""
+        return self.M / self.m
+
+    @property
+    def M_t(self) -> float:
+        """Total inertial mass ``M + m + 2 I_p / R^2`` in kg (``M + m`` at ``R = 0``)."""
+        if self.R == 0:
+            return self.M + self.m
+        return self.M + self.m + 2 * self.I_p / self.R**2
+
+    @property
+    def mu_t(self) -> float:
+        """``M_t / m``."""
+        return self.M_t / self.m
+
+
+@numba.njit(cache=True, inline="always")
+def pulley_accel(r, rd, th, thd, R, mu, mu_t, g):
+    """Time derivative ``(r', r'', theta', theta'')`` of the massive-pulley SAM.
+
+    The explicit solution of the notes' 2x2 system (solved symbolically in
+    :func:`sam.symbolic_extensions.pulley_accelerations`).
+    """
+    thdd = (R * thd * thd - g * math.sin(th) - 2.0 * rd * thd) / r
+    rdd = R * thdd + (r * thd * thd + g * (math.cos(th) - mu)) / mu_t
+    return rd, rdd, thd, thdd
+
+
+def pulley_rhs(t, y, params: PulleyParams):
+    """Right-hand side ``dy/dt`` for ``scipy.integrate``; ``y = [r, r', theta, theta']``."""
+    r, rd, th, thd = (float(v) for v in y)
+    return np.array(pulley_accel(r, rd, th, thd, params.R, params.mu, params.mu_t, params.g))
+
+
+def _columns(y):
+    y = np.asarray(y, dtype=float)
+    if y.shape[0] != 4:
+        raise ValueError(f"state must have 4 rows [r, rdot, theta, thetadot] (got shape {y.shape})")
+    return y[0], y[1], y[2], y[3]
+
+
+def pulley_energy(y, params: PulleyParams):
+    """Total energy in J (formula in the module docstring); ``y`` of shape (4,) or (4, n).
+
+    ``theta`` is the unwrapped angle: the term ``-g R M theta`` is the
+    counterweight's rise as string winds onto the pulley.
+    """
+    r, rd, th, thd = _columns(y)
+    p = params
+    return (
+        0.5 * p.M_t * (rd - p.R * thd) ** 2
+        + 0.5 * p.m * r**2 * thd**2
+        + p.g * r * (p.M - p.m * np.cos(th))
+        + p.g * p.R * (p.m * np.sin(th) - p.M * th)
+    )
+
+
+def momentum_r(y, params: PulleyParams):
+    """Canonical momentum ``p_r = M_t (r' - R theta')`` in kg m/s."""
+    r, rd, th, thd = _columns(y)
+    return params.M_t * (rd - params.R * thd)
+
+
+def mass_position(r, theta, R):
+    """Position ``(x, y)`` in m of the swinging mass, pulley centre at the origin.
+
+    ``x = R cos theta + r sin theta``, ``y = R sin theta - r cos theta``; the
+    counterweight's pulley is on the side ``x < 0``.
+    """
+    r = np.asarray(r, dtype=float)
+    theta = np.asarray(theta, dtype=float)
+    return R * np.cos(theta) + r * np.sin(theta), R * np.sin(theta) - r * np.cos(theta)
+
+
+def _frozen(a):
+    a = np.ascontiguousarray(a, dtype=np.float64)
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True, eq=False)
+class PulleyTrajectory:
+    """A trajectory of the massive-pulley SAM on the RK4 grid.
+
+    Same fields as :class:`sam.Trajectory` (``t, r, rdot, theta, thetadot,
+    status, t_end, initial, config, method, message``), so
+    :func:`sam.figures.paper_figure` can draw it; ``params`` is a
+    :class:`PulleyParams` and :meth:`energy` is in J (not per unit mass).
+    ``method`` is ``"rk4-paper"`` when ``R = 0`` was dispatched to
+    :func:`sam.simulate`, ``"rk4-pulleys"`` for the pulley kernel and
+    ``"dop853"`` for the reference.
+    """
+
+    t: np.ndarray
+    r: np.ndarray
+    rdot: np.ndarray
+    theta: np.ndarray
+    thetadot: np.ndarray
+    status: str
+    t_end: float
+    params: PulleyParams
+    initial: InitialState
+    config: RunConfig
+    method: str = "rk4-pulleys"
+    message: str = field(default="")
+
+    def __post_init__(self):
+        for name in ("t", "r", "rdot", "theta", "thetadot"):
+            object.__setattr__(self, name, _frozen(getattr(self, name)))
+        if self.status not in STATUSES:
+            raise ValueError(f"status must be one of {STATUSES} (got {self.status!r})")
+        if not self.message:
+            object.__setattr__(
+                self, "message", paper_message(self.status, self.t_end, self.config, self.initial.r0)
+            )
+
+    @property
+    def mu(self) -> float:
+        return self.params.mu
+
+    @property
+    def g(self) -> float:
+        return self.params.g
+
+    @property
+    def state(self) -> np.ndarray:
+        """States, shape (4, n)."""
+        return np.vstack([self.r, self.rdot, self.theta, self.thetadot])
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    def energy(self) -> np.ndarray:
+        """Total energy in J at every point."""
+        return pulley_energy(self.state, self.params)
+
+    def energy_drift(self) -> float:
+        """``max |E - E0| / |E0|`` (absolute if ``E0 = 0``)."""
+        e = self.energy()
+        scale = abs(e[0]) if e[0] != 0 else 1.0
+        return float(np.max(np.abs(e - e[0])) / scale)
+
+    def p_r(self) -> np.ndarray:
+        """Canonical momentum ``p_r`` in kg m/s at every point."""
+        return momentum_r(self.state, self.params)
+
+    def position(self):
+        """``(x, y)`` of the swinging mass in m (see :func:`mass_position`)."""
+        return mass_position(self.r, self.theta, self.params.R)
+
+    def summary(self) -> str:
+        p = self.params
+        return (
+            f"m={p.m:g} kg M={p.M:g} kg R={p.R:g} m I_p={p.I_p:g} kg m^2 status={self.status} "
+            f"t_end={self.t_end:.3f} s points={len(self)} r=[{self.r.min():.4g}, {self.r.max():.4g}] m "
+            f"energy_drift={self.energy_drift():.3g}"
+        )
+
+    def save_csv(self, path) -> None:
+        """Write ``t, r, rdot, theta, thetadot`` with a commented header."""
+        p = self.params
+        meta = dict(
+            m=p.m, M=p.M, R=p.R, I_p=p.I_p, g=p.g, status=self.status, t_end=self.t_end,
+            r0=self.initial.r0, rdot0=self.initial.rdot0, theta0=self.initial.theta0,
+            thetadot0=self.initial.thetadot0, t_max=self.config.t_max, dt=self.config.dt,
+            threshold=self.config.threshold, method=self.method,
+        )
+        header = "\n".join([f"{k} = {v}" for k, v in meta.items()] + ["t,r,rdot,theta,thetadot"])
+        np.savetxt(path, np.column_stack([self.t, self.r, self.rdot, self.theta, self.thetadot]),
+                   delimiter=",", header=header, fmt="%.17g")
+
+
+# --- compiled kernels -------------------------------------------------------
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _rk4_pulleys(r0, rdot0, theta0, thetadot0, R, mu, mu_t, g, dt, n, r_stop):
+    """The paper's RK4 loop (see :func:`sam.integrate._rk4_paper`) on :func:`pulley_accel`.
+
+    Returns ``(states[4, n], m, code)``, code 0/1/2 = completed/singular/overflow.
+    """
+    out = np.empty((4, n))
+    out[0, 0] = r0
+    out[1, 0] = rdot0
+    out[2, 0] = theta0
+    out[3, 0] = thetadot0
+    m = n
+    code = 0
+    y0 = r0
+    y1 = rdot0
+    y2 = theta0
+    y3 = thetadot0
+    for i in range(n - 1):
+        if y0 <= r_stop:
+            code = 1
+            m = i + 1
+            break
+        z0, z1, z2, z3 = _rk4_step(y0, y1, y2, y3, R, mu, mu_t, g, dt)
+        if not (math.isfinite(z0) and math.isfinite(z1) and math.isfinite(z2) and math.isfinite(z3)):
+            code = 2
+            m = i + 1
+            break
+        out[0, i + 1] = z0
+        out[1, i + 1] = z1
+        out[2, i + 1] = z2
+        out[3, i + 1] = z3
+        y0 = z0
+        y1 = z1
+        y2 = z2
+        y3 = z3
+    return out, m, code
+
+
+@numba.njit(cache=True, inline="always")
+def _rk4_step(y0, y1, y2, y3, R, mu, mu_t, g, dt):
+    """One step of the paper's RK4 arithmetic on :func:`pulley_accel`."""
+    f0, f1, f2, f3 = pulley_accel(y0, y1, y2, y3, R, mu, mu_t, g)
+    a0 = dt * f0
+    a1 = dt * f1
+    a2 = dt * f2
+    a3 = dt * f3
+    f0, f1, f2, f3 = pulley_accel(y0 + a0 / _A2, y1 + a1 / _A2, y2 + a2 / _A2, y3 + a3 / _A2, R, mu, mu_t, g)
+    b0 = dt * f0
+    b1 = dt * f1
+    b2 = dt * f2
+    b3 = dt * f3
+    f0, f1, f2, f3 = pulley_accel(y0 + b0 / _A3, y1 + b1 / _A3, y2 + b2 / _A3, y3 + b3 / _A3, R, mu, mu_t, g)
+    c0 = dt * f0
+    c1 = dt * f1
+    c2 = dt * f2
+    c3 = dt * f3
+    f0, f1, f2, f3 = pulley_accel(y0 + c0 / _A4, y1 + c1 / _A4, y2 + c2 / _A4, y3 + c3 / _A4, R, mu, mu_t, g)
+    d0 = dt * f0
+    d1 = dt * f1
+    d2 = dt * f2
+    d3 = dt * f3
+    z0 = y0 + a0 / _B1 + b0 / _B2 + c0 / _B3 + d0 / _B4
+    z1 = y1 + a1 / _B1 + b1 / _B2 + c1 / _B3 + d1 / _B4
+    z2 = y2 + a2 / _B1 + b2 / _B2 + c2 / _B3 + d2 / _B4
+    z3 = y3 + a3 / _B1 + b3 / _B2 + c3 / _B3 + d3 / _B4
+    return z0, z1, z2, z3
+
+
+@numba.njit(cache=True, inline="always")
+def _theta_deriv(r, rd, thd, th, R, mu, mu_t, g):
+    """``d(r, r', theta', t)/d theta`` (Henon's trick: theta as the independent variable)."""
+    f0, f1, f2, f3 = pulley_accel(r, rd, th, thd, R, mu, mu_t, g)
+    return f0 / thd, f1 / thd, f3 / thd, 1.0 / thd
+
+
+@numba.njit(cache=True)
+def _henon_step(r, rd, th, thd, t, h, R, mu, mu_t, g):
+    """One RK4 step of size ``h`` in theta from ``(r, r', theta', t)`` at angle ``th``."""
+    k0, k1, k2, k3 = _theta_deriv(r, rd, thd, th, R, mu, mu_t, g)
+    l0, l1, l2, l3 = _theta_deriv(r + h * k0 / 2, rd + h * k1 / 2, thd + h * k2 / 2, th + h / 2, R, mu, mu_t, g)
+    m0, m1, m2, m3 = _theta_deriv(r + h * l0 / 2, rd + h * l1 / 2, thd + h * l2 / 2, th + h / 2, R, mu, mu_t, g)
+    n0, n1, n2, n3 = _theta_deriv(r + h * m0, rd + h * m1, thd + h * m2, th + h, R, mu, mu_t, g)
+    return (
+        r + h * (k0 + 2 * l0 + 2 * m0 + n0) / 6,
+        rd + h * (k1 + 2 * l1 + 2 * m1 + n1) / 6,
+        thd + h * (k2 + 2 * l2 + 2 * m2 + n2) / 6,
+        t + h * (k3 + 2 * l3 + 2 * m3 + n3) / 6,
+    )
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _crossings(r0, rdot0, theta0, thetadot0, R, mu, mu_t, g, dt, n_steps, r_stop, max_cross, only_k0):
+    """Upward crossings of ``theta = 2 pi k`` along an RK4 run of at most ``n_steps`` steps.
+
+    Each crossing is refined with one Henon step (RK4 in theta); with
+    ``only_k0`` only crossings of ``theta = 0`` itself are kept. Returns
+    ``(rows[max_cross, 5], count, code)``; a row is ``(t, r, r', theta', k)``;
+    code 0: step budget used, 1: ``r <= r_stop``, 2: overflow, 3: ``max_cross`` reached.
+    """
+    rows = np.empty((max_cross, 5))
+    count = 0
+    y0 = r0
+    y1 = rdot0
+    y2 = theta0
+    y3 = thetadot0
+    code = 0
+    for i in range(n_steps):
+        if y0 <= r_stop:
+            code = 1
+            break
+        z0, z1, z2, z3 = _rk4_step(y0, y1, y2, y3, R, mu, mu_t, g, dt)
+        if not (math.isfinite(z0) and math.isfinite(z1) and math.isfinite(z2) and math.isfinite(z3)):
+            code = 2
+            break
+        k_old = math.floor(y2 / TWO_PI)
+        k_new = math.floor(z2 / TWO_PI)
+        if k_new > k_old and z3 > 0 and y3 > 0 and (k_new == 0 or not only_k0):
+            target = k_new * TWO_PI
+            a, b, c, d = _henon_step(y0, y1, y2, y3, i * dt, target - y2, R, mu, mu_t, g)
+            rows[count, 0] = d
+            rows[count, 1] = a
+            rows[count, 2] = b
+            rows[count, 3] = c
+            rows[count, 4] = k_new
+            count += 1
+            if count == max_cross:
+                code = 3
+                break
+        y0 = z0
+        y1 = z1
+        y2 = z2
+        y3 = z3
+    return rows, count, code
+
+
+# --- Python API -------------------------------------------------------------
+
+
+def _build(m, M, R, I_p, g, theta0, r0, rdot0, thetadot0, t_max, dt, threshold):
+    params = PulleyParams(m=m, M=M, R=R, I_p=I_p, g=g)
+    initial = InitialState(r0=r0, rdot0=rdot0, theta0=theta0, thetadot0=thetadot0)
+    config = RunConfig(t_max=t_max, dt=dt, threshold=threshold)
+    return params, initial, config
+
+
+def _warn_equilibrium(initial, params):
+    # theta'' = 0 at rest at theta = 0 or pi (the paper's test), for any R.
+    if (initial.theta0 == 0 and initial.thetadot0 == 0) or initial.theta0 == math.pi:
+        warnings.warn(
+            "Unstable or stable equilibrium chosen as initial value "
+            f"(theta0={initial.theta0!r}, thetadot0={initial.thetadot0!r}). Results may be unintended.",
+            EquilibriumWarning,
+            stacklevel=3,
+        )
+
+
+_KERNELS = ("auto", "pulley")
+
+
+def simulate_pulleys(
+    m,
+    M,
+    *,
+    R=0.0,
+    I_p=0.0,
+    theta0,
+    r0=1.0,
+    rdot0=0.0,
+    thetadot0=0.0,
+    g=9.8,
+    t_max=20.0,
+    dt=0.001,
+    threshold=0.01,
+    kernel="auto",
+) -> PulleyTrajectory:
+    """Integrate the massive-pulley SAM with the paper's fixed-step RK4 (compiled).
+
+    Parameters
+    ----------
+    m, M : float
+        Swinging mass and counterweight in kg, ``> 0``.
+    R : float, default 0
+        Pulley radius in m, ``>= 0``.
+    I_p : float, default 0
+        Moment of inertia of each pulley in kg m^2, ``>= 0`` (0 if ``R = 0``).
+    theta0 : float
+        Initial angle in radians (positive away from the counterweight's
+        pulley), integrated as given.
+    r0, rdot0, thetadot0, g, t_max, dt, threshold
+        As in :func:`sam.simulate` (m, m/s, rad/s, m/s^2, s, s, fraction of r0).
+    kernel : {"auto", "pulley"}, default "auto"
+        ``"auto"`` dispatches ``R = 0`` to :func:`sam.simulate` with
+        ``mu = M/m`` (bit-identical to the pulley-less SAM) and uses the
+        pulley kernel otherwise; ``"pulley"`` always uses the pulley formula.
+
+    Returns
+    -------
+    PulleyTrajectory
+
+    Raises
+    ------
+    ValueError
+        Naming the first bad parameter and its allowed range.
+    """
+    params, initial, config = _build(m, M, R, I_p, g, theta0, r0, rdot0, thetadot0, t_max, dt, threshold)
+    if kernel not in _KERNELS:
+        raise ValueError(f"kernel must be one of {_KERNELS} (got {kernel!r})")
+    if params.R == 0 and kernel == "auto":
+        from .integrate import simulate
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", EquilibriumWarning)
+            tr = simulate(params.mu, theta0=initial.theta0, r0=initial.r0, rdot0=initial.rdot0,
+                          thetadot0=initial.thetadot0, g=params.g, t_max=config.t_max, dt=config.dt,
+                          threshold=config.threshold)
+        _warn_equilibrium(initial, params)
+        return PulleyTrajectory(t=tr.t, r=tr.r, rdot=tr.rdot, theta=tr.theta, thetadot=tr.thetadot,
+                                status=tr.status, t_end=tr.t_end, params=params, initial=initial,
+                                config=config, method="rk4-paper")
+    _warn_equilibrium(initial, params)
+    n = config.n_points
+    out, k, code = _rk4_pulleys(initial.r0, initial.rdot0, initial.theta0, initial.thetadot0,
+                                params.R, params.mu, params.mu_t, params.g, config.dt, n,
+                                config.threshold * initial.r0)
+    if k < n:
+        out = out[:, :k].copy()
+    return PulleyTrajectory(t=np.arange(k) * config.dt, r=out[0], rdot=out[1], theta=out[2],
+                            thetadot=out[3], status=_STATUS[code], t_end=(k - 1) * config.dt,
+                            params=params, initial=initial, config=config, method="rk4-pulleys")
+
+
+def _check_tol(name, tol):
+    if not (isinstance(tol, (int, float)) and math.isfinite(tol) and 0 < tol < 1):
+        raise ValueError(f"{name} must be in (0, 1) (got {tol!r})")
+
+
+def dop853_on_grid(fun, y0, config: RunConfig, r_stop_event, rtol, atol):
+    """Shared DOP853 driver: dense output on the RK4 grid, a terminal event.
+
+    Returns ``(t, y[k, n], status, t_end)`` with the semantics of
+    :func:`sam.simulate_reference` (``singular`` at the event, ``overflow`` on
+    solver failure). ``r_stop_event(t, y)`` is negative past the threshold.
+    """
+    from scipy.integrate import solve_ivp
+
+    _check_tol("rtol", rtol)
+    _check_tol("atol", atol)
+    grid = np.arange(config.n_points) * config.dt
+    y0 = np.asarray(y0, dtype=float)
+    if r_stop_event(0.0, y0) <= 0:
+        return grid[:1], y0[:, None], "singular", 0.0
+    r_stop_event.terminal = True
+    r_stop_event.direction = -1
+    with np.errstate(all="ignore"):
+        sol = solve_ivp(fun, (0.0, grid[-1]), y0, method="DOP853", t_eval=grid, rtol=rtol, atol=atol,
+                        events=r_stop_event)
+    if sol.status == 1:
+        return sol.t, sol.y, "singular", float(sol.t_events[0][0])
+    if sol.status == 0:
+        return sol.t, sol.y, "completed", float(grid[-1])
+    return sol.t, sol.y, "overflow", float(sol.t[-1]) if len(sol.t) else 0.0
+
+
+def simulate_pulleys_reference(
+    m, M, *, R=0.0, I_p=0.0, theta0, r0=1.0, rdot0=0.0, thetadot0=0.0, g=9.8, t_max=20.0,
+    dt=0.001, threshold=0.01, rtol=1e-12, atol=1e-12,
+) -> PulleyTrajectory:
+    """The same problem with scipy's DOP853 (dense output on the RK4 grid).
+
+    Same parameters as :func:`simulate_pulleys` plus ``rtol``, ``atol`` in
+    ``(0, 1)``; the threshold is a terminal event (``t_end`` = event time).
+    """
+    params, initial, config = _build(m, M, R, I_p, g, theta0, r0, rdot0, thetadot0, t_max, dt, threshold)
+    r_stop = config.threshold * initial.r0
+
+    def hit(t, y):
+        return y[0] - r_stop
+
+    t, y, status, t_end = dop853_on_grid(lambda t, y: pulley_rhs(t, y, params), initial.as_tuple(),
+                                         config, hit, rtol, atol)
+    return PulleyTrajectory(t=t, r=y[0], rdot=y[1], theta=y[2], thetadot=y[3], status=status,
+                            t_end=t_end, params=params, initial=initial, config=config, method="dop853")
+
+
+def section_crossings(params: PulleyParams, y0, *, n_cross, dt=0.001, t_max=1000.0, r_stop=0.0,
+                      winding="zero"):
+    """Poincare section ``theta = 0 mod 2 pi``, ``theta' > 0`` of the orbit from ``y0``.
+
+    With ``R > 0`` the energy contains ``-g R M theta``: a crossing of
+    ``theta = 2 pi k`` lies on the level ``E + 2 pi k g R M`` of the reduced
+    energy :func:`reduced_energy`, so only the ``k = 0`` crossings lie on the
+    orbit's own energy level. ``winding="zero"`` (default) keeps those, for
+    every ``R`` (so the section is the same surface for ``R = 0`` and
+    ``R > 0``); ``winding="any"`` keeps every crossing of ``theta = 0 mod 2 pi``.
+
+    Parameters
+    ----------
+    params : PulleyParams
+    y0 : sequence of 4 floats
+        Initial ``[r, r', theta, theta']`` (m, m/s, rad, rad/s).
+    n_cross : int
+        Number of crossings wanted (``>= 1``).
+    dt : float
+        RK4 step in s; each crossing is refined by one RK4 step in theta
+        (Henon's trick), so crossings are accurate to the RK4 order.
+    t_max : float
+        Time budget in s.
+    r_stop : float
+        Stop when ``r <= r_stop`` (m).
+    winding : {"zero", "any"}
+        See above.
+
+    Returns
+    -------
+    dict
+        ``t, r, rdot, thetadot, p_r, k`` (arrays, one entry per crossing; ``k``
+        is the winding number, ``theta = 2 pi k``) and ``code``
+        (``"budget"``, ``"singular"``, ``"overflow"`` or ``"done"``).
+    """
+    if winding not in ("zero", "any"):
+        raise ValueError(f"winding must be 'zero' or 'any' (got {winding!r})")
+    n_cross = int(n_cross)
+    if n_cross < 1:
+        raise ValueError(f"n_cross must be >= 1 (got {n_cross!r})")
+    dt = _positive("dt", dt)
+    t_max = _positive("t_max", t_max)
+    r_stop = _nonnegative("r_stop", r_stop)
+    r0, rd0, th0, thd0 = (check_finite(nm, v) for nm, v in zip(("r0", "rdot0", "theta0", "thetadot0"), y0))
+    only_k0 = winding == "zero"
+    rows, count, code = _crossings(r0, rd0, th0, thd0, params.R, params.mu, params.mu_t, params.g,
+                                   dt, int(t_max / dt), r_stop, n_cross, only_k0)
+    rows = rows[:count]
+    return dict(
+        t=rows[:, 0], r=rows[:, 1], rdot=rows[:, 2], thetadot=rows[:, 3],
+        p_r=params.M_t * (rows[:, 2] - params.R * rows[:, 3]), k=rows[:, 4].astype(np.int64),
+        code=("budget", "singular", "overflow", "done")[code],
+    )
+
+
+def reduced_energy(params: PulleyParams, r, p_r, thetadot):
+    """Energy on the section ``theta = 0``: ``p_r^2/(2 M_t) + m r^2 theta'^2/2 + g r (M - m)`` (J)."""
+    return p_r**2 / (2 * params.M_t) + 0.5 * params.m * r**2 * thetadot**2 + params.g * r * (params.M - params.m)
+
+
+def section_state(params: PulleyParams, energy, r, p_r):
+    """State ``[r, r', 0, theta']`` on the section with ``theta' > 0`` at the given energy (J).
+
+    Solves :func:`reduced_energy` for ``theta'``. Raises ``ValueError`` if
+    ``(r, p_r)`` is outside the energy surface.
+    """
+    r = _positive("r", r)
+    kin = energy - reduced_energy(params, r, p_r, 0.0)
+    if not kin > 0:
+        raise ValueError(f"(r={r!r}, p_r={p_r!r}) is not on the section at energy {energy!r} J (no theta' > 0)")
+    thd = math.sqrt(2 * kin / (params.m * r**2))
+    return np.array([r, p_r / params.M_t + params.R * thd, 0.0, thd])
+
+
+def section_bounds(params: PulleyParams, energy):
+    """``(r_max, p_max)``: the section at ``energy`` lies in ``0 < r < r_max``, ``|p_r| < p_max``."""
+    return energy / (params.g * (params.M - params.m)) if params.M > params.m else math.inf, math.sqrt(
+        2 * params.M_t * energy
+    )
+
+
+def return_map(params: PulleyParams, energy, r, p_r, *, dt=0.001, t_max=50.0, r_stop=1e-3):
+    """First return ``(r, p_r, t)`` to the section at the same energy, from ``(r, p_r)``.
+
+    Returns ``None`` if the orbit does not return within ``t_max`` s or
+    reaches ``r <= r_stop`` (m) first. Raises ``ValueError`` off the energy surface.
+    """
+    y = section_state(params, energy, r, p_r)
+    s = section_crossings(params, y, n_cross=1, dt=dt, t_max=t_max, r_stop=r_stop)
+    if len(s["r"]) == 0:
+        return None
+    return float(s["r"][0]), float(s["p_r"][0]), float(s["t"][0])
+
+
+def scan_return_map(params: PulleyParams, energy, *, n=30, dt=0.001, t_max=50.0, r_stop=1e-3):
+    """Displacement ``|P(x) - x|`` of the return map on an ``n x n`` grid of the section.
+
+    Returns ``(r, p_r, D)``: grid axes and ``D[i, j]`` for ``(r[i], p_r[j])``,
+    with ``r`` scaled by ``r_max`` and ``p_r`` by ``p_max`` (:func:`section_bounds`);
+    ``nan`` where the point is off the energy surface or does not return.
+    """
+    r_max, p_max = section_bounds(params, energy)
+    if not math.isfinite(r_max):
+        raise ValueError("the section is unbounded for M <= m; scan_return_map needs M > m")
+    rs = np.linspace(0.0, r_max, n + 2)[1:-1]
+    ps = np.linspace(-p_max, p_max, n + 2)[1:-1]
+    D = np.full((n, n), np.nan)
+    for i, r in enumerate(rs):
+        for j, p in enumerate(ps):
+            if reduced_energy(params, r, p, 0.0) >= energy:
+                continue
+            out = return_map(params, energy, r, p, dt=dt, t_max=t_max, r_stop=r_stop)
+            if out is not None:
+                D[i, j] = math.hypot((out[0] - r) / r_max, (out[1] - p) / p_max)
+    return rs, ps, D
+
+
+def find_fixed_points(params: PulleyParams, energy, seeds, *, dt=0.001, t_max=50.0, r_stop=1e-3, tol=1e-12):
+    """Fixed points of the return map at fixed energy, by 2-D root finding.
+
+    ``R != 0`` breaks the reversing symmetry ``theta -> -theta``, so a fixed
+    point is not confined to ``p_r = 0``: solve ``P(r, p_r) - (r, p_r) = 0``
+    with ``scipy.optimize.root`` (hybrid method) from each seed and keep the
+    converged, distinct roots.
+
+    Returns
+    -------
+    list of dict, sorted by ``r``
+        ``r`` (m), ``p_r`` (kg m/s), ``residual`` (max abs of ``P(x) - x``),
+        ``period`` (return time in s), ``thetadot`` (rad/s on the section).
+    """
+    from scipy.optimize import root
+
+    def resid(x):
+        try:
+            out = return_map(params, energy, x[0], x[1], dt=dt, t_max=t_max, r_stop=r_stop)
+        except ValueError:
+            out = None
+        if out is None:
+            return np.array([1e3, 1e3])
+        return np.array([out[0] - x[0], out[1] - x[1]])
+
+    found = []
+    for seed in seeds:
+        sol = root(resid, np.asarray(seed, dtype=float), method="hybr", options={"xtol": tol})
+        res = resid(sol.x)
+        if not np.max(np.abs(res)) < 1e-9:
+            continue
+        if any(abs(f["r"] - sol.x[0]) < 1e-6 and abs(f["p_r"] - sol.x[1]) < 1e-6 for f in found):
+            continue
+        y = section_state(params, energy, sol.x[0], sol.x[1])
+        out = return_map(params, energy, sol.x[0], sol.x[1], dt=dt, t_max=t_max, r_stop=r_stop)
+        found.append(dict(r=float(sol.x[0]), p_r=float(sol.x[1]), residual=float(np.max(np.abs(res))),
+                          period=out[2], thetadot=float(y[3])))
+    found.sort(key=lambda f: f["r"])
+    return found
+
+
+def seeds_from_scan(rs, ps, D, n_seeds=12):
+    """The ``n_seeds`` grid points of :func:`scan_return_map` with the smallest displacement."""
+    flat = np.nan_to_num(D, nan=np.inf).ravel()
+    idx = np.argsort(flat, kind="stable")[: int(n_seeds)]
+    return [(float(rs[k // D.shape[1]]), float(ps[k % D.shape[1]])) for k in idx if math.isfinite(flat[k])]
+
+
+# --- command line -----------------------------------------------------------
+
+
+def _cmd(args) -> int:
+    import sys
+
+    from .cli import run_kwargs
+
+    kw = run_kwargs(args)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        traj = simulate_pulleys(args.m, args.M, R=args.R, I_p=args.I_p, **kw)
+    for w in caught:
+        print(f"Warning: {w.message}", file=sys.stderr)
+    print(traj.message)
+    if args.csv:
+        traj.save_csv(args.csv)
+        print(f"data written to {args.csv}")
+    if args.output:
+        if traj.status == "overflow":
+            print("figure not written: the paper does not draw an overflowed trajectory", file=sys.stderr)
+        else:
+            import matplotlib.pyplot as plt
+
+            from .figures import paper_figure
+
+            fig = paper_figure(traj)
+            fig.savefig(args.output)
+            plt.close(fig)
+            print(f"figure written to {args.output}")
+    print(traj.summary())
+    return 0
+
+
+def register(subparsers) -> None:
+    """Add the ``pulleys`` sub-command to ``python -m sam``."""
+    from .cli import add_run_arguments
+
+    p = subparsers.add_parser(
+        "pulleys",
+        help="integrate the SAM with massive pulleys (Pujol et al. 2010)",
+        description="Integrate the SAM with two pulleys of radius R and moment of inertia I_p with the "
+        "paper's RK4. Angles in degrees, positive away from the counterweight's pulley. "
+        "R = 0 (with I_p = 0) runs the pulley-less SAM (python -m sam trajectory, mu = M/m).",
+    )
+    p.add_argument("--m", type=float, required=True, metavar="KG", help="swinging mass in kg (> 0)")
+    p.add_argument("--M", type=float, required=True, metavar="KG", help="counterweight in kg (> 0)")
+    p.add_argument("--R", type=float, default=0.0, metavar="METRES", help="pulley radius in m (>= 0; default 0)")
+    p.add_argument("--I-p", dest="I_p", type=float, default=0.0, metavar="KG_M2",
+                   help="moment of inertia of each pulley in kg m^2 (>= 0, 0 if R = 0; default 0)")
+    add_run_arguments(p, mu_required=False)
+    p.add_argument("-o", "--output", metavar="FIG.png", help="write the paper-style polar figure here")
+    p.add_argument("--csv", metavar="DATA.csv", help="write t, r, rdot, theta (rad), thetadot (rad/s) here")
+    p.set_defaults(func=_cmd)

@@ -1,0 +1,451 @@
+"""Two swinging masses: both ends of the SAM's string swing (the seed's "further work").
+
+Model
+-----
+Two point pulleys (their distance ``d`` apart does not enter the dynamics),
+one massless inextensible string of length ``ell = r1 + r2``, no friction.
+Mass ``m1`` hangs a distance ``r1`` below pulley 1 at angle ``theta1`` from
+the downward vertical, mass ``m2`` a distance ``r2 = ell - r1`` below pulley
+2 at angle ``theta2``. Lagrangian (derived in
+:func:`sam.symbolic_extensions.twoswing_lagrangian`)::
+
+    L = 1/2 (m1 + m2) r1'^2 + 1/2 m1 r1^2 theta1'^2 + 1/2 m2 r2^2 theta2'^2
+        + g (m1 r1 cos theta1 + m2 r2 cos theta2)
+
+Equations of motion (:func:`twoswing_accel`, their one home)::
+
+    (m1 + m2) r1'' = m1 r1 theta1'^2 - m2 r2 theta2'^2 + g (m1 cos theta1 - m2 cos theta2)
+    r1 theta1''    = -2 r1' theta1' - g sin theta1
+    r2 theta2''    = +2 r1' theta2' - g sin theta2          (r2' = -r1')
+
+With ``theta2 = theta2' = 0`` this is the SAM with ``mu = m2/m1``.
+
+State ``y = [r1, r1', theta1, theta1', theta2, theta2']``. :func:`simulate_twoswing`
+integrates it with a compiled sibling of the paper's RK4 (same grid, stage
+arithmetic, overflow rule); the threshold test stops before a step when
+``r1 <= threshold * r1_0`` or ``r2 <= threshold * r2_0`` (either mass at its
+pulley). :func:`simulate_twoswing_reference` is the DOP853 cross-check.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numba
+import numpy as np
+
+from .integrate import RK4_STAGE_DIVISORS, RK4_WEIGHT_DIVISORS
+from .params import RunConfig, check_finite
+from .pulleys import dop853_on_grid
+from .trajectory import STATUSES
+
+__all__ = [
+    "TwoSwingParams",
+    "TwoSwingInitial",
+    "TwoSwingTrajectory",
+    "twoswing_accel",
+    "twoswing_rhs",
+    "twoswing_energy",
+    "simulate_twoswing",
+    "simulate_twoswing_reference",
+    "register",
+]
+
+_A2, _A3, _A4 = RK4_STAGE_DIVISORS
+_B1, _B2, _B3, _B4 = RK4_WEIGHT_DIVISORS
+_STATUS = ("completed", "singular", "overflow")
+
+
+def _positive(name, value):
+    x = check_finite(name, value)
+    if x <= 0:
+        raise ValueError(f"{name} must be > 0 (got {value!r}); allowed range: (0, inf)")
+    return x
+
+
+@dataclass(frozen=True)
+class TwoSwingParams:
+    """Physical parameters of the two-swinging-masses machine.
+
+    Parameters
+    ----------
+    m1, m2 : float
+        The two masses in kg, ``> 0``.
+    ell : float
+        String length ``r1 + r2`` in m, ``> 0``.
+    g : float, default 9.8
+        Gravity in m/s^2, ``> 0``.
+    """
+
+    m1: float
+    m2: float
+    ell: float
+    g: float = 9.8
+
+    def __post_init__(self):
+        for name in ("m1", "m2", "ell", "g"):
+            object.__setattr__(self, name, _positive(name, getattr(self, name)))
+
+    @property
+    def mu(self) -> float:
+        """``m2 / m1`` (the SAM's mass ratio when mass 2 does not swing)."""
+        return self.m2 / self.m1
+
+
+@dataclass(frozen=True)
+class TwoSwingInitial:
+    """Initial state; lengths in m, angles in rad, rates in m/s and rad/s.
+
+    ``r1_0, r2_0 > 0`` (the string length is their sum); the rest finite.
+    ``r2' = -r1'``, so only ``r1dot0`` is given.
+    """
+
+    r1_0: float = 1.0
+    r2_0: float = 1.0
+    r1dot0: float = 0.0
+    theta1_0: float = 0.0
+    thetadot1_0: float = 0.0
+    theta2_0: float = 0.0
+    thetadot2_0: float = 0.0
+
+    def __post_init__(self):
+        for name in ("r1_0", "r2_0"):
+            object.__setattr__(self, name, _positive(name, getattr(self, name)))
+        for name in ("r1dot0", "theta1_0", "thetadot1_0", "theta2_0", "thetadot2_0"):
+            object.__setattr__(self, name, check_finite(name, getattr(self, name)))
+
+    def as_tuple(self):
+        """``(r1, r1', theta1, theta1', theta2, theta2')``."""
+        return (self.r1_0, self.r1dot0, self.theta1_0, self.thetadot1_0, self.theta2_0, self.thetadot2_0)
+
+
+@numba.njit(cache=True, inline="always")
+def twoswing_accel(r1, r1d, th1, th1d, th2, th2d, m1, m2, ell, g):
+    """Time derivative of ``[r1, r1', theta1, theta1', theta2, theta2']``."""
+    r2 = ell - r1
+    r1dd = (m1 * r1 * th1d * th1d - m2 * r2 * th2d * th2d + g * (m1 * math.cos(th1) - m2 * math.cos(th2))) / (
+        m1 + m2
+    )
+    th1dd = -(g * math.sin(th1) + 2.0 * r1d * th1d) / r1
+    th2dd = (2.0 * r1d * th2d - g * math.sin(th2)) / r2
+    return r1d, r1dd, th1d, th1dd, th2d, th2dd
+
+
+def twoswing_rhs(t, y, params: TwoSwingParams):
+    """``dy/dt`` for ``scipy.integrate`` (autonomous; ``t`` unused)."""
+    a = [float(v) for v in y]
+    return np.array(twoswing_accel(*a, params.m1, params.m2, params.ell, params.g))
+
+
+def twoswing_energy(y, params: TwoSwingParams):
+    """Total energy in J; ``y`` of shape (6,) or (6, n).
+
+    ``E = 1/2 (m1+m2) r1'^2 + 1/2 m1 r1^2 theta1'^2 + 1/2 m2 r2^2 theta2'^2
+    - g (m1 r1 cos theta1 + m2 r2 cos theta2)``.
+    """
+    y = np.asarray(y, dtype=float)
+    if y.shape[0] != 6:
+        raise ValueError(f"state must have 6 rows [r1, r1', theta1, theta1', theta2, theta2'] (got {y.shape})")
+    r1, r1d, th1, th1d, th2, th2d = y
+    p = params
+    r2 = p.ell - r1
+    return (
+        0.5 * (p.m1 + p.m2) * r1d**2
+        + 0.5 * p.m1 * r1**2 * th1d**2
+        + 0.5 * p.m2 * r2**2 * th2d**2
+        - p.g * (p.m1 * r1 * np.cos(th1) + p.m2 * r2 * np.cos(th2))
+    )
+
+
+def _frozen(a):
+    a = np.ascontiguousarray(a, dtype=np.float64)
+    a.setflags(write=False)
+    return a
+
+
+def _message(status, t_end, config):
+    if status == "singular":
+        return (
+            f"A mass came within the threshold ({config.threshold:g} of its initial length) of its pulley; "
+            f"the run stopped at {t_end:.2f} s to avoid infinities."
+        )
+    if status == "overflow":
+        return "A floating-point overflow ended the run (a mass reached its pulley); increase the threshold."
+    return "Calculation was successful."
+
+
+@dataclass(frozen=True, eq=False)
+class TwoSwingTrajectory:
+    """A trajectory of the two-swinging-masses machine on the RK4 grid.
+
+    Attributes
+    ----------
+    t, r1, r1dot, theta1, thetadot1, theta2, thetadot2 : ndarray
+        Read-only float64 arrays, one entry per computed grid point.
+    status, t_end, params, initial, config, method, message
+        As in :class:`sam.Trajectory`; ``method`` is ``"rk4-twoswing"`` or ``"dop853"``.
+    """
+
+    t: np.ndarray
+    r1: np.ndarray
+    r1dot: np.ndarray
+    theta1: np.ndarray
+    thetadot1: np.ndarray
+    theta2: np.ndarray
+    thetadot2: np.ndarray
+    status: str
+    t_end: float
+    params: TwoSwingParams
+    initial: TwoSwingInitial
+    config: RunConfig
+    method: str = "rk4-twoswing"
+    message: str = field(default="")
+
+    _ARRAYS = ("t", "r1", "r1dot", "theta1", "thetadot1", "theta2", "thetadot2")
+
+    def __post_init__(self):
+        for name in self._ARRAYS:
+            object.__setattr__(self, name, _frozen(getattr(self, name)))
+        if self.status not in STATUSES:
+            raise ValueError(f"status must be one of {STATUSES} (got {self.status!r})")
+        if not self.message:
+            object.__setattr__(self, "message", _message(self.status, self.t_end, self.config))
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    @property
+    def r2(self) -> np.ndarray:
+        """``ell - r1`` (m)."""
+        return self.params.ell - self.r1
+
+    @property
+    def state(self) -> np.ndarray:
+        """States, shape (6, n)."""
+        return np.vstack([getattr(self, k) for k in self._ARRAYS[1:]])
+
+    def energy(self) -> np.ndarray:
+        """Total energy in J at every point."""
+        return twoswing_energy(self.state, self.params)
+
+    def energy_drift(self) -> float:
+        """``max |E - E0| / |E0|`` (absolute if ``E0 = 0``)."""
+        e = self.energy()
+        scale = abs(e[0]) if e[0] != 0 else 1.0
+        return float(np.max(np.abs(e - e[0])) / scale)
+
+    def positions(self, d=1.0):
+        """``(x1, y1, x2, y2)`` in m, pulley 1 at the origin and pulley 2 at ``(d, 0)`` (display only)."""
+        d = check_finite("d", d)
+        return (
+            self.r1 * np.sin(self.theta1),
+            -self.r1 * np.cos(self.theta1),
+            d + self.r2 * np.sin(self.theta2),
+            -self.r2 * np.cos(self.theta2),
+        )
+
+    def summary(self) -> str:
+        p = self.params
+        return (
+            f"m1={p.m1:g} kg m2={p.m2:g} kg ell={p.ell:g} m status={self.status} t_end={self.t_end:.3f} s "
+            f"points={len(self)} r1=[{self.r1.min():.4g}, {self.r1.max():.4g}] m "
+            f"energy_drift={self.energy_drift():.3g}"
+        )
+
+    def save_csv(self, path) -> None:
+        """Write ``t, r1, r1dot, theta1, thetadot1, theta2, thetadot2`` with a commented header."""
+        p, i, c = self.params, self.initial, self.config
+        meta = dict(m1=p.m1, m2=p.m2, ell=p.ell, g=p.g, status=self.status, t_end=self.t_end,
+                    t_max=c.t_max, dt=c.dt, threshold=c.threshold, method=self.method,
+                    **{k: getattr(i, k) for k in i.__dataclass_fields__})
+        header = "\n".join([f"{k} = {v}" for k, v in meta.items()] + [",".join(self._ARRAYS)])
+        np.savetxt(path, np.column_stack([getattr(self, k) for k in self._ARRAYS]), delimiter=",",
+                   header=header, fmt="%.17g")
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _rk4_twoswing(y0_, m1, m2, ell, g, dt, n, r1_stop, r2_stop):
+    """The paper's RK4 loop on :func:`twoswing_accel`. Returns ``(states[6, n], m, code)``."""
+    out = np.empty((6, n))
+    for j in range(6):
+        out[j, 0] = y0_[j]
+    y0, y1, y2, y3, y4, y5 = y0_[0], y0_[1], y0_[2], y0_[3], y0_[4], y0_[5]
+    m = n
+    code = 0
+    for i in range(n - 1):
+        if y0 <= r1_stop or ell - y0 <= r2_stop:
+            code = 1
+            m = i + 1
+            break
+        f0, f1, f2, f3, f4, f5 = twoswing_accel(y0, y1, y2, y3, y4, y5, m1, m2, ell, g)
+        a0, a1, a2, a3, a4, a5 = dt * f0, dt * f1, dt * f2, dt * f3, dt * f4, dt * f5
+        f0, f1, f2, f3, f4, f5 = twoswing_accel(y0 + a0 / _A2, y1 + a1 / _A2, y2 + a2 / _A2, y3 + a3 / _A2,
+                                                y4 + a4 / _A2, y5 + a5 / _A2, m1, m2, ell, g)
+        b0, b1, b2, b3, b4, b5 = dt * f0, dt * f1, dt * f2, dt * f3, dt * f4, dt * f5
+        f0, f1, f2, f3, f4, f5 = twoswing_accel(y0 + b0 / _A3, y1 + b1 / _A3, y2 + b2 / _A3, y3 + b3 / _A3,
+                                                y4 + b4 / _A3, y5 + b5 / _A3, m1, m2, ell, g)
+        c0, c1, c2, c3, c4, c5 = dt * f0, dt * f1, dt * f2, dt * f3, dt * f4, dt * f5
+        f0, f1, f2, f3, f4, f5 = twoswing_accel(y0 + c0 / _A4, y1 + c1 / _A4, y2 + c2 / _A4, y3 + c3 / _A4,
+                                                y4 + c4 / _A4, y5 + c5 / _A4, m1, m2, ell, g)
+        d0, d1, d2, d3, d4, d5 = dt * f0, dt * f1, dt * f2, dt * f3, dt * f4, dt * f5
+        z0 = y0 + a0 / _B1 + b0 / _B2 + c0 / _B3 + d0 / _B4
+        z1 = y1 + a1 / _B1 + b1 / _B2 + c1 / _B3 + d1 / _B4
+        z2 = y2 + a2 / _B1 + b2 / _B2 + c2 / _B3 + d2 / _B4
+        z3 = y3 + a3 / _B1 + b3 / _B2 + c3 / _B3 + d3 / _B4
+        z4 = y4 + a4 / _B1 + b4 / _B2 + c4 / _B3 + d4 / _B4
+        z5 = y5 + a5 / _B1 + b5 / _B2 + c5 / _B3 + d5 / _B4
+        if not (math.isfinite(z0) and math.isfinite(z1) and math.isfinite(z2) and math.isfinite(z3)
+                and math.isfinite(z4) and math.isfinite(z5)):
+            code = 2
+            m = i + 1
+            break
+        out[0, i + 1] = z0
+        out[1, i + 1] = z1
+        out[2, i + 1] = z2
+        out[3, i + 1] = z3
+        out[4, i + 1] = z4
+        out[5, i + 1] = z5
+        y0, y1, y2, y3, y4, y5 = z0, z1, z2, z3, z4, z5
+    return out, m, code
+
+
+def _build(m1, m2, r1_0, r2_0, r1dot0, theta1_0, thetadot1_0, theta2_0, thetadot2_0, g, t_max, dt, threshold):
+    initial = TwoSwingInitial(r1_0=r1_0, r2_0=r2_0, r1dot0=r1dot0, theta1_0=theta1_0,
+                              thetadot1_0=thetadot1_0, theta2_0=theta2_0, thetadot2_0=thetadot2_0)
+    params = TwoSwingParams(m1=m1, m2=m2, ell=initial.r1_0 + initial.r2_0, g=g)
+    config = RunConfig(t_max=t_max, dt=dt, threshold=threshold)
+    return params, initial, config
+
+
+def simulate_twoswing(
+    m1,
+    m2,
+    *,
+    theta1_0,
+    theta2_0,
+    r1_0=1.0,
+    r2_0=1.0,
+    r1dot0=0.0,
+    thetadot1_0=0.0,
+    thetadot2_0=0.0,
+    g=9.8,
+    t_max=20.0,
+    dt=0.001,
+    threshold=0.01,
+) -> TwoSwingTrajectory:
+    """Integrate two swinging masses with the paper's fixed-step RK4 (compiled).
+
+    Parameters
+    ----------
+    m1, m2 : float
+        Masses in kg, ``> 0``.
+    theta1_0, theta2_0 : float
+        Initial angles from the downward vertical, radians.
+    r1_0, r2_0 : float, default 1.0
+        Initial lengths below each pulley in m, ``> 0``; ``ell = r1_0 + r2_0``.
+    r1dot0 : float, default 0
+        Initial ``r1'`` in m/s (``r2' = -r1'``).
+    thetadot1_0, thetadot2_0 : float, default 0
+        Initial angular velocities in rad/s.
+    g, t_max, dt, threshold
+        As in :func:`sam.simulate`; the threshold applies to each length as a
+        fraction of its initial value.
+
+    Returns
+    -------
+    TwoSwingTrajectory
+
+    Raises
+    ------
+    ValueError
+        Naming the first bad parameter and its allowed range.
+    """
+    params, initial, config = _build(m1, m2, r1_0, r2_0, r1dot0, theta1_0, thetadot1_0, theta2_0,
+                                     thetadot2_0, g, t_max, dt, threshold)
+    n = config.n_points
+    out, k, code = _rk4_twoswing(np.array(initial.as_tuple()), params.m1, params.m2, params.ell, params.g,
+                                 config.dt, n, config.threshold * initial.r1_0, config.threshold * initial.r2_0)
+    if k < n:
+        out = out[:, :k].copy()
+    return TwoSwingTrajectory(np.arange(k) * config.dt, *out, status=_STATUS[code], t_end=(k - 1) * config.dt,
+                              params=params, initial=initial, config=config, method="rk4-twoswing")
+
+
+def simulate_twoswing_reference(
+    m1, m2, *, theta1_0, theta2_0, r1_0=1.0, r2_0=1.0, r1dot0=0.0, thetadot1_0=0.0, thetadot2_0=0.0,
+    g=9.8, t_max=20.0, dt=0.001, threshold=0.01, rtol=1e-12, atol=1e-12,
+) -> TwoSwingTrajectory:
+    """The same problem with scipy's DOP853 on the same grid (see :func:`sam.simulate_reference`)."""
+    params, initial, config = _build(m1, m2, r1_0, r2_0, r1dot0, theta1_0, thetadot1_0, theta2_0,
+                                     thetadot2_0, g, t_max, dt, threshold)
+    s1 = config.threshold * initial.r1_0
+    s2 = config.threshold * initial.r2_0
+
+    def hit(t, y):
+        return min(y[0] - s1, params.ell - y[0] - s2)
+
+    t, y, status, t_end = dop853_on_grid(lambda t, y: twoswing_rhs(t, y, params), initial.as_tuple(), config,
+                                         hit, rtol, atol)
+    return TwoSwingTrajectory(t, *y, status=status, t_end=t_end, params=params, initial=initial,
+                              config=config, method="dop853")
+
+
+# --- command line -----------------------------------------------------------
+
+
+def _cmd(args) -> int:
+    kw = dict(
+        theta1_0=math.radians(args.theta1), theta2_0=math.radians(args.theta2), r1_0=args.r1, r2_0=args.r2,
+        r1dot0=args.r1dot, thetadot1_0=math.radians(args.thetadot1), thetadot2_0=math.radians(args.thetadot2),
+        g=args.g, t_max=args.t_max, dt=args.dt, threshold=args.threshold,
+    )
+    traj = simulate_twoswing(args.m1, args.m2, **kw)
+    print(traj.message)
+    if args.csv:
+        traj.save_csv(args.csv)
+        print(f"data written to {args.csv}")
+    if args.output:
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(figsize=(6.4, 4.8))
+        x1, y1, x2, y2 = traj.positions(d=args.d)
+        ax.plot(x1, y1, lw=0.8, label="mass 1")
+        ax.plot(x2, y2, lw=0.8, label="mass 2")
+        ax.plot([0, args.d], [0, 0], "ko")
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+        ax.legend()
+        fig.savefig(args.output)
+        plt.close(fig)
+        print(f"figure written to {args.output}")
+    print(traj.summary())
+    return 0
+
+
+def register(subparsers) -> None:
+    """Add the ``twoswing`` sub-command to ``python -m sam``."""
+    p = subparsers.add_parser(
+        "twoswing",
+        help="integrate two swinging masses on one string over two point pulleys",
+        description="Integrate two masses that both swing, each below its own point pulley, joined by one "
+        "string (r1 + r2 fixed), with the paper's RK4. Angles in degrees from the downward vertical.",
+    )
+    p.add_argument("--m1", type=float, required=True, help="mass 1 in kg (> 0)")
+    p.add_argument("--m2", type=float, required=True, help="mass 2 in kg (> 0)")
+    p.add_argument("--theta1", type=float, required=True, help="initial angle of mass 1, degrees")
+    p.add_argument("--theta2", type=float, default=0.0, help="initial angle of mass 2, degrees (default 0)")
+    p.add_argument("--r1", type=float, default=1.0, help="initial length below pulley 1 in m (> 0; default 1)")
+    p.add_argument("--r2", type=float, default=1.0, help="initial length below pulley 2 in m (> 0; default 1)")
+    p.add_argument("--r1dot", type=float, default=0.0, help="initial dr1/dt in m/s (default 0)")
+    p.add_argument("--thetadot1", type=float, default=0.0, help="initial angular velocity of mass 1, deg/s")
+    p.add_argument("--thetadot2", type=float, default=0.0, help="initial angular velocity of mass 2, deg/s")
+    p.add_argument("--g", type=float, default=9.8, help="gravity in m/s^2 (> 0; default 9.8)")
+    p.add_argument("--t-max", type=float, default=20.0, help="maximum time in s (> 0; default 20)")
+    p.add_argument("--dt", type=float, default=0.001, help="RK4 step in s (0 < dt < t_max; default 0.001)")
+    p.add_argument("--threshold", type=float, default=0.01,
+                   help="stop when r1 or r2 falls to this fraction of its initial value, in [0, 1) (default 0.01)")
+    p.add_argument("--d", type=float, default=1.0, help="pulley separation in m, for the figure only (default 1)")
+    p.add_argument("-o", "--output", metavar="FIG.png", help="write a figure of both masses' paths here")
+    p.add_argument("--csv", metavar="DATA.csv", help="write t, r1, r1dot, theta1, thetadot1, theta2, thetadot2 here")
+    p.set_defaults(func=_cmd)
