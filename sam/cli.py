@@ -18,6 +18,8 @@ __all__ = ["main", "COMMANDS", "add_run_arguments", "run_kwargs"]
 #: Modules that add sub-commands besides ``trajectory`` (imported lazily).
 COMMANDS = [
     "sam.sweeps",
+    "sam.pulleys",
+    "sam.twoswing",
 ]
 
 
