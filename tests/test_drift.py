@@ -1,0 +1,328 @@
+"""The figure-drift gate (sam.drift).
+
+``test_real_build_passes_the_gate`` is the gate itself: ``make test`` builds the
+book first, then this checks ``book/generated`` against ``tests/baselines``.
+Without a build it skips, or fails when ``SAM_REQUIRE_BUILD=1`` or ``CI`` is
+set. The other tests exercise the gate on a small stand-in build made with
+:func:`sam.artifacts.write_artifacts` and a fabricated ledger.
+"""
+import copy
+import json
+import math
+import os
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+import sam
+from sam import drift
+from sam.artifacts import write_artifacts
+from sam.catalogue import CATALOGUE_PATH, load_catalogue
+from sam.trajectory import Trajectory
+
+STANDIN_IDS = ("paper-mu10", "pivot-mu6", "pivot-mu3-heart")
+
+LEDGER = {
+    "claims": [
+        {"id": "bounded-r", "verdict": "reproduced", "measured": {"r_max": 1.0000123, "n": [3, 4]}, "evidence": "a"},
+        {"id": "singular-mu10", "verdict": "partly", "measured": {"t_end": 1.353, "ok": True, "label": "x"}},
+        {"id": "chaos", "verdict": "not reproduced", "measured": {}},
+    ]
+}
+
+
+def require_build(generated=drift.GENERATED_DIR):
+    """Skip (or fail under SAM_REQUIRE_BUILD=1 / CI) when the real build is absent."""
+    missing = drift.missing_outputs(generated)
+    if missing:
+        msg = (
+            f"the book build is absent or incomplete in {generated} ({len(missing)} figure outputs missing, "
+            f"e.g. {missing[0]}); run `make book` first (make test does)"
+        )
+        if os.environ.get("SAM_REQUIRE_BUILD") == "1" or os.environ.get("CI"):
+            pytest.fail(msg)
+        pytest.skip(msg)
+
+
+# -- the gate on the real build ------------------------------------------------
+def test_real_build_passes_the_gate():
+    require_build()
+    res = drift.check()
+    print(res.summary())
+    assert res.ok, res.summary()
+
+
+def test_committed_baselines_cover_the_catalogue_with_its_parameters():
+    """Cheap, no build needed: editing figures.yml without `make baselines` fails here."""
+    manifest = json.loads((drift.BASELINE_DIR / "manifest.json").read_text())
+    entries = load_catalogue()
+    assert sorted(manifest["figures"]) == sorted(e.id for e in entries)
+    for e in entries:
+        meta = manifest["figures"][e.id]
+        assert meta["params"] == drift.entry_params(e), e.id
+        assert (drift.BASELINE_DIR / f"{e.id}.npz").exists()
+        assert meta["png"] is None or (drift.BASELINE_DIR / meta["png"]).exists()
+        assert 0 < meta["horizon"]["time"] <= meta["invariants"]["t_end"]
+
+
+def test_committed_baselines_are_small():
+    total = sum(p.stat().st_size for p in drift.BASELINE_DIR.iterdir())
+    assert total < 5_000_000, f"tests/baselines holds {total / 1e6:.1f} MB"
+
+
+# -- a stand-in build ----------------------------------------------------------
+@pytest.fixture(scope="module")
+def catalogue(tmp_path_factory):
+    data = yaml.safe_load(CATALOGUE_PATH.read_text())
+    data["figures"] = [f for f in data["figures"] if f["id"] in STANDIN_IDS]
+    path = tmp_path_factory.mktemp("cat") / "figures.yml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+@pytest.fixture(scope="module")
+def pristine(catalogue, tmp_path_factory):
+    """(build dir, baselines dir) of the stand-in, baselines regenerated from it."""
+    root = tmp_path_factory.mktemp("standin")
+    gen, bl = root / "generated", root / "baselines"
+    for e in load_catalogue(catalogue):
+        write_artifacts(e.simulate(), e.id, gen)
+    (gen / "ledger.json").write_text(json.dumps(LEDGER))
+    drift.regenerate(gen, bl, catalogue=catalogue, log=lambda *a: None)
+    return gen, bl
+
+
+@pytest.fixture
+def build(pristine, tmp_path):
+    """A private copy of the stand-in build and its baselines."""
+    gen, bl = tmp_path / "generated", tmp_path / "baselines"
+    shutil.copytree(pristine[0], gen)
+    shutil.copytree(pristine[1], bl)
+    return gen, bl
+
+
+def gate(build, catalogue, **kw):
+    gen, bl = build
+    return drift.check(gen, bl, catalogue=catalogue, report_dir=gen.parent / "report", **kw)
+
+
+def rewrite_npz(path, **changes):
+    with np.load(path) as z:
+        d = {k: z[k] for k in z.files}
+    d.update({k: np.asarray(v) for k, v in changes.items()})
+    np.savez(path, **d)
+
+
+def checks(res, fid):
+    return {f.check for f in res.failures if f.figure_id == fid}
+
+
+def test_unchanged_build_passes_repeatedly(build, catalogue):
+    for _ in range(3):
+        res = gate(build, catalogue)
+        assert res.ok, res.summary()
+        assert res.ledger_checked
+        assert res.report_dir is None
+
+
+def test_horizon_is_where_dt_and_half_dt_first_differ_by_more_than_1e_6():
+    entry = next(e for e in load_catalogue() if e.id == "paper-mu10")
+    hz = drift.predictability_horizon(entry)
+    kw = entry.simulate_kwargs()
+    a = sam.simulate(entry.mu, **kw)
+    b = sam.simulate(entry.mu, **{**kw, "dt": kw["dt"] / 2})
+    n = hz.index + 1
+    d = np.maximum(np.abs(a.r[:n] - b.r[: 2 * n : 2]), np.abs(a.theta[:n] - b.theta[: 2 * n : 2]))
+    assert not hz.full
+    assert d[-1] > 1e-6 and np.all(d[:-1] <= 1e-6)
+    assert hz.time == a.t[hz.index] < a.t_end
+
+
+def test_arrays_within_tolerance_pass_beyond_fail(build, catalogue):
+    gen, bl = build
+    path = gen / "paper-mu10.npz"
+    with np.load(path) as z:
+        r = z["r"].copy()
+    r[500] += 0.5e-6
+    rewrite_npz(path, r=r)
+    assert gate(build, catalogue).ok
+    r[500] += 2e-6
+    rewrite_npz(path, r=r)
+    res = gate(build, catalogue)
+    assert checks(res, "paper-mu10") == {"arrays"}
+    msg = next(str(f) for f in res.failures)
+    assert "paper-mu10" in msg and "r differs from the baseline by up to 2.5e-06 m" in msg and "t = 0.5000 s" in msg
+
+
+def test_parameter_mismatch_is_a_named_failure(build, catalogue):
+    gen, _ = build
+    rewrite_npz(gen / "pivot-mu6.npz", mu=6.006)
+    res = gate(build, catalogue)
+    f = [f for f in res.failures if f.check == "parameters"]
+    assert len(f) == 1 and f[0].figure_id == "pivot-mu6" and "mu = 6.006" in f[0].message
+
+
+def test_build_not_matching_the_catalogue_is_a_named_failure(build, catalogue, tmp_path):
+    """The build and baselines agree but the catalogue moved on: stale build or baselines."""
+    data = yaml.safe_load(catalogue.read_text())
+    for f in data["figures"]:
+        if f["id"] == "pivot-mu6":
+            f["threshold"] = 0.4
+    cat2 = tmp_path / "cat2.yml"
+    cat2.write_text(yaml.safe_dump(data))
+    res = gate(build, cat2)
+    assert [(f.figure_id, f.check) for f in res.failures] == [("pivot-mu6", "parameters")]
+    assert "catalogue" in res.failures[0].message
+
+
+def test_invariants_status_and_t_end(build, catalogue):
+    gen, _ = build
+    rewrite_npz(gen / "paper-mu10.npz", status="completed", t_end=1.36)
+    res = gate(build, catalogue)
+    assert {"status", "t_end"} <= checks(res, "paper-mu10")
+    assert res.failed_figures() == {"paper-mu10"}
+
+
+def test_missing_outputs_fail(build, catalogue):
+    gen, _ = build
+    (gen / "pivot-mu6.npz").unlink()
+    (gen / "pivot-mu3-heart.drift.png").unlink()
+    res = gate(build, catalogue)
+    assert checks(res, "pivot-mu6") == {"missing"}
+    assert checks(res, "pivot-mu3-heart") == {"missing"}
+
+
+def test_pixels_fail_with_expected_actual_diff_images(build, catalogue, capsys):
+    gen, _ = build
+    entry = next(e for e in load_catalogue(catalogue) if e.id == "pivot-mu6")
+    traj = entry.simulate()
+    import matplotlib.pyplot as plt
+
+    from sam.artifacts import DRIFT_DPI, DRIFT_FIGSIZE
+
+    # a render of the same arrays with the opposite sign convention
+    fig = plt.figure(figsize=DRIFT_FIGSIZE, dpi=DRIFT_DPI)
+    ax = fig.add_axes((0.05, 0.05, 0.9, 0.9), projection="polar")
+    sam.figures.draw_paper_axes(ax, traj, sign=+1.0)
+    ax.set_xticklabels([])
+    ax.set_yticklabels([])
+    fig.savefig(gen / "pivot-mu6.drift.png", dpi=DRIFT_DPI)
+    plt.close(fig)
+    res = gate(build, catalogue)
+    assert checks(res, "pivot-mu6") == {"pixels"}
+    assert "RMS" in res.failures[0].message
+    rep = res.report_dir
+    assert {p.name for p in (rep / "pivot-mu6").iterdir()} == {"expected.png", "actual.png", "diff.png"}
+    assert "pivot-mu6: pixels" in (rep / "report.txt").read_text()
+    assert str(rep) in res.summary()
+
+
+def test_overflow_figure_has_no_render(catalogue, tmp_path):
+    gen, bl = tmp_path / "g", tmp_path / "b"
+    for e in load_catalogue(catalogue):
+        t = e.simulate()
+        if e.id == "pivot-mu6":
+            t = Trajectory(t=t.t, r=t.r, rdot=t.rdot, theta=t.theta, thetadot=t.thetadot, status="overflow",
+                           t_end=t.t_end, params=t.params, initial=t.initial, config=t.config)
+        write_artifacts(t, e.id, gen)
+    assert not (gen / "pivot-mu6.drift.png").exists()
+    manifest = drift.regenerate(gen, bl, catalogue=catalogue, log=lambda *a: None)
+    assert manifest["figures"]["pivot-mu6"]["png"] is None
+    res = drift.check(gen, bl, catalogue=catalogue, report_dir=tmp_path / "r")
+    assert res.ok, res.summary()
+    shutil.copyfile(gen / "paper-mu10.drift.png", gen / "pivot-mu6.drift.png")
+    res = drift.check(gen, bl, catalogue=catalogue, report_dir=tmp_path / "r")
+    assert checks(res, "pivot-mu6") == {"pixels"}
+
+
+def test_catalogue_and_baselines_must_list_the_same_figures(build, catalogue, tmp_path):
+    data = yaml.safe_load(catalogue.read_text())
+    extra = copy.deepcopy(data["figures"][0])
+    extra["id"] = "new-figure"
+    removed = data["figures"][0]["id"]
+    data["figures"] = data["figures"][1:] + [extra]
+    cat2 = tmp_path / "cat2.yml"
+    cat2.write_text(yaml.safe_dump(data))
+    res = gate(build, cat2)
+    assert {(f.figure_id, f.check) for f in res.failures} == {("new-figure", "baseline"), (removed, "baseline")}
+
+
+# -- the ledger ------------------------------------------------------------------
+def write_ledger(gen, ledger):
+    (gen / "ledger.json").write_text(json.dumps(ledger))
+
+
+def test_ledger_verdict_changed_fails(build, catalogue):
+    led = copy.deepcopy(LEDGER)
+    led["claims"][1]["verdict"] = "reproduced"
+    write_ledger(build[0], led)
+    res = gate(build, catalogue)
+    assert [(f.figure_id, f.check) for f in res.failures] == [("ledger", "verdict")]
+    assert "'singular-mu10'" in res.failures[0].message and "'partly'" in res.failures[0].message
+
+
+def test_ledger_numbers_have_a_tolerance(build, catalogue):
+    led = copy.deepcopy(LEDGER)
+    led["claims"][0]["measured"]["r_max"] *= 1 + 1e-8
+    led["claims"][0]["evidence"] = "other text is not compared"
+    write_ledger(build[0], led)
+    assert gate(build, catalogue).ok
+    led["claims"][0]["measured"]["r_max"] *= 1 + 1e-5
+    write_ledger(build[0], led)
+    res = gate(build, catalogue)
+    assert [(f.figure_id, f.check) for f in res.failures] == [("ledger", "measured")]
+    assert "r_max" in res.failures[0].message
+    led["claims"][0]["measured"]["n"][1] = 5
+    led["claims"][1]["measured"]["ok"] = False
+    write_ledger(build[0], led)
+    assert len(gate(build, catalogue).failures) == 3
+
+
+def test_ledger_claims_added_or_removed_fail(build, catalogue):
+    led = copy.deepcopy(LEDGER)
+    led["claims"] = led["claims"][1:] + [{"id": "new", "verdict": "reproduced", "measured": {}}]
+    write_ledger(build[0], led)
+    msgs = [f.message for f in gate(build, catalogue).failures]
+    assert len(msgs) == 2 and any("'bounded-r'" in m for m in msgs) and any("'new'" in m for m in msgs)
+
+
+def test_missing_ledger_fails_once_baselined(build, catalogue):
+    (build[0] / "ledger.json").unlink()
+    res = gate(build, catalogue)
+    assert [(f.figure_id, f.check) for f in res.failures] == [("ledger", "missing")]
+    assert gate(build, catalogue, ledger=False).ok
+
+
+def test_unbaselined_ledger_fails(build, catalogue):
+    gen, bl = build
+    manifest = json.loads((bl / "manifest.json").read_text())
+    manifest["ledger"] = False
+    (bl / "manifest.json").write_text(json.dumps(manifest))
+    (bl / "ledger.json").unlink()
+    res = gate(build, catalogue)
+    assert [(f.figure_id, f.check) for f in res.failures] == [("ledger", "baseline")]
+
+
+# -- regeneration and the command line ----------------------------------------------
+def test_regenerate_refuses_a_stale_build(build, catalogue, tmp_path):
+    gen, _ = build
+    rewrite_npz(gen / "paper-mu10.npz", dt=0.002)
+    with pytest.raises(ValueError, match="generated.*paper-mu10.*dt"):
+        drift.regenerate(gen, tmp_path / "bl", catalogue=catalogue, log=lambda *a: None)
+
+
+def test_command_line_exit_status(build, catalogue, tmp_path, capsys):
+    gen, bl = build
+    args = ["--generated", str(gen), "--baselines", str(bl), "--catalogue", str(catalogue),
+            "--report", str(tmp_path / "rep")]
+    assert drift.main(args) == 0
+    assert "PASS" in capsys.readouterr().out
+    (gen / "pivot-mu6.npz").unlink()
+    assert drift.main(args) == 1
+    out = capsys.readouterr().out
+    assert "pivot-mu6: missing" in out and str(tmp_path / "rep") in out
+    assert drift.main(["--generated", str(gen), "--baselines", str(tmp_path / "nowhere"), "--catalogue", str(catalogue)]) == 2
+    assert "make baselines" in capsys.readouterr().err
