@@ -1,0 +1,142 @@
+"""Two swinging masses (sam.twoswing) and their SymPy derivation."""
+import math
+
+import numpy as np
+import pytest
+
+import sam
+from sam import symbolic_extensions as se
+from sam.cli import main
+from sam.twoswing import (
+    TwoSwingInitial,
+    TwoSwingParams,
+    simulate_twoswing,
+    simulate_twoswing_reference,
+    twoswing_accel,
+    twoswing_energy,
+)
+
+
+@pytest.mark.parametrize(
+    "cls, kwargs, name",
+    [
+        (TwoSwingParams, dict(m1=0, m2=1, ell=2), "m1"),
+        (TwoSwingParams, dict(m1=1, m2=-1, ell=2), "m2"),
+        (TwoSwingParams, dict(m1=1, m2=1, ell=0), "ell"),
+        (TwoSwingParams, dict(m1=1, m2=1, ell=2, g=float("inf")), "g"),
+        (TwoSwingInitial, dict(r1_0=0), "r1_0"),
+        (TwoSwingInitial, dict(r2_0=-1), "r2_0"),
+        (TwoSwingInitial, dict(theta2_0=float("nan")), "theta2_0"),
+    ],
+)
+def test_bad_parameters_name_the_parameter(cls, kwargs, name):
+    with pytest.raises(ValueError, match=rf"^{name} must"):
+        cls(**kwargs)
+
+
+@pytest.mark.parametrize("mu, theta0, t_max", [(3.0, math.pi / 2, 5.0), (1.555, -math.pi / 2, 5.0), (0.9, 1.2, 5.0)])
+def test_reduces_to_the_sam_when_mass_2_does_not_swing(mu, theta0, t_max):
+    # theta2 = theta2' = 0 stays exactly 0; mass 2 plays the counterweight M = mu m1.
+    a = simulate_twoswing(1.0, mu, theta1_0=theta0, theta2_0=0.0, r1_0=1.0, r2_0=20.0, t_max=t_max)
+    b = sam.simulate(mu, theta0=theta0, t_max=t_max)
+    assert a.status == b.status and len(a) == len(b)
+    assert np.all(a.theta2 == 0) and np.all(a.thetadot2 == 0)
+    np.testing.assert_allclose(a.r1, b.r, rtol=0, atol=1e-11)
+    np.testing.assert_allclose(a.r1dot, b.rdot, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(a.theta1, b.theta, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(a.thetadot1, b.thetadot, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(a.energy() / 1.0 - a.energy()[0], (b.energy() - b.energy()[0]), atol=1e-9)
+
+
+def test_reduction_keeps_the_papers_threshold_semantics():
+    a = simulate_twoswing(1.0, 10.0, theta1_0=-math.pi / 2, theta2_0=0.0, r1_0=1.0, r2_0=5.0, t_max=5.0)
+    b = sam.simulate(10.0, theta0=-math.pi / 2, t_max=5.0)
+    assert a.status == b.status == "singular"
+    assert a.t_end == b.t_end == 1.353
+    np.testing.assert_allclose(a.r1, b.r, atol=1e-9)
+
+
+def test_energy_conserved():
+    a = simulate_twoswing(0.118, 0.118, theta1_0=math.pi / 2, theta2_0=math.pi / 4, t_max=20.0)
+    assert a.status == "completed"
+    assert a.energy_drift() < 1e-7  # measured 2e-9 at dt = 1e-3
+    b = simulate_twoswing_reference(0.118, 0.118, theta1_0=math.pi / 2, theta2_0=math.pi / 4, t_max=5.0)
+    assert b.energy_drift() < 1e-10
+
+
+def test_rk4_agrees_with_dop853():
+    kw = dict(theta1_0=math.pi / 2, theta2_0=math.radians(30), r1_0=1.0, r2_0=1.0, t_max=5.0)
+    a = simulate_twoswing(0.118, 0.2, **kw)
+    b = simulate_twoswing_reference(0.118, 0.2, **kw)
+    assert a.status == b.status == "completed"
+    np.testing.assert_allclose(a.state, b.state, atol=1e-6)
+
+
+def test_exchanging_the_masses_exchanges_the_trajectories():
+    a = simulate_twoswing(0.1, 0.2, theta1_0=1.0, theta2_0=0.5, r1_0=0.8, r2_0=1.2, thetadot2_0=0.3, t_max=3.0)
+    b = simulate_twoswing(0.2, 0.1, theta1_0=0.5, theta2_0=1.0, r1_0=1.2, r2_0=0.8, thetadot1_0=0.3, t_max=3.0)
+    np.testing.assert_allclose(a.r2, b.r1, atol=1e-10)
+    np.testing.assert_allclose(a.theta1, b.theta2, atol=1e-9)
+    np.testing.assert_allclose(a.theta2, b.theta1, atol=1e-9)
+
+
+def test_singular_when_either_mass_reaches_its_pulley():
+    # mass 2 much heavier and hanging still: mass 1 is pulled up to its pulley... unless it swings;
+    # here mass 1 hangs still and light, so r2 grows and r1 shrinks to the threshold.
+    a = simulate_twoswing(0.1, 0.3, theta1_0=0.0, theta2_0=0.0, r1_0=1.0, r2_0=1.0, t_max=5.0)
+    assert a.status == "singular" and a.r1[-1] <= 0.01 < a.r1[-2]
+    b = simulate_twoswing(0.3, 0.1, theta1_0=0.0, theta2_0=0.0, r1_0=1.0, r2_0=1.0, t_max=5.0)
+    assert b.status == "singular" and b.r2[-1] <= 0.01 < b.r2[-2]
+
+
+def test_symbolic_rhs_equals_numeric_rhs_at_random_states():
+    f = se.twoswing_accel_numeric()
+    rng = np.random.default_rng(2)
+    for _ in range(200):
+        ell = rng.uniform(0.5, 5)
+        r1 = rng.uniform(0.01, ell - 0.01)
+        r1d, th1d, th2d = rng.normal(0, 3, 3)
+        th1, th2 = rng.uniform(-20, 20, 2)
+        m1, m2 = rng.uniform(0.01, 3, 2)
+        g = rng.uniform(1, 20)
+        num = twoswing_accel(r1, r1d, th1, th1d, th2, th2d, m1, m2, ell, g)
+        sym = f(r1, r1d, th1, th1d, th2, th2d, m1, m2, ell, g)
+        for a, b in zip((num[1], num[3], num[5]), sym):
+            assert a == pytest.approx(b, rel=1e-10, abs=1e-10)
+
+
+def test_symbolic_energy_equals_numeric_energy():
+    s = se.state_symbols()
+    h = se.twoswing_energy_function()
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        v = dict(r1=rng.uniform(0.1, 1), r1d=rng.normal(), th1=rng.normal(), th1d=rng.normal(),
+                 th2=rng.normal(), th2d=rng.normal(), m1=rng.uniform(0.1, 1), m2=rng.uniform(0.1, 1),
+                 ell=2.0, g=9.8)
+        p = TwoSwingParams(m1=v["m1"], m2=v["m2"], ell=v["ell"], g=v["g"])
+        y = np.array([v[k] for k in ("r1", "r1d", "th1", "th1d", "th2", "th2d")])
+        e_sym = float(h.subs({s[k]: x for k, x in v.items()}))
+        assert float(twoswing_energy(y, p)) == pytest.approx(e_sym, rel=1e-12)
+
+
+def test_cli_runs(tmp_path, capsys):
+    out = tmp_path / "two.png"
+    rc = main(["twoswing", "--m1", "0.118", "--m2", "0.2", "--theta1", "90", "--theta2", "30", "--t-max", "2",
+               "-o", str(out), "--csv", str(tmp_path / "two.csv")])
+    assert rc == 0 and out.stat().st_size > 0
+    assert np.loadtxt(tmp_path / "two.csv", delimiter=",").shape == (2000, 7)
+    assert "energy_drift" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "argv, name",
+    [
+        (["--m1", "0", "--m2", "0.2", "--theta1", "90"], "m1"),
+        (["--m1", "0.1", "--m2", "0.2", "--theta1", "90", "--r2", "-1"], "r2_0"),
+        (["--m1", "0.1", "--m2", "0.2", "--theta1", "90", "--threshold", "1.5"], "threshold"),
+    ],
+)
+def test_cli_bad_input_exits_2(argv, name, capsys):
+    assert main(["twoswing", *argv]) == 2
+    err = capsys.readouterr().err
+    assert f"error: {name} must" in err and "Traceback" not in err
