@@ -372,13 +372,20 @@ def _compare_arrays(fid: str, data: dict, base: dict, meta: dict) -> list:
     horizon = meta["horizon"]["time"]
     inside = idx < len(t)
     same_grid = float(data.get("dt", math.nan)) == meta["params"]["dt"] and np.array_equal(t[idx[inside]], tb[inside])
+    common = None
     if not same_grid:
+        # compare at the baseline times that are also grid times of the build
+        # (e.g. every other one when dt doubled); interpolate only if there are none
+        common = np.isin(tb, t)
+        how = f"values compared at the {int(common.sum())} common grid times" if common.sum() >= 2 else "values compared by linear interpolation"
+        if common.sum() < 2:
+            common = None
         out.append(
             Failure(
                 fid,
                 "grid",
                 f"the time grid differs from the baseline (dt = {_fmt(float(data.get('dt', math.nan)))} s, "
-                f"baseline {_fmt(meta['params']['dt'])} s); values compared by interpolation",
+                f"baseline {_fmt(meta['params']['dt'])} s, {len(t)} points, baseline {meta['invariants']['n_points']}); {how}",
             )
         )
     tol = meta["tolerances"]["array_atol"]
@@ -387,6 +394,9 @@ def _compare_arrays(fid: str, data: dict, base: dict, meta: dict) -> list:
         if same_grid:
             keep = idx < len(y)
             ya, yb, tt = y[idx[keep]], np.asarray(base[name])[keep], tb[keep]
+        elif common is not None:
+            pos = np.searchsorted(t, tb[common])
+            ya, yb, tt = y[pos], np.asarray(base[name])[common], tb[common]
         else:
             keep = tb <= t[-1]
             ya, yb, tt = np.interp(tb[keep], t, y), np.asarray(base[name])[keep], tb[keep]
@@ -405,7 +415,7 @@ def _compare_arrays(fid: str, data: dict, base: dict, meta: dict) -> list:
                     f"first beyond tolerance at t = {tt[k]:.4f} s",
                 )
             )
-    if len(t) <= idx[-1]:
+    if t[-1] < tb[-1] - 0.5 * meta["params"]["dt"]:
         out.append(
             Failure(
                 fid,
