@@ -556,7 +556,9 @@ def _ledger_table(ledger: dict) -> dict:
         raise ValueError("ledger.json must hold {'claims': [ {id, verdict, measured}, ... ]}")
     out = {}
     for c in claims:
-        cid = str(c.get("id"))
+        if not isinstance(c, dict) or "id" not in c:
+            raise ValueError(f"every ledger claim needs an 'id' (got {c!r:.80})")
+        cid = str(c["id"])
         out[cid] = {"verdict": c.get("verdict"), "measured": dict(_flatten(c.get("measured") or {}))}
     return out
 
@@ -567,16 +569,22 @@ def compare_ledger(actual: dict, expected: dict) -> list:
     Parameters
     ----------
     actual : dict
-        The build's ``ledger.json`` content, or the table from ``_ledger_table``.
+        The build's ``ledger.json`` content,
+        ``{"claims": [{"id", "verdict", "measured": {...}, ...}, ...]}``.
     expected : dict
         The baseline's, same form.
 
     Returns
     -------
     list of Failure
+
+    Raises
+    ------
+    ValueError
+        If either is not of that form.
     """
-    a = actual if "claims" not in actual else _ledger_table(actual)
-    e = expected if "claims" not in expected else _ledger_table(expected)
+    a = _ledger_table(actual)
+    e = _ledger_table(expected)
     out = []
     for cid in sorted(set(e) - set(a)):
         out.append(Failure("ledger", "claims", f"claim {cid!r} is in the baselines but not in the build's ledger"))
@@ -636,7 +644,7 @@ def _read_manifest(baselines: Path) -> dict:
     return json.loads(path.read_text(encoding="utf-8"))
 
 
-def _write_report(report_dir: Path, failures: list, workdirs: dict, baselines: Path, manifest: dict, generated: Path) -> None:
+def _write_report(report_dir: Path, failures: list, baselines: Path, manifest: dict, generated: Path) -> None:
     from matplotlib.testing.compare import compare_images
 
     if report_dir.exists():
@@ -731,7 +739,7 @@ def check(generated=None, baselines=None, *, catalogue=None, report_dir=None, le
                     failures.append(Failure("ledger", "claims", f"cannot read {gl}: {exc}"))
     written = None
     if failures:
-        _write_report(report_dir, failures, {}, baselines, manifest, generated)
+        _write_report(report_dir, failures, baselines, manifest, generated)
         written = report_dir
     return GateResult(tuple(failures), tuple(ids), ledger_checked, written, time.perf_counter() - t0)
 
