@@ -40,11 +40,14 @@ __all__ = [
     "pulley_energy_function",
     "pulley_notes_residuals",
     "pulley_accel_numeric",
+    "pulley_R0_limit",
+    "seed_accelerations",
     "twoswing_lagrangian",
     "twoswing_linear_system",
     "twoswing_accelerations",
     "twoswing_energy_function",
     "twoswing_accel_numeric",
+    "twoswing_reduction",
 ]
 
 t = sp.Symbol("t", real=True)
@@ -193,6 +196,33 @@ def pulley_accel_numeric():
     return sp.lambdify(args, (acc["rdd"], acc["thdd"]), "numpy")
 
 
+def seed_accelerations(mass_ratio, names=("r", "rd", "th", "thd")):
+    """The seed paper's equations (1)-(2) (:func:`sam.symbolic.seed_equations`), in this module's symbols.
+
+    ``mass_ratio`` replaces ``mu`` (e.g. ``M/m``); ``names`` are the state
+    symbols to use for ``r, r', theta, theta'``. Returns ``(r'', theta'')``.
+    """
+    from . import symbolic as S
+
+    ss = S.symbols()
+    me = state_symbols()
+    r, rd, th, thd = (me[k] for k in names)
+    rep = {ss.R: r, ss.Rd: rd, ss.Th: th, ss.Thd: thd, ss.mu: mass_ratio, ss.g: me["g"]}
+    seed = S.seed_equations(ss)
+    return seed["rddot"].subs(rep, simultaneous=True), seed["thetaddot"].subs(rep, simultaneous=True)
+
+
+def pulley_R0_limit():
+    """The pulley accelerations at ``I_p = 0`` in the limit ``R -> 0``: ``(r'', theta'')``."""
+    s = state_symbols()
+    acc = pulley_accelerations()
+    out = []
+    for k in ("rdd", "thdd"):
+        e = sp.cancel(acc[k].subs(s["I_p"], 0))
+        out.append(sp.limit(e, s["R"], 0))
+    return tuple(out)
+
+
 # --- two swinging masses -------------------------------------------------------
 
 
@@ -247,6 +277,14 @@ def twoswing_energy_function():
     for a in [v for v in e.free_symbols if v.name.startswith("th") and not v.name.endswith("d")]:
         e = sp.expand(e.subs(sp.sin(a) ** 2, 1 - sp.cos(a) ** 2))
     return e
+
+
+def twoswing_reduction():
+    """The two-mass accelerations with ``theta2 = theta2' = 0``: ``(r1'', theta1'', theta2'')``."""
+    s = state_symbols()
+    acc = twoswing_accelerations()
+    rep = {s["th2"]: 0, s["th2d"]: 0}
+    return tuple(sp.simplify(acc[k].subs(rep)) for k in ("r1dd", "th1dd", "th2dd"))
 
 
 def twoswing_accel_numeric():

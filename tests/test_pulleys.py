@@ -255,3 +255,11 @@ def test_cli_bad_input_exits_2_naming_the_parameter(argv, name, capsys):
     assert main(["pulleys", *argv]) == 2
     err = capsys.readouterr().err
     assert f"error: {name} must" in err and "Traceback" not in err
+
+
+def test_symbolic_R0_limit_is_the_seed_papers_equations():
+    s = se.state_symbols()
+    lim = se.pulley_R0_limit()
+    seed = se.seed_accelerations(s["M"] / s["m"])
+    assert all(se.is_zero(a - b) for a, b in zip(lim, seed))
+    assert not se.is_zero(se.pulley_accelerations()["thdd"] - seed[1])  # R really enters

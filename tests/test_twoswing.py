@@ -140,3 +140,11 @@ def test_cli_bad_input_exits_2(argv, name, capsys):
     assert main(["twoswing", *argv]) == 2
     err = capsys.readouterr().err
     assert f"error: {name} must" in err and "Traceback" not in err
+
+
+def test_symbolic_reduction_is_the_seed_papers_equations():
+    s = se.state_symbols()
+    r1dd, th1dd, th2dd = se.twoswing_reduction()
+    seed = se.seed_accelerations(s["m2"] / s["m1"], ("r1", "r1d", "th1", "th1d"))
+    assert se.is_zero(r1dd - seed[0]) and se.is_zero(th1dd - seed[1])
+    assert th2dd == 0
