@@ -117,6 +117,7 @@ __all__ = [
     "compare_run",
     "compare_ledger",
     "check",
+    "build_present",
     "missing_outputs",
     "regenerate",
     "main",
@@ -618,6 +619,18 @@ def compare_ledger(actual: dict, expected: dict) -> list:
 # --------------------------------------------------------------------------
 # the gate
 # --------------------------------------------------------------------------
+def build_present(generated=None, *, catalogue=None) -> bool:
+    """Whether a build was made at all: any catalogue figure's ``.ipynb`` or ``.npz`` exists.
+
+    A test that needs the build skips only when this is False; a build that
+    exists but lacks some outputs is gated (and fails with ``missing``).
+    """
+    generated = Path(generated or GENERATED_DIR)
+    return any(
+        (generated / f"{e.id}{ext}").exists() for e in load_catalogue(catalogue) for ext in (".ipynb", ".npz")
+    )
+
+
 def missing_outputs(generated=None, *, catalogue=None) -> list:
     """The build outputs (``<id>.npz``) of catalogue figures absent from ``generated``.
 

@@ -34,20 +34,17 @@ LEDGER = {
 }
 
 
-def require_build(generated=drift.GENERATED_DIR):
-    """Skip (or fail under SAM_REQUIRE_BUILD=1 / CI) when the real build is absent."""
-    missing = drift.missing_outputs(generated)
-    if missing:
-        msg = (
-            f"the book build is absent or incomplete in {generated} ({len(missing)} figure outputs missing, "
-            f"e.g. {missing[0]}); run `make book` first (make test does)"
-        )
+def require_build():
+    """Skip when no build exists (fail under SAM_REQUIRE_BUILD=1 or CI); a partial build is gated."""
+    if not drift.build_present():
+        msg = f"no book build in {drift.GENERATED_DIR}; run `make book` first (make test does)"
         if os.environ.get("SAM_REQUIRE_BUILD") == "1" or os.environ.get("CI"):
-            pytest.fail(msg)
+            pytest.fail(msg + "; required because SAM_REQUIRE_BUILD=1 or CI is set")
         pytest.skip(msg)
 
 
 # -- the gate on the real build ------------------------------------------------
+@pytest.mark.build
 def test_real_build_passes_the_gate():
     require_build()
     res = drift.check()

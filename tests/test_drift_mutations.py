@@ -36,6 +36,7 @@ from sam import drift
 from sam.catalogue import CATALOGUE_PATH, REPO_ROOT
 
 PY = sys.executable
+pytestmark = pytest.mark.build
 
 #: Catalogue mutations: name -> (figure, change(entry, defaults)); why this figure in the comment.
 CATALOGUE_MUTATIONS = {
@@ -71,14 +72,11 @@ MISSING = "gallery-mu3"
 
 
 def require_build():
-    missing = drift.missing_outputs()
-    if missing:
-        msg = (
-            f"the book build is absent or incomplete in {drift.GENERATED_DIR} ({len(missing)} figure outputs "
-            f"missing, e.g. {missing[0]}); run `make book` first (make test does)"
-        )
+    """Skip when no build exists (fail under SAM_REQUIRE_BUILD=1 or CI); a partial build is gated."""
+    if not drift.build_present():
+        msg = f"no book build in {drift.GENERATED_DIR}; run `make book` first (make test does)"
         if os.environ.get("SAM_REQUIRE_BUILD") == "1" or os.environ.get("CI"):
-            pytest.fail(msg)
+            pytest.fail(msg + "; required because SAM_REQUIRE_BUILD=1 or CI is set")
         pytest.skip(msg)
 
 
@@ -171,6 +169,7 @@ def test_unaltered_build_passes_three_times_in_a_row(tmp_path):
         assert res.ok, res.summary()
 
 
+@pytest.mark.slow
 def test_control_the_patched_copy_path_unchanged_passes(altered, tmp_path):
     base, _ = altered
     fid = CODE_MUTATIONS["control"][0]
@@ -178,6 +177,7 @@ def test_control_the_patched_copy_path_unchanged_passes(altered, tmp_path):
     assert res.ok, res.summary()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(CATALOGUE_MUTATIONS))
 def test_catalogue_mutation_fails_naming_the_figure(altered, tmp_path, name):
     base, _ = altered
@@ -194,6 +194,7 @@ def test_catalogue_mutation_fails_naming_the_figure(altered, tmp_path, name):
     assert (res.report_dir / fid / "expected.png").exists()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["sign", "coefficient", "zero"])
 def test_code_mutation_fails_naming_the_figure(altered, tmp_path, name):
     base, _ = altered
