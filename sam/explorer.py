@@ -235,9 +235,12 @@ def readout_html(outcome: Outcome) -> str:
 class FigureRenderer:
     """One Agg figure with polar axes, redrawn for every update.
 
-    Reusing the figure (no pyplot, no new canvas) keeps an update within the
-    time budget; the axes are cleared and redrawn by
-    :func:`sam.figures.draw_paper_axes`, so the curve is the paper's.
+    Reusing the figure and its axes (no pyplot, no new canvas, no new ticks)
+    keeps an update within the time budget: the previous curve and note are
+    removed, the data limits recomputed, and the trajectory drawn by
+    :func:`sam.figures.draw_paper_axes`, so the curve is the paper's. The
+    bytes equal those of a fresh renderer (tested), so no state leaks from
+    one update to the next.
     """
 
     def __init__(self, figsize=(6.4, 4.8), dpi=100):
@@ -253,16 +256,21 @@ class FigureRenderer:
         from .figures import draw_paper_axes, paper_title
 
         ax = self.ax
-        ax.cla()
+        for artist in list(ax.lines) + list(ax.texts):
+            artist.remove()
+        ax.relim()
         v = outcome.values
         traj = outcome.trajectory
         if traj is not None and traj.status != "overflow":
             draw_paper_axes(ax, traj)
         else:
             # No curve: the paper abandons plotting on overflow; bad input has none.
+            # (Rare, so the full reset: empty axes keep no stale data limits.)
+            ax.cla()
             ax.set_theta_zero_location("S")
             note = "invalid parameters" if traj is None else "overflow: plotting abandoned"
             ax.text(0.5, 0.5, note, transform=ax.transAxes, ha="center", va="center", color="0.3")
+        ax.autoscale_view()
         ax.set_title(paper_title(v["mu"], v["r0"], v["theta0"], v["t_max"]), y=1.06)
         buf = io.BytesIO()
         # compress_level 1: ~10 ms less per update than the default, same pixels.

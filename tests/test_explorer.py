@@ -109,11 +109,22 @@ def test_equilibrium_warning_is_shown():
 
 
 def test_reused_figure_draws_the_same_bytes_as_a_fresh_one():
+    # The renderer reuses its axes; nothing of one update may leak into the next.
     renderer = ex.FigureRenderer()
-    a, b = ex.compute(_values()), ex.compute(_values(mu=8.3, theta0=-90.0))
-    renderer.render(a)
-    assert renderer.render(b) == ex.FigureRenderer().render(b)
-    assert renderer.render(a) != renderer.render(b)
+    cases = [
+        _values(t_max=20.0),
+        _values(mu=8.3, theta0=-90.0, t_max=20.0),
+        _values(**OVERFLOW),
+        _values(mu=0.9, theta0=-90.0, t_max=20.0),
+        _values(t_max=0.001, dt=0.01),
+        _values(mu=21.0, r0=3.0, t_max=20.0),
+    ]
+    pngs = []
+    for v in cases:
+        out = ex.compute(v)
+        pngs.append(renderer.render(out))
+        assert pngs[-1] == ex.FigureRenderer().render(out), v
+    assert len(set(pngs)) == len(cases)
 
 
 # --- widgets in this process ------------------------------------------------------

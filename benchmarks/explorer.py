@@ -1,0 +1,124 @@
+"""Time of one explorer update against the paper's approach, in one run.
+
+An update is what a slider move costs in the kernel: ``sam.explorer``
+integrates with the compiled RK4, redraws the reused Agg figure with
+``sam.figures.draw_paper_axes``, encodes the PNG and rewrites the readout
+(``Explorer.update``, triggered here by setting ``sliders["mu"].value``,
+exactly as a front end does). The budget is 150 ms at t_max = 80 s,
+dt = 0.001 s (80,000 grid points).
+
+Baseline, measured here, now: the paper's approach to the same redraw, i.e.
+the plain-Python ``sam.paper.program1`` and a fresh pyplot figure
+(``sam.figures.paper_figure``) saved as PNG and closed.
+
+Compilation (numba, in a fresh cache directory) and the first build of the
+widgets and figure are excluded from the medians and reported separately.
+
+    python benchmarks/explorer.py [--repeat N] [--baseline-repeat M]
+
+Exit status 1 if the median update exceeds the budget or the two approaches
+disagree on the trajectory.
+"""
+import argparse
+import io
+import math
+import os
+import statistics
+import sys
+import tempfile
+import time
+
+os.environ["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="sam-bench-numba-")  # true compile time
+
+import matplotlib  # noqa: E402
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+import sam  # noqa: E402
+from sam import explorer as ex  # noqa: E402
+from sam.figures import paper_figure  # noqa: E402
+from sam.integrate import build_run  # noqa: E402
+from sam.paper import program1  # noqa: E402
+from sam.trajectory import Trajectory  # noqa: E402
+
+BUDGET_S = 0.150
+
+
+def baseline_update(v):
+    """The paper's way: plain-Python RK4, then a new figure, saved as PNG."""
+    params, initial, config = build_run(
+        v["mu"], math.radians(v["theta0"]), v["r0"], v["rdot0"], math.radians(v["thetadot0"]),
+        v["g"], v["t_max"], v["dt"], v["threshold"],
+    )
+    y, i_last, status = program1(
+        params.mu, initial.r0, initial.rdot0, initial.theta0, initial.thetadot0,
+        g=params.g, step=config.dt, maxtime=config.t_max, threshold=config.threshold,
+    )
+    y = y[: i_last + 1]
+    traj = Trajectory(
+        t=np.arange(len(y)) * config.dt, r=y[:, 0], rdot=y[:, 1], theta=y[:, 2], thetadot=y[:, 3],
+        status=status, t_end=i_last * config.dt, params=params, initial=initial, config=config,
+    )
+    fig = paper_figure(traj)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png")
+    plt.close(fig)
+    return traj, buf.getvalue()
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=30, help="timed explorer updates (median reported)")
+    ap.add_argument("--baseline-repeat", type=int, default=3, help="timed baseline updates")
+    args = ap.parse_args(argv)
+    if args.repeat < 1 or args.baseline_repeat < 1:
+        ap.exit(2, "error: --repeat and --baseline-repeat must be >= 1\n")
+
+    t0 = time.perf_counter()
+    sam.simulate(2.0, theta0=1.0, t_max=0.0025, dt=0.001)
+    compile_s = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    e = ex.Explorer.from_figure(ex.DEFAULT_FIGURE, t_max=80.0, dt=0.001)
+    first_s = time.perf_counter() - t0
+    v0 = e.values()
+
+    # Alternate between nearby mu values so that every update is a real recompute.
+    mus = [v0["mu"] + 0.001 * k for k in (1, 2, 3, 4, 5, 6, 7, 8)]
+    times, sim_times = [], []
+    for i in range(args.repeat):
+        t0 = time.perf_counter()
+        e.sliders["mu"].value = mus[i % len(mus)]
+        times.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        ex.compute(e.values())
+        sim_times.append(time.perf_counter() - t0)
+    assert e.updates == args.repeat + 1
+
+    base = []
+    for _ in range(args.baseline_repeat):
+        t0 = time.perf_counter()
+        traj_b, _ = baseline_update(e.values())
+        base.append(time.perf_counter() - t0)
+    same = np.array_equal(traj_b.state, e.outcome.trajectory.state) and traj_b.status == e.outcome.trajectory.status
+
+    t_up, t_base = statistics.median(times), statistics.median(base)
+    t_sim = statistics.median(sim_times)
+    n = len(e.outcome.trajectory)
+    print(f"case: mu near {v0['mu']}, theta0={v0['theta0']:g} deg, t_max=80 s, dt=0.001 s ({n:,} points)")
+    print(f"baseline (plain-Python Program 1 + fresh pyplot figure -> PNG): {t_base * 1e3:9.1f} ms  (median of {len(base)})")
+    print(
+        f"explorer update (simulate + redraw + PNG + readout):          {t_up * 1e3:9.1f} ms  "
+        f"(median of {len(times)}; min {min(times) * 1e3:.1f}, max {max(times) * 1e3:.1f})"
+    )
+    print(f"  of which compute (validate + sam.simulate):                  {t_sim * 1e3:9.1f} ms  (median)")
+    print(f"compile (fresh numba cache) {compile_s:.2f} s, first build of widgets + figure {first_s:.2f} s: excluded above")
+    print(f"speed-up over the baseline: {t_base / t_up:.1f}x   same trajectory: {same}")
+    ok = t_up <= BUDGET_S
+    print(f"budget {BUDGET_S * 1e3:.0f} ms per update: {'met' if ok else 'MISSED'} (median {t_up * 1e3:.1f} ms)")
+    return 0 if (ok and same) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
