@@ -657,11 +657,19 @@ def _read_manifest(baselines: Path) -> dict:
     return json.loads(path.read_text(encoding="utf-8"))
 
 
+def _clear_report(report_dir: Path) -> None:
+    """Remove a previous drift report (only a folder that holds one, or an empty one)."""
+    if not report_dir.exists():
+        return
+    if not (report_dir / "report.txt").exists() and any(report_dir.iterdir()):
+        raise ValueError(f"report: {report_dir} exists and is not a drift report; choose another --report folder")
+    shutil.rmtree(report_dir)
+
+
 def _write_report(report_dir: Path, failures: list, baselines: Path, manifest: dict, generated: Path) -> None:
     from matplotlib.testing.compare import compare_images
 
-    if report_dir.exists():
-        shutil.rmtree(report_dir)
+    _clear_report(report_dir)
     report_dir.mkdir(parents=True)
     for fid in sorted({f.figure_id for f in failures}):
         meta = manifest["figures"].get(fid)
@@ -754,6 +762,8 @@ def check(generated=None, baselines=None, *, catalogue=None, report_dir=None, le
     if failures:
         _write_report(report_dir, failures, baselines, manifest, generated)
         written = report_dir
+    else:
+        _clear_report(report_dir)  # no stale report after a pass
     return GateResult(tuple(failures), tuple(ids), ledger_checked, written, time.perf_counter() - t0)
 
 

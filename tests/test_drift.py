@@ -323,3 +323,20 @@ def test_command_line_exit_status(build, catalogue, tmp_path, capsys):
     assert "pivot-mu6: missing" in out and str(tmp_path / "rep") in out
     assert drift.main(["--generated", str(gen), "--baselines", str(tmp_path / "nowhere"), "--catalogue", str(catalogue)]) == 2
     assert "make baselines" in capsys.readouterr().err
+
+
+def test_report_folder_is_replaced_and_cleared_after_a_pass(build, catalogue, tmp_path):
+    gen, bl = build
+    rep = tmp_path / "rep"
+    shutil.move(gen / "pivot-mu6.npz", tmp_path / "saved.npz")
+    res = drift.check(gen, bl, catalogue=catalogue, report_dir=rep)
+    assert res.report_dir == rep and (rep / "report.txt").exists()
+    shutil.move(tmp_path / "saved.npz", gen / "pivot-mu6.npz")
+    assert drift.check(gen, bl, catalogue=catalogue, report_dir=rep).ok
+    assert not rep.exists()
+    other = tmp_path / "not-a-report"
+    other.mkdir()
+    (other / "keep.txt").write_text("x")
+    with pytest.raises(ValueError, match="report"):
+        drift.check(gen, bl, catalogue=catalogue, report_dir=other)
+    assert (other / "keep.txt").exists()
