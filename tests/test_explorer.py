@@ -236,3 +236,33 @@ def test_notebook_sliders_in_a_live_kernel():
     assert changed["png"] != start["png"] and changed["readout"] != start["readout"]
     assert _field(overflow["readout"], "status") == "overflow"
     assert overflow["png"] != changed["png"]
+
+
+# --- the executed copy the book renders --------------------------------------------
+
+GENERATED = ex.REPO_ROOT / "book" / "generated" / "explorer.ipynb"
+
+
+@pytest.mark.build
+def test_book_copy_embeds_the_widget_state_of_the_default_figure():
+    import base64
+    import os
+
+    if not GENERATED.exists():
+        msg = f"{GENERATED.relative_to(ex.REPO_ROOT)} not built (make book)"
+        if os.environ.get("SAM_REQUIRE_BUILD") == "1" or os.environ.get("CI"):
+            pytest.fail(msg + "; required because SAM_REQUIRE_BUILD=1 or CI is set")
+        pytest.skip(msg)
+    nb = nbformat.read(GENERATED, as_version=4)
+    state = nb.metadata["widgets"]["application/vnd.jupyter.widget-state+json"]["state"]
+    images = [m for m in state.values() if m["model_name"] == "ImageModel"]
+    htmls = [m["state"]["value"] for m in state.values() if m["model_name"] == "HTMLModel"]
+    assert len(images) == 1
+    (buf,) = images[0]["buffers"]
+    assert buf["path"] == ["value"] and buf["encoding"] == "base64"
+    start = ex.compute(ex.Explorer.from_figure(ex.DEFAULT_FIGURE).values())
+    assert base64.b64decode(buf["data"]) == ex.FigureRenderer().render(start)
+    assert ex.readout_html(start) in htmls
+    views = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])
+             if "application/vnd.jupyter.widget-view+json" in o.get("data", {})]
+    assert len(views) == 1 and views[0]["data"]["application/vnd.jupyter.widget-view+json"]["model_id"] in state

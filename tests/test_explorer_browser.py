@@ -212,3 +212,28 @@ def test_slider_moves_redraw_figure_and_readout_in_voila(voila_server, browser):
     # Nothing was fetched from outside the local server (no CDN).
     assert _external_requests(driver, url) == []
     assert proc.poll() is None, "Voila died during the test"
+
+
+PAGE = ex.REPO_ROOT / "_build" / "html" / "book" / "generated" / "explorer.html"
+
+
+@pytest.mark.build
+def test_static_book_page_renders_the_saved_widgets_offline(browser):
+    """The book's explorer page, opened from disk: the vendored HTML manager draws
+    the saved sliders, figure and readout, and nothing is fetched over the network."""
+    from selenium.webdriver.common.by import By
+
+    if not PAGE.exists():
+        msg = f"{PAGE.relative_to(ex.REPO_ROOT)} not built (make book)"
+        if os.environ.get("SAM_REQUIRE_BUILD") == "1" or os.environ.get("CI"):
+            pytest.fail(msg + "; required because SAM_REQUIRE_BUILD=1 or CI is set")
+        pytest.skip(msg)
+    driver = browser
+    driver.get(PAGE.as_uri())
+    _poll(lambda: driver.find_elements(By.CSS_SELECTOR, "table.sam-readout"), what="the saved widgets")
+    start = ex.compute(ex.Explorer.from_figure(ex.DEFAULT_FIGURE).values())
+    assert _readout(driver) == {k: t for k, (_, t) in ex.readout_fields(start).items()}
+    src, png = _poll(lambda: _image(driver), what="the saved figure")
+    assert png == ex.FigureRenderer().render(start)
+    assert len(driver.find_elements(By.CSS_SELECTOR, ".sam-slider-mu .noUi-handle")) == 1
+    assert _external_requests(driver, "file:///") == []
