@@ -1,0 +1,1113 @@
+"""Sweeps over the mass ratio: the seed paper's Program 2 at scale.
+
+The paper's second program integrates one trajectory per value of ``mu`` over
+a range (for instance ``mu = 1`` to ``20`` in steps of ``0.002``), saves one
+polar image per ``mu`` and prints the total calculation time; it reports
+about 10,000 images in 3 hours. This module does the same with
+
+* the same compiled RK4 as :func:`sam.simulate` (every row is computed from
+  the very :class:`sam.Trajectory` that ``sam.simulate`` returns, so a row
+  agrees with it exactly);
+* one summary row per ``mu`` (:class:`SweepRow`: outcome, time reached,
+  ``r`` range, energy bound, relative energy drift) instead of keeping
+  trajectories: memory stays flat in the number of ``mu``;
+* chunks of ``mu`` as tasks for any :class:`concurrent.futures.Executor`
+  (default: local processes);
+* for the command line, results streamed to disk in chunks, each written
+  atomically, so an interrupted sweep resumes without recomputing finished
+  chunks and ends with a byte-identical ``summary.csv``.
+
+Python API
+----------
+>>> import math, sam
+>>> rows = sam.sweep([2.0, 2.5, 3.0], theta0=math.pi / 2, t_max=80.0)
+>>> rows[0].status
+'completed'
+
+``sam.sweep`` returns a ``list`` of frozen :class:`SweepRow`, one per input
+``mu`` in input order; :func:`as_columns` turns them into numpy arrays and
+:func:`write_summary` / :func:`read_summary` into and from CSV.
+
+Command line
+------------
+::
+
+    python -m sam sweep --mu-start 1 --mu-stop 20 --mu-step 0.002 \\
+        --theta0 90 --t-max 80 --out DIR [--images] [--workers N] [--resume]
+
+writes ``DIR/sweep.json`` (the parameters), ``DIR/chunks/`` (one CSV per
+chunk, the resume record), ``DIR/summary.csv`` and, with ``--images``,
+``DIR/images/mu_01.000.png`` ... (one paper-style PNG per ``mu``, named by
+the exact grid value, so the names sort in ``mu`` order). Angles are in
+degrees at the command line and in radians in the Python API.
+
+The grid is ``mu_k = start + k * step`` evaluated in exact decimal arithmetic
+on the numbers as written and rounded once to float (so ``1 + 4500 * 0.002``
+is exactly the float ``10.0``, with no accumulated error), for
+``k = 0, 1, ...`` up to and including ``stop`` when it lies on the grid. At
+most :data:`MAX_SWEEP_VALUES` values.
+
+Scale-out
+---------
+Any :class:`concurrent.futures.Executor` runs the chunks, for instance a Dask
+cluster (dask is *not* a dependency of ``sam``; install ``distributed``
+yourself)::
+
+    from dask.distributed import Client
+    client = Client("tcp://scheduler:8786")        # or Client() for a LocalCluster
+    rows = sam.sweep(sam.sweeps.MuGrid(1, 20, 0.002), theta0=math.pi / 2,
+                     t_max=80.0, executor=client.get_executor())
+    sam.sweeps.run_to_directory(sam.sweeps.MuGrid(1, 20, 0.002), "DIR",
+                                theta0=math.pi / 2, t_max=80.0,
+                                executor=client.get_executor(), images=True)
+
+Workers only compute (rows and PNG bytes are returned to the caller, which
+does all the writing), so the workers need ``sam`` installed but no shared
+file system.
+"""
+from __future__ import annotations
+
+import concurrent.futures as cf
+import csv
+import io
+import json
+import math
+import os
+import signal
+import sys
+import threading
+import time
+from dataclasses import dataclass
+from decimal import Decimal, InvalidOperation
+from pathlib import Path
+
+import numpy as np
+
+from .integrate import build_run, simulate
+from .params import check_finite
+from .trajectory import STATUSES
+
+__all__ = [
+    "MAX_SWEEP_VALUES",
+    "DEFAULT_CHUNK_SIZE",
+    "IMAGE_DPI",
+    "SUMMARY_COLUMNS",
+    "MuGrid",
+    "SweepRow",
+    "SweepReport",
+    "sweep",
+    "run_to_directory",
+    "write_summary",
+    "read_summary",
+    "as_columns",
+    "catalogue_marks",
+    "atlas_figure",
+    "thumbnail_figure",
+    "image_title",
+    "PaperImageWriter",
+    "register",
+]
+
+#: Largest number of mu values in one sweep (a grid or a list). At 1e6 values
+#: the summary is ~100 MB of CSV and a full-resolution sweep ~1 day of CPU.
+MAX_SWEEP_VALUES = 1_000_000
+#: Number of mu values per task (and per chunk file).
+DEFAULT_CHUNK_SIZE = 64
+#: Resolution of the images of ``--images`` (the paper's 6.4 x 4.8 in figure).
+IMAGE_DPI = 72
+#: Columns of ``summary.csv``, in order (the fields of :class:`SweepRow`).
+SUMMARY_COLUMNS = ("mu", "status", "t_end", "n_points", "r_min", "r_max", "energy_bound", "energy_drift")
+
+_MANIFEST = "sweep.json"
+_SUMMARY = "summary.csv"
+_CHUNKS = "chunks"
+_IMAGES = "images"
+_FORMAT = 1
+
+
+# --------------------------------------------------------------------------
+# the grid
+# --------------------------------------------------------------------------
+def _decimal(name: str, value) -> Decimal:
+    x = check_finite(name, value)
+    try:
+        return Decimal(repr(x))
+    except InvalidOperation:  # pragma: no cover - repr of a finite float is always valid
+        raise ValueError(f"{name} must be a real number (got {value!r})") from None
+
+
+@dataclass(frozen=True)
+class MuGrid:
+    """The grid ``mu_k = start + k * step``, ``k = 0 .. count - 1``, up to ``stop``.
+
+    Each value is computed exactly in decimal arithmetic from the shortest
+    decimal representation of ``start`` and ``step`` and rounded once to the
+    nearest float; ``stop`` is included when it lies on the grid.
+
+    Parameters
+    ----------
+    start, stop : float
+        First value and upper end, ``0 < start <= stop`` (``mu > 0``).
+    step : float
+        Spacing, ``> 0``.
+
+    Raises
+    ------
+    ValueError
+        Naming ``mu_start``, ``mu_stop`` or ``mu_step`` if a value is not a
+        finite number, ``start > stop``, ``step <= 0``, or the grid would have
+        more than :data:`MAX_SWEEP_VALUES` values.
+    """
+
+    start: float
+    stop: float
+    step: float
+
+    def __post_init__(self):
+        start = _decimal("mu_start", self.start)
+        stop = _decimal("mu_stop", self.stop)
+        step = _decimal("mu_step", self.step)
+        if step <= 0:
+            raise ValueError(f"mu_step must be > 0 (got {self.step!r}); allowed range: (0, inf)")
+        if start <= 0:
+            raise ValueError(f"mu_start must be > 0 (got {self.start!r}); mu = M/m is in (0, inf)")
+        if start > stop:
+            raise ValueError(f"mu_start must be <= mu_stop (got mu_start={self.start!r}, mu_stop={self.stop!r})")
+        count = int((stop - start) // step) + 1
+        if count > MAX_SWEEP_VALUES:
+            raise ValueError(
+                f"the grid mu_start={self.start!r} .. mu_stop={self.stop!r} by mu_step={self.step!r} has "
+                f"{count:,} values, more than the cap of {MAX_SWEEP_VALUES:,} (sam.sweeps.MAX_SWEEP_VALUES); "
+                f"use a larger mu_step or a narrower range"
+            )
+        object.__setattr__(self, "start", float(start))
+        object.__setattr__(self, "stop", float(stop))
+        object.__setattr__(self, "step", float(step))
+
+    @property
+    def _d(self):
+        return Decimal(repr(self.start)), Decimal(repr(self.stop)), Decimal(repr(self.step))
+
+    @property
+    def count(self) -> int:
+        """Number of values."""
+        start, stop, step = self._d
+        return int((stop - start) // step) + 1
+
+    def __len__(self) -> int:
+        return self.count
+
+    def decimal(self, k: int) -> Decimal:
+        """The exact value ``start + k * step`` as a ``Decimal``."""
+        if not 0 <= k < self.count:
+            raise IndexError(f"grid index {k} out of range [0, {self.count})")
+        start, _, step = self._d
+        return start + k * step
+
+    def values(self, k0: int = 0, k1: int | None = None) -> np.ndarray:
+        """The float values ``mu_k`` for ``k0 <= k < k1`` (default: all)."""
+        k1 = self.count if k1 is None else k1
+        start, _, step = self._d
+        return np.array([float(start + k * step) for k in range(k0, k1)], dtype=np.float64)
+
+    def __iter__(self):
+        return iter(self.values())
+
+    def labels(self, k0: int = 0, k1: int | None = None) -> list[str]:
+        """Fixed-width decimal labels of the values (``"01.000"``), sortable as text.
+
+        Integer digits: those of ``stop`` (at least 2); decimals: those of
+        ``start`` and ``step`` as written (at least 3).
+        """
+        k1 = self.count if k1 is None else k1
+        start, stop, step = self._d
+        decimals = max(3, -min(start.normalize().as_tuple().exponent, step.normalize().as_tuple().exponent, 0))
+        width = max(2, len(str(int(stop)))) + 1 + decimals
+        return [format(start + k * step, f"0{width}.{decimals}f") for k in range(k0, k1)]
+
+
+# --------------------------------------------------------------------------
+# one row per mu
+# --------------------------------------------------------------------------
+@dataclass(frozen=True)
+class SweepRow:
+    """The summary of one trajectory of a sweep (one line of ``summary.csv``).
+
+    Attributes
+    ----------
+    mu : float
+        Mass ratio.
+    status : str
+        ``"completed"``, ``"singular"`` or ``"overflow"`` (:data:`sam.STATUSES`).
+    t_end : float
+        Time reached in s (:attr:`sam.Trajectory.t_end`).
+    n_points : int
+        Grid points computed (``len(trajectory)``).
+    r_min, r_max : float
+        Smallest and largest ``r`` over the computed points, in m.
+    energy_bound : float
+        Largest ``r`` allowed by energy conservation in m (``inf`` for ``mu <= 1``),
+        :meth:`sam.Trajectory.energy_bound`.
+    energy_drift : float
+        Largest relative energy error, :meth:`sam.Trajectory.energy_drift`.
+    """
+
+    mu: float
+    status: str
+    t_end: float
+    n_points: int
+    r_min: float
+    r_max: float
+    energy_bound: float
+    energy_drift: float
+
+    @classmethod
+    def from_trajectory(cls, traj) -> "SweepRow":
+        """The row of a :class:`sam.Trajectory`, from its own methods."""
+        return cls(
+            mu=float(traj.mu),
+            status=traj.status,
+            t_end=float(traj.t_end),
+            n_points=len(traj),
+            r_min=float(traj.r.min()),
+            r_max=float(traj.r.max()),
+            energy_bound=float(traj.energy_bound()),
+            energy_drift=float(traj.energy_drift()),
+        )
+
+    def csv_fields(self) -> list[str]:
+        """The row as CSV fields; floats as ``repr`` (shortest exact round trip)."""
+        return [self.status if f == "status" else repr(getattr(self, f)) for f in SUMMARY_COLUMNS]
+
+    @classmethod
+    def from_csv_fields(cls, values) -> "SweepRow":
+        if len(values) != len(SUMMARY_COLUMNS):
+            raise ValueError(f"a summary row has {len(SUMMARY_COLUMNS)} fields (got {len(values)}: {values!r})")
+        d = dict(zip(SUMMARY_COLUMNS, values))
+        if d["status"] not in STATUSES:
+            raise ValueError(f"status must be one of {STATUSES} (got {d['status']!r})")
+        return cls(
+            mu=float(d["mu"]),
+            status=d["status"],
+            t_end=float(d["t_end"]),
+            n_points=int(d["n_points"]),
+            r_min=float(d["r_min"]),
+            r_max=float(d["r_max"]),
+            energy_bound=float(d["energy_bound"]),
+            energy_drift=float(d["energy_drift"]),
+        )
+
+
+def _csv_text(rows, *, header: bool) -> str:
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    if header:
+        w.writerow(SUMMARY_COLUMNS)
+    for row in rows:
+        w.writerow(row.csv_fields())
+    return buf.getvalue()
+
+
+def _atomic_write(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file and ``os.replace``."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    with open(tmp, "wb") as fh:
+        fh.write(data)
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
+
+
+def write_summary(rows, path) -> None:
+    """Write rows as CSV (header :data:`SUMMARY_COLUMNS`) to ``path``, atomically."""
+    _atomic_write(Path(path), _csv_text(rows, header=True).encode())
+
+
+def read_summary(path) -> list[SweepRow]:
+    """Read a ``summary.csv`` (or a chunk file without header) back into rows, exactly."""
+    with open(path, newline="", encoding="utf-8") as fh:
+        lines = list(csv.reader(fh))
+    if lines and tuple(lines[0]) == SUMMARY_COLUMNS:
+        lines = lines[1:]
+    return [SweepRow.from_csv_fields(v) for v in lines]
+
+
+def as_columns(rows) -> dict[str, np.ndarray]:
+    """Rows as a dict of numpy arrays keyed by :data:`SUMMARY_COLUMNS`."""
+    rows = list(rows)
+    out = {}
+    for f in SUMMARY_COLUMNS:
+        vals = [getattr(r, f) for r in rows]
+        dtype = object if f == "status" else np.int64 if f == "n_points" else np.float64
+        out[f] = np.array(vals, dtype=dtype)
+    out["status"] = out["status"].astype(str)
+    return out
+
+
+# --------------------------------------------------------------------------
+# images
+# --------------------------------------------------------------------------
+def image_title(mu: float, r0: float, theta0_deg: float, t_max: float) -> str:
+    """The text of :func:`sam.figures.paper_title` in plain Unicode.
+
+    Parsing a new mathtext title costs about 40 ms per image, so sweep images
+    use the same words and numbers without mathtext.
+    """
+    return "SAM for \u03bc = %.3f, r\u2080 = %.3f, \u03b8\u2080 = %.3f\u00b0, t_max = %.2f" % (
+        mu,
+        r0,
+        theta0_deg,
+        t_max,
+    )
+
+
+class PaperImageWriter:
+    """Renders many paper-style polar images with one figure.
+
+    A fresh matplotlib figure costs ~180 ms; this one is built once (by
+    :func:`sam.figures.draw_paper_axes`, the one home of the style), its
+    static part (background, angular grid and labels) is rendered once and
+    restored for each image, and only the radial axis, the curve and the
+    title are redrawn (the result is pixel-identical to a full redraw; a test
+    checks it). Agg directly, no pyplot. Not thread-safe: one per task.
+
+    Parameters
+    ----------
+    dpi : int
+        Resolution of the paper's 6.4 x 4.8 in figure (default :data:`IMAGE_DPI`).
+    """
+
+    def __init__(self, dpi: int = IMAGE_DPI):
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+
+        self.dpi = dpi
+        self.figure = Figure(figsize=(6.4, 4.8), dpi=dpi)
+        self.canvas = FigureCanvasAgg(self.figure)
+        self.ax = self.figure.add_subplot(111, projection="polar")
+        self._line = None
+        self._title = None
+        self._background = None
+
+    def _setup(self, traj):
+        from .figures import draw_paper_axes
+
+        draw_paper_axes(self.ax, traj)
+        self._line = self.ax.lines[-1]
+        self._title = self.ax.set_title(" ", y=1.06)
+        for artist in (self._line, self._title, self.ax.yaxis):
+            artist.set_animated(True)
+        self.canvas.draw()
+        self._background = self.canvas.copy_from_bbox(self.figure.bbox)
+
+    def render(self, traj) -> np.ndarray:
+        """Draw ``traj``; return the RGBA pixels (a view, valid until the next call)."""
+        from .figures import PAPER_SIGN, OverflowTrajectoryError
+
+        if traj.status == "overflow":
+            raise OverflowTrajectoryError(traj.message)
+        if self._background is None:
+            self._setup(traj)
+        self._line.set_data(PAPER_SIGN * traj.theta, traj.r)
+        self.ax.relim()
+        self.ax.autoscale_view()
+        self._title.set_text(
+            image_title(traj.mu, traj.initial.r0, math.degrees(traj.initial.theta0), traj.config.t_max)
+        )
+        self.canvas.restore_region(self._background)
+        self.ax.draw_artist(self.ax.yaxis)
+        self.ax.draw_artist(self._line)
+        self.ax.draw_artist(self._title)
+        return np.asarray(self.canvas.buffer_rgba())
+
+    def png(self, traj) -> bytes:
+        """The image of ``traj`` as PNG bytes (deterministic for the same pixels)."""
+        from PIL import Image
+
+        pixels = self.render(traj)
+        h, w = pixels.shape[:2]
+        buf = io.BytesIO()
+        Image.frombuffer("RGBA", (w, h), pixels.tobytes(), "raw", "RGBA", 0, 1).save(
+            buf, format="png", compress_level=1
+        )
+        return buf.getvalue()
+
+
+# --------------------------------------------------------------------------
+# tasks
+# --------------------------------------------------------------------------
+@dataclass(frozen=True)
+class _ChunkTask:
+    index: int
+    mus: tuple
+    run: dict
+    image_dpi: int | None = None  # None: no images
+
+
+def _run_chunk(task: _ChunkTask):
+    """Compute one chunk: ``(index, rows, pngs)`` (``pngs[i]`` is None without images or on overflow)."""
+    writer = PaperImageWriter(task.image_dpi) if task.image_dpi else None
+    rows, pngs = [], []
+    for mu in task.mus:
+        traj = simulate(mu, **task.run)
+        rows.append(SweepRow.from_trajectory(traj))
+        pngs.append(writer.png(traj) if writer is not None and traj.status != "overflow" else None)
+    return task.index, rows, pngs
+
+
+def _ignore_sigint():  # pragma: no cover - runs in worker processes
+    # Ctrl-C goes to the whole process group: let the parent handle it and
+    # stop cleanly instead of every worker printing a traceback.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _default_workers() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+def _check_workers(workers):
+    if workers is None:
+        return _default_workers()
+    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
+        raise ValueError(f"workers must be an integer >= 1 (got {workers!r})")
+    return int(workers)
+
+
+def _check_chunk_size(chunk_size):
+    if isinstance(chunk_size, bool) or not isinstance(chunk_size, (int, np.integer)) or chunk_size < 1:
+        raise ValueError(f"chunk_size must be an integer >= 1 (got {chunk_size!r})")
+    return int(chunk_size)
+
+
+def _warm(tasks):
+    """Compile (or load) the kernel and import matplotlib here, before the
+    pool forks, so that every worker inherits them instead of paying again.
+    Returns an iterator equivalent to ``tasks``."""
+    import itertools
+
+    first = next(tasks, None)
+    if first is None:
+        return iter(())
+    run = dict(first.run, t_max=2.5 * first.run["dt"])
+    simulate(first.mus[0], **run)
+    if first.image_dpi:
+        import matplotlib.backends.backend_agg  # noqa: F401
+        import matplotlib.figure  # noqa: F401
+        import matplotlib.projections.polar  # noqa: F401
+        import PIL.Image  # noqa: F401
+
+        from . import figures  # noqa: F401
+    return itertools.chain([first], tasks)
+
+
+def _execute(tasks, *, executor, workers, max_pending, on_result, on_submitted=None, stop=None):
+    """Run ``tasks`` (an iterable of _ChunkTask) and call ``on_result(*result)`` as each finishes.
+
+    ``executor=None`` with one worker runs in this process; otherwise a local
+    process pool is created (and shut down) unless an executor is given. At
+    most ``max_pending`` tasks are in flight, so memory stays bounded.
+    ``stop()`` (optional) is polled between chunks; when it returns true the
+    run ends with ``KeyboardInterrupt``, keeping every finished chunk.
+    """
+    tasks = iter(tasks)
+
+    def check():
+        if stop is not None and stop():
+            raise KeyboardInterrupt
+
+    if executor is None and workers == 1:
+        if on_submitted:
+            on_submitted()
+        for task in tasks:
+            check()
+            on_result(*_run_chunk(task))
+        return
+    own = executor is None
+    if own:
+        tasks = _warm(tasks)
+        executor = cf.ProcessPoolExecutor(max_workers=workers, initializer=_ignore_sigint)
+    pending = set()
+    unhandled = []
+    announced = False
+    try:
+        exhausted = False
+        while True:
+            while not exhausted and len(pending) < max_pending:
+                task = next(tasks, None)
+                if task is None:
+                    exhausted = True
+                    break
+                pending.add(executor.submit(_run_chunk, task))
+            if not announced:
+                announced = True
+                if on_submitted:
+                    on_submitted()
+            if not pending:
+                break
+            check()
+            done, pending = cf.wait(pending, timeout=0.25, return_when=cf.FIRST_COMPLETED)
+            unhandled = sorted(done, key=id)
+            while unhandled:
+                on_result(*unhandled[0].result())
+                unhandled.pop(0)
+    except BaseException:
+        for fut in pending:
+            fut.cancel()
+        # Keep what has already finished: results received but not yet saved.
+        for fut in unhandled + [f for f in pending if f.done()]:
+            if not fut.cancelled() and fut.exception() is None:
+                try:
+                    on_result(*fut.result())
+                except Exception:  # pragma: no cover - best effort while failing
+                    pass
+        if own:
+            executor.shutdown(wait=False, cancel_futures=True)
+            own = False
+        raise
+    finally:
+        if own:
+            executor.shutdown(wait=True)
+
+
+def _validated_run(first_mu, theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold) -> dict:
+    """Validate the shared run parameters with :mod:`sam.params`; return the kwargs of simulate."""
+    _, initial, config = build_run(first_mu, theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold)
+    return dict(
+        theta0=initial.theta0,
+        r0=initial.r0,
+        rdot0=initial.rdot0,
+        thetadot0=initial.thetadot0,
+        g=float(g),
+        t_max=config.t_max,
+        dt=config.dt,
+        threshold=config.threshold,
+    )
+
+
+def sweep(
+    mus,
+    *,
+    theta0,
+    r0=1.0,
+    rdot0=0.0,
+    thetadot0=0.0,
+    g=9.8,
+    t_max=20.0,
+    dt=0.001,
+    threshold=0.01,
+    executor=None,
+    workers=None,
+    chunk_size=DEFAULT_CHUNK_SIZE,
+    max_pending=None,
+) -> list[SweepRow]:
+    """Integrate one trajectory per ``mu`` and summarise each (the paper's Program 2, without images).
+
+    Parameters
+    ----------
+    mus : iterable of float or MuGrid
+        Mass ratios, each ``> 0``; at most :data:`MAX_SWEEP_VALUES`.
+    theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold
+        As in :func:`sam.simulate` (SI units, angles in radians), shared by every ``mu``.
+    executor : concurrent.futures.Executor, optional
+        Runs chunks of ``chunk_size`` values as tasks (``executor.submit``),
+        e.g. a ``ThreadPoolExecutor``, a ``ProcessPoolExecutor`` or
+        ``dask.distributed.Client(...).get_executor()``. It is not shut down.
+        Default: a local ``ProcessPoolExecutor`` with ``workers`` processes,
+        or this process when ``workers == 1`` or there is only one chunk.
+    workers : int, optional
+        Processes of the default executor (default: the CPUs available).
+    chunk_size : int, default :data:`DEFAULT_CHUNK_SIZE`
+        Values of ``mu`` per task.
+    max_pending : int, optional
+        Tasks in flight at once (default ``4 * workers``).
+
+    Returns
+    -------
+    list of SweepRow
+        One row per ``mu``, in the order given; equal to
+        ``SweepRow.from_trajectory(sam.simulate(mu, ...))``.
+
+    Raises
+    ------
+    ValueError
+        Before any work, for a bad ``mu`` (naming ``mu``), a bad shared
+        parameter (by :mod:`sam.params`), too many values, or bad
+        ``workers`` / ``chunk_size``.
+    """
+    mus = [float(m) for m in (mus.values() if isinstance(mus, MuGrid) else mus)]
+    if len(mus) > MAX_SWEEP_VALUES:
+        raise ValueError(f"mus has {len(mus):,} values, more than the cap of {MAX_SWEEP_VALUES:,} (sam.sweeps.MAX_SWEEP_VALUES)")
+    if not mus:
+        return []
+    run = _validated_run(mus[0], theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold)
+    from .params import SAMParams
+
+    for mu in mus:
+        SAMParams(mu=mu, g=run["g"])
+    workers = _check_workers(workers)
+    chunk_size = _check_chunk_size(chunk_size)
+    n_chunks = -(-len(mus) // chunk_size)
+    if executor is None and n_chunks == 1:
+        workers = 1
+    tasks = (
+        _ChunkTask(index=i, mus=tuple(mus[i * chunk_size : (i + 1) * chunk_size]), run=run)
+        for i in range(n_chunks)
+    )
+    results: dict[int, list] = {}
+
+    def keep(index, rows, _pngs):
+        results[index] = rows
+
+    _execute(
+        tasks,
+        executor=executor,
+        workers=workers,
+        max_pending=max_pending or 4 * workers,
+        on_result=keep,
+    )
+    return [row for i in range(n_chunks) for row in results[i]]
+
+
+# --------------------------------------------------------------------------
+# sweeps streamed to a directory (the command line)
+# --------------------------------------------------------------------------
+@dataclass(frozen=True)
+class SweepReport:
+    """What :func:`run_to_directory` did.
+
+    Attributes
+    ----------
+    out : Path
+        The output directory.
+    count : int
+        Values of mu in the sweep.
+    computed : int
+        Values computed by this call (the others were finished by an earlier, interrupted run).
+    chunks, chunks_computed : int
+        Chunks in the sweep and computed by this call.
+    images : int
+        Images written by this call.
+    elapsed : float
+        Wall time of this call in s.
+    statuses : dict
+        Number of rows per outcome over the whole sweep.
+    """
+
+    out: Path
+    count: int
+    computed: int
+    chunks: int
+    chunks_computed: int
+    images: int
+    elapsed: float
+    statuses: dict
+
+    @property
+    def summary_path(self) -> Path:
+        return self.out / _SUMMARY
+
+
+def _manifest(grid: MuGrid, run: dict, chunk_size: int, image_dpi) -> dict:
+    return {
+        "format": _FORMAT,
+        "grid": {"mu_start": grid.start, "mu_stop": grid.stop, "mu_step": grid.step, "count": grid.count},
+        "run": run,
+        "chunk_size": chunk_size,
+        "images": bool(image_dpi),
+        "image_dpi": image_dpi,
+        "columns": list(SUMMARY_COLUMNS),
+    }
+
+
+def _compare_manifest(old: dict, new: dict, out: Path) -> None:
+    """Raise ValueError naming the first parameter that differs from the interrupted run."""
+    if old.get("format") != _FORMAT:
+        raise ValueError(f"{out / _MANIFEST}: unknown format {old.get('format')!r}; start a new --out directory")
+    pairs = [(k, old["grid"].get(k), v) for k, v in new["grid"].items()]
+    pairs += [(k, old["run"].get(k), v) for k, v in new["run"].items()]
+    pairs += [(k, old.get(k), new[k]) for k in ("chunk_size", "images", "image_dpi")]
+    for name, a, b in pairs:
+        if a != b:
+            raise ValueError(
+                f"--resume: {name} differs from the interrupted run in {out} (was {a!r}, now {b!r}); "
+                f"resume with the same parameters or use a new --out directory"
+            )
+
+
+def _chunk_path(out: Path, index: int) -> Path:
+    return out / _CHUNKS / f"chunk-{index:06d}.csv"
+
+
+def _finished_chunks(out: Path, grid: MuGrid, chunk_size: int, n_chunks: int) -> set[int]:
+    done = set()
+    for i in range(n_chunks):
+        p = _chunk_path(out, i)
+        if p.is_file():
+            expected = min(chunk_size, grid.count - i * chunk_size)
+            with open(p, "rb") as fh:
+                if fh.read().count(b"\n") == expected:
+                    done.add(i)
+    return done
+
+
+def _remove_temporaries(out: Path) -> None:
+    for d in (out, out / _CHUNKS, out / _IMAGES):
+        if d.is_dir():
+            for p in d.glob(".*.tmp"):
+                p.unlink(missing_ok=True)
+
+
+def run_to_directory(
+    grid: MuGrid,
+    out,
+    *,
+    theta0,
+    r0=1.0,
+    rdot0=0.0,
+    thetadot0=0.0,
+    g=9.8,
+    t_max=20.0,
+    dt=0.001,
+    threshold=0.01,
+    images=False,
+    image_dpi=IMAGE_DPI,
+    resume=False,
+    executor=None,
+    workers=None,
+    chunk_size=DEFAULT_CHUNK_SIZE,
+    max_pending=None,
+    progress=False,
+    stop=None,
+) -> SweepReport:
+    """Run a sweep over ``grid``, streaming results to ``out`` (what ``python -m sam sweep`` does).
+
+    Files: ``out/sweep.json`` (parameters), ``out/chunks/chunk-NNNNNN.csv``
+    (the rows of chunk N, no header; written atomically when the chunk is
+    complete, after its images), ``out/summary.csv`` (header and all rows in
+    ``mu`` order, written at the end) and, with ``images``,
+    ``out/images/mu_<label>.png`` (:meth:`MuGrid.labels`; none for an
+    ``"overflow"`` run, which the paper does not draw).
+
+    Parameters
+    ----------
+    grid : MuGrid
+    out : path
+        Output directory; created if missing. Must be empty (or absent)
+        unless ``resume``.
+    theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold
+        As in :func:`sam.simulate` (radians).
+    images : bool
+        Also write one paper-style PNG per mu at ``image_dpi``.
+    resume : bool
+        Continue an interrupted sweep in ``out``: finished chunks are kept,
+        the others computed; the parameters must equal those in ``out/sweep.json``.
+    executor, workers, chunk_size, max_pending
+        As in :func:`sweep`.
+    progress : bool
+        Show a tqdm progress bar (rate, time left) on stderr.
+    stop : callable, optional
+        Polled between chunks; when it returns true, the run stops with
+        ``KeyboardInterrupt`` after saving every finished chunk (the command
+        line sets it from SIGINT and SIGTERM).
+
+    Returns
+    -------
+    SweepReport
+
+    Raises
+    ------
+    ValueError
+        Before any work: bad parameters, ``out`` not empty without
+        ``resume``, or parameters differing from the run being resumed.
+    """
+    t_start = time.perf_counter()
+    if not isinstance(grid, MuGrid):
+        raise ValueError(f"grid must be a sam.sweeps.MuGrid (got {type(grid).__name__})")
+    run = _validated_run(grid.start, theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold)
+    workers = _check_workers(workers)
+    chunk_size = _check_chunk_size(chunk_size)
+    if images:
+        if isinstance(image_dpi, bool) or not isinstance(image_dpi, (int, np.integer)) or not 10 <= image_dpi <= 600:
+            raise ValueError(f"image_dpi must be an integer in [10, 600] (got {image_dpi!r})")
+        image_dpi = int(image_dpi)
+    else:
+        image_dpi = None
+    out = Path(out)
+    manifest = _manifest(grid, run, chunk_size, image_dpi)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"--out {out} exists and is not a directory")
+    existing = out.is_dir() and any(out.iterdir())
+    if existing and not resume:
+        raise ValueError(
+            f"--out {out} is not empty; use --resume to continue the sweep there, or choose a new directory"
+        )
+    if existing:
+        mpath = out / _MANIFEST
+        if not mpath.is_file():
+            raise ValueError(f"--resume: {out} is not empty and has no {_MANIFEST}; it is not a sweep directory")
+        _compare_manifest(json.loads(mpath.read_text(encoding="utf-8")), manifest, out)
+        _remove_temporaries(out)
+    (out / _CHUNKS).mkdir(parents=True, exist_ok=True)
+    if image_dpi:
+        (out / _IMAGES).mkdir(exist_ok=True)
+    if not existing:
+        _atomic_write(out / _MANIFEST, (json.dumps(manifest, indent=2) + "\n").encode())
+
+    n_chunks = -(-grid.count // chunk_size)
+    done = _finished_chunks(out, grid, chunk_size, n_chunks)
+    todo = [i for i in range(n_chunks) if i not in done]
+    n_done = sum(min(chunk_size, grid.count - i * chunk_size) for i in done)
+
+    def tasks():
+        for i in todo:
+            k0, k1 = i * chunk_size, min(grid.count, (i + 1) * chunk_size)
+            yield _ChunkTask(index=i, mus=tuple(grid.values(k0, k1)), run=run, image_dpi=image_dpi)
+
+    state = {"computed": 0, "chunks": 0, "images": 0, "bar": None}
+
+    def start_bar():
+        if progress:
+            from tqdm import tqdm
+
+            state["bar"] = tqdm(
+                total=grid.count, initial=n_done, unit="mu", desc="sweep", file=sys.stderr, dynamic_ncols=True
+            )
+
+    def save(index, rows, pngs):
+        k0 = index * chunk_size
+        labels = grid.labels(k0, k0 + len(rows))
+        for label, png in zip(labels, pngs):
+            if png is not None:
+                _atomic_write(out / _IMAGES / f"mu_{label}.png", png)
+                state["images"] += 1
+        _atomic_write(_chunk_path(out, index), _csv_text(rows, header=False).encode())
+        state["computed"] += len(rows)
+        state["chunks"] += 1
+        if state["bar"] is not None:
+            state["bar"].update(len(rows))
+
+    try:
+        _execute(
+            tasks(),
+            executor=executor,
+            workers=workers,
+            max_pending=max_pending or 4 * workers,
+            on_result=save,
+            on_submitted=start_bar,
+            stop=stop,
+        )
+    finally:
+        if state["bar"] is not None:
+            state["bar"].close()
+
+    # The summary, from the chunk files in order (streamed: flat memory).
+    counts = dict.fromkeys(STATUSES, 0)
+    tmp = out / f".{_SUMMARY}.{os.getpid()}.tmp"
+    with open(tmp, "wb") as fh:
+        fh.write(_csv_text([], header=True).encode())
+        for i in range(n_chunks):
+            data = _chunk_path(out, i).read_bytes()
+            for line in data.decode().splitlines():
+                counts[line.split(",", 2)[1]] += 1
+            fh.write(data)
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, out / _SUMMARY)
+    return SweepReport(
+        out=out,
+        count=grid.count,
+        computed=state["computed"],
+        chunks=n_chunks,
+        chunks_computed=state["chunks"],
+        images=state["images"],
+        elapsed=time.perf_counter() - t_start,
+        statuses=counts,
+    )
+
+
+# --------------------------------------------------------------------------
+# the atlas (book)
+# --------------------------------------------------------------------------
+def catalogue_marks(entries, *, mu_min, mu_max, **run) -> list:
+    """Catalogue figures that belong to a sweep: ``[(entry, SweepRow), ...]``.
+
+    An entry belongs when its run parameters (``FigureEntry.simulate_kwargs()``,
+    radians) equal ``run`` (the sweep's keyword arguments of :func:`sam.simulate`)
+    and ``mu_min <= entry.mu <= mu_max``. Each is integrated
+    (``entry.simulate()``) and summarised, so it can be marked on the atlas even
+    when its ``mu`` is not on the sweep's grid.
+    """
+    out = []
+    for e in entries:
+        kw = e.simulate_kwargs()
+        if mu_min <= e.mu <= mu_max and all(kw.get(k) == v for k, v in run.items()):
+            out.append((e, SweepRow.from_trajectory(e.simulate())))
+    return out
+
+
+_STATUS_COLORS = {"completed": "tab:blue", "singular": "tab:red", "overflow": "k"}
+
+
+def atlas_figure(rows, marks=(), *, r0=None, figsize=(9.0, 9.5)):
+    """Four panels against mu: outcome, ``t_end``, ``r_min`` and ``r_max`` (with the energy bound).
+
+    Parameters
+    ----------
+    rows : sequence of SweepRow
+    marks : sequence of (FigureEntry, SweepRow)
+        Catalogue figures (:func:`catalogue_marks`), drawn as labelled
+        vertical lines and open markers.
+    r0 : float, optional
+        Initial length, drawn as a reference line on the ``r_max`` panel.
+    """
+    import matplotlib.pyplot as plt
+
+    c = as_columns(rows)
+    fig, axes = plt.subplots(4, 1, figsize=figsize, sharex=True, layout="constrained")
+    ax_s, ax_t, ax_rmin, ax_rmax = axes
+    mu = c["mu"]
+    for k, status in enumerate(STATUSES):
+        sel = c["status"] == status
+        color = _STATUS_COLORS[status]
+        ax_s.plot(mu[sel], np.full(sel.sum(), k), "|", ms=12, color=color, label=f"{status} ({sel.sum()})")
+        for ax, col in ((ax_t, "t_end"), (ax_rmin, "r_min"), (ax_rmax, "r_max")):
+            ax.plot(mu[sel], c[col][sel], ".", ms=2.5, color=color, label=status if ax is ax_rmax else None)
+    ax_s.set_yticks(range(len(STATUSES)), STATUSES)
+    ax_s.set_ylim(-0.6, len(STATUSES) - 0.4)
+    ax_s.set_ylabel("outcome")
+    ax_s.legend(loc="upper right", fontsize="small", ncols=3)
+    ax_t.set_ylabel(r"$t_{end}$ (s)")
+    ax_rmin.set_ylabel(r"$r_{min}$ (m)")
+    ax_rmin.set_yscale("log")
+    bound = c["energy_bound"]
+    finite = np.isfinite(bound)
+    ax_rmax.plot(mu[finite], bound[finite], "-", color="tab:green", lw=1.2, label="energy bound")
+    if r0 is not None:
+        ax_rmax.axhline(r0, color="0.5", lw=0.8, ls=":", label=r"$r_0$")
+    ax_rmax.set_ylabel(r"$r_{max}$ (m)")
+    ax_rmax.set_xlabel(r"$\mu = M/m$")
+    top = np.nanmax(np.where(finite, bound, np.nan)) if finite.any() else None
+    if top is not None and np.isfinite(top):
+        ax_rmax.set_ylim(0, 1.05 * max(top, np.nanmax(c["r_max"][finite]) if finite.any() else top))
+    for entry, row in marks:
+        for ax in axes:
+            ax.axvline(row.mu, color="tab:purple", lw=0.8, ls="--", alpha=0.7)
+        for ax, col in ((ax_t, "t_end"), (ax_rmin, "r_min"), (ax_rmax, "r_max")):
+            ax.plot(row.mu, getattr(row, col), "o", mfc="none", mec="tab:purple", ms=7)
+        ax_s.annotate(
+            entry.id, (row.mu, STATUSES.index(row.status)), xytext=(2, 8), textcoords="offset points",
+            rotation=60, fontsize="x-small", color="tab:purple",
+        )
+    ax_rmax.legend(loc="upper right", fontsize="small", ncols=2)
+    return fig
+
+
+def thumbnail_figure(trajectories, *, ncols=4, size=2.2):
+    """A montage of small paper-style polar plots, titled by mu and outcome."""
+    import matplotlib.pyplot as plt
+
+    from .figures import draw_paper_axes
+
+    trajectories = list(trajectories)
+    nrows = max(1, -(-len(trajectories) // ncols))
+    fig, axes = plt.subplots(
+        nrows, ncols, figsize=(ncols * size, nrows * (size + 0.3)), subplot_kw={"projection": "polar"},
+        layout="constrained", squeeze=False,
+    )
+    for ax in axes.flat[len(trajectories):]:
+        ax.set_visible(False)
+    for ax, traj in zip(axes.flat, trajectories):
+        if traj.status == "overflow":
+            ax.set_visible(False)
+            continue
+        draw_paper_axes(ax, traj)
+        ax.set_xticklabels([])
+        ax.set_yticklabels([])
+        ax.set_title(f"\u03bc = {traj.mu:.3f}\n{traj.status}", fontsize="small")
+    return fig
+
+
+# --------------------------------------------------------------------------
+# command line
+# --------------------------------------------------------------------------
+def _cmd_sweep(args) -> int:
+    from .cli import run_kwargs
+
+    grid = MuGrid(args.mu_start, args.mu_stop, args.mu_step)
+    kwargs = run_kwargs(args)
+    requested = threading.Event()
+    previous = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
+
+    def _request_stop(signum, frame):
+        # Stop between chunks (raising here could land inside compiled code);
+        # a second signal interrupts at once.
+        requested.set()
+        for sig in previous:
+            signal.signal(sig, signal.default_int_handler)
+
+    for sig in previous:
+        signal.signal(sig, _request_stop)
+    try:
+        report = run_to_directory(
+            grid,
+            args.out,
+            **kwargs,
+            images=args.images,
+            image_dpi=args.image_dpi,
+            resume=args.resume,
+            workers=args.workers,
+            chunk_size=args.chunk_size,
+            progress=not args.quiet,
+            stop=requested.is_set,
+        )
+    except KeyboardInterrupt:
+        print(
+            f"interrupted: the finished chunks are saved in {args.out}; "
+            f"rerun the same command with --resume to finish",
+            file=sys.stderr,
+        )
+        return 130
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+    counts = ", ".join(f"{n} {s}" for s, n in report.statuses.items())
+    print(f"{report.count} values of mu ({counts}); computed {report.computed} now, "
+          f"{report.count - report.computed} from an earlier run")
+    print(f"summary written to {report.summary_path}")
+    if args.images:
+        print(f"{report.images} images written to {report.out / _IMAGES}")
+    print(f"Total calculation time: {report.elapsed:.2f} s")
+    return 0
+
+
+def register(subparsers) -> None:
+    """Add the ``sweep`` sub-command to ``python -m sam``."""
+    from .cli import add_run_arguments
+
+    p = subparsers.add_parser(
+        "sweep",
+        help="sweep mu over a grid (the paper's Program 2): summary CSV, optional images, resumable",
+        description=(
+            "Integrate one trajectory per mu = mu_start + k * mu_step (up to mu_stop, exact decimal grid, "
+            f"at most {MAX_SWEEP_VALUES:,} values) with the paper's RK4 and write DIR/summary.csv "
+            "(mu, status, t_end, n_points, r_min, r_max, energy_bound, energy_drift) and, with --images, "
+            "one paper-style PNG per mu. Results are saved in chunks as they finish: after an "
+            "interruption, rerun with --resume. Angles are in degrees."
+        ),
+    )
+    p.add_argument("--mu-start", type=float, required=True, help="first mass ratio M/m (> 0)")
+    p.add_argument("--mu-stop", type=float, required=True, help="last mass ratio (>= mu-start; included if on the grid)")
+    p.add_argument("--mu-step", type=float, required=True, help="grid spacing (> 0)")
+    add_run_arguments(p, mu_required=False)
+    p.add_argument("--out", required=True, metavar="DIR", help="output directory (must be empty unless --resume)")
+    p.add_argument("--images", action="store_true", help="also write DIR/images/mu_<mu>.png for every mu")
+    p.add_argument("--image-dpi", type=int, default=IMAGE_DPI, help=f"image resolution (default {IMAGE_DPI})")
+    p.add_argument("--workers", type=int, default=None, help="worker processes (default: the CPUs available)")
+    p.add_argument("--chunk-size", type=int, default=DEFAULT_CHUNK_SIZE,
+                   help=f"mu values per task and per saved chunk (default {DEFAULT_CHUNK_SIZE})")
+    p.add_argument("--resume", action="store_true", help="finish an interrupted sweep in DIR")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_sweep)

@@ -1,0 +1,387 @@
+"""Sweeps over mu: exact grid, rows equal to sam.simulate, executors, CLI, resume, images."""
+from __future__ import annotations
+
+import concurrent.futures as cf
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import sam
+from sam import cli
+from sam.sweeps import (
+    MAX_SWEEP_VALUES,
+    SUMMARY_COLUMNS,
+    MuGrid,
+    PaperImageWriter,
+    SweepRow,
+    image_title,
+    read_summary,
+    run_to_directory,
+)
+
+TH90 = math.pi / 2
+# Short runs: completed and singular outcomes at theta0 = 90 deg, t_max = 10.
+FAST = dict(theta0=TH90, t_max=10.0)
+# mu = 2.5 launched at 30 deg with no threshold overflows at t = 16 s.
+OVERFLOW = dict(mu=2.5, theta0=math.radians(30.0), threshold=0.0, t_max=20.0)
+REPO = Path(__file__).resolve().parent.parent
+
+
+def _expected(mu, **kw):
+    """The summary of one trajectory, read off ``sam.simulate`` here, field by field."""
+    traj = sam.simulate(mu, **kw)
+    return dict(
+        mu=mu,
+        status=traj.status,
+        t_end=traj.t_end,
+        n_points=len(traj.t),
+        r_min=float(np.min(traj.r)),
+        r_max=float(np.max(traj.r)),
+        energy_bound=traj.energy_bound(),
+        energy_drift=traj.energy_drift(),
+    )
+
+
+def _as_dict(row):
+    return {f: getattr(row, f) for f in SUMMARY_COLUMNS}
+
+
+def _cli(*args):
+    return cli.main(["sweep", *map(str, args)])
+
+
+# -- the grid -----------------------------------------------------------------
+def test_grid_is_exact_and_includes_stop():
+    g = MuGrid(1, 20, 0.002)
+    v = g.values()
+    assert len(g) == len(v) == 9501
+    assert v[0] == 1.0 and v[-1] == 20.0
+    # every value is the float nearest the decimal 1 + k * 0.002
+    assert all(x == float(f"{1 + k * 2 / 1000:.3f}") for k, x in enumerate(v))
+    # float accumulation would give 0.30000000000000004 and drop or perturb the end point
+    assert list(MuGrid(0.1, 0.3, 0.1).values()) == [0.1, 0.2, 0.3]
+    assert list(MuGrid(1, 1.25, 0.1).values()) == [1.0, 1.1, 1.2]
+    assert list(MuGrid(2, 2, 0.5).values()) == [2.0]
+
+
+def test_grid_labels_sort_like_mu():
+    g = MuGrid(1, 20, 0.002)
+    labels = g.labels()
+    assert labels[0] == "01.000" and labels[-1] == "20.000"
+    assert sorted(labels) == labels and len(set(labels)) == len(labels)
+    assert MuGrid(0.5, 100.5, 0.0005).labels(0, 2) == ["000.5000", "000.5005"]
+
+
+@pytest.mark.parametrize(
+    "start, stop, step, name",
+    [
+        (2.0, 1.0, 0.1, "mu_start"),
+        (1.0, 2.0, 0.0, "mu_step"),
+        (1.0, 2.0, -0.1, "mu_step"),
+        (0.0, 2.0, 0.1, "mu_start"),
+        (math.nan, 2.0, 0.1, "mu_start"),
+        (1.0, math.inf, 0.1, "mu_stop"),
+        (1.0, 2.0, "x", "mu_step"),
+    ],
+)
+def test_bad_grids_name_the_parameter(start, stop, step, name):
+    with pytest.raises(ValueError, match=name):
+        MuGrid(start, stop, step)
+
+
+def test_grid_cap():
+    with pytest.raises(ValueError, match="MAX_SWEEP_VALUES"):
+        MuGrid(1.0, 2.0, 1.0 / MAX_SWEEP_VALUES / 2)
+    assert len(MuGrid(1.0, 1.0 + (MAX_SWEEP_VALUES - 1) * 0.5, 0.5)) == MAX_SWEEP_VALUES
+
+
+# -- rows equal sam.simulate ------------------------------------------------------
+MUS = [1.5, 2.2, 2.5, 4.0, 0.9, 13.7]
+
+
+def test_sweep_rows_equal_simulate_in_process():
+    rows = sam.sweep(MUS, **FAST, workers=1)
+    statuses = {r.status for r in rows}
+    assert statuses == {"completed", "singular"}
+    assert [_as_dict(r) for r in rows] == [_expected(mu, **FAST) for mu in MUS]
+
+
+def test_overflow_row_equals_simulate():
+    kw = {k: v for k, v in OVERFLOW.items() if k != "mu"}
+    (row,) = sam.sweep([OVERFLOW["mu"]], **kw)
+    assert row.status == "overflow"
+    assert _as_dict(row) == _expected(OVERFLOW["mu"], **kw)
+
+
+@pytest.mark.parametrize("pool", [cf.ThreadPoolExecutor, cf.ProcessPoolExecutor])
+def test_executor_path(pool):
+    expected = [_expected(mu, **FAST) for mu in MUS]
+    with pool(max_workers=2) as ex:
+        rows = sam.sweep(MUS, **FAST, executor=ex, chunk_size=2)
+        # the executor is the caller's: still usable afterwards
+        assert ex.submit(int, "3").result() == 3
+    assert [_as_dict(r) for r in rows] == expected
+
+
+def test_default_process_pool_matches():
+    rows = sam.sweep(MUS, **FAST, workers=2, chunk_size=1)
+    assert [_as_dict(r) for r in rows] == [_expected(mu, **FAST) for mu in MUS]
+
+
+class _CountingExecutor(cf.Executor):
+    """Runs tasks in a thread pool and records the largest number in flight."""
+
+    def __init__(self):
+        self._pool = cf.ThreadPoolExecutor(2)
+        self.in_flight = 0
+        self.peak = 0
+
+    def submit(self, fn, *args, **kwargs):
+        self.in_flight += 1
+        self.peak = max(self.peak, self.in_flight)
+        fut = self._pool.submit(fn, *args, **kwargs)
+
+        def done(_):
+            self.in_flight -= 1
+
+        fut.add_done_callback(done)
+        return fut
+
+    def shutdown(self, wait=True, **kw):
+        self._pool.shutdown(wait=wait)
+
+
+def test_tasks_in_flight_are_bounded():
+    ex = _CountingExecutor()
+    mus = list(MuGrid(1.5, 2.5, 0.05).values())
+    rows = sam.sweep(mus, theta0=TH90, t_max=1.0, executor=ex, chunk_size=1, max_pending=3)
+    ex.shutdown()
+    assert len(rows) == len(mus) and [r.mu for r in rows] == mus
+    assert 1 <= ex.peak <= 3
+
+
+def test_bad_physics_rejected_before_work():
+    with pytest.raises(ValueError, match="g must be > 0"):
+        sam.sweep([2.0], theta0=TH90, g=-1.0)
+    with pytest.raises(ValueError, match="mu must be > 0"):
+        sam.sweep([2.0, -1.0], theta0=TH90)
+    with pytest.raises(ValueError, match="dt must be < t_max"):
+        sam.sweep([2.0], theta0=TH90, t_max=0.001, dt=0.01)
+    with pytest.raises(ValueError, match="workers"):
+        sam.sweep([2.0], theta0=TH90, workers=0)
+
+
+# -- directory runs and the command line -----------------------------------------
+def test_summary_csv_round_trips_exactly(tmp_path):
+    grid = MuGrid(2.0, 2.6, 0.1)
+    rep = run_to_directory(grid, tmp_path / "s", **FAST, workers=1, chunk_size=3)
+    assert rep.count == rep.computed == 7 and rep.chunks == 3
+    rows = read_summary(rep.summary_path)
+    assert [_as_dict(r) for r in rows] == [_expected(mu, **FAST) for mu in grid.values()]
+    assert rep.statuses == {s: sum(r.status == s for r in rows) for s in sam.STATUSES}
+    header = rep.summary_path.read_text().splitlines()[0]
+    assert header == ",".join(SUMMARY_COLUMNS)
+
+
+def test_cli_files_and_exit_codes(tmp_path, capsys):
+    out = tmp_path / "run"
+    args = ["--mu-start", 2, "--mu-stop", 2.3, "--mu-step", 0.1, "--theta0", 90, "--t-max", 5, "--out", out, "-q"]
+    assert _cli(*args, "--workers", 1) == 0
+    o = capsys.readouterr().out
+    assert "Total calculation time:" in o and "4 values of mu" in o
+    assert sorted(p.name for p in out.iterdir()) == ["chunks", "summary.csv", "sweep.json"]
+    rows = read_summary(out / "summary.csv")
+    assert [r.mu for r in rows] == [2.0, 2.1, 2.2, 2.3]
+    assert json.loads((out / "sweep.json").read_text())["run"]["theta0"] == TH90  # degrees -> radians
+    # a non-empty directory without --resume is refused
+    before = (out / "summary.csv").read_bytes()
+    assert _cli(*args) == 2
+    err = capsys.readouterr().err
+    assert "not empty" in err and "--resume" in err
+    assert (out / "summary.csv").read_bytes() == before
+    # --resume with different parameters is refused, naming the parameter
+    assert _cli(*[a if a != 5 else 6 for a in args], "--resume") == 2
+    assert "t_max differs" in capsys.readouterr().err
+    # --resume of a finished sweep recomputes nothing and rewrites the same summary
+    assert _cli(*args, "--resume") == 0
+    assert "computed 0 now, 4 from an earlier run" in capsys.readouterr().out
+    assert (out / "summary.csv").read_bytes() == before
+
+
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        (("--mu-start", 3), "mu_start must be <= mu_stop"),
+        (("--mu-step", 0), "mu_step must be > 0"),
+        (("--mu-step", "nan"), "mu_step must be finite"),
+        (("--mu-step", 1e-9), "MAX_SWEEP_VALUES"),
+        (("--g", -9.8), "g must be > 0"),
+        (("--threshold", 1.5), "threshold must be in [0, 1)"),
+        (("--workers", 0), "workers must be an integer >= 1"),
+    ],
+)
+def test_cli_bad_input_exit_2_before_any_work(tmp_path, capsys, override, message):
+    opts = {"--mu-start": 2, "--mu-stop": 2.3, "--mu-step": 0.1, "--theta0": 90, "--t-max": 5}
+    opts[override[0]] = override[1]
+    args = [x for kv in opts.items() for x in kv]
+    out = tmp_path / "never"
+    assert _cli(*args, "--out", out, "-q") == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+    assert not out.exists()
+
+
+def test_resume_into_a_foreign_directory_is_refused(tmp_path, capsys):
+    (tmp_path / "notes.txt").write_text("mine")
+    assert _cli("--mu-start", 2, "--mu-stop", 2.1, "--mu-step", 0.1, "--theta0", 90, "--out", tmp_path, "--resume", "-q") == 2
+    assert "not a sweep directory" in capsys.readouterr().err
+
+
+SWEEP_ARGS = ["--mu-start", 1, "--mu-stop", 6.995, "--mu-step", 0.005, "--theta0", 90, "--t-max", 5,
+              "--chunk-size", 8, "-q"]  # 1200 values, 150 chunks of ~4 ms each
+
+
+def _start(out, *extra):
+    return subprocess.Popen(
+        [sys.executable, "-m", "sam", "sweep", *map(str, [*SWEEP_ARGS, "--out", out, *extra])],
+        cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+    )
+
+
+def _wait_for_chunks(proc, out, n, timeout=120):
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < timeout:
+        chunks = list((out / "chunks").glob("chunk-*.csv")) if (out / "chunks").is_dir() else []
+        if len(chunks) >= n:
+            return chunks
+        if proc.poll() is not None:
+            pytest.fail(f"the sweep ended before {n} chunks were written: {proc.communicate()}")
+        time.sleep(0.005)
+    pytest.fail("timeout waiting for chunks")
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory):
+    out = tmp_path_factory.mktemp("whole") / "run"
+    assert _cli(*SWEEP_ARGS, "--out", out, "--workers", 2) == 0
+    return (out / "summary.csv").read_bytes()
+
+
+@pytest.mark.slow
+def test_resume_after_kill_is_byte_identical(tmp_path, uninterrupted):
+    out = tmp_path / "run"
+    proc = _start(out, "--workers", 2)
+    _wait_for_chunks(proc, out, 3)
+    os.killpg(proc.pid, signal.SIGKILL)  # the CLI and its workers, no clean-up
+    proc.wait()
+    proc.communicate()
+    assert not (out / "summary.csv").exists()
+    kept = {p.name: (p.stat().st_ino, p.stat().st_mtime_ns, p.read_bytes()) for p in (out / "chunks").glob("chunk-*.csv")}
+    assert 3 <= len(kept) < 150
+    r = subprocess.run(
+        [sys.executable, "-m", "sam", "sweep", *map(str, SWEEP_ARGS), "--out", str(out), "--resume", "--workers", "2"],
+        cwd=REPO, capture_output=True, text=True, timeout=300,
+    )
+    assert r.returncode == 0, r.stderr
+    assert f"from an earlier run" in r.stdout
+    done_before = int(r.stdout.split("computed ")[1].split(" now, ")[1].split(" ")[0])
+    assert done_before >= 8 * len(kept) - 8  # the last chunk may be short; all kept chunks count
+    # finished chunks were not recomputed (same file, same bytes) ...
+    for name, (ino, mtime, data) in kept.items():
+        p = out / "chunks" / name
+        assert (p.stat().st_ino, p.stat().st_mtime_ns, p.read_bytes()) == (ino, mtime, data)
+    # ... and the summary is byte-identical to an uninterrupted run
+    assert (out / "summary.csv").read_bytes() == uninterrupted
+    assert not list(out.rglob("*.tmp"))
+
+
+@pytest.mark.slow
+def test_sigterm_stops_cleanly_and_resumes(tmp_path, uninterrupted):
+    out = tmp_path / "run"
+    proc = _start(out, "--workers", 1)
+    _wait_for_chunks(proc, out, 2)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130 and "--resume" in err
+    assert _cli(*SWEEP_ARGS, "--out", out, "--resume", "--workers", 1) == 0
+    assert (out / "summary.csv").read_bytes() == uninterrupted
+
+
+# -- images ---------------------------------------------------------------------------
+def test_images_named_by_mu(tmp_path):
+    from PIL import Image
+
+    out = tmp_path / "img"
+    grid = MuGrid(2.0, 2.5, 0.1)
+    assert _cli("--mu-start", 2, "--mu-stop", 2.5, "--mu-step", 0.1, "--theta0", 90, "--t-max", 10,
+                "--out", out, "--images", "--workers", 1, "-q") == 0
+    names = sorted(p.name for p in (out / "images").iterdir())
+    assert names == [f"mu_{lab}.png" for lab in grid.labels()] == [
+        "mu_02.000.png", "mu_02.100.png", "mu_02.200.png", "mu_02.300.png", "mu_02.400.png", "mu_02.500.png"]
+    with Image.open(out / "images" / names[0]) as im:
+        assert im.format == "PNG" and im.size == (int(6.4 * 72), int(4.8 * 72))
+
+
+def test_overflow_gets_no_image(tmp_path):
+    kw = {k: v for k, v in OVERFLOW.items() if k != "mu"}
+    rep = run_to_directory(MuGrid(2.5, 2.5, 0.1), tmp_path / "o", **kw, images=True, workers=1)
+    assert rep.statuses["overflow"] == 1 and rep.images == 0
+    assert not list((tmp_path / "o" / "images").iterdir())
+
+
+def test_reused_figure_is_pixel_identical_to_a_fresh_one():
+    """The blitted image equals a full redraw of a fresh figure by sam.figures."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from sam.figures import draw_paper_axes
+
+    writer = PaperImageWriter(dpi=50)
+    # a large, a small and a singular orbit, in an order that shrinks and grows the radial axis
+    for mu in (1.3, 4.0, 2.5, 1.2):
+        traj = sam.simulate(mu, **FAST)
+        got = writer.render(traj).copy()
+        fig = Figure(figsize=(6.4, 4.8), dpi=50)
+        canvas = FigureCanvasAgg(fig)
+        ax = fig.add_subplot(111, projection="polar")
+        draw_paper_axes(ax, traj)
+        ax.set_title(image_title(traj.mu, 1.0, 90.0, 10.0), y=1.06)
+        canvas.draw()
+        want = np.asarray(canvas.buffer_rgba())
+        assert got.shape == want.shape
+        assert np.array_equal(got, want), f"mu={mu}: {(got != want).any(axis=-1).sum()} pixels differ"
+
+
+def test_image_title_matches_paper_title_numbers():
+    from sam.figures import paper_title
+
+    assert image_title(2.394, 1.0, 90.0, 80.0) == "SAM for \u03bc = 2.394, r\u2080 = 1.000, \u03b8\u2080 = 90.000\u00b0, t_max = 80.00"
+    # same numbers as the paper's mathtext title
+    import re
+
+    nums = lambda s: re.findall(r"\d+\.\d+", s)  # noqa: E731
+    assert nums(image_title(2.394, 1.0, 90.0, 80.0)) == nums(paper_title(2.394, 1.0, 90.0, 80.0))
+
+
+# -- the atlas helpers ----------------------------------------------------------------
+def test_catalogue_marks_select_matching_entries():
+    from sam.catalogue import load_catalogue
+    from sam.sweeps import catalogue_marks
+
+    run = dict(theta0=TH90, r0=1.0, rdot0=0.0, thetadot0=0.0, g=9.8, t_max=80.0, dt=0.001, threshold=0.01)
+    entries = [e for e in load_catalogue() if e.mu in (1.667, 2.0, 21.0, 1.173)]
+    marks = catalogue_marks(entries, mu_min=1.0, mu_max=20.0, **run)
+    ids = [e.id for e, _ in marks]
+    # 21 is outside the range, 1.173 starts at -90 deg, pivot-mu2 from the pivot
+    assert ids == [e.id for e in entries if e.mu in (1.667, 2.0) and e.theta0 == 90.0 and e.r0 == 1.0]
+    assert ids == ["wiki-mu1.667", "gallery-mu2"]
+    for e, row in marks:
+        assert _as_dict(row) == _expected(e.mu, **run)
