@@ -21,6 +21,7 @@ from .model import (
 )
 from .params import MAX_POINTS, InitialState, RunConfig, SAMParams
 from .trajectory import STATUSES, Trajectory
+from .sweeps import sweep
 
 __version__ = "0.1.0"
 
@@ -41,6 +42,7 @@ __all__ = [
     "tufillaro_invariant",
     "tufillaro_invariant_rate",
     "paper_figure",
+    "sweep",
 ]
 
 
