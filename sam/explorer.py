@@ -399,6 +399,8 @@ def free_port(preferred: int | None = None, host: str = "127.0.0.1") -> int:
     """``preferred`` if it can be bound on ``host``, else a free port chosen by the OS."""
     if preferred is not None:
         with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+            # as the server will (tornado sets SO_REUSEADDR): a port in TIME_WAIT is free
+            s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
             try:
                 s.bind((host, preferred))
                 return preferred
@@ -490,10 +492,21 @@ def stop_process(proc, timeout: float = 10.0) -> None:
         proc.wait(timeout=timeout)
 
 
+def _stop_on_signal(signum, frame):
+    raise KeyboardInterrupt
+
+
 def _serve(args) -> int:
-    port = free_port(args.port) if args.port else free_port(DEFAULT_PORT)
-    if args.port and port != args.port:
-        print(f"port {args.port} is taken; using {port}", file=sys.stderr)
+    import signal
+
+    wanted = args.port or DEFAULT_PORT
+    port = free_port(wanted)
+    if port != wanted:
+        print(f"port {wanted} is taken; using {port}", file=sys.stderr)
+    # Ctrl-C (even if SIGINT was ignored on entry, as under `make ... &`) and
+    # SIGTERM both stop Voila: it runs in its own session, so we stop it here.
+    signal.signal(signal.SIGINT, _stop_on_signal)
+    signal.signal(signal.SIGTERM, _stop_on_signal)
     proc, url = start_voila(port)
     try:
         wait_for_http(url, timeout=120, proc=proc)

@@ -165,9 +165,15 @@ def test_serve_rejects_a_bad_port():
     assert exc.value.code == 2
 
 
-def test_free_port_prefers_the_given_one():
+def test_free_port_prefers_the_given_one_unless_it_is_taken():
+    import socket
+
     p = ex.free_port()
     assert ex.free_port(p) == p
+    with socket.socket() as listener:
+        listener.bind(("127.0.0.1", p))
+        listener.listen()
+        assert ex.free_port(p) != p
 
 
 # --- the notebook in a real kernel -------------------------------------------------
