@@ -107,6 +107,8 @@ def main(argv=None):
     t_sim = statistics.median(sim_times)
     n = len(e.outcome.trajectory)
     print(f"case: mu near {v0['mu']}, theta0={v0['theta0']:g} deg, t_max=80 s, dt=0.001 s ({n:,} points)")
+    load = os.getloadavg()
+    print(f"machine: {os.cpu_count()} CPUs, load average {load[0]:.2f} / {load[1]:.2f} / {load[2]:.2f} (1/5/15 min)")
     print(f"baseline (plain-Python Program 1 + fresh pyplot figure -> PNG): {t_base * 1e3:9.1f} ms  (median of {len(base)})")
     print(
         f"explorer update (simulate + redraw + PNG + readout):          {t_up * 1e3:9.1f} ms  "

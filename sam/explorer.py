@@ -286,6 +286,8 @@ class Explorer:
     values : mapping
         Starting values of :data:`PARAMETERS` in explorer units (degrees);
         ``g`` is fixed (no slider). Each must lie in its slider's range.
+    caption : str, optional
+        A line shown above the sliders (e.g. where the starting values come from).
 
     Attributes
     ----------
@@ -303,7 +305,7 @@ class Explorer:
         Number of updates done (1 after construction).
     """
 
-    def __init__(self, values: Mapping):
+    def __init__(self, values: Mapping, caption: str = ""):
         import ipywidgets as w
 
         missing = set(PARAMETERS) - set(values)
@@ -344,7 +346,9 @@ class Explorer:
         self.outcome = None
         self.update()
         controls = w.VBox(list(self.sliders.values()))
-        self.widget = w.VBox([w.HBox([controls, self.image]), self.readout])
+        self.caption = w.HTML(html.escape(caption))
+        self.caption.add_class("sam-caption")
+        self.widget = w.VBox([self.caption, w.HBox([controls, self.image]), self.readout])
         self.widget.add_class("sam-explorer")
         for s in self.sliders.values():
             s.observe(self._on_change, names="value")
@@ -354,10 +358,14 @@ class Explorer:
         """Start from a catalogue figure (``book/figures.yml``), optionally overriding values."""
         from .catalogue import get_entry
 
-        params = get_entry(figure_id).parameters()
+        entry = get_entry(figure_id)
+        params = entry.parameters()
         params.pop("figure_id")
         params.update(overrides)
-        return cls(params)
+        caption = f"Starting values: catalogue figure {entry.id} ({entry.title}, g = {entry.g:g} m/s\u00b2)"
+        if overrides:
+            caption += ", changed: " + ", ".join(f"{k} = {v:g}" for k, v in overrides.items())
+        return cls(params, caption=caption)
 
     def values(self) -> dict:
         """The current parameters (explorer units), read from the sliders."""
