@@ -48,6 +48,8 @@ __all__ = [
     "twoswing_energy_function",
     "twoswing_accel_numeric",
     "twoswing_reduction",
+    "pulley_rhs_max_error",
+    "twoswing_rhs_max_error",
 ]
 
 t = sp.Symbol("t", real=True)
@@ -293,3 +295,67 @@ def twoswing_accel_numeric():
     acc = twoswing_accelerations()
     args = [s[k] for k in ("r1", "r1d", "th1", "th1d", "th2", "th2d", "m1", "m2", "ell", "g")]
     return sp.lambdify(args, (acc["r1dd"], acc["th1dd"], acc["th2dd"]), "numpy")
+
+
+# --- symbolic versus numeric ---------------------------------------------------
+
+
+def _rel_err(a, b):
+    return abs(a - b) / max(1.0, abs(b))
+
+
+def pulley_rhs_max_error(n=200, seed=2010):
+    """Largest ``|numeric - symbolic| / max(1, |symbolic|)`` of ``(r'', theta'')`` at random states.
+
+    Numeric: :func:`sam.pulleys.pulley_accel` (the compiled RHS the RK4
+    uses); symbolic: :func:`pulley_accel_numeric`. States and parameters are
+    drawn with ``numpy.random.default_rng(seed)``: ``r`` in (0.01, 3) m,
+    rates normal (sd 3), ``theta`` in (-20, 20) rad, masses in (0.01, 3) kg,
+    ``R`` in (0.001, 0.2) m, ``I_p`` in (0, 1e-3) kg m^2, ``g`` in (1, 20).
+    """
+    import numpy as np
+
+    from .pulleys import PulleyParams, pulley_accel
+
+    f = pulley_accel_numeric()
+    rng = np.random.default_rng(seed)
+    worst = 0.0
+    for _ in range(int(n)):
+        r = rng.uniform(0.01, 3.0)
+        rd, thd = rng.normal(0, 3, 2)
+        th = rng.uniform(-20, 20)
+        m, M = rng.uniform(0.01, 3.0, 2)
+        R = rng.uniform(0.001, 0.2)
+        I_p = rng.uniform(0, 1e-3)
+        g = rng.uniform(1, 20)
+        p = PulleyParams(m=m, M=M, R=R, I_p=I_p, g=g)
+        num = pulley_accel(r, rd, th, thd, p.R, p.mu, p.mu_t, p.g)
+        rdd, thdd = f(r, rd, th, thd, m, M, R, I_p, g)
+        worst = max(worst, _rel_err(num[1], float(rdd)), _rel_err(num[3], float(thdd)))
+    return worst
+
+
+def twoswing_rhs_max_error(n=200, seed=2):
+    """As :func:`pulley_rhs_max_error` for :func:`sam.twoswing.twoswing_accel`.
+
+    ``ell`` in (0.5, 5) m, ``r1`` in (0.01, ell - 0.01), rates normal (sd 3),
+    angles in (-20, 20) rad, masses in (0.01, 3) kg, ``g`` in (1, 20).
+    """
+    import numpy as np
+
+    from .twoswing import twoswing_accel
+
+    f = twoswing_accel_numeric()
+    rng = np.random.default_rng(seed)
+    worst = 0.0
+    for _ in range(int(n)):
+        ell = rng.uniform(0.5, 5)
+        r1 = rng.uniform(0.01, ell - 0.01)
+        r1d, th1d, th2d = rng.normal(0, 3, 3)
+        th1, th2 = rng.uniform(-20, 20, 2)
+        m1, m2 = rng.uniform(0.01, 3, 2)
+        g = rng.uniform(1, 20)
+        num = twoswing_accel(r1, r1d, th1, th1d, th2, th2d, m1, m2, ell, g)
+        sym = f(r1, r1d, th1, th1d, th2, th2d, m1, m2, ell, g)
+        worst = max(worst, *(_rel_err(a, float(b)) for a, b in zip((num[1], num[3], num[5]), sym)))
+    return worst

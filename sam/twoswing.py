@@ -228,11 +228,19 @@ class TwoSwingTrajectory:
         """Total energy in J at every point."""
         return twoswing_energy(self.state, self.params)
 
+    def energy_scale(self) -> float:
+        """``max(|E0|, g (m1 + m2) ell)`` in J: the scale of :meth:`energy_drift`.
+
+        ``E0`` can vanish (both masses released horizontally), so the drift is
+        measured against the larger of ``|E0|`` and the potential-energy scale.
+        """
+        p = self.params
+        return max(abs(float(self.energy()[0])), p.g * (p.m1 + p.m2) * p.ell)
+
     def energy_drift(self) -> float:
-        """``max |E - E0| / |E0|`` (absolute if ``E0 = 0``)."""
+        """``max |E - E0| / energy_scale()`` over the run."""
         e = self.energy()
-        scale = abs(e[0]) if e[0] != 0 else 1.0
-        return float(np.max(np.abs(e - e[0])) / scale)
+        return float(np.max(np.abs(e - e[0])) / self.energy_scale())
 
     def positions(self, d=1.0):
         """``(x1, y1, x2, y2)`` in m, pulley 1 at the origin and pulley 2 at ``(d, 0)`` (display only)."""

@@ -263,3 +263,11 @@ def test_symbolic_R0_limit_is_the_seed_papers_equations():
     seed = se.seed_accelerations(s["M"] / s["m"])
     assert all(se.is_zero(a - b) for a, b in zip(lim, seed))
     assert not se.is_zero(se.pulley_accelerations()["thdd"] - seed[1])  # R really enters
+
+
+def test_rhs_max_error_helper_detects_a_wrong_rhs(monkeypatch):
+    assert se.pulley_rhs_max_error(50) < 1e-10
+    # the helper must be able to fail: perturb the symbolic side
+    good = se.pulley_accel_numeric
+    monkeypatch.setattr(se, "pulley_accel_numeric", lambda: (lambda *a: tuple(1.001 * v for v in good()(*a))))
+    assert se.pulley_rhs_max_error(50) > 1e-4

@@ -148,3 +148,7 @@ def test_symbolic_reduction_is_the_seed_papers_equations():
     seed = se.seed_accelerations(s["m2"] / s["m1"], ("r1", "r1d", "th1", "th1d"))
     assert se.is_zero(r1dd - seed[0]) and se.is_zero(th1dd - seed[1])
     assert th2dd == 0
+
+
+def test_rhs_max_error_helper():
+    assert se.twoswing_rhs_max_error(50) < 1e-10
