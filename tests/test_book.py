@@ -1,0 +1,157 @@
+"""The built HTML book (_build/html): pages, images, links, offline.
+
+These tests need the book built by ``make book`` (``python -m sam.bookbuild``).
+Outside ``make test`` they skip when ``_build/html`` is absent; with ``CI`` or
+``SAM_REQUIRE_BUILD=1`` in the environment (``make test`` sets it, after
+building the book) a missing build is a failure.
+"""
+import json
+import os
+import re
+from html.parser import HTMLParser
+from pathlib import Path
+from urllib.parse import unquote, urlsplit
+
+import pytest
+
+from sam.bookbuild import CDN_RE, chapter_names
+from sam.catalogue import REPO_ROOT, load_catalogue
+
+pytestmark = pytest.mark.build
+
+HTML = REPO_ROOT / "_build" / "html"
+GENERATED = REPO_ROOT / "book" / "generated"
+REQUIRED = bool(os.environ.get("CI")) or os.environ.get("SAM_REQUIRE_BUILD") == "1"
+
+
+@pytest.fixture(scope="module")
+def html():
+    if not (HTML / "index.html").exists():
+        if REQUIRED:
+            pytest.fail(f"{HTML / 'index.html'} is missing: the book must be built before the tests (make book)")
+        pytest.skip("the book is not built (_build/html missing): run `make book`, or `make test`")
+    return HTML
+
+
+class _Refs(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.refs = []  # (tag, attr, value)
+
+    def handle_starttag(self, tag, attrs):
+        for k, v in attrs:
+            if v is not None and (k in ("href", "src") or (tag == "object" and k == "data")):
+                self.refs.append((tag, k, v))
+
+
+def _refs(path: Path):
+    p = _Refs()
+    p.feed(path.read_text(encoding="utf-8", errors="replace"))
+    return p.refs
+
+
+def _is_external(v: str) -> bool:
+    s = urlsplit(v)
+    return bool(s.scheme) or v.startswith("//")
+
+
+def _page(name: str) -> Path:
+    return HTML / "book" / "generated" / f"{name}.html"
+
+
+def test_every_catalogue_entry_has_a_page_with_an_image(html):
+    for e in load_catalogue():
+        page = _page(e.id)
+        assert page.exists(), f"no page for catalogue entry {e.id}"
+        imgs = [v for tag, k, v in _refs(page) if tag == "img" and k == "src" and not _is_external(v)]
+        assert imgs, f"page {page.name} has no image"
+        for v in imgs:
+            assert (page.parent / unquote(urlsplit(v).path)).is_file(), (page.name, v)
+
+
+def test_the_gallery_shows_every_figure(html):
+    page = _page("gallery")
+    text = page.read_text(encoding="utf-8")
+    imgs = [v for tag, k, v in _refs(page) if tag == "img" and k == "src"]
+    assert len(imgs) >= len(load_catalogue())
+    for e in load_catalogue():
+        assert f'href="{e.id}.html"' in text, e.id
+    assert "inferred" in text
+
+
+def test_every_chapter_has_a_page(html):
+    for name in [*chapter_names(), "provenance"]:
+        if (REPO_ROOT / "notebooks" / f"{name}.ipynb").exists():
+            assert _page(name).exists(), name
+    for md in (REPO_ROOT / "book").glob("*.md"):
+        assert (HTML / "book" / f"{md.stem}.html").exists(), md.name
+
+
+def test_no_broken_local_link_or_image(html):
+    broken = []
+    # _static/*.html are the theme's Jinja macro files, copied verbatim, not pages
+    pages = sorted(p for p in html.rglob("*.html") if "_static" not in p.relative_to(html).parts)
+    assert len(pages) > len(load_catalogue())
+    for page in pages:
+        for tag, attr, v in _refs(page):
+            if _is_external(v) or v.startswith(("#", "data:", "javascript:", "mailto:")):
+                continue
+            path = unquote(urlsplit(v).path)
+            if not path:
+                continue
+            target = (page.parent / path).resolve()
+            if path.endswith("/"):
+                target = target / "index.html"
+            if not target.exists():
+                broken.append(f"{page.relative_to(html)}: <{tag} {attr}={v!r}>")
+    assert not broken, "broken local links/images:\n" + "\n".join(broken[:50])
+
+
+def test_nothing_is_loaded_from_a_cdn(html):
+    """No html/js/css file of the site names a CDN, and no page loads a remote script or style."""
+    bad = []
+    names = re.compile(r"jsdelivr|unpkg\.com|cdnjs|googleapis|gstatic", re.I)
+    for f in sorted(html.rglob("*")):
+        if f.suffix not in (".html", ".js", ".css", ".json", ".mjs") or not f.is_file():
+            continue
+        text = f.read_text(encoding="utf-8", errors="replace")
+        for m in list(CDN_RE.finditer(text)) + list(names.finditer(text)):
+            bad.append(f"{f.relative_to(html)}: ...{text[max(0, m.start() - 60):m.end() + 20]}...")
+    for page in html.rglob("*.html"):
+        for tag, attr, v in _refs(page):
+            if tag in ("script", "link", "img", "iframe") and _is_external(v):
+                bad.append(f"{page.relative_to(html)}: remote <{tag} {attr}={v!r}>")
+    assert not bad, "remote addresses in the site:\n" + "\n".join(bad[:30])
+
+
+def test_mathjax_and_widgets_are_served_locally(html):
+    vendor = html / "_static" / "vendor"
+    assert (vendor / "mathjax" / "tex-chtml.js").is_file()
+    assert (vendor / "require.min.js").is_file()
+    assert (vendor / "html-manager" / "embed-amd.js").is_file()
+    methods = (html / "book" / "methods.html").read_text(encoding="utf-8")
+    assert "_static/vendor/mathjax/tex-chtml.js" in methods
+
+
+def test_the_injected_parameters_are_hidden(html):
+    e = load_catalogue()[0]
+    text = _page(e.id).read_text(encoding="utf-8")
+    assert "Parameters" in text and "injected-parameters" not in text
+    assert "figure_id: str = " not in text  # the template's default cell is removed too
+
+
+def test_provenance_lists_every_notebook_and_the_venv_kernel(html):
+    prov = json.loads((GENERATED / "provenance.json").read_text())["notebooks"]
+    text = _page("provenance").read_text(encoding="utf-8")
+    for e in load_catalogue():
+        assert e.id in prov and re.search(rf"<td>(<p>)?{re.escape(e.id)}(</p>)?</td>", text), e.id
+    assert ".venv/bin/python" in text, "the kernel did not run the venv's python"
+    assert re.search(r"git commit.*?[0-9a-f]{40}", text, re.S)
+
+
+def test_figure_reports_exist_for_every_entry(html):
+    for e in load_catalogue():
+        rep = json.loads((GENERATED / f"{e.id}.json").read_text())
+        assert rep["figure_id"] == e.id
+        assert rep["parameters"] == e.parameters()
+        assert rep["report"]["status"] in ("completed", "singular", "overflow")

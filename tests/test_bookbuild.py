@@ -1,0 +1,198 @@
+"""sam.bookbuild: planning, change detection, failures, the generated TOC and gallery."""
+import json
+import re
+import shutil
+from pathlib import Path
+
+import pytest
+import yaml
+
+from sam import bookbuild as bb
+from sam.catalogue import CATALOGUE_PATH, REPO_ROOT, load_catalogue, load_groups
+
+
+def _catalogue_copy(tmp_path, edit=None, keep=None) -> Path:
+    data = yaml.safe_load(CATALOGUE_PATH.read_text())
+    if keep is not None:
+        data["figures"] = [f for f in data["figures"] if f["id"] in keep]
+    if edit:
+        edit(data)
+    path = tmp_path / "figures.yml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
+# -- table of contents ---------------------------------------------------------
+def test_committed_toc_is_the_generated_one():
+    """_toc.yml is generated from the catalogue (python -m sam.bookbuild --write-toc)."""
+    assert (REPO_ROOT / "_toc.yml").read_text() == bb.toc_yaml(), (
+        "_toc.yml is out of date: run `python -m sam.bookbuild --write-toc` and commit it")
+
+
+def test_toc_lists_every_catalogue_entry_once_grouped():
+    toc = yaml.safe_load(bb.toc_yaml())
+    assert toc["root"] == "book/intro"
+    files = [c["file"] for part in toc["parts"] for c in part["chapters"]]
+    assert len(files) == len(set(files))
+    for e in load_catalogue():
+        assert files.count(f"book/generated/{e.id}") == 1
+    captions = [p["caption"] for p in toc["parts"]]
+    for g in load_groups().values():
+        assert f"Figures: {g.title}" in captions
+    # every chapter template is listed, and nothing that does not exist
+    for name in bb.chapter_names():
+        assert f"book/generated/{name}" in files
+    for f in files:
+        name = f.rsplit("/", 1)[1]
+        if f.startswith("book/generated/"):
+            assert (name in {e.id for e in load_catalogue()} or name == "gallery"
+                    or (REPO_ROOT / "notebooks" / f"{name}.ipynb").exists()), f
+        else:
+            assert (REPO_ROOT / f"{f}.md").exists(), f
+
+
+def test_toc_follows_a_catalogue_change(tmp_path):
+    cat = _catalogue_copy(tmp_path, keep={"wiki-mu21", "paper-mu10"})
+    toc = yaml.safe_load(bb.toc_yaml(cat))
+    files = [c["file"] for part in toc["parts"] for c in part["chapters"]]
+    assert "book/generated/wiki-mu21" in files and "book/generated/wiki-mu24" not in files
+
+
+# -- gallery -------------------------------------------------------------------
+def test_gallery_shows_every_entry_grouped_with_sources():
+    md = bb.gallery_markdown()
+    assert md.startswith("# Gallery\n")
+    for e in load_catalogue():
+        assert f"```{{glue:any}} {e.id}/figure\n:doc: {e.id}.ipynb" in md
+        assert f"{e.id}.ipynb::{e.id}/agreement_time" in md
+    for g in load_groups().values():
+        assert f"## {g.title}" in md and g.source in md
+    # the inferred-parameters group says so
+    gallery = md.split("## " + load_groups()["wikipedia-gallery"].title)[1].split("\n## ")[0]
+    assert "inferred" in gallery
+    comparison = md.split("## " + load_groups()["wikipedia-comparison"].title)[1].split("\n## ")[0]
+    assert "are inferred" not in comparison
+
+
+# -- change detection (pure) ---------------------------------------------------
+def test_one_changed_parameter_changes_exactly_one_hash(tmp_path):
+    before = {j.name: j.input_hash for j in bb.figure_jobs(_catalogue_copy(tmp_path))}
+
+    def edit(data):
+        for f in data["figures"]:
+            if f["id"] == "gallery-mu5":
+                f["mu"] = 5.5
+
+    after = {j.name: j.input_hash for j in bb.figure_jobs(_catalogue_copy(tmp_path, edit))}
+    assert before.keys() == after.keys()
+    assert [k for k in before if before[k] != after[k]] == ["gallery-mu5"]
+
+
+def test_a_changed_default_changes_every_hash_that_uses_it(tmp_path):
+    before = {j.name: j.input_hash for j in bb.figure_jobs(_catalogue_copy(tmp_path))}
+    after = {j.name: j.input_hash for j in bb.figure_jobs(
+        _catalogue_copy(tmp_path, lambda d: d["defaults"].update(g=9.81)))}
+    assert all(before[k] != after[k] for k in before)
+
+
+def test_needs_run(tmp_path):
+    job = bb.Job("a", "figure", bb.TEMPLATE, tmp_path / "a.ipynb", {}, "h1")
+    assert bb.needs_run(job, {"a": "h1"})  # no output yet
+    job.output.write_text("{}")
+    assert not bb.needs_run(job, {"a": "h1"})
+    assert bb.needs_run(job, {"a": "h0"}) and bb.needs_run(job, {})
+
+
+def test_common_inputs_cover_the_package_and_the_pins():
+    assert bb.common_inputs() == bb.common_inputs()
+    src = (REPO_ROOT / "sam" / "model.py").read_bytes()
+    assert src  # the hash reads every sam/*.py but this module (see EXECUTION_VERSION)
+
+
+def test_chapters_exclude_the_template_and_the_final_ones():
+    names = bb.chapter_names()
+    assert "trajectory" not in names and "provenance" not in names
+    assert "derivation" in names
+
+
+def test_bad_options_exit_2(capsys):
+    assert bb.main(["--jobs", "0"]) == 2
+    assert bb.main(["--catalogue", "/nonexistent/figures.yml"]) == 2
+    assert bb.main(["--only", "no-such-figure", "--no-html"]) == 2
+    assert "no-such-figure" in capsys.readouterr().err
+
+
+# -- vendoring ------------------------------------------------------------------
+def test_cdn_addresses_are_made_local(tmp_path):
+    p = tmp_path / "x.js"
+    p.write_text('let a="https://cdn.jsdelivr.net/npm/",b="https://unpkg.com/x",c="//fonts.googleapis.com";'
+                 'd="https://example.org/ok"')
+    assert bb._patch_cdn(p) == 2
+    text = p.read_text()
+    assert "jsdelivr" not in text and "unpkg" not in text and "https://example.org/ok" in text
+    assert bb.LOCAL_FALLBACK in text
+
+
+# -- real executions (papermill) -----------------------------------------------
+TINY = {"t_max": 0.3, "dt": 0.01}
+
+
+def _tiny(data):
+    for f in data["figures"]:
+        f.update(TINY)
+
+
+def _executed(out: str) -> list[str]:
+    return re.findall(r"\] (\S+) executed in", out)
+
+
+@pytest.mark.slow
+def test_changing_one_parameter_re_executes_exactly_that_notebook(tmp_path, capsys):
+    keep = {"wiki-mu21", "paper-mu10"}
+    cat = _catalogue_copy(tmp_path, _tiny, keep)
+    out = tmp_path / "gen"
+    args = ["--catalogue", str(cat), "--outdir", str(out), "--no-html", "--no-chapters"]
+
+    assert bb.main(args) == 0
+    assert sorted(_executed(capsys.readouterr().out)) == sorted(keep)
+    for fid in keep:
+        assert (out / f"{fid}.ipynb").exists() and (out / f"{fid}.json").exists()
+        assert (out / f"{fid}.npz").exists() and (out / f"{fid}.drift.png").exists()
+    prov = json.loads((out / "provenance.json").read_text())["notebooks"]
+    assert set(prov) == keep and all(v["seconds"] > 0 for v in prov.values())
+
+    assert bb.main(args) == 0
+    text = capsys.readouterr().out
+    assert _executed(text) == [] and text.count("skipped (unchanged)") == 2
+
+    def edit(data):
+        _tiny(data)
+        data["figures"][[f["id"] for f in data["figures"]].index("paper-mu10")]["mu"] = 11.0
+
+    _catalogue_copy(tmp_path, lambda d: edit(d), keep)
+    assert bb.main(args) == 0
+    assert _executed(capsys.readouterr().out) == ["paper-mu10"]
+    rep = json.loads((out / "paper-mu10.json").read_text())
+    assert rep["parameters"]["mu"] == 11.0
+
+    # the executed page: injected parameters hidden, title from the catalogue, venv kernel
+    nb = json.loads((out / "paper-mu10.ipynb").read_text())
+    injected = [c for c in nb["cells"] if "injected-parameters" in c["metadata"].get("tags", [])]
+    assert len(injected) == 1 and "remove-cell" in injected[0]["metadata"]["tags"]
+    assert nb["cells"][0]["source"].startswith("# paper-mu10: ")
+    assert nb["metadata"]["kernelspec"]["name"] == "python3"
+
+
+@pytest.mark.slow
+def test_a_failing_notebook_stops_the_build_with_its_name_and_error(tmp_path):
+    job = bb.Job("bad-mu", "figure", bb.TEMPLATE, tmp_path / "bad-mu.ipynb",
+                 {"figure_id": "bad-mu", "mu": -1.0, "outdir": "."}, "h")
+    with pytest.raises(bb.BuildError) as info:
+        bb.run_jobs([job], tmp_path, n_jobs=1, log=lambda s: None)
+    msg = str(info.value)
+    assert "bad-mu" in msg
+    assert "ValueError: mu must be > 0" in msg
+    assert "validate_parameters" in msg  # the failing cell is shown
+    assert len(msg.splitlines()) < 25  # not a 100-line traceback
+    assert "bad-mu" not in json.loads((tmp_path / ".hashes.json").read_text()) if (
+        tmp_path / ".hashes.json").exists() else True

@@ -1,0 +1,242 @@
+"""sam.report: the numbers of a figure page, the template's parameters, provenance helpers."""
+import json
+import math
+
+import numpy as np
+import papermill
+import pytest
+import yaml
+
+import sam
+from sam import report
+from sam.catalogue import CATALOGUE_PATH, REPO_ROOT, load_catalogue, load_groups
+from sam.params import InitialState, RunConfig, SAMParams
+from sam.trajectory import Trajectory
+
+TEMPLATE = REPO_ROOT / "notebooks" / "trajectory.ipynb"
+
+
+# -- agreement_time ------------------------------------------------------------
+def test_identical_curves_agree_over_the_whole_span():
+    t = np.arange(10) * 0.5
+    a = np.sin(t)
+    agr = report.agreement_time(t, a, a.copy(), 1e-6)
+    assert agr.time == 4.5 and agr.span == 4.5
+    assert not agr.diverged and math.isnan(agr.first_exceed)
+    assert agr.max_diff == 0.0
+
+
+def test_first_exceedance_sets_the_agreement_time():
+    t = np.arange(10) * 0.1
+    a = np.zeros(10)
+    b = np.zeros(10)
+    b[6:] = 1e-3
+    b[3] = 5e-7  # within tolerance: does not count
+    agr = report.agreement_time(t, a, b, 1e-6)
+    assert agr.diverged
+    assert agr.time == pytest.approx(0.5) and agr.first_exceed == pytest.approx(0.6)
+    assert agr.max_diff == 5e-7
+
+
+def test_nan_counts_as_disagreement_and_lengths_may_differ():
+    t = np.arange(8) * 1.0
+    a = np.zeros(8)
+    b = np.zeros(5)
+    b[2] = np.nan
+    agr = report.agreement_time(t, a, b, 1e-6)
+    assert agr.diverged and agr.time == 1.0 and agr.span == 4.0
+    agr = report.agreement_time(t, a, np.zeros(5), 1e-6)
+    assert not agr.diverged and agr.time == 4.0
+
+
+def test_disagreement_at_the_first_point():
+    agr = report.agreement_time([0.0, 1.0], [0.0, 0.0], [1.0, 1.0], 1e-6)
+    assert agr.diverged and agr.time == 0.0 and agr.first_exceed == 0.0
+
+
+@pytest.mark.parametrize("tol", [0, -1, float("nan"), float("inf"), "x"])
+def test_bad_tolerance_is_a_value_error(tol):
+    with pytest.raises(ValueError, match="tol"):
+        report.agreement_time([0.0], [0.0], [0.0], tol)
+
+
+def test_empty_curve_is_a_value_error():
+    with pytest.raises(ValueError, match="common grid point"):
+        report.agreement_time([], [], [], 1e-6)
+
+
+# -- trajectory_report ---------------------------------------------------------
+KW = dict(theta0=math.radians(60.0), t_max=2.0)
+
+
+def test_report_of_a_bounded_run():
+    traj, ref = sam.simulate(3.0, **KW), sam.simulate_reference(3.0, **KW)
+    rep = report.trajectory_report(traj, ref)
+    assert rep["status"] == traj.status == "completed"
+    assert rep["message"] == traj.message
+    assert rep["n_points"] == len(traj)
+    assert rep["r_max"] == traj.r.max() and rep["r_min"] == traj.r.min()
+    assert rep["energy_bounded"] and rep["energy_bound"] == pytest.approx(traj.energy_bound())
+    assert rep["within_bound"] is True
+    assert rep["energy_drift"] == traj.energy_drift()
+    # a smooth 2 s orbit: both integrators agree to 1e-6 throughout
+    assert not rep["agreement_diverged"] and rep["agreement_time"] == traj.t[-1]
+    json.dumps(rep, allow_nan=False)  # plain JSON
+
+
+def test_report_of_an_unbounded_run_has_no_bound():
+    traj, ref = sam.simulate(0.9, **KW), sam.simulate_reference(0.9, **KW)
+    rep = report.trajectory_report(traj, ref)
+    assert rep["energy_bound"] is None and rep["energy_bounded"] is False and rep["within_bound"] is None
+    json.dumps(rep, allow_nan=False)
+
+
+def test_a_tight_tolerance_gives_an_earlier_agreement_time():
+    traj, ref = sam.simulate(3.0, **KW), sam.simulate_reference(3.0, **KW)
+    loose = report.trajectory_report(traj, ref, tol=1e-6)
+    tight = report.trajectory_report(traj, ref, tol=1e-15)
+    assert tight["agreement_diverged"] and tight["agreement_time"] < loose["agreement_time"]
+
+
+def test_report_refuses_different_grids():
+    a = sam.simulate(3.0, theta0=1.0, t_max=1.0, dt=0.01)
+    b = sam.simulate_reference(3.0, theta0=1.0, t_max=1.0, dt=0.02)
+    with pytest.raises(ValueError, match="grid"):
+        report.trajectory_report(a, b)
+
+
+def test_write_report_is_deterministic(tmp_path):
+    traj, ref = sam.simulate(3.0, **KW), sam.simulate_reference(3.0, **KW)
+    rep = report.trajectory_report(traj, ref)
+    p1 = report.write_report(rep, "x-1", tmp_path / "a", {"mu": 3.0})
+    p2 = report.write_report(rep, "x-1", tmp_path / "b", {"mu": 3.0})
+    assert p1.name == "x-1.json" and p1.read_bytes() == p2.read_bytes()
+    data = json.loads(p1.read_text())
+    assert data["figure_id"] == "x-1" and data["report"]["status"] == "completed"
+    with pytest.raises(ValueError, match="figure_id"):
+        report.report_path("../evil", tmp_path)
+
+
+def test_page_figure_of_an_overflow_run_still_has_an_image():
+    n = 3
+    traj = Trajectory(t=np.arange(n) * 0.1, r=np.ones(n), rdot=np.zeros(n), theta=np.zeros(n),
+                      thetadot=np.zeros(n), status="overflow", t_end=0.2, params=SAMParams(2.0),
+                      initial=InitialState(1.0, 0.0, 0.5, 0.0), config=RunConfig(1.0, 0.1, 0.01))
+    fig = report.page_figure(traj)
+    assert "No figure" in fig.axes[0].get_title()
+    assert not fig.axes[0].lines  # the paper draws no trajectory for an overflow
+
+
+# -- parameters ----------------------------------------------------------------
+def test_validate_parameters_converts_degrees():
+    kw = report.validate_parameters("a", 2.0, 90.0, 1.0, 0.0, 180.0, 10.0, 0.01, 0.01, 9.8)
+    assert kw["theta0"] == pytest.approx(math.pi / 2) and kw["thetadot0"] == pytest.approx(math.pi)
+
+
+@pytest.mark.parametrize(
+    "args, name",
+    [
+        (("a", -1.0, 90.0, 1.0, 0.0, 0.0, 10.0, 0.01, 0.01, 9.8), "mu"),
+        (("a", 2.0, "x", 1.0, 0.0, 0.0, 10.0, 0.01, 0.01, 9.8), "theta0"),
+        (("a", 2.0, 90.0, 0.0, 0.0, 0.0, 10.0, 0.01, 0.01, 9.8), "r0"),
+        (("a", 2.0, 90.0, 1.0, 0.0, 0.0, 10.0, 20.0, 0.01, 9.8), "dt"),
+        (("a", 2.0, 90.0, 1.0, 0.0, 0.0, 10.0, 0.01, 1.5, 9.8), "threshold"),
+        (("a b/c", 2.0, 90.0, 1.0, 0.0, 0.0, 10.0, 0.01, 0.01, 9.8), "figure_id"),
+    ],
+)
+def test_validate_parameters_names_the_bad_one(args, name):
+    with pytest.raises(ValueError, match=name):
+        report.validate_parameters(*args)
+
+
+def test_template_parameters_match_the_documented_units():
+    """papermill --help-notebook documents each parameter with the unit of PARAMETER_DOC."""
+    inferred = papermill.inspect_notebook(str(TEMPLATE))
+    doc = {name: unit for name, unit, _ in report.PARAMETER_DOC}
+    assert set(doc) <= set(inferred)
+    assert set(inferred) - set(doc) == {"outdir"}
+    for name, unit in doc.items():
+        assert f"[{unit}]" in inferred[name]["help"], (name, inferred[name]["help"])
+    assert inferred["outdir"]["help"]
+
+
+def test_template_parameters_are_the_catalogue_parameters():
+    from sam.catalogue import PARAMETERS
+
+    inferred = papermill.inspect_notebook(str(TEMPLATE))
+    assert set(PARAMETERS) | {"figure_id", "outdir"} == set(inferred)
+    assert set(load_catalogue()[0].parameters()) | {"outdir"} == set(inferred)
+
+
+def test_template_defaults_are_the_catalogue_defaults():
+    inferred = papermill.inspect_notebook(str(TEMPLATE))
+    defaults = yaml.safe_load(CATALOGUE_PATH.read_text())["defaults"]
+    for name in ("r0", "rdot0", "thetadot0", "dt", "threshold", "g"):
+        assert float(inferred[name]["default"]) == float(defaults[name]), name
+
+
+def test_template_is_committed_without_outputs():
+    nb = json.loads(TEMPLATE.read_text())
+    for cell in nb["cells"]:
+        if cell["cell_type"] == "code":
+            assert not cell["outputs"] and cell["execution_count"] is None
+    params = [c for c in nb["cells"] if "parameters" in c["metadata"].get("tags", [])]
+    assert len(params) == 1
+
+
+def test_parameter_rows():
+    rows = report.parameter_rows({"mu": 2.0, "theta0": 90.0})
+    assert rows == [("mu", 2.0, "-", "mass ratio M/m"), ("theta0", 90.0, "deg",
+                                                         "initial angle from the downward vertical")]
+    with pytest.raises(ValueError, match="unknown parameters"):
+        report.parameter_rows({"nu": 1})
+
+
+def test_markdown_table_escapes_pipes():
+    md = report.markdown_table(["a", "b"], [(1, "x|y")])
+    assert md.splitlines() == ["| a | b |", "|---|---|", "| 1 | x\\|y |"]
+
+
+# -- provenance and conclusions helpers ----------------------------------------
+def test_versions_and_git():
+    versions = dict(report.package_versions(("numpy", "surely-not-a-package-xyz")))
+    assert versions["numpy"] == np.__version__ and versions["surely-not-a-package-xyz"] == "not installed"
+    npm = dict(report.npm_versions(REPO_ROOT / "package-lock.json"))
+    pinned = json.loads((REPO_ROOT / "package.json").read_text())["dependencies"]
+    assert npm == pinned
+    git = report.git_state(REPO_ROOT)
+    assert len(git["commit"]) == 40
+
+
+def test_execution_rows_order():
+    prov = {"notebooks": {"b": {"kind": "chapter", "seconds": 2, "executed_at": "1"},
+                          "a": {"kind": "figure", "seconds": 1.5, "executed_at": "2"}}}
+    assert report.execution_rows(prov) == [("a", "figure", 1.5, "2"), ("b", "chapter", 2.0, "1")]
+
+
+def test_verdict_counts():
+    assert report.verdict_counts([{"verdict": "reproduced"}, {"verdict": "partly"},
+                                  {"verdict": "reproduced"}]) == {"partly": 1, "reproduced": 2}
+    assert report.verdict_counts({"claims": [{"verdict": "x"}]}) == {"x": 1}
+    with pytest.raises(ValueError, match="verdict"):
+        report.verdict_counts([{"claim": "no verdict"}])
+
+
+def test_group_summary_counts():
+    entries = load_catalogue()
+    groups = load_groups()
+    fake = {e.id: {"status": "singular" if i % 2 else "completed", "ref_status": "completed", "t_end": 1.0,
+                   "ref_t_end": 1.0, "agreement_time": 0.5, "agreement_span": 1.0,
+                   "agreement_diverged": True, "within_bound": True}
+            for i, e in enumerate(entries)}
+    rows = report.outcome_rows(entries, fake)
+    summary = report.group_summary(rows, groups)
+    assert sum(r[1] for r in summary) == len(entries)
+    assert sum(r[2] + r[3] + r[4] for r in summary) == len(entries)
+    assert all(r["agreement_fraction"] == 0.5 for r in rows)
+    assert sum(r[5] for r in summary) == sum(1 for i in range(len(entries)) if i % 2 == 0)
+
+
+def test_load_reports_names_the_missing_one(tmp_path):
+    with pytest.raises(FileNotFoundError, match=load_catalogue()[0].id):
+        report.load_reports(tmp_path, load_catalogue())
