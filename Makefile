@@ -29,7 +29,7 @@ book: $(STAMP) $(NODE_STAMP)
 	$(PY) -m sam.bookbuild
 
 test: book
-	$(PY) -m pytest
+	SAM_REQUIRE_BUILD=1 $(PY) -m pytest
 
 baselines: book
 	$(PY) -m sam.drift --regenerate
