@@ -988,18 +988,16 @@ def atlas_figure(rows, marks=(), *, r0=None, figsize=(9.0, 9.5)):
     if r0 is not None:
         ax_rmax.axhline(r0, color="0.5", lw=0.8, ls=":", label=r"$r_0$")
     ax_rmax.set_ylabel(r"$r_{max}$ (m)")
+    ax_rmax.set_yscale("log")
     ax_rmax.set_xlabel(r"$\mu = M/m$")
-    top = np.nanmax(np.where(finite, bound, np.nan)) if finite.any() else None
-    if top is not None and np.isfinite(top):
-        ax_rmax.set_ylim(0, 1.05 * max(top, np.nanmax(c["r_max"][finite]) if finite.any() else top))
-    for entry, row in marks:
+    for j, (entry, row) in enumerate(marks):
         for ax in axes:
             ax.axvline(row.mu, color="tab:purple", lw=0.8, ls="--", alpha=0.7)
         for ax, col in ((ax_t, "t_end"), (ax_rmin, "r_min"), (ax_rmax, "r_max")):
             ax.plot(row.mu, getattr(row, col), "o", mfc="none", mec="tab:purple", ms=7)
         ax_s.annotate(
-            entry.id, (row.mu, STATUSES.index(row.status)), xytext=(2, 8), textcoords="offset points",
-            rotation=60, fontsize="x-small", color="tab:purple",
+            entry.id, (row.mu, STATUSES.index(row.status)), xytext=(2, 6 + 13 * (j % 3)),
+            textcoords="offset points", rotation=60, fontsize="x-small", color="tab:purple",
         )
     ax_rmax.legend(loc="upper right", fontsize="small", ncols=2)
     return fig

@@ -1,0 +1,162 @@
+"""The paper's Program 2 (a sweep over mu with one image per mu) against ``sam.sweeps``, in one run.
+
+Case: theta0 = 90 deg from rest, r0 = 1 m, t_max = 80 s, dt = 0.001 s
+(80,000 grid points), the paper's grid mu = 1 to 20 in steps of 0.002
+(9,501 values).
+
+Baseline, measured here, now, on a small subset (``--baseline-mus``, 3 values
+spread over the range): the paper's approach, i.e. the plain-Python RK4
+``sam.paper.program1`` and a fresh pyplot figure per mu
+(``sam.figures.paper_figure``) saved as PNG and closed.
+
+This package, measured on the same machine in the same run:
+
+* the full sweep without images (``sam.sweeps.run_to_directory``, the code
+  behind ``python -m sam sweep``, streaming summary rows to a temporary
+  directory) with ``--workers`` processes; budget 60 s;
+* images: the same, with ``--images``, on an evenly spaced subset of the grid
+  (``--image-step``), minus the time of that subset without images, per
+  image (wall time with all workers busy); budget 50 ms per image. The render
+  time per image in one process (no integration) is printed too.
+
+    python benchmarks/sweep.py [--workers N] [--quick]
+
+``--quick`` times the sweep on every 10th grid value instead of all 9,501 (and
+says so). Exit status 1 if a budget is missed or the two approaches disagree
+on a trajectory's outcome.
+"""
+import argparse
+import io
+import math
+import os
+import shutil
+import statistics
+import sys
+import tempfile
+import time
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+import sam  # noqa: E402
+from sam.figures import paper_figure  # noqa: E402
+from sam.paper import program1  # noqa: E402
+from sam.sweeps import MuGrid, PaperImageWriter, run_to_directory  # noqa: E402
+
+SWEEP_BUDGET_S = 60.0
+IMAGE_BUDGET_S = 0.050
+RUN = dict(theta0=math.pi / 2, r0=1.0, rdot0=0.0, thetadot0=0.0, g=9.8, t_max=80.0, dt=0.001, threshold=0.01)
+
+
+def baseline_one(mu, out_png):
+    """The paper's way for one mu: plain-Python RK4, then a fresh figure saved as PNG."""
+    t0 = time.perf_counter()
+    y, i_last, status = program1(
+        mu, RUN["r0"], RUN["rdot0"], RUN["theta0"], RUN["thetadot0"],
+        g=RUN["g"], step=RUN["dt"], maxtime=RUN["t_max"], threshold=RUN["threshold"],
+    )
+    t1 = time.perf_counter()
+    traj = sam.simulate(mu, **RUN)  # the same arrays (tested bit-identical), as a Trajectory for the figure
+    assert np.array_equal(traj.state.T, y[: i_last + 1]), f"mu={mu}: program1 and sam.simulate differ"
+    t2 = time.perf_counter()
+    fig = paper_figure(traj)
+    fig.savefig(out_png, format="png")
+    plt.close(fig)
+    t3 = time.perf_counter()
+    return t1 - t0, t3 - t2, status
+
+
+def timed_sweep(grid, workers, images, tmp):
+    out = os.path.join(tmp, f"sweep-{len(grid)}-{int(images)}")
+    shutil.rmtree(out, ignore_errors=True)
+    t0 = time.perf_counter()
+    rep = run_to_directory(grid, out, **RUN, images=images, workers=workers)
+    wall = time.perf_counter() - t0
+    return wall, rep
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--workers", type=int, default=len(os.sched_getaffinity(0)), help="worker processes")
+    ap.add_argument("--baseline-mus", type=float, nargs="+", default=[2.0, 10.5, 19.0],
+                    help="mu values timed with the paper's approach")
+    ap.add_argument("--image-step", type=float, default=0.05, help="grid step of the image subset (default 0.05: 381 images)")
+    ap.add_argument("--quick", action="store_true", help="time the sweep on every 10th grid value only")
+    args = ap.parse_args(argv)
+    if args.workers < 1:
+        ap.exit(2, "error: --workers must be >= 1\n")
+
+    full = MuGrid(1.0, 20.0, 0.002)
+    grid = MuGrid(1.0, 20.0, 0.02) if args.quick else full
+    img_grid = MuGrid(1.0, 20.0, args.image_step)
+    sam.simulate(2.0, **dict(RUN, t_max=0.0025))  # compile / load the kernel outside the timings
+
+    tmp = tempfile.mkdtemp(prefix="sam-bench-sweep-")
+    try:
+        # -- baseline --------------------------------------------------------------
+        comp, figs, statuses = [], [], []
+        for mu in args.baseline_mus:
+            c, f, s = baseline_one(mu, os.path.join(tmp, f"paper-{mu}.png"))
+            comp.append(c)
+            figs.append(f)
+            statuses.append(s)
+        base_mu = statistics.mean(comp) + statistics.mean(figs)
+        ours_rows = sam.sweep(args.baseline_mus, **RUN, workers=1)
+        same = [r.status for r in ours_rows] == statuses
+
+        # -- this package ---------------------------------------------------------------
+        wall, rep = timed_sweep(grid, args.workers, False, tmp)
+        wall_noimg_sub, _ = timed_sweep(img_grid, args.workers, False, tmp)
+        wall_img_sub, rep_img = timed_sweep(img_grid, args.workers, True, tmp)
+        per_image = (wall_img_sub - wall_noimg_sub) / max(1, rep_img.images)
+
+        writer = PaperImageWriter()
+        trajs = [sam.simulate(mu, **RUN) for mu in img_grid.values(0, 40)]
+        writer.png(trajs[0])
+        render = []
+        for traj in trajs:
+            if traj.status != "overflow":
+                t0 = time.perf_counter()
+                writer.png(traj)
+                render.append(time.perf_counter() - t0)
+        render_med = statistics.median(render)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+    ours_mu = wall / len(grid)
+    ours_mu_img = ours_mu + per_image
+    n_full = len(full)
+    print(f"case: theta0 = 90 deg from rest, t_max = 80 s, dt = 0.001 s; paper's grid mu = 1..20 step 0.002 ({n_full:,} values)")
+    print(f"machine: {os.cpu_count()} CPUs, {args.workers} workers; load average now {os.getloadavg()[0]:.2f}")
+    print()
+    print(f"baseline, the paper's approach, on {len(args.baseline_mus)} values of mu {args.baseline_mus}:")
+    print(f"  plain-Python RK4 (sam.paper.program1)       {statistics.mean(comp) * 1e3:9.1f} ms per mu")
+    print(f"  fresh pyplot figure -> PNG                   {statistics.mean(figs) * 1e3:9.1f} ms per image")
+    print(f"  per mu with image                            {base_mu * 1e3:9.1f} ms"
+          f"  -> {base_mu * n_full / 3600:.2f} h for the {n_full:,} values (the paper reports ~3 h on an i3)")
+    print()
+    what = f"every 10th value ({len(grid):,} values, --quick)" if args.quick else f"the full grid ({len(grid):,} values)"
+    print(f"sam.sweeps on {what}, no images:")
+    print(f"  wall time                                    {wall:9.2f} s  ({rep.statuses})")
+    print(f"  per mu (wall / values)                       {ours_mu * 1e3:9.2f} ms")
+    print(f"images on mu = 1..20 step {args.image_step:g} ({rep_img.images} images), {args.workers} workers busy:")
+    print(f"  sweep with images {wall_img_sub:.2f} s - without {wall_noimg_sub:.2f} s, per image  {per_image * 1e3:9.2f} ms")
+    print(f"  render + PNG in one process (median of {len(render)})     {render_med * 1e3:9.2f} ms")
+    print()
+    print(f"speed-up per mu without images (program1 vs sweep): {statistics.mean(comp) / ours_mu:8.1f}x")
+    print(f"speed-up per mu with an image each:                  {base_mu / ours_mu_img:8.1f}x")
+    print(f"projected full sweep with images: {n_full * ours_mu_img:.1f} s; same outcomes on the baseline subset: {same}")
+    est_full = wall if not args.quick else ours_mu * n_full
+    ok_sweep = est_full <= SWEEP_BUDGET_S
+    ok_img = per_image <= IMAGE_BUDGET_S
+    label = "measured" if not args.quick else "projected from --quick"
+    print(f"budget {SWEEP_BUDGET_S:.0f} s for the full sweep: {'met' if ok_sweep else 'MISSED'} ({label} {est_full:.1f} s)")
+    print(f"budget {IMAGE_BUDGET_S * 1e3:.0f} ms per image: {'met' if ok_img else 'MISSED'} ({per_image * 1e3:.1f} ms)")
+    return 0 if (ok_sweep and ok_img and same) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
