@@ -572,6 +572,17 @@ def _execute(tasks, *, executor, workers, max_pending, on_result, on_submitted=N
             executor.shutdown(wait=True)
 
 
+def _max_pending(max_pending, executor, workers) -> int:
+    """Tasks in flight: as given, else 4 per worker (16 workers assumed for a foreign executor)."""
+    if max_pending is not None:
+        if isinstance(max_pending, bool) or not isinstance(max_pending, (int, np.integer)) or max_pending < 1:
+            raise ValueError(f"max_pending must be an integer >= 1 (got {max_pending!r})")
+        return int(max_pending)
+    if executor is not None:
+        return 4 * int(getattr(executor, "_max_workers", 16))
+    return 4 * workers
+
+
 def _validated_run(first_mu, theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold) -> dict:
     """Validate the shared run parameters with :mod:`sam.params`; return the kwargs of simulate."""
     _, initial, config = build_run(first_mu, theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold)
@@ -622,7 +633,9 @@ def sweep(
     chunk_size : int, default :data:`DEFAULT_CHUNK_SIZE`
         Values of ``mu`` per task.
     max_pending : int, optional
-        Tasks in flight at once (default ``4 * workers``).
+        Tasks in flight at once, which bounds memory (default: 4 per worker;
+        for a foreign executor 4 per ``executor._max_workers``, or 64 when it
+        has no such attribute, as a Dask executor: pass it for a large cluster).
 
     Returns
     -------
@@ -665,7 +678,7 @@ def sweep(
         tasks,
         executor=executor,
         workers=workers,
-        max_pending=max_pending or 4 * workers,
+        max_pending=_max_pending(max_pending, executor, workers),
         on_result=keep,
     )
     return [row for i in range(n_chunks) for row in results[i]]
@@ -894,7 +907,7 @@ def run_to_directory(
             tasks(),
             executor=executor,
             workers=workers,
-            max_pending=max_pending or 4 * workers,
+            max_pending=_max_pending(max_pending, executor, workers),
             on_result=save,
             on_submitted=start_bar,
             stop=stop,
