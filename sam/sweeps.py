@@ -863,11 +863,12 @@ def run_to_directory(
             raise ValueError(f"--resume: {out} is not empty and has no {_MANIFEST}; it is not a sweep directory")
         _compare_manifest(json.loads(mpath.read_text(encoding="utf-8")), manifest, out)
         _remove_temporaries(out)
-    (out / _CHUNKS).mkdir(parents=True, exist_ok=True)
+    if not existing:  # the manifest first: a directory with anything in it has one
+        out.mkdir(parents=True, exist_ok=True)
+        _atomic_write(out / _MANIFEST, (json.dumps(manifest, indent=2) + "\n").encode())
+    (out / _CHUNKS).mkdir(exist_ok=True)
     if image_dpi:
         (out / _IMAGES).mkdir(exist_ok=True)
-    if not existing:
-        _atomic_write(out / _MANIFEST, (json.dumps(manifest, indent=2) + "\n").encode())
 
     n_chunks = -(-grid.count // chunk_size)
     done = _finished_chunks(out, grid, chunk_size, n_chunks)

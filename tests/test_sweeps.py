@@ -385,3 +385,18 @@ def test_catalogue_marks_select_matching_entries():
     assert ids == ["wiki-mu1.667", "gallery-mu2"]
     for e, row in marks:
         assert _as_dict(row) == _expected(e.mu, **run)
+
+
+def test_memory_is_flat_in_the_number_of_mu(tmp_path):
+    """Rows are streamed to disk: ten times the values, the same peak of traced memory."""
+    import tracemalloc
+
+    peaks = []
+    for stop in (1.4, 5.0):  # 401 and 4001 values
+        tracemalloc.start()
+        run_to_directory(MuGrid(1.0, stop, 0.001), tmp_path / f"m{stop}", theta0=TH90, t_max=0.5,
+                         workers=1, chunk_size=16)
+        peaks.append(tracemalloc.get_traced_memory()[1])
+        tracemalloc.stop()
+    # holding 4001 rows (~400 B each) would add ~1.6 MB to a peak of ~0.15 MB
+    assert peaks[1] < 1.5 * peaks[0], peaks
