@@ -103,10 +103,22 @@ def test_needs_run(tmp_path):
     assert bb.needs_run(job, {"a": "h0"}) and bb.needs_run(job, {})
 
 
-def test_common_inputs_cover_the_package_and_the_pins():
+def test_common_inputs_cover_the_package_and_the_pins(tmp_path):
     assert bb.common_inputs() == bb.common_inputs()
-    src = (REPO_ROOT / "sam" / "model.py").read_bytes()
-    assert src  # the hash reads every sam/*.py but this module (see EXECUTION_VERSION)
+    (tmp_path / "sam").mkdir()
+    (tmp_path / "sam" / "model.py").write_text("a = 1\n")
+    (tmp_path / "sam" / "bookbuild.py").write_text("# the build script\n")
+    (tmp_path / "requirements.txt").write_text("numpy==1\n")
+    h0 = bb.common_inputs(tmp_path)
+    (tmp_path / "sam" / "bookbuild.py").write_text("# edited build script\n")
+    assert bb.common_inputs(tmp_path) == h0  # see EXECUTION_VERSION
+    (tmp_path / "sam" / "model.py").write_text("a = 2\n")
+    h1 = bb.common_inputs(tmp_path)
+    assert h1 != h0
+    (tmp_path / "requirements.txt").write_text("numpy==2\n")
+    assert bb.common_inputs(tmp_path) != h1
+    (tmp_path / "sam" / "new.py").write_text("")
+    assert bb.common_inputs(tmp_path) not in (h0, h1)
 
 
 def test_chapters_exclude_the_template_and_the_final_ones():
@@ -147,7 +159,11 @@ def _executed(out: str) -> list[str]:
 
 
 @pytest.mark.slow
-def test_changing_one_parameter_re_executes_exactly_that_notebook(tmp_path, capsys):
+def test_changing_one_parameter_re_executes_exactly_that_notebook(tmp_path, capsys, monkeypatch):
+    # Other sessions may edit sam/*.py in a shared checkout while this runs: pin
+    # the package part of the hash (its own test is above) to the value now.
+    fixed = bb.common_inputs()
+    monkeypatch.setattr(bb, "common_inputs", lambda repo=REPO_ROOT: fixed)
     keep = {"wiki-mu21", "paper-mu10"}
     cat = _catalogue_copy(tmp_path, _tiny, keep)
     out = tmp_path / "gen"
@@ -163,7 +179,7 @@ def test_changing_one_parameter_re_executes_exactly_that_notebook(tmp_path, caps
 
     assert bb.main(args) == 0
     text = capsys.readouterr().out
-    assert _executed(text) == [] and text.count("skipped (unchanged)") == 2
+    assert _executed(text) == [] and len(re.findall(r"\] \S+ skipped \(unchanged\)", text)) == 2
 
     def edit(data):
         _tiny(data)
@@ -179,7 +195,7 @@ def test_changing_one_parameter_re_executes_exactly_that_notebook(tmp_path, caps
     nb = json.loads((out / "paper-mu10.ipynb").read_text())
     injected = [c for c in nb["cells"] if "injected-parameters" in c["metadata"].get("tags", [])]
     assert len(injected) == 1 and "remove-cell" in injected[0]["metadata"]["tags"]
-    assert nb["cells"][0]["source"].startswith("# paper-mu10: ")
+    assert "".join(nb["cells"][0]["source"]).startswith("# paper-mu10: ")
     assert nb["metadata"]["kernelspec"]["name"] == "python3"
 
 
