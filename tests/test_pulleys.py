@@ -271,3 +271,27 @@ def test_rhs_max_error_helper_detects_a_wrong_rhs(monkeypatch):
     good = se.pulley_accel_numeric
     monkeypatch.setattr(se, "pulley_accel_numeric", lambda: (lambda *a: tuple(1.001 * v for v in good()(*a))))
     assert se.pulley_rhs_max_error(50) > 1e-4
+
+
+def test_overflow_or_singular_keeps_the_finite_points():
+    # threshold 0: the orbit runs into the pulley; whatever ends it, the stored points are finite
+    p = PulleyParams(**APP, R=0.025)
+    y = section_state(p, _energy(p), 1.0, 0.0)
+    a = simulate_pulleys(0.118, 0.35, R=0.025, I_p=6.85e-6, g=9.81, r0=y[0], rdot0=y[1], theta0=y[2],
+                         thetadot0=y[3], t_max=5.0, threshold=0.0)
+    assert a.status in ("singular", "overflow") and a.t_end < 1.0
+    assert np.all(np.isfinite(a.state))
+    assert len(a) == round(a.t_end / 0.001) + 1
+
+
+def test_command_line_exit_status_is_2_for_bad_input():
+    import subprocess
+    import sys
+
+    proc = subprocess.run([sys.executable, "-m", "sam", "pulleys", "--m", "0.118", "--M", "0.35", "--R", "-1",
+                           "--theta0", "90"], capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert "R must be >= 0" in proc.stderr and "Traceback" not in proc.stderr
+    proc = subprocess.run([sys.executable, "-m", "sam", "twoswing", "--m1", "0.118", "--m2", "0.35",
+                           "--theta1", "90", "--t-max", "0.5"], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
