@@ -40,6 +40,13 @@ parts:
       - file: book/generated/pivot-mu3-heart
       - file: book/generated/pivot-mu2
       - file: book/generated/pivot-mu6
+  - caption: "Beyond the paper"
+    chapters:
+      - file: book/generated/analysis
+      - file: book/generated/ledger
+      - file: book/generated/lyapunov
+      - file: book/generated/poincare
+      - file: book/generated/collisions
   - caption: "Sweeps"
     chapters:
       - file: book/generated/atlas

@@ -23,10 +23,12 @@ import numpy as np
 
 from .integrate import build_run, simulate
 from .model import rhs, string_tension, tufillaro_invariant, tufillaro_invariant_rate
+from .params import SAMParams
 
 __all__ = [
     "InvariantDrift",
     "invariant_drift",
+    "invariant_rate_at",
     "CollisionReturn",
     "collision_return",
     "CollisionPeak",
@@ -80,6 +82,26 @@ def invariant_drift(mu, *, theta0, r0=1.0, rdot0=0.0, thetadot0=0.0, g=9.8, wind
         closed_form_rate=closed,
         max_relative_change=float(np.max(np.abs(inv - inv[0])) / scale),
     )
+
+
+def invariant_rate_at(state, mu, *, g=9.8, h=1e-4):
+    """Instantaneous ``dI/dt`` at one state: measured and closed form.
+
+    The measured rate is the central difference ``(I(y(h)) - I(y(-h))) / (2 h)``
+    along the flow, one RK4 step of ``+h`` and one of ``-h`` from ``state``;
+    the closed form is :func:`sam.tufillaro_invariant_rate`. At a fixed state
+    the closed form is exactly proportional to ``(mu - 3)/(mu + 1)``.
+
+    Returns ``(measured, closed_form)``.
+    """
+    from .diagnostics import _rk4_step
+
+    params = SAMParams(mu, g)
+    y = tuple(float(v) for v in state)
+    fwd = np.array(_rk4_step(*y, params.mu, params.g, h))
+    bwd = np.array(_rk4_step(*y, params.mu, params.g, -h))
+    measured = (tufillaro_invariant(fwd, params) - tufillaro_invariant(bwd, params)) / (2 * h)
+    return float(measured), float(tufillaro_invariant_rate(np.array(y), params))
 
 
 @dataclass(frozen=True)

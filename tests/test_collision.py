@@ -44,3 +44,18 @@ def test_tension_peak_grows_as_the_launch_radius_shrinks():
 def test_bad_speed_is_rejected():
     with pytest.raises(ValueError, match="speed"):
         collision_return(0.5, speed=-1.0, eps=0.01, dt=1e-4, threshold=0.5)
+
+
+def test_instantaneous_rate_at_a_fixed_state_is_proportional_to_mu_minus_3():
+    from sam.collision import invariant_rate_at
+
+    state = (1.0, 0.3, 1.2, 2.0)
+    slopes = []
+    for mu in (1.5, 2.5, 3.0, 4.0, 8.0):
+        measured, closed = invariant_rate_at(state, mu)
+        assert measured == pytest.approx(closed, rel=1e-6, abs=1e-9)
+        if mu != 3.0:
+            slopes.append(4 * (mu + 1) * closed / (mu - 3))
+        else:
+            assert abs(measured) < 1e-9
+    assert max(slopes) == pytest.approx(min(slopes), rel=1e-12)
