@@ -96,3 +96,22 @@ def test_ledger_reads_the_survey_written_by_the_poincare_chapter(ledger, tmp_pat
     stale = {**survey, "survey": {**survey["survey"], "n_r": 99}}
     (tmp_path / L.SURVEY_FILE).write_text(json.dumps(stale))
     assert L.load_survey(tmp_path) is None
+
+
+@pytest.mark.build
+def test_built_ledger_lists_every_claim_with_a_verdict():
+    """The ledger the book build wrote (book/generated/ledger.json)."""
+    import os
+
+    path = L.LEDGER_PATH
+    if not path.exists():
+        if os.environ.get("SAM_REQUIRE_BUILD") == "1" or os.environ.get("CI"):
+            pytest.fail(f"{path} missing: the build did not write the ledger")
+        pytest.skip("the book is not built (book/generated/ledger.json missing): run `make book`")
+    data = json.loads(path.read_text())
+    assert [c["id"] for c in data["claims"]] == [cid for cid, *_ in L.CLAIMS]
+    assert all(c["verdict"] in L.VERDICTS for c in data["claims"])
+    # the verdicts follow from the numbers: rebuild each claim's verdict rule where it is a pure count
+    by = {c["id"]: c for c in data["claims"]}
+    m = by["paper-radius"]["measured"]
+    assert by["paper-radius"]["verdict"] == L.verdict_from_counts(m["n_within_one"], m["n_bounded_figures"])
