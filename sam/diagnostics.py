@@ -492,6 +492,22 @@ def poincare_section(
     params, _, config = build_run(mu, 0.1, 1.0, 0.0, 0.0, g, t_max, dt, 0.0)
     if params.mu <= 1:
         raise ValueError(f"mu must be > 1 for a bounded section (got {mu!r})")
+    energy_value = check_finite("energy_value", energy_value)
+    if energy_value <= 0:
+        raise ValueError(f"energy_value must be > 0 J/kg (got {energy_value!r})")
+    if int(max_cross) < 1:
+        raise ValueError(f"max_cross must be >= 1 (got {max_cross!r})")
+    for name, v in (("r_stop_fraction", r_stop_fraction), ("r_slow_fraction", r_slow_fraction),
+                    ("energy_tol", energy_tol)):
+        if not 0 < check_finite(name, v) < 1:
+            raise ValueError(f"{name} must be in (0, 1) (got {v!r})")
+    states = [tuple(float(x) for x in st) for st in states]
+    for i, st in enumerate(states):
+        if len(st) != 4 or st[0] <= 0:
+            raise ValueError(f"states[{i}] must be [r > 0, rdot, theta, thetadot] (got {st!r})")
+        e = float(energy(np.array(st), params))
+        if abs(e - energy_value) > 1e-9 * abs(energy_value):
+            raise ValueError(f"states[{i}] has energy {e!r} J/kg, not energy_value = {energy_value!r}")
     r_e = energy_value / (params.g * (params.mu - 1))
     r_stop = r_stop_fraction * r_e
     r_slow = r_slow_fraction * r_e

@@ -143,3 +143,22 @@ def test_return_distance_of_a_periodic_orbit_is_small():
     assert d < 0.01 and 0 < t <= 80.0
     d3, _ = D.return_distance(sam.simulate(3.0, theta0=math.pi / 2, t_max=80.0))
     assert d3 > 0.02  # a quasiperiodic orbit of the integrable case
+
+
+@pytest.mark.parametrize(
+    "kw, name",
+    [
+        ({"mu": 1.0}, "mu"),
+        ({"energy_value": -1.0}, "energy_value"),
+        ({"max_cross": 0}, "max_cross"),
+        ({"energy_tol": 0.0}, "energy_tol"),
+        ({"states": [(1.0, 0.0, 0.0, 0.0)]}, "states"),
+        ({"states": [(-1.0, 0.0, 0.0, 1.0)]}, "states"),
+    ],
+)
+def test_poincare_section_rejects_bad_input(kw, name):
+    p = sam.SAMParams(2.0)
+    base = {"mu": 2.0, "energy_value": 19.6, "states": D.section_grid(19.6, p, n_r=1, n_p=1)}
+    args = {**base, **kw}
+    with pytest.raises(ValueError, match=name):
+        D.poincare_section(args.pop("mu"), args.pop("energy_value"), args.pop("states"), t_max=1.0, **args)
