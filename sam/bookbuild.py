@@ -36,7 +36,7 @@ chapter, its notebook, the catalogue and, for later waves, the notebooks of
 earlier waves; for ``provenance``, also ``provenance.json`` and the git
 commit. The HTML step is skipped when none of its inputs (the executed
 notebooks, ``book/**/*.md``, ``_config.yml``, ``_toc.yml``, the static files,
-``package-lock.json``) changed since the last successful HTML build
+``package-lock.json``, ``requirements.txt``, this module) changed since the last successful HTML build
 (hash stored in ``_build/.sam-html-inputs``); otherwise it rebuilds from a
 clean ``_build``.
 
@@ -60,7 +60,8 @@ Options::
     --no-html                  stop after executing the notebooks
     --no-chapters              execute the figure notebooks only
     --jobs N                   notebooks executed in parallel (default 2)
-    --force                    ignore the stored hashes, execute everything
+    --force                    ignore the stored hashes: execute every notebook
+                               and rebuild the HTML
     --write-toc                only write _toc.yml from the catalogue and exit
 
 Example (a mutation test on a copy of the catalogue)::
@@ -622,7 +623,8 @@ def vendor_assets(node_modules: Path = NODE_MODULES, dest: Path = VENDOR_DIR, lo
 # -- HTML --------------------------------------------------------------------
 def html_inputs_hash(repo: Path = REPO_ROOT) -> str:
     """Hash of every file the Sphinx build reads."""
-    files = [repo / "_config.yml", repo / "_toc.yml", repo / "package-lock.json", repo / "sam" / "bookbuild.py"]
+    files = [repo / "_config.yml", repo / "_toc.yml", repo / "package-lock.json", repo / "requirements.txt",
+             repo / "sam" / "bookbuild.py"]
     book = repo / "book"
     files += sorted(book.glob("*.md"))
     gen = book / "generated"
@@ -741,7 +743,7 @@ def main(argv=None) -> int:
             if _write_if_changed(TOC_PATH, toc_yaml(catalogue, chapters=present)):
                 print(f"note: {TOC_PATH.name} was out of date and has been regenerated: commit it")
             vendor_assets()
-            build_html()
+            build_html(force=args.force)
     except BuildError as exc:
         print(f"\nBUILD FAILED: {exc}", file=sys.stderr)
         print(f"total time {time.perf_counter() - t_start:.1f} s", file=sys.stderr)
