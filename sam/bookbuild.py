@@ -326,6 +326,19 @@ def _cell_summary(source: str, limit: int = 12) -> str:
     return "\n".join("    " + ln for ln in lines)
 
 
+_ANSI = re.compile(r"\x1b\[[0-9;]*m")
+
+
+def _failing_line(traceback) -> str:
+    """The first ``---->`` line of an IPython traceback (the line of the cell
+    that raised), or "" (e.g. with ``%xmode Minimal``)."""
+    for chunk in traceback or []:
+        for line in _ANSI.sub("", chunk).splitlines():
+            if line.lstrip().startswith("---->"):
+                return "raised at:" + line.strip()[5:] + "\n"
+    return ""
+
+
 def execute_job(job: Job, env: dict | None = None) -> dict:
     """Execute one job with papermill; never raises for a notebook error.
 
@@ -367,7 +380,7 @@ def _execute(job: Job) -> dict:
         _postprocess(job.output, job.title)
     except PapermillExecutionError as exc:
         err = (f"cell {exc.cell_index} (In [{exc.exec_count}]):\n{_cell_summary(exc.source)}\n"
-               f"{exc.ename}: {exc.evalue}")
+               f"{_failing_line(exc.traceback)}{exc.ename}: {exc.evalue}")
         return {"name": job.name, "ok": False, "seconds": time.perf_counter() - t0, "error": err}
     except Exception as exc:  # kernel died, bad template, ...
         return {"name": job.name, "ok": False, "seconds": time.perf_counter() - t0,
