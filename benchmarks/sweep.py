@@ -29,6 +29,7 @@ import argparse
 import io
 import math
 import os
+import resource
 import shutil
 import statistics
 import sys
@@ -69,13 +70,20 @@ def baseline_one(mu, out_png):
     return t1 - t0, t3 - t2, status
 
 
+def _cpu():
+    """CPU seconds (user + system) of this process and of its finished children (the workers)."""
+    s, c = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return s.ru_utime + s.ru_stime + c.ru_utime + c.ru_stime
+
+
 def timed_sweep(grid, workers, images, tmp):
+    """Wall and CPU time of a sweep (the pool is shut down, so its workers' CPU time is counted)."""
     out = os.path.join(tmp, f"sweep-{len(grid)}-{int(images)}")
     shutil.rmtree(out, ignore_errors=True)
-    t0 = time.perf_counter()
+    c0, t0 = _cpu(), time.perf_counter()
     rep = run_to_directory(grid, out, **RUN, images=images, workers=workers)
-    wall = time.perf_counter() - t0
-    return wall, rep
+    wall, cpu = time.perf_counter() - t0, _cpu() - c0
+    return wall, cpu, rep
 
 
 def main(argv=None):
@@ -108,9 +116,10 @@ def main(argv=None):
         same = [r.status for r in ours_rows] == statuses
 
         # -- this package ---------------------------------------------------------------
-        wall, rep = timed_sweep(grid, args.workers, False, tmp)
-        wall_noimg_sub, _ = timed_sweep(img_grid, args.workers, False, tmp)
-        wall_img_sub, rep_img = timed_sweep(img_grid, args.workers, True, tmp)
+        load0 = os.getloadavg()[0]
+        wall, cpu, rep = timed_sweep(grid, args.workers, False, tmp)
+        wall_noimg_sub, _, _ = timed_sweep(img_grid, args.workers, False, tmp)
+        wall_img_sub, cpu_img_sub, rep_img = timed_sweep(img_grid, args.workers, True, tmp)
         per_image = (wall_img_sub - wall_noimg_sub) / max(1, rep_img.images)
 
         writer = PaperImageWriter()
@@ -130,7 +139,8 @@ def main(argv=None):
     ours_mu_img = ours_mu + per_image
     n_full = len(full)
     print(f"case: theta0 = 90 deg from rest, t_max = 80 s, dt = 0.001 s; paper's grid mu = 1..20 step 0.002 ({n_full:,} values)")
-    print(f"machine: {os.cpu_count()} CPUs, {args.workers} workers; load average now {os.getloadavg()[0]:.2f}")
+    print(f"machine: {os.cpu_count()} CPUs, {args.workers} workers; 1-min load average {load0:.2f} before the sweep, "
+          f"{os.getloadavg()[0]:.2f} at the end (other jobs on the machine slow every number here)")
     print()
     print(f"baseline, the paper's approach, on {len(args.baseline_mus)} values of mu {args.baseline_mus}:")
     print(f"  plain-Python RK4 (sam.paper.program1)       {statistics.mean(comp) * 1e3:9.1f} ms per mu")
@@ -142,6 +152,7 @@ def main(argv=None):
     print(f"sam.sweeps on {what}, no images:")
     print(f"  wall time                                    {wall:9.2f} s  ({rep.statuses})")
     print(f"  per mu (wall / values)                       {ours_mu * 1e3:9.2f} ms")
+    print(f"  CPU time, all processes                      {cpu:9.2f} s  ({cpu / len(grid) * 1e3:.2f} ms per mu)")
     print(f"images on mu = 1..20 step {args.image_step:g} ({rep_img.images} images), {args.workers} workers busy:")
     print(f"  sweep with images {wall_img_sub:.2f} s - without {wall_noimg_sub:.2f} s, per image  {per_image * 1e3:9.2f} ms")
     print(f"  render + PNG in one process (median of {len(render)})     {render_med * 1e3:9.2f} ms")

@@ -245,8 +245,9 @@ def test_resume_into_a_foreign_directory_is_refused(tmp_path, capsys):
     assert "not a sweep directory" in capsys.readouterr().err
 
 
-SWEEP_ARGS = ["--mu-start", 1, "--mu-stop", 6.995, "--mu-step", 0.005, "--theta0", 90, "--t-max", 5,
-              "--chunk-size", 8, "-q"]  # 1200 values, 150 chunks of ~4 ms each
+# 1200 values in 150 chunks of ~7 ms each: ~0.5 s of work on 2 idle cores, long enough to be killed midway
+SWEEP_ARGS = ["--mu-start", 1, "--mu-stop", 6.995, "--mu-step", 0.005, "--theta0", 90, "--t-max", 10,
+              "--chunk-size", 8, "-q"]
 
 
 def _start(out, *extra):
