@@ -8,9 +8,14 @@
    entry's :meth:`~sam.catalogue.FigureEntry.parameters` (plus
    ``outdir="."``), two at a time.
 2. **Chapter notebooks.** Every other ``notebooks/<name>.ipynb`` (not the
-   template, not in :data:`EXCLUDE`) into ``<outdir>/<name>.ipynb``, in the
-   waves of :data:`CHAPTER_WAVES` (a later wave may read what an earlier one
-   wrote); ``provenance`` runs last, alone, because it reports the others.
+   template, not in :data:`EXCLUDE`) into ``<outdir>/<name>.ipynb``, started
+   after all the figures were started (a worker that frees up while the last
+   figures run takes the first chapter). A first-wave chapter must not read
+   figure outputs; the later waves of :data:`CHAPTER_WAVES` start only when
+   every notebook of the earlier waves, figures included, has finished (so
+   they may read what those wrote). Within a wave the longest notebook (last
+   recorded time) starts first. ``provenance`` runs last, alone, because it
+   reports the others.
 3. **Pages generated from the catalogue:** ``<outdir>/gallery.md`` and the
    root ``_toc.yml`` (rewritten only when it changed; a test checks the
    committed one).
@@ -404,12 +409,28 @@ def _record(outdir: Path, job: Job, result: dict) -> None:
     _write_json(outdir / PROVENANCE, prov)
 
 
+def schedule(jobs: list[Job], outdir: Path) -> list[Job]:
+    """Start order: figures, then chapters by wave; within each, longest first
+    by the last recorded execution time (unknown ones first, in plan order)."""
+    prov = _load_json(Path(outdir) / PROVENANCE).get("notebooks", {})
+
+    def key(ij):
+        i, j = ij
+        return ({"figure": 0, "chapter": 1}.get(j.kind, 2), j.wave,
+                -prov.get(j.name, {}).get("seconds", float("inf")), i)
+
+    return [j for _, j in sorted(enumerate(jobs), key=key)]
+
+
 def run_jobs(jobs: list[Job], outdir: Path, *, n_jobs: int = 2, force: bool = False, env: dict | None = None,
              counter: list | None = None, total: int | None = None, log=print) -> list[str]:
-    """Execute the jobs that need it, ``n_jobs`` at a time, in order.
+    """Execute the jobs that need it, ``n_jobs`` at a time, in :func:`schedule` order.
 
+    A job of wave ``w`` starts only when every job of a lower wave that is
+    executed in this run has finished (figures and first-wave chapters are
+    wave 0), so a worker never idles at a phase boundary without need.
     Returns the names executed. Raises :class:`BuildError` at the first
-    failure (after the running ones finished and were recorded).
+    failure (no new job starts; the running ones finish and are recorded).
     """
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
@@ -426,12 +447,17 @@ def run_jobs(jobs: list[Job], outdir: Path, *, n_jobs: int = 2, force: bool = Fa
     executed, failures = [], []
     if not todo:
         return executed
+    queue = schedule(todo, outdir)
     with ProcessPoolExecutor(max_workers=max(1, min(n_jobs, len(todo)))) as pool:
         pending = {}
-        queue = list(todo)
         while queue or pending:
             while queue and len(pending) < n_jobs and not failures:
-                job = queue.pop(0)
+                unfinished = queue + list(pending.values())
+                ready = [j for j in queue if all(o.wave >= j.wave for o in unfinished)]
+                if not ready:
+                    break
+                job = ready[0]
+                queue.remove(job)
                 pending[pool.submit(execute_job, job, env)] = job
             if not pending:
                 break
@@ -736,13 +762,8 @@ def main(argv=None) -> int:
     counter = [0]
     executed = []
     try:
-        figures = [j for j in jobs if j.kind == "figure"]
-        executed += run_jobs(figures, outdir, n_jobs=args.jobs, force=args.force, env=env, counter=counter,
+        executed += run_jobs(jobs, outdir, n_jobs=args.jobs, force=args.force, env=env, counter=counter,
                              total=total)
-        chapters = [j for j in jobs if j.kind == "chapter"]
-        for w in sorted({j.wave for j in chapters}):
-            executed += run_jobs([j for j in chapters if j.wave == w], outdir, n_jobs=args.jobs, force=args.force,
-                                 env=env, counter=counter, total=total)
         if with_final:
             executed += run_jobs(final_jobs(outdir), outdir, n_jobs=1, force=args.force, env=env,
                                  counter=counter, total=total)

@@ -212,3 +212,53 @@ def test_a_failing_notebook_stops_the_build_with_its_name_and_error(tmp_path):
     assert len(msg.splitlines()) < 25  # not a 100-line traceback
     assert "bad-mu" not in json.loads((tmp_path / ".hashes.json").read_text()) if (
         tmp_path / ".hashes.json").exists() else True
+
+
+# -- scheduling (no kernels: a fake executor) ----------------------------------
+def _fake_execute(job, env=None):
+    import time as _t
+
+    start = _t.time()
+    _t.sleep(0.3 if job.wave == 0 else 0.05)
+    with open(job.output.parent / "log.txt", "a") as fh:
+        fh.write(f"{job.name} {job.wave} {start} {_t.time()}\n")
+    job.output.write_text("{}")
+    return {"name": job.name, "ok": job.name != "boom", "seconds": 0.3, "error": "ValueError: boom"}
+
+
+def _jobs(tmp_path, spec):
+    return [bb.Job(n, k, bb.TEMPLATE, tmp_path / f"{n}.ipynb", {}, f"h-{n}", wave=w) for n, k, w in spec]
+
+
+def test_schedule_puts_figures_first_then_waves_longest_first(tmp_path):
+    (tmp_path / bb.PROVENANCE).write_text(json.dumps({"notebooks": {
+        "f1": {"seconds": 1}, "f2": {"seconds": 5}, "c1": {"seconds": 2}, "c2": {"seconds": 9}}}))
+    jobs = _jobs(tmp_path, [("c2", "chapter", 0), ("late", "chapter", 1), ("f1", "figure", 0),
+                            ("c1", "chapter", 0), ("f2", "figure", 0), ("new", "chapter", 0)])
+    assert [j.name for j in bb.schedule(jobs, tmp_path)] == ["f2", "f1", "new", "c2", "c1", "late"]
+
+
+def test_later_waves_wait_for_earlier_ones_and_hashes_are_recorded(tmp_path, monkeypatch):
+    monkeypatch.setattr(bb, "execute_job", _fake_execute)
+    jobs = _jobs(tmp_path, [("f1", "figure", 0), ("f2", "figure", 0), ("c1", "chapter", 0),
+                            ("ledger", "chapter", 1), ("concl", "chapter", 2)])
+    done = bb.run_jobs(jobs, tmp_path, n_jobs=2, log=lambda s: None)
+    assert sorted(done) == sorted(j.name for j in jobs)
+    rows = {n: (int(w), float(a), float(b)) for n, w, a, b in
+            (line.split() for line in (tmp_path / "log.txt").read_text().splitlines())}
+    for name, (w, start, _) in rows.items():
+        for other, (w2, _, end2) in rows.items():
+            if w2 < w:
+                assert start >= end2, f"{name} (wave {w}) started before {other} (wave {w2}) ended"
+    assert json.loads((tmp_path / bb.HASHES).read_text()) == {j.name: j.input_hash for j in jobs}
+    # nothing changed: nothing runs
+    assert bb.run_jobs(jobs, tmp_path, n_jobs=2, log=lambda s: None) == []
+
+
+def test_a_failure_stops_new_starts_and_keeps_what_succeeded(tmp_path, monkeypatch):
+    monkeypatch.setattr(bb, "execute_job", _fake_execute)
+    jobs = _jobs(tmp_path, [("boom", "figure", 0), ("ok", "figure", 0), ("after", "chapter", 1)])
+    with pytest.raises(bb.BuildError, match="notebook boom .* ValueError: boom"):
+        bb.run_jobs(jobs, tmp_path, n_jobs=2, log=lambda s: None)
+    hashes = json.loads((tmp_path / bb.HASHES).read_text())
+    assert hashes == {"ok": "h-ok"}  # the failed one is not recorded, the later wave never started
