@@ -31,7 +31,6 @@ from .classify import CHAOS_THRESHOLD, PERIODIC_TOL, SINGULAR_FRACTION, chaos_ve
 from .collision import collision_peak, collision_return, invariant_drift
 from .diagnostics import SURVEY, _integrate_to, lyapunov, section_survey
 from .integrate import EquilibriumWarning, simulate
-from .params import SAMParams
 from .periodic import find_periodic_orbit, state_distance
 
 __all__ = [
@@ -324,10 +323,6 @@ def _closest_return(traj):
     return return_distance(traj)
 
 
-def _num(x) -> float:
-    return float(x)
-
-
 # ----------------------------------------------------------------------------
 # the claims
 # ----------------------------------------------------------------------------
@@ -344,7 +339,7 @@ def claim_equations(ctx, cid, claim, source):
     n_ok = int(res_r < tol) + int(res_th < tol)
     return Claim(
         cid, claim, source,
-        f"Euler-Lagrange residual of the stated Lagrangian on sam's equations of motion (central differences, "
+        f"Euler-Lagrange residual of the stated Lagrangian on sam's equations of motion (fourth-order central differences, "
         f"{states.shape[1]} states along the mu = {mu:g} gallery orbit), each equation below {tol:g} relative; "
         "the symbolic derivation is in the derivation appendix.",
         {"residual_r": res_r, "residual_theta": res_th, "tolerance": tol},
@@ -360,7 +355,7 @@ def claim_hamiltonian(ctx, cid, claim, source):
     n_ok = sum(int(v < tol) for v in err.values())
     return Claim(
         cid, claim, source,
-        "Momenta dL/dq' by central differences against the stated ones; the Legendre transform p q' - L against the "
+        "Momenta dL/dq' by fourth-order central differences against the stated ones; the Legendre transform p q' - L against the "
         "stated H; the four Hamilton equations of the stated H (central differences) against sam's flow; each "
         f"below {tol:g} relative.",
         {"momenta_error": err["momenta"], "legendre_error": err["legendre"], "hamilton_error": err["hamilton"],
