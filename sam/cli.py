@@ -20,6 +20,8 @@ COMMANDS = [
     "sam.sweeps",
     "sam.pulleys",
     "sam.twoswing",
+    "sam.classify",
+    "sam.periodic",
 ]
 
 

@@ -215,3 +215,37 @@ def find_periodic_orbit(
         True, params.mu, float(root), th0, r0, g, KINDS[key[0]], key[1], float(t1), float(period),
         float(ev_res), float(ret), turns, dt,
     )
+
+
+def _cmd_periodic(args) -> int:
+    p = find_periodic_orbit(
+        args.mu, theta0=math.radians(args.theta0), r0=args.r0, g=args.g, max_period=args.max_period,
+        half_width=args.half_width, dt=args.dt,
+    )
+    if not p.found:
+        print(f"no periodic orbit from rest with period <= {args.max_period:g} s in "
+              f"[{args.mu - args.half_width:g}, {args.mu + args.half_width:g}]")
+        return 1
+    print(f"mu* = {p.mu:.12g}  (mu* - mu = {p.offset:+.3e})")
+    print(f"period = {p.period:.9g} s  ({p.kind} symmetry, event {p.event_index} at t = {p.event_time:.6g} s, "
+          f"{p.turning_points} angular turning points per period)")
+    print(f"residuals: event {p.event_residual:.2e}, return after one period {p.return_residual:.2e}")
+    return 0
+
+
+def register(subparsers) -> None:
+    """Add the ``periodic`` sub-command to ``python -m sam``."""
+    p = subparsers.add_parser(
+        "periodic",
+        help="find the exactly periodic orbit from rest nearest a given mu (root finding on mu)",
+        description="Find mu* near MU at which the orbit from rest at (r0, theta0) is exactly periodic "
+        "(a symmetric return to rest), with its period and residuals. Angles are in degrees.",
+    )
+    p.add_argument("--mu", type=float, required=True, help="starting mass ratio M/m (> 0)")
+    p.add_argument("--theta0", type=float, required=True, help="release angle from the downward vertical, degrees")
+    p.add_argument("--r0", type=float, default=1.0, help="initial length in m (> 0; default 1)")
+    p.add_argument("--g", type=float, default=9.8, help="gravity in m/s^2 (> 0; default 9.8)")
+    p.add_argument("--max-period", type=float, default=20.0, help="largest period considered, s (default 20)")
+    p.add_argument("--half-width", type=float, default=0.02, help="half-width of the mu window (default 0.02)")
+    p.add_argument("--dt", type=float, default=1e-3, help="RK4 step in s (default 0.001)")
+    p.set_defaults(func=_cmd_periodic)

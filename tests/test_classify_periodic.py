@@ -97,3 +97,30 @@ def test_finder_reports_not_found():
     # a window too narrow to hold a root of the first symmetric event
     p = find_periodic_orbit(2.0, theta0=math.pi / 2, max_period=1.0, half_width=1e-4, n_grid=3)
     assert not p.found and math.isnan(p.mu)
+
+
+def test_cli_classify_and_periodic(capsys):
+    from sam.cli import main
+
+    assert main(["classify", "--mu", "1.667", "--theta0", "90", "--t-max", "80"]) == 0
+    out = capsys.readouterr().out
+    assert "motion:    periodic" in out and "energy bound" in out
+    assert main(["periodic", "--mu", "1.667", "--theta0", "90", "--max-period", "10"]) == 0
+    out = capsys.readouterr().out
+    assert "mu* = 1.6653" in out and "period = 3.687" in out
+
+
+@pytest.mark.parametrize(
+    "argv, name",
+    [
+        (["classify", "--mu", "-1", "--theta0", "90"], "mu"),
+        (["classify", "--mu", "2", "--theta0", "90", "--lyap-horizon", "0"], "lyap_horizon"),
+        (["periodic", "--mu", "2", "--theta0", "90", "--half-width", "5"], "half_width"),
+    ],
+)
+def test_cli_bad_input_exits_2(argv, name, capsys):
+    from sam.cli import main
+
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert name in err and "Traceback" not in err
