@@ -158,7 +158,10 @@ def tension_figure(ret, peaks):
     axes[1].loglog(eps, tp, "o-", ms=5)
     axes[1].set_xlabel(r"launch radius $\varepsilon$ (m)")
     axes[1].set_ylabel("peak T/m at the closest approach (N/kg)")
-    axes[1].set_title("the peak grows without bound as eps -> 0", fontsize=9)
+    axes[1].set_title("near-collision peak against the launch radius", fontsize=9)
+    from matplotlib.ticker import NullFormatter
+
+    axes[1].xaxis.set_minor_formatter(NullFormatter())
     for ax in axes:
         ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
