@@ -550,7 +550,7 @@ def poincare_section(
 #: The section survey of the book and the ledger: energy of rest at
 #: ``r = 1 m``, ``theta = 90 deg`` (``E = g mu`` J/kg), a grid of
 #: ``n_r x n_p`` initial states, ``t_max`` s per orbit at step ``dt``.
-SURVEY = {"r_rest": 1.0, "n_r": 8, "n_p": 3, "t_max": 200.0, "dt": 1e-3}
+SURVEY = {"r_rest": 1.0, "n_r": 6, "n_p": 3, "t_max": 200.0, "dt": 1e-3}
 
 
 def section_survey(mu, *, g=9.8) -> PoincareSection:
