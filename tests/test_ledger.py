@@ -88,13 +88,19 @@ def test_ledger_known_outcomes(ledger):
     assert by["wiki-10"].measured["n_chaotic_mu3"] == 0
 
 
-@pytest.mark.slow
-def test_ledger_reads_the_survey_written_by_the_poincare_chapter(ledger, tmp_path):
-    survey = L.LedgerContext.build().survey()
+def test_ledger_reads_the_survey_written_by_the_poincare_chapter(tmp_path):
+    from sam.diagnostics import SURVEY
+
+    rows = [{"mu": float(m), "n_orbits": 1, "n_chaotic": 0} for m in L.SECTION_MUS]
+    survey = {"survey": dict(SURVEY), "sections": rows}
+    assert L.load_survey(tmp_path) is None  # absent
     (tmp_path / L.SURVEY_FILE).write_text(json.dumps(survey))
     assert L.load_survey(tmp_path) == survey
     stale = {**survey, "survey": {**survey["survey"], "n_r": 99}}
     (tmp_path / L.SURVEY_FILE).write_text(json.dumps(stale))
+    assert L.load_survey(tmp_path) is None
+    other_mus = {**survey, "sections": rows[:-1]}
+    (tmp_path / L.SURVEY_FILE).write_text(json.dumps(other_mus))
     assert L.load_survey(tmp_path) is None
 
 
