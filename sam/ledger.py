@@ -27,7 +27,7 @@ import numpy as np
 
 from . import model
 from .catalogue import REPO_ROOT, load_catalogue
-from .classify import CHAOS_THRESHOLD, PERIODIC_TOL, SINGULAR_FRACTION, chaos_verdict, classify
+from .classify import CHAOS_THRESHOLD, LYAP_MIN_TIME, PERIODIC_TOL, SINGULAR_FRACTION, chaos_verdict, classify
 from .collision import collision_peak, collision_return, invariant_drift
 from .diagnostics import SURVEY, _integrate_to, lyapunov, section_survey
 from .integrate import EquilibriumWarning, simulate
@@ -622,12 +622,13 @@ def claim_chaotic(ctx, cid, claim, source):
     es = ctx.group("paper-own")
     cs = [ctx.classes[e.id] for e in es]
     n = sum(int(c.chaotic) for c in cs)
-    lams = [c.lyapunov for c in cs if math.isfinite(c.lyapunov)]
+    lams = [c.lyapunov for c in cs if math.isfinite(c.lyapunov) and c.lyapunov_t >= LYAP_MIN_TIME]
     return Claim(
         cid, claim, source,
         f"At least one of the paper's own figures must be chaotic: Lyapunov exponent above {CHAOS_THRESHOLD:g} 1/s and "
         "not decaying, measured over at least 20 s before the orbit reaches the threshold.",
-        {"n_figures": len(cs), "n_chaotic": n, "largest_lyapunov": max(lams) if lams else math.nan},
+        {"n_figures": len(cs), "n_chaotic": n, "n_usable_exponent": len(lams),
+         "largest_lyapunov": max(lams) if lams else math.nan},
         verdict_from_counts(int(n > 0), 1), "analysis",
     )
 
