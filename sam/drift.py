@@ -213,7 +213,7 @@ class GateResult:
     def summary(self) -> str:
         head = (
             f"drift gate: {len(self.figures)} figures, ledger "
-            f"{'checked' if self.ledger_checked else 'not checked (none in build or baselines)'}, "
+            f"{'compared' if self.ledger_checked else 'not compared'}, "
             f"{self.seconds:.2f} s: "
         )
         if self.ok:
