@@ -717,6 +717,8 @@ def check(generated=None, baselines=None, *, catalogue=None, report_dir=None, le
     generated = Path(generated or GENERATED_DIR)
     baselines = Path(baselines or BASELINE_DIR)
     report_dir = Path(report_dir or REPORT_DIR)
+    if not generated.is_dir():
+        raise ValueError(f"generated: {generated} is not a folder (build the book first: make book)")
     manifest = _read_manifest(baselines)
     entries = load_catalogue(catalogue)
     failures = []

@@ -323,6 +323,8 @@ def test_command_line_exit_status(build, catalogue, tmp_path, capsys):
     assert "pivot-mu6: missing" in out and str(tmp_path / "rep") in out
     assert drift.main(["--generated", str(gen), "--baselines", str(tmp_path / "nowhere"), "--catalogue", str(catalogue)]) == 2
     assert "make baselines" in capsys.readouterr().err
+    assert drift.main(["--generated", str(tmp_path / "nowhere"), "--baselines", str(bl), "--catalogue", str(catalogue)]) == 2
+    assert "generated" in capsys.readouterr().err
 
 
 def test_report_folder_is_replaced_and_cleared_after_a_pass(build, catalogue, tmp_path):
