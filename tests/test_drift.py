@@ -342,3 +342,16 @@ def test_report_folder_is_replaced_and_cleared_after_a_pass(build, catalogue, tm
     with pytest.raises(ValueError, match="report"):
         drift.check(gen, bl, catalogue=catalogue, report_dir=other)
     assert (other / "keep.txt").exists()
+
+
+def test_a_fragile_check_says_so(build, catalogue):
+    """Checks that a round-off perturbation already breaks are flagged in the message."""
+    gen, bl = build
+    manifest = json.loads((bl / "manifest.json").read_text())
+    manifest["figures"]["paper-mu10"]["fragile"] = {"status": "status 'completed' (baseline 'singular')"}
+    (bl / "manifest.json").write_text(json.dumps(manifest))
+    rewrite_npz(gen / "paper-mu10.npz", status="completed")
+    res = gate(build, catalogue)
+    msg = next(f.message for f in res.failures if f.check == "status")
+    assert "not robust across machines" in msg
+    assert not any("not robust" in f.message for f in res.failures if f.check != "status")
