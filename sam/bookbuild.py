@@ -543,6 +543,28 @@ def toc_yaml(catalogue=None, repo: Path = REPO_ROOT, chapters=None) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _launch_table(members, catalogue=None) -> list[str]:
+    """Markdown lines: each entry's mu, theta0 and the parameters that differ
+    from the catalogue's ``defaults:`` (the paper's), with units."""
+    import yaml
+
+    from .catalogue import PARAMETERS
+    from .report import PARAMETER_DOC
+
+    with open(catalogue or CATALOGUE_PATH, encoding="utf-8") as fh:
+        defaults = yaml.safe_load(fh).get("defaults", {})
+    units = {n: u for n, u, _ in PARAMETER_DOC}
+    rows = []
+    for e in members:
+        fmt = {"-": "{v:g}", "fraction of r0": "{v:g} (fraction of r0)"}
+        other = [fmt.get(units[k], "{v:g} " + units[k]).format(v=getattr(e, k)).join([f"{k} = ", ""])
+                 for k in PARAMETERS if k not in ("mu", "theta0") and k in defaults
+                 and getattr(e, k) != float(defaults[k])]
+        rows.append(f"| [{e.id}]({e.id}.ipynb) | {e.mu:g} | {e.theta0:g} | {', '.join(other) or 'none'} |")
+    return ["| figure | mu | theta0 (deg) | other parameters that differ from the paper's defaults |",
+            "|---|---|---|---|", *rows, ""]
+
+
 def gallery_markdown(catalogue=None) -> str:
     """The gallery page: every catalogue figure, grouped, glued from its page."""
     from .catalogue import load_catalogue, load_groups
@@ -564,9 +586,13 @@ def gallery_markdown(catalogue=None) -> str:
         if not members:
             continue
         out += [f"## {g.title}", "", f"Source: {g.source}.", ""]
-        if "INFERRED" in g.source.upper() or "not read from the article" in g.source:
+        if "INFERRED" in g.source.upper():
             out += ["```{note}", "The parameters of this group are inferred, not read from the source;"
                     " see the source line above.", "```", ""]
+        elif "not read from" in g.source:
+            out += ["```{note}", "The parameters of this group are chosen here, not read from the source;"
+                    " see the source line above and the comments in `book/figures.yml`.", "```", ""]
+        out += _launch_table(members, catalogue)
         out += ["::::{grid} 1 2 2 3", ":gutter: 2", ""]
         for e in members:
             caption = paper_title(e.mu, e.r0, e.theta0, e.t_max).replace("$", "")

@@ -262,3 +262,16 @@ def test_a_failure_stops_new_starts_and_keeps_what_succeeded(tmp_path, monkeypat
         bb.run_jobs(jobs, tmp_path, n_jobs=2, log=lambda s: None)
     hashes = json.loads((tmp_path / bb.HASHES).read_text())
     assert hashes == {"ok": "h-ok"}  # the failed one is not recorded, the later wave never started
+
+
+@pytest.mark.slow
+def test_the_template_runs_with_defaults_from_any_directory(tmp_path):
+    """`papermill notebooks/trajectory.ipynb out.ipynb -p mu 3.3` works and writes to ./out/."""
+    import papermill
+
+    papermill.execute_notebook(str(bb.TEMPLATE), str(tmp_path / "out.ipynb"),
+                               parameters={"mu": 3.3, "t_max": 0.5}, cwd=str(tmp_path),
+                               kernel_name=bb.KERNEL, progress_bar=False)
+    data = json.loads((tmp_path / "out" / "custom.json").read_text())
+    assert data["parameters"]["mu"] == 3.3 and data["report"]["status"] == "completed"
+    assert (tmp_path / "out" / "custom.npz").exists() and (tmp_path / "out" / "custom.drift.png").exists()
