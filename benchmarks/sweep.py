@@ -54,12 +54,12 @@ RUN = dict(theta0=math.pi / 2, r0=1.0, rdot0=0.0, thetadot0=0.0, g=9.8, t_max=80
 
 def baseline_one(mu, out_png):
     """The paper's way for one mu: plain-Python RK4, then a fresh figure saved as PNG."""
-    t0 = time.perf_counter()
+    c0, t0 = time.process_time(), time.perf_counter()
     y, i_last, status = program1(
         mu, RUN["r0"], RUN["rdot0"], RUN["theta0"], RUN["thetadot0"],
         g=RUN["g"], step=RUN["dt"], maxtime=RUN["t_max"], threshold=RUN["threshold"],
     )
-    t1 = time.perf_counter()
+    t1, c1 = time.perf_counter(), time.process_time()
     traj = sam.simulate(mu, **RUN)  # the same arrays (tested bit-identical), as a Trajectory for the figure
     assert np.array_equal(traj.state.T, y[: i_last + 1]), f"mu={mu}: program1 and sam.simulate differ"
     t2 = time.perf_counter()
@@ -67,7 +67,7 @@ def baseline_one(mu, out_png):
     fig.savefig(out_png, format="png")
     plt.close(fig)
     t3 = time.perf_counter()
-    return t1 - t0, t3 - t2, status
+    return t1 - t0, t3 - t2, c1 - c0, status
 
 
 def _cpu():
@@ -105,11 +105,12 @@ def main(argv=None):
     tmp = tempfile.mkdtemp(prefix="sam-bench-sweep-")
     try:
         # -- baseline --------------------------------------------------------------
-        comp, figs, statuses = [], [], []
+        comp, figs, comp_cpu, statuses = [], [], [], []
         for mu in args.baseline_mus:
-            c, f, s = baseline_one(mu, os.path.join(tmp, f"paper-{mu}.png"))
+            c, f, cc, s = baseline_one(mu, os.path.join(tmp, f"paper-{mu}.png"))
             comp.append(c)
             figs.append(f)
+            comp_cpu.append(cc)
             statuses.append(s)
         base_mu = statistics.mean(comp) + statistics.mean(figs)
         ours_rows = sam.sweep(args.baseline_mus, **RUN, workers=1)
@@ -152,12 +153,14 @@ def main(argv=None):
     print(f"sam.sweeps on {what}, no images:")
     print(f"  wall time                                    {wall:9.2f} s  ({rep.statuses})")
     print(f"  per mu (wall / values)                       {ours_mu * 1e3:9.2f} ms")
-    print(f"  CPU time, all processes                      {cpu:9.2f} s  ({cpu / len(grid) * 1e3:.2f} ms per mu)")
+    print(f"  CPU time, all processes                      {cpu:9.2f} s  ({cpu / len(grid) * 1e3:.2f} ms per mu; "
+          f"{cpu / args.workers:.1f} s of wall time if the {args.workers} workers had the CPUs to themselves)")
     print(f"images on mu = 1..20 step {args.image_step:g} ({rep_img.images} images), {args.workers} workers busy:")
     print(f"  sweep with images {wall_img_sub:.2f} s - without {wall_noimg_sub:.2f} s, per image  {per_image * 1e3:9.2f} ms")
     print(f"  render + PNG in one process (median of {len(render)})     {render_med * 1e3:9.2f} ms")
     print()
-    print(f"speed-up per mu without images (program1 vs sweep): {statistics.mean(comp) / ours_mu:8.1f}x")
+    print(f"speed-up per mu without images (program1 vs sweep): {statistics.mean(comp) / ours_mu:8.1f}x wall, "
+          f"{statistics.mean(comp_cpu) / (cpu / len(grid)):.1f}x CPU time (less sensitive to other jobs)")
     print(f"speed-up per mu with an image each:                  {base_mu / ours_mu_img:8.1f}x")
     print(f"projected full sweep with images: {n_full * ours_mu_img:.1f} s; same outcomes on the baseline subset: {same}")
     est_full = wall if not args.quick else ours_mu * n_full
