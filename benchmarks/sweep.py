@@ -26,7 +26,6 @@ says so). Exit status 1 if a budget is missed or the two approaches disagree
 on a trajectory's outcome.
 """
 import argparse
-import io
 import math
 import os
 import resource

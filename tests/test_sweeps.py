@@ -21,7 +21,6 @@ from sam.sweeps import (
     SUMMARY_COLUMNS,
     MuGrid,
     PaperImageWriter,
-    SweepRow,
     image_title,
     read_summary,
     run_to_directory,
@@ -292,7 +291,7 @@ def test_resume_after_kill_is_byte_identical(tmp_path, uninterrupted):
         cwd=REPO, capture_output=True, text=True, timeout=300,
     )
     assert r.returncode == 0, r.stderr
-    assert f"from an earlier run" in r.stdout
+    assert "from an earlier run" in r.stdout
     done_before = int(r.stdout.split("computed ")[1].split(" now, ")[1].split(" ")[0])
     assert done_before >= 8 * len(kept) - 8  # the last chunk may be short; all kept chunks count
     # finished chunks were not recomputed (same file, same bytes) ...
