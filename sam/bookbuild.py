@@ -422,6 +422,20 @@ def schedule(jobs: list[Job], outdir: Path) -> list[Job]:
     return [j for _, j in sorted(enumerate(jobs), key=key)]
 
 
+def _prune(outdir: Path, names: set) -> None:
+    """Forget (hashes, provenance) notebooks that are no longer planned, e.g. a
+    figure removed from the catalogue; their stale outputs are not in the TOC."""
+    for fname, getter in ((HASHES, lambda d: d), (PROVENANCE, lambda d: d.get("notebooks", {}))):
+        path = Path(outdir) / fname
+        data = _load_json(path)
+        table = getter(data)
+        stale = set(table) - names
+        if stale:
+            for n in stale:
+                del table[n]
+            _write_json(path, data)
+
+
 def run_jobs(jobs: list[Job], outdir: Path, *, n_jobs: int = 2, force: bool = False, env: dict | None = None,
              counter: list | None = None, total: int | None = None, log=print) -> list[str]:
     """Execute the jobs that need it, ``n_jobs`` at a time, in :func:`schedule` order.
@@ -780,6 +794,8 @@ def main(argv=None) -> int:
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    if not args.only and not args.no_chapters:
+        _prune(outdir, {j.name for j in jobs} | set(FINAL))
     html = not (args.no_html or args.only or outdir != DEFAULT_OUTDIR.resolve())
     with_final = not args.no_chapters and (not args.only or any(n in FINAL for n in args.only))
     n_final = sum((NOTEBOOKS / f"{n}.ipynb").exists() for n in FINAL) if with_final else 0

@@ -275,3 +275,11 @@ def test_the_template_runs_with_defaults_from_any_directory(tmp_path):
     data = json.loads((tmp_path / "out" / "custom.json").read_text())
     assert data["parameters"]["mu"] == 3.3 and data["report"]["status"] == "completed"
     assert (tmp_path / "out" / "custom.npz").exists() and (tmp_path / "out" / "custom.drift.png").exists()
+
+
+def test_prune_forgets_notebooks_no_longer_planned(tmp_path):
+    (tmp_path / bb.HASHES).write_text(json.dumps({"a": "1", "gone": "2"}))
+    (tmp_path / bb.PROVENANCE).write_text(json.dumps({"notebooks": {"a": {}, "gone": {}}}))
+    bb._prune(tmp_path, {"a", "provenance"})
+    assert json.loads((tmp_path / bb.HASHES).read_text()) == {"a": "1"}
+    assert json.loads((tmp_path / bb.PROVENANCE).read_text()) == {"notebooks": {"a": {}}}
