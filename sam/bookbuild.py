@@ -67,6 +67,8 @@ Options::
     --jobs N                   notebooks executed in parallel (default 2)
     --force                    ignore the stored hashes: execute every notebook
                                and rebuild the HTML
+    --rebuild-html             rebuild the HTML (from a clean _build) even when
+                               none of its inputs changed
     --write-toc                only write _toc.yml from the catalogue and exit
 
 Example (a mutation test on a copy of the catalogue)::
@@ -758,6 +760,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--no-chapters", action="store_true", help="execute only the figure notebooks")
     p.add_argument("--jobs", type=int, default=2, help="notebooks executed in parallel (>= 1, default 2)")
     p.add_argument("--force", action="store_true", help="execute every notebook regardless of hashes")
+    p.add_argument("--rebuild-html", action="store_true",
+                   help="rebuild the HTML from a clean _build even if its inputs did not change")
     p.add_argument("--write-toc", action="store_true", help="write _toc.yml from the catalogue and exit")
     return p
 
@@ -819,7 +823,7 @@ def main(argv=None) -> int:
             if _write_if_changed(TOC_PATH, toc_yaml(catalogue, chapters=present)):
                 print(f"note: {TOC_PATH.name} was out of date and has been regenerated: commit it")
             vendor_assets()
-            build_html(force=args.force)
+            build_html(force=args.force or args.rebuild_html)
     except BuildError as exc:
         print(f"\nBUILD FAILED: {exc}", file=sys.stderr)
         print(f"total time {time.perf_counter() - t_start:.1f} s", file=sys.stderr)
