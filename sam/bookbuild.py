@@ -108,6 +108,7 @@ __all__ = [
     "plan",
     "needs_run",
     "execute_job",
+    "schedule",
     "run_jobs",
     "toc_yaml",
     "gallery_markdown",
