@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from .integrate import RK4_STAGE_DIVISORS, RK4_WEIGHT_DIVISORS, build_run
+from .integrate import build_run, rk4_step
 from .model import accel, energy
 from .params import SAMParams, check_finite
 
@@ -43,8 +43,6 @@ __all__ = [
     "LYAP_DT",
 ]
 
-_A2, _A3, _A4 = RK4_STAGE_DIVISORS
-_B1, _B2, _B3, _B4 = RK4_WEIGHT_DIVISORS
 TWO_PI = 2.0 * math.pi
 
 #: Initial separation of Benettin's two trajectories (Euclidean norm of the
@@ -61,35 +59,7 @@ LYAP_DT = 1e-3
 # ----------------------------------------------------------------------------
 # compiled kernels
 # ----------------------------------------------------------------------------
-@numba.njit(cache=True, inline="always")
-def _rk4_step(y0, y1, y2, y3, mu, g, dt):
-    """One step of the paper's RK4 (same stage arithmetic, bit for bit)."""
-    f0, f1, f2, f3 = accel(y0, y1, y2, y3, mu, g)
-    a0 = dt * f0
-    a1 = dt * f1
-    a2 = dt * f2
-    a3 = dt * f3
-    f0, f1, f2, f3 = accel(y0 + a0 / _A2, y1 + a1 / _A2, y2 + a2 / _A2, y3 + a3 / _A2, mu, g)
-    b0 = dt * f0
-    b1 = dt * f1
-    b2 = dt * f2
-    b3 = dt * f3
-    f0, f1, f2, f3 = accel(y0 + b0 / _A3, y1 + b1 / _A3, y2 + b2 / _A3, y3 + b3 / _A3, mu, g)
-    c0 = dt * f0
-    c1 = dt * f1
-    c2 = dt * f2
-    c3 = dt * f3
-    f0, f1, f2, f3 = accel(y0 + c0 / _A4, y1 + c1 / _A4, y2 + c2 / _A4, y3 + c3 / _A4, mu, g)
-    d0 = dt * f0
-    d1 = dt * f1
-    d2 = dt * f2
-    d3 = dt * f3
-    return (
-        y0 + a0 / _B1 + b0 / _B2 + c0 / _B3 + d0 / _B4,
-        y1 + a1 / _B1 + b1 / _B2 + c1 / _B3 + d1 / _B4,
-        y2 + a2 / _B1 + b2 / _B2 + c2 / _B3 + d2 / _B4,
-        y3 + a3 / _B1 + b3 / _B2 + c3 / _B3 + d3 / _B4,
-    )
+_rk4_step = rk4_step  # the paper's step, shared with sam.integrate
 
 
 @numba.njit(cache=True, inline="always")

@@ -41,6 +41,7 @@ __all__ = [
     "RK4_STAGE_DIVISORS",
     "RK4_WEIGHT_DIVISORS",
     "build_run",
+    "rk4_step",
 ]
 
 #: Classical RK4 tableau, the way the paper writes it.
@@ -65,6 +66,44 @@ class EquilibriumWarning(UserWarning):
     """
 
 
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def rk4_step(y0, y1, y2, y3, mu, g, dt):
+    """One step of the paper's RK4 for the SAM, in the paper's arithmetic.
+
+    ``k = dt * f(y)``; stage inputs ``y + k1/2``, ``y + k2/2``, ``y + k3``;
+    update ``y + k1/6 + k2/3 + k3/3 + k4/6`` left to right (the divisors are
+    :data:`RK4_STAGE_DIVISORS` and :data:`RK4_WEIGHT_DIVISORS`). Every compiled
+    kernel that steps the SAM (this module's loop, the diagnostics) calls this
+    one function, so they all agree bit for bit with the paper's Program 1.
+    """
+    f0, f1, f2, f3 = accel(y0, y1, y2, y3, mu, g)
+    a0 = dt * f0
+    a1 = dt * f1
+    a2 = dt * f2
+    a3 = dt * f3
+    f0, f1, f2, f3 = accel(y0 + a0 / _A2, y1 + a1 / _A2, y2 + a2 / _A2, y3 + a3 / _A2, mu, g)
+    b0 = dt * f0
+    b1 = dt * f1
+    b2 = dt * f2
+    b3 = dt * f3
+    f0, f1, f2, f3 = accel(y0 + b0 / _A3, y1 + b1 / _A3, y2 + b2 / _A3, y3 + b3 / _A3, mu, g)
+    c0 = dt * f0
+    c1 = dt * f1
+    c2 = dt * f2
+    c3 = dt * f3
+    f0, f1, f2, f3 = accel(y0 + c0 / _A4, y1 + c1 / _A4, y2 + c2 / _A4, y3 + c3 / _A4, mu, g)
+    d0 = dt * f0
+    d1 = dt * f1
+    d2 = dt * f2
+    d3 = dt * f3
+    return (
+        y0 + a0 / _B1 + b0 / _B2 + c0 / _B3 + d0 / _B4,
+        y1 + a1 / _B1 + b1 / _B2 + c1 / _B3 + d1 / _B4,
+        y2 + a2 / _B1 + b2 / _B2 + c2 / _B3 + d2 / _B4,
+        y3 + a3 / _B1 + b3 / _B2 + c3 / _B3 + d3 / _B4,
+    )
+
+
 @numba.njit(cache=True, error_model="numpy")
 def _rk4_paper(r0, rdot0, theta0, thetadot0, mu, g, dt, n, r_stop):
     """Compiled loop of the paper's RK4. Returns ``(states[4, n], m, code)``."""
@@ -84,30 +123,7 @@ def _rk4_paper(r0, rdot0, theta0, thetadot0, mu, g, dt, n, r_stop):
             code = 1
             m = i + 1
             break
-        f0, f1, f2, f3 = accel(y0, y1, y2, y3, mu, g)
-        a0 = dt * f0
-        a1 = dt * f1
-        a2 = dt * f2
-        a3 = dt * f3
-        f0, f1, f2, f3 = accel(y0 + a0 / _A2, y1 + a1 / _A2, y2 + a2 / _A2, y3 + a3 / _A2, mu, g)
-        b0 = dt * f0
-        b1 = dt * f1
-        b2 = dt * f2
-        b3 = dt * f3
-        f0, f1, f2, f3 = accel(y0 + b0 / _A3, y1 + b1 / _A3, y2 + b2 / _A3, y3 + b3 / _A3, mu, g)
-        c0 = dt * f0
-        c1 = dt * f1
-        c2 = dt * f2
-        c3 = dt * f3
-        f0, f1, f2, f3 = accel(y0 + c0 / _A4, y1 + c1 / _A4, y2 + c2 / _A4, y3 + c3 / _A4, mu, g)
-        d0 = dt * f0
-        d1 = dt * f1
-        d2 = dt * f2
-        d3 = dt * f3
-        z0 = y0 + a0 / _B1 + b0 / _B2 + c0 / _B3 + d0 / _B4
-        z1 = y1 + a1 / _B1 + b1 / _B2 + c1 / _B3 + d1 / _B4
-        z2 = y2 + a2 / _B1 + b2 / _B2 + c2 / _B3 + d2 / _B4
-        z3 = y3 + a3 / _B1 + b3 / _B2 + c3 / _B3 + d3 / _B4
+        z0, z1, z2, z3 = rk4_step(y0, y1, y2, y3, mu, g, dt)
         # Any overflow, division by zero or invalid operation in the step
         # reaches the update as inf or nan: that is the paper's
         # FloatingPointError, and the failed step is not stored.
