@@ -400,3 +400,63 @@ def test_memory_is_flat_in_the_number_of_mu(tmp_path):
         tracemalloc.stop()
     # holding 4001 rows (~400 B each) would add ~1.6 MB to a peak of ~0.15 MB
     assert peaks[1] < 1.5 * peaks[0], peaks
+
+
+# -- the interleaved summary kernel -------------------------------------------------
+# mu = 10 launched at -90 deg with no threshold overflows at t = 10.6 s (energy error inf).
+OVERFLOW_INF = dict(theta0=-TH90, threshold=0.0, t_max=20.0)
+
+
+@pytest.mark.parametrize(
+    "mu, kw",
+    [(1.5, FAST), (2.5, FAST), (13.7, FAST), (OVERFLOW["mu"], {k: v for k, v in OVERFLOW.items() if k != "mu"}),
+     (10.0, OVERFLOW_INF)],
+)
+def test_point_energy_equals_model_energy_bit_for_bit(mu, kw):
+    from sam.sweeps import point_energy
+
+    traj = sam.simulate(mu, **kw)
+    want = sam.model.energy(traj)
+    got = np.array([point_energy(*traj.state[:, i], traj.mu, traj.g) for i in range(len(traj))])
+    assert np.array_equal(got, want, equal_nan=True)
+    assert got.tobytes() == want.tobytes()
+
+
+def _run(**kw):
+    """Every keyword argument of sam.simulate but mu: its defaults, updated with ``kw``."""
+    return {**dict(r0=1.0, rdot0=0.0, thetadot0=0.0, g=9.8, dt=0.001, threshold=0.01), **kw}
+
+
+@pytest.mark.parametrize("lanes", [1, 2, 3, 4])
+def test_summary_rows_equal_simulate_for_every_outcome(lanes):
+    from sam.sweeps import summary_rows
+
+    # 7 and 3 values: no lane count here divides both, lanes finish at different steps and are refilled
+    mus = [1.5, 2.2, 2.5, 4.0, 0.9, 13.7, 1.2]
+    rows = summary_rows(mus, _run(**FAST), lanes=lanes)
+    assert [_as_dict(r) for r in rows] == [_expected(mu, **FAST) for mu in mus]
+    over = [10.0, 2.0, 11.0]
+    rows_over = summary_rows(over, _run(**OVERFLOW_INF), lanes=lanes)
+    assert [_as_dict(r) for r in rows_over] == [_expected(mu, **OVERFLOW_INF) for mu in over]
+    assert {r.status for r in rows + rows_over} == set(sam.STATUSES)
+
+
+@pytest.mark.parametrize("lanes", [2, 4])
+def test_summary_rows_mixed_outcomes_in_one_call(lanes):
+    from sam.sweeps import summary_rows
+
+    # one run, all three outcomes (from -90 deg with threshold 1e-3: mu = 12.8 and 17.6 singular at
+    # 8.4 s and 1.5 s, mu = 10 overflows at 10.6 s, the others complete), 7 values, refilled lanes
+    kw = dict(theta0=-TH90, threshold=1e-3, t_max=12.0)
+    mus = [17.6, 1.5, 10.0, 12.8, 3.0, 17.6, 2.5]
+    rows = summary_rows(mus, _run(**kw), lanes=lanes)
+    assert [_as_dict(r) for r in rows] == [_expected(mu, **kw) for mu in mus]
+    assert [r.status for r in rows] == ["singular", "completed", "overflow", "singular", "completed", "singular",
+                                        "completed"]
+
+
+def test_summary_rows_rejects_bad_lanes():
+    from sam.sweeps import summary_rows
+
+    with pytest.raises(ValueError, match="lanes"):
+        summary_rows([2.0], dict(theta0=TH90), lanes=0)
