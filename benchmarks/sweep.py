@@ -14,6 +14,12 @@ This package, measured on the same machine in the same run:
 * the full sweep without images (``sam.sweeps.run_to_directory``, the code
   behind ``python -m sam sweep``, streaming summary rows to a temporary
   directory) with ``--workers`` processes; budget 60 s;
+* the summary kernel against the route it replaced, in one process on an
+  evenly spaced subset of the grid (``--kernel-step``): ``sam.simulate`` then
+  ``SweepRow.from_trajectory`` per mu (store the trajectory, then numpy
+  reductions) against ``sam.sweeps.summary_rows`` (the compiled kernel
+  with 1, 2 and 4 interleaved lanes, summary on the fly); CPU time, ns per
+  RK4 step per lane, and the ratio; the rows must be equal;
 * images: the same, with ``--images``, on an evenly spaced subset of the grid
   (``--image-step``), minus the time of that subset without images, per
   image (wall time with all workers busy); budget 50 ms per image. The render
@@ -44,7 +50,7 @@ import numpy as np  # noqa: E402
 import sam  # noqa: E402
 from sam.figures import paper_figure  # noqa: E402
 from sam.paper import program1  # noqa: E402
-from sam.sweeps import MuGrid, PaperImageWriter, run_to_directory  # noqa: E402
+from sam.sweeps import SWEEP_LANES, MuGrid, PaperImageWriter, SweepRow, read_summary, run_to_directory, summary_rows  # noqa: E402,E501
 
 SWEEP_BUDGET_S = 60.0
 IMAGE_BUDGET_S = 0.050
@@ -85,6 +91,28 @@ def timed_sweep(grid, workers, images, tmp):
     return wall, cpu, rep
 
 
+def kernel_comparison(mus, lanes=(1, 2, 4), repeats=2):
+    """CPU seconds per RK4 step (per lane) of the old per-trajectory route and of the kernel, one process.
+
+    Returns ``(steps, old_s, {lanes: s}, equal)``; each time is the best of ``repeats`` runs.
+    """
+    run = {k: v for k, v in RUN.items()}
+    summary_rows(mus[:1], dict(run, t_max=2.5 * run["dt"]))  # load the kernel
+    old, ours, rows_old = math.inf, {k: math.inf for k in lanes}, None
+    equal = True
+    for _ in range(repeats):
+        c0 = time.process_time()
+        rows_old = [SweepRow.from_trajectory(sam.simulate(mu, **run)) for mu in mus]
+        old = min(old, time.process_time() - c0)
+        for k in lanes:
+            c0 = time.process_time()
+            rows = summary_rows(mus, run, lanes=k)
+            ours[k] = min(ours[k], time.process_time() - c0)
+            equal = equal and rows == rows_old
+    steps = sum(r.n_points - 1 for r in rows_old)
+    return steps, old, ours, equal
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=len(os.sched_getaffinity(0)), help="worker processes")
@@ -92,6 +120,8 @@ def main(argv=None):
                     help="mu values timed with the paper's approach")
     ap.add_argument("--image-step", type=float, default=0.05, help="grid step of the image subset (default 0.05: 381 images)")
     ap.add_argument("--quick", action="store_true", help="time the sweep on every 10th grid value only")
+    ap.add_argument("--kernel-step", type=float, default=0.1,
+                    help="grid step of the kernel comparison subset (default 0.1: 191 values)")
     args = ap.parse_args(argv)
     if args.workers < 1:
         ap.exit(2, "error: --workers must be >= 1\n")
@@ -118,9 +148,12 @@ def main(argv=None):
         # -- this package ---------------------------------------------------------------
         load0 = os.getloadavg()[0]
         wall, cpu, rep = timed_sweep(grid, args.workers, False, tmp)
+        total_steps = sum(r.n_points - 1 for r in read_summary(rep.summary_path))
         wall_noimg_sub, _, _ = timed_sweep(img_grid, args.workers, False, tmp)
         wall_img_sub, cpu_img_sub, rep_img = timed_sweep(img_grid, args.workers, True, tmp)
         per_image = (wall_img_sub - wall_noimg_sub) / max(1, rep_img.images)
+
+        k_steps, k_old, k_ours, k_equal = kernel_comparison(MuGrid(1.0, 20.0, args.kernel_step).values())
 
         writer = PaperImageWriter()
         trajs = [sam.simulate(mu, **RUN) for mu in img_grid.values(0, 40)]
@@ -154,7 +187,18 @@ def main(argv=None):
     print(f"  per mu (wall / values)                       {ours_mu * 1e3:9.2f} ms")
     print(f"  CPU time, all processes                      {cpu:9.2f} s  ({cpu / len(grid) * 1e3:.2f} ms per mu; "
           f"{cpu / args.workers:.1f} s of wall time if the {args.workers} workers had the CPUs to themselves)")
+    print(f"  CPU time per RK4 step per lane                {cpu / total_steps * 1e9:9.1f} ns  "
+          f"({total_steps:,} steps, {SWEEP_LANES} lanes per kernel)")
+    print(f"summary kernel vs the route it replaced, one process, mu = 1..20 step {args.kernel_step:g} "
+          f"({k_steps:,} steps), CPU time, best of 2:")
+    print(f"  sam.simulate + SweepRow.from_trajectory      {k_old:9.2f} s  {k_old / k_steps * 1e9:7.1f} ns per step")
+    for k, c in k_ours.items():
+        print(f"  sam.sweeps.summary_rows, {k} lane{'s' if k > 1 else ' '}             {c:9.2f} s  "
+              f"{c / k_steps * 1e9:7.1f} ns per step per lane  ({k_old / c:.2f}x; {k_ours[1] / c:.2f}x vs 1 lane)")
+    print(f"  rows equal: {k_equal}")
     print(f"images on mu = 1..20 step {args.image_step:g} ({rep_img.images} images), {args.workers} workers busy:")
+    print("  (chunks with images integrate with sam.simulate, chunks without use the faster kernel: "
+          "the difference counts both the image and that)")
     print(f"  sweep with images {wall_img_sub:.2f} s - without {wall_noimg_sub:.2f} s, per image  {per_image * 1e3:9.2f} ms")
     print(f"  render + PNG in one process (median of {len(render)})     {render_med * 1e3:9.2f} ms")
     print()
@@ -168,7 +212,7 @@ def main(argv=None):
     label = "measured" if not args.quick else "projected from --quick"
     print(f"budget {SWEEP_BUDGET_S:.0f} s for the full sweep: {'met' if ok_sweep else 'MISSED'} ({label} {est_full:.1f} s)")
     print(f"budget {IMAGE_BUDGET_S * 1e3:.0f} ms per image: {'met' if ok_img else 'MISSED'} ({per_image * 1e3:.1f} ms)")
-    return 0 if (ok_sweep and ok_img and same) else 1
+    return 0 if (ok_sweep and ok_img and same and k_equal) else 1
 
 
 if __name__ == "__main__":

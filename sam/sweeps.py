@@ -5,9 +5,14 @@ a range (for instance ``mu = 1`` to ``20`` in steps of ``0.002``), saves one
 polar image per ``mu`` and prints the total calculation time; it reports
 about 10,000 images in 3 hours. This module does the same with
 
-* the same compiled RK4 as :func:`sam.simulate` (every row is computed from
-  the very :class:`sam.Trajectory` that ``sam.simulate`` returns, so a row
-  agrees with it exactly);
+* the same compiled RK4 step as :func:`sam.simulate`
+  (:func:`sam.integrate.rk4_step`) with the same stopping rules, in a kernel
+  (:func:`summary_rows`) that advances :data:`SWEEP_LANES` trajectories
+  (different ``mu``) in each loop iteration, so their libm latencies
+  overlap, and summarises each on the fly without storing it; a row equals
+  ``SweepRow.from_trajectory(sam.simulate(mu, ...))`` exactly (tested for
+  completed, singular and overflow runs). With ``--images`` the trajectories
+  are needed anyway, and rows are read off them;
 * one summary row per ``mu`` (:class:`SweepRow`: outcome, time reached,
   ``r`` range, energy bound, relative energy drift) instead of keeping
   trajectories: memory stays flat in the number of ``mu``;
