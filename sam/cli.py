@@ -13,7 +13,7 @@ import math
 import sys
 import warnings
 
-__all__ = ["main", "COMMANDS", "add_run_arguments", "run_kwargs"]
+__all__ = ["main", "COMMANDS", "add_run_arguments", "run_kwargs", "report_run"]
 
 #: Modules that add sub-commands besides ``trajectory`` (imported lazily).
 COMMANDS = [
@@ -62,13 +62,19 @@ def run_kwargs(args) -> dict:
     )
 
 
-def _cmd_trajectory(args) -> int:
-    from . import simulate
+def report_run(args, run) -> int:
+    """Run ``run()`` (returns a trajectory) and report it as Program 1 does.
+
+    Shared by every command that integrates one trajectory: prints the
+    warnings raised during the run and the paper's message, writes
+    ``--csv`` (always, also for an overflowed run) and ``-o`` (the paper-style
+    figure, refused for an overflowed run), then the one-line summary.
+    """
     from .figures import paper_figure
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        traj = simulate(args.mu, **run_kwargs(args))
+        traj = run()
     for w in caught:
         print(f"Warning: {w.message}", file=sys.stderr)
     print(traj.message)
@@ -87,6 +93,12 @@ def _cmd_trajectory(args) -> int:
             print(f"figure written to {args.output}")
     print(traj.summary())
     return 0
+
+
+def _cmd_trajectory(args) -> int:
+    from . import simulate
+
+    return report_run(args, lambda: simulate(args.mu, **run_kwargs(args)))
 
 
 def build_parser() -> argparse.ArgumentParser:

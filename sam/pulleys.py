@@ -764,34 +764,9 @@ def seeds_from_scan(rs, ps, D, n_seeds=12):
 
 
 def _cmd(args) -> int:
-    import sys
+    from .cli import report_run, run_kwargs
 
-    from .cli import run_kwargs
-
-    kw = run_kwargs(args)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        traj = simulate_pulleys(args.m, args.M, R=args.R, I_p=args.I_p, **kw)
-    for w in caught:
-        print(f"Warning: {w.message}", file=sys.stderr)
-    print(traj.message)
-    if args.csv:
-        traj.save_csv(args.csv)
-        print(f"data written to {args.csv}")
-    if args.output:
-        if traj.status == "overflow":
-            print("figure not written: the paper does not draw an overflowed trajectory", file=sys.stderr)
-        else:
-            import matplotlib.pyplot as plt
-
-            from .figures import paper_figure
-
-            fig = paper_figure(traj)
-            fig.savefig(args.output)
-            plt.close(fig)
-            print(f"figure written to {args.output}")
-    print(traj.summary())
-    return 0
+    return report_run(args, lambda: simulate_pulleys(args.m, args.M, R=args.R, I_p=args.I_p, **run_kwargs(args)))
 
 
 def register(subparsers) -> None:
