@@ -63,6 +63,25 @@ _rk4_step = rk4_step  # the paper's step, shared with sam.integrate
 
 
 @numba.njit(cache=True, inline="always")
+def _renormalise(y0, y1, y2, y3, p0, p1, p2, p3, d0):
+    """Benettin's renormalisation: pull the companion ``p`` back to distance ``d0``.
+
+    Returns ``(ok, log(d / d0), p')`` with ``d = |p - y|`` (Euclidean, SI units)
+    and ``p' = y + (p - y) d0 / d``; ``ok`` is False when ``d`` is not finite
+    and positive (the pair met a singularity or coincided).
+    """
+    e0 = p0 - y0
+    e1 = p1 - y1
+    e2 = p2 - y2
+    e3 = p3 - y3
+    d = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3)
+    if not (math.isfinite(d) and d > 0.0):
+        return False, 0.0, p0, p1, p2, p3
+    s = d0 / d
+    return True, math.log(d / d0), y0 + e0 * s, y1 + e1 * s, y2 + e2 * s, y3 + e3 * s
+
+
+@numba.njit(cache=True, inline="always")
 def _henon_f(y0, y1, y2, y3, mu, g, j):
     f0, f1, f2, f3 = accel(y0, y1, y2, y3, mu, g)
     if j == 0:
@@ -135,20 +154,11 @@ def _benettin(y0, y1, y2, y3, mu, g, dt, n_steps, renorm, d0, u0, u1, u2, u3, r_
             p0, p1, p2, p3 = _rk4_step(p0, p1, p2, p3, mu, g, dt)
         if code != 0:
             break
-        e0 = p0 - y0
-        e1 = p1 - y1
-        e2 = p2 - y2
-        e3 = p3 - y3
-        d = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3)
-        if not (math.isfinite(d) and d > 0.0):
+        ok, growth, p0, p1, p2, p3 = _renormalise(y0, y1, y2, y3, p0, p1, p2, p3, d0)
+        if not ok:
             code = 2
             break
-        acc += math.log(d / d0)
-        s = d0 / d
-        p0 = y0 + e0 * s
-        p1 = y1 + e1 * s
-        p2 = y2 + e2 * s
-        p3 = y3 + e3 * s
+        acc += growth
         times[k] = (k + 1) * renorm * dt
         est[k] = acc / times[k]
         m = k + 1
@@ -208,20 +218,11 @@ def _section_benettin(y0, y1, y2, y3, mu, g, dt, t_max, max_cross, r_stop, r_slo
         y0, y1, y2, y3 = z0, z1, z2, z3
         t += h
         if t >= next_ren:
-            e0 = p0 - y0
-            e1 = p1 - y1
-            e2 = p2 - y2
-            e3 = p3 - y3
-            d = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3)
-            if not (math.isfinite(d) and d > 0.0):
+            ok, growth, p0, p1, p2, p3 = _renormalise(y0, y1, y2, y3, p0, p1, p2, p3, d0)
+            if not ok:
                 code = 2
                 break
-            acc += math.log(d / d0)
-            sc = d0 / d
-            p0 = y0 + e0 * sc
-            p1 = y1 + e1 * sc
-            p2 = y2 + e2 * sc
-            p3 = y3 + e3 * sc
+            acc += growth
             times[k] = t
             est[k] = acc / t
             k += 1
