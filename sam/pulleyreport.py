@@ -1,0 +1,508 @@
+"""The computations behind the massive-pulleys chapter (``notebooks/pulleys.ipynb``).
+
+The chapter notebook holds narrative, a papermill ``parameters`` cell and
+short calls to this module: :class:`PulleyChapter` (the chapter's settings,
+validated), :func:`cross_check` (RK4 against DOP853), :func:`mirror_gap`
+(how far the run from ``-theta0`` is from the mirror image of the run from
+``+theta0``), :func:`section_study` (Poincare section, fixed points of the
+return map, their stability under ``dt/4`` and the mirror symmetry of the
+set), the text of the chapter's tables and verdicts, and one function per
+figure, each returning a :class:`matplotlib.figure.Figure` (no pyplot state).
+
+The physics (equations, integrators, section, return map, root finder)
+lives in :mod:`sam.pulleys`; this module only composes it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle
+
+from sam import pulleys as P
+from sam.params import check_finite
+
+#: A fixed point's printed digits (six decimals) count as stable when the
+#: root re-solved with ``dt/4`` moves by less than half a unit in the sixth decimal.
+DIGIT_TOLERANCE = 5e-7
+#: A fixed-point set is called mirror symmetric when every point's partner
+#: ``(r, -p_r)`` is in the set to within this distance (m + kg m/s).
+SYMMETRY_TOLERANCE = 1e-6
+_COLOURS = ("r", "b", "g", "m", "c", "y")
+
+
+def _positive(name, value):
+    return P._positive(name, value)
+
+
+def _nonnegative(name, value):
+    return P._nonnegative(name, value)
+
+
+def _count(name, value, low):
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
+        raise ValueError(f"{name} must be an integer >= {low} (got {value!r}); allowed range: [{low}, inf)")
+    return int(value)
+
+
+@dataclass(frozen=True)
+class PulleyChapter:
+    """Settings of the massive-pulleys chapter (the notebook's parameters cell).
+
+    Parameters
+    ----------
+    m, M : float
+        Swinging mass and counterweight in kg, ``> 0``.
+    I_p : float
+        Moment of inertia of each pulley in kg m^2 (``>= 0``), used for every ``R > 0``.
+    radii : sequence of float
+        Pulley radii in m (``>= 0``, at least one); radius 0 runs with ``I_p = 0``.
+    g : float
+        Gravity in m/s^2, ``> 0``.
+    theta0_deg : float
+        Release angle from rest in degrees.
+    r0 : float
+        Initial free string length in m, ``> 0``.
+    t_max, reference_t_max : float
+        Length in s of the RK4 runs and of the DOP853 cross-check runs, ``> 0``.
+    dt : float
+        RK4 step in s, ``> 0``.
+    threshold : float
+        Singularity threshold as a fraction of ``r0``, ``>= 0``.
+    mirror_window : float
+        Time window in s of the mirror comparison, ``> 0``.
+    section_orbits, ring_orbits : int
+        Orbits launched on the section at ``p_r = 0`` and next to each fixed point, ``>= 0``.
+    ring_step : float
+        Spacing of the ring launches as a fraction of the section's largest ``r``, ``>= 0``.
+    section_points : int
+        Section crossings kept per orbit, ``>= 1``.
+    section_budget : float
+        Time budget per section orbit in s, ``> 0``.
+    scan_n, n_seeds : int
+        Grid points per axis of the fixed-point scan and root-finder seeds, ``>= 1``.
+    """
+
+    m: float
+    M: float
+    I_p: float
+    radii: tuple
+    g: float = 9.81
+    theta0_deg: float = 90.0
+    r0: float = 1.0
+    t_max: float = 20.0
+    reference_t_max: float = 5.0
+    dt: float = 0.001
+    threshold: float = 0.01
+    mirror_window: float = 3.0
+    section_orbits: int = 6
+    ring_orbits: int = 4
+    ring_step: float = 0.04
+    section_points: int = 120
+    section_budget: float = 600.0
+    scan_n: int = 30
+    n_seeds: int = 24
+
+    def __post_init__(self):
+        for name in ("m", "M", "g", "r0", "t_max", "reference_t_max", "dt", "mirror_window", "section_budget"):
+            object.__setattr__(self, name, _positive(name, getattr(self, name)))
+        for name in ("I_p", "threshold", "ring_step"):
+            object.__setattr__(self, name, _nonnegative(name, getattr(self, name)))
+        object.__setattr__(self, "theta0_deg", check_finite("theta0_deg", self.theta0_deg))
+        for name, low in (("section_orbits", 0), ("ring_orbits", 0), ("section_points", 1), ("scan_n", 1),
+                          ("n_seeds", 1)):
+            object.__setattr__(self, name, _count(name, getattr(self, name), low))
+        try:
+            radii = tuple(self.radii)
+        except TypeError:
+            raise ValueError(f"radii must be a sequence of radii in m, each >= 0 (got {self.radii!r})") from None
+        if not radii:
+            raise ValueError("radii must hold at least one radius (got an empty sequence); allowed range: [0, inf)")
+        object.__setattr__(self, "radii", tuple(_nonnegative("radii", R) for R in radii))
+
+    @property
+    def theta0(self) -> float:
+        """Release angle in rad."""
+        return math.radians(self.theta0_deg)
+
+    @property
+    def reference_t(self) -> float:
+        """Length in s of the DOP853 cross-check: ``min(t_max, reference_t_max)``."""
+        return min(self.t_max, self.reference_t_max)
+
+    @property
+    def section_bounded(self) -> bool:
+        """Whether the Poincare section is bounded (``M > m``), so it can be scanned."""
+        return self.M > self.m
+
+    def params_for(self, R) -> P.PulleyParams:
+        """:class:`sam.pulleys.PulleyParams` for radius ``R`` (``I_p = 0`` when ``R = 0``)."""
+        return P.PulleyParams(m=self.m, M=self.M, R=R, I_p=self.I_p if R > 0 else 0.0, g=self.g)
+
+    def run(self, R, sign=1.0, reference=False) -> P.PulleyTrajectory:
+        """Run released from rest at ``sign * theta0`` with radius ``R`` (RK4, or DOP853 if ``reference``)."""
+        f = P.simulate_pulleys_reference if reference else P.simulate_pulleys
+        p = self.params_for(R)
+        T = self.reference_t if reference else self.t_max
+        return f(self.m, self.M, R=p.R, I_p=p.I_p, theta0=sign * self.theta0, r0=self.r0, g=self.g, t_max=T,
+                 dt=self.dt, threshold=self.threshold)
+
+    def initial_state(self) -> np.ndarray:
+        """``[r0, 0, theta0, 0]``: the state released from rest."""
+        return np.array([self.r0, 0.0, self.theta0, 0.0])
+
+    def section_study(self, R) -> "SectionStudy":
+        """:func:`section_study` for radius ``R`` at the energy of the orbit released from rest."""
+        p = self.params_for(R)
+        y0 = self.initial_state()
+        return section_study(
+            p, float(P.pulley_energy(y0, p)), y0, dt=self.dt, scan_n=self.scan_n, n_seeds=self.n_seeds,
+            section_orbits=self.section_orbits, ring_orbits=self.ring_orbits, ring_step=self.ring_step,
+            section_points=self.section_points, section_budget=self.section_budget,
+            r_stop=self.threshold * self.r0,
+        )
+
+
+# --- RK4 against DOP853 -------------------------------------------------------
+
+
+def max_r_gap(a, b) -> float:
+    """``max |r_a - r_b|`` in m over the points both runs have (same grid assumed)."""
+    n = min(len(a), len(b))
+    return float(np.max(np.abs(a.r[:n] - b.r[:n])))
+
+
+@dataclass(frozen=True)
+class CrossCheck:
+    """RK4 runs against their DOP853 cross-checks: the table and its extremes."""
+
+    table: str
+    worst_drift: float
+    worst_ref_drift: float
+    worst_gap: float
+
+
+def cross_check(chapter: PulleyChapter, runs, refs) -> CrossCheck:
+    """Markdown table (one row per radius) and worst energy drifts and ``r`` gap.
+
+    ``runs`` and ``refs`` map each radius of ``chapter.radii`` to its RK4 run
+    and its DOP853 run (:meth:`PulleyChapter.run`).
+    """
+    rows = ["| R (cm) | $\\mu_t$ | RK4 outcome | RK4 energy drift | DOP853 energy drift | max $|r_{RK4} - r_{DOP853}|$ (m) |",
+            "|---|---|---|---|---|---|"]
+    for R in chapter.radii:
+        a, b = runs[R], refs[R]
+        rows.append(f"| {100 * R:g} | {chapter.params_for(R).mu_t:.4f} | {a.status} (t = {a.t_end:.2f} s) | "
+                    f"{a.energy_drift():.2e} | {b.energy_drift():.2e} | {max_r_gap(a, b):.1e} |")
+    return CrossCheck(
+        table="\n".join(rows),
+        worst_drift=max(runs[R].energy_drift() for R in chapter.radii),
+        worst_ref_drift=max(refs[R].energy_drift() for R in chapter.radii),
+        worst_gap=max(max_r_gap(runs[R], refs[R]) for R in chapter.radii),
+    )
+
+
+# --- mirror symmetry of the runs ------------------------------------------------
+
+
+def _window_points(run, window) -> int:
+    window = _positive("window", window)
+    return int(window / run.config.dt) + 1
+
+
+def mirror_gap(run_plus, run_minus, window) -> float:
+    """Largest distance in m between the path from ``+theta0`` and the mirror image of the path from ``-theta0``.
+
+    Compares ``(x, y)`` of ``run_plus`` with ``(-x, y)`` of ``run_minus`` at
+    the same times over the first ``window`` s (both runs on the same RK4 grid).
+    Zero exactly when the runs are mirror images (``R = 0``).
+    """
+    if run_plus.config.dt != run_minus.config.dt:
+        raise ValueError(f"run_plus and run_minus must share dt (got {run_plus.config.dt!r} and "
+                         f"{run_minus.config.dt!r})")
+    k = _window_points(run_plus, window)
+    n = min(k, len(run_plus), len(run_minus))
+    xa, ya = run_plus.position()
+    xb, yb = run_minus.position()
+    return float(np.max(np.hypot(xa[:n] + xb[:n], ya[:n] - yb[:n])))
+
+
+def mirror_verdicts(gaps) -> str:
+    """Markdown list: for each radius (m) in ``gaps`` its mirror gap (m) and whether it is exactly 0."""
+    return "\n".join(
+        f"- R = {100 * R:g} cm: the two paths differ by at most **{gap:.3g} m** "
+        + ("(exactly mirror images, as the symmetry requires)." if gap == 0 else "(no mirror symmetry).")
+        for R, gap in gaps.items())
+
+
+def _draw_pulley(ax, R):
+    ax.add_patch(Circle((0, 0), max(R, 0.004), color="k", fill=R > 0))
+
+
+def mirror_figure(runs, mirror, window) -> Figure:
+    """Paths from ``+theta0`` (red) and mirror images of paths from ``-theta0`` (blue), one panel per radius.
+
+    ``runs`` and ``mirror`` map each radius (m) to its run; ``window`` in s.
+    """
+    radii = list(runs)
+    fig = Figure(figsize=(4.2 * len(radii), 4.4))
+    axes = np.atleast_1d(fig.subplots(1, len(radii), sharex=True, sharey=True))
+    for ax, R in zip(axes, radii):
+        a, b = runs[R], mirror[R]
+        k = _window_points(a, window)
+        xa, ya = a.position()
+        xb, yb = b.position()
+        ax.plot(xa[:k], ya[:k], color="r", lw=1.0, label=r"from $+\theta_0$")
+        ax.plot(-xb[:k], yb[:k], color="b", lw=1.0, ls="--", label=r"mirror of the run from $-\theta_0$")
+        _draw_pulley(ax, R)
+        ax.set_title(f"R = {100 * R:g} cm: largest gap {mirror_gap(a, b, window):.3g} m")
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (m)")
+    axes[0].set_ylabel("y (m)")
+    axes[0].legend(loc="lower left", fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def r_figure(runs, mirror) -> Figure:
+    """``r(t)`` from ``+theta0`` (red) and ``-theta0`` (blue, dashed), one row per radius (m)."""
+    radii = list(runs)
+    fig = Figure(figsize=(8, 1.9 * len(radii)))
+    axes = np.atleast_1d(fig.subplots(len(radii), 1, sharex=True))
+    for ax, R in zip(axes, radii):
+        ax.plot(runs[R].t, runs[R].r, color="r", lw=0.8, label=r"$+\theta_0$")
+        ax.plot(mirror[R].t, mirror[R].r, color="b", lw=0.8, ls="--", label=r"$-\theta_0$")
+        ax.set_ylabel("r (m)")
+        ax.set_title(f"R = {100 * R:g} cm", fontsize=9, loc="left")
+    axes[0].legend(loc="upper right", fontsize=8, ncol=2)
+    axes[-1].set_xlabel("t (s)")
+    fig.tight_layout()
+    return fig
+
+
+# --- Poincare section and fixed points -------------------------------------------
+
+
+def digit_change(f, fine_points) -> float:
+    """How far fixed point ``f`` moved when re-solved: max of ``|dr|``, ``|dp_r|`` to the nearest of ``fine_points``.
+
+    ``nan`` if ``fine_points`` is empty (the re-solve lost the point).
+    """
+    fine = min(fine_points, key=lambda h: abs(h["r"] - f["r"]) + abs(h["p_r"] - f["p_r"]), default=None)
+    return max(abs(fine["r"] - f["r"]), abs(fine["p_r"] - f["p_r"])) if fine is not None else math.nan
+
+
+def symmetry_mismatch(points) -> float:
+    """Largest distance from a fixed point ``(r, p_r)`` to the nearest ``(r, -p_r)`` of the set.
+
+    The mirror partner is the one reversibility gives for ``R = 0``; ``nan`` for an empty set.
+    """
+    d = [min((abs(f["r"] - h["r"]) + abs(f["p_r"] + h["p_r"]) for h in points), default=math.inf)
+         for f in points]
+    return max(d) if d else math.nan
+
+
+@dataclass(frozen=True)
+class SectionStudy:
+    """Result of :func:`section_study` for one radius.
+
+    Attributes
+    ----------
+    params : PulleyParams
+    energy : float
+        Energy of the section in J.
+    fixed : tuple of dict
+        Fixed points of the return map (:func:`sam.pulleys.find_fixed_points`) at step ``dt``.
+    fixed_fine : tuple of dict
+        The same roots re-solved with step ``dt / 4``.
+    changes : tuple of float
+        :func:`digit_change` of each fixed point (``nan`` if lost at ``dt / 4``).
+    orbits : tuple of dict
+        Section crossings (:func:`sam.pulleys.section_crossings`): first the
+        orbit released from rest, then the launched orbits on the energy surface.
+    symmetry_mismatch : float
+        :func:`symmetry_mismatch` of ``fixed``.
+    dt : float
+        RK4 step used, in s.
+    """
+
+    params: P.PulleyParams
+    energy: float
+    fixed: tuple
+    fixed_fine: tuple
+    changes: tuple
+    orbits: tuple = field(repr=False)
+    symmetry_mismatch: float
+    dt: float
+
+    @property
+    def stable(self) -> bool:
+        """Every fixed point moved by less than :data:`DIGIT_TOLERANCE` at ``dt / 4`` (``False`` if one was lost)."""
+        return all(c < DIGIT_TOLERANCE for c in self.changes)
+
+    @property
+    def symmetric(self) -> bool:
+        """The fixed-point set is mirror symmetric to within :data:`SYMMETRY_TOLERANCE`."""
+        return self.symmetry_mismatch < SYMMETRY_TOLERANCE
+
+
+def section_launches(r_max, fixed, section_orbits, ring_orbits, ring_step):
+    """Launch points ``(r, p_r)`` of the section orbits.
+
+    ``section_orbits`` points at ``p_r = 0`` evenly inside ``0 < r < r_max`` (m),
+    then for each fixed point ``f`` the ``ring_orbits`` points
+    ``(f["r"] + k * ring_step * r_max, f["p_r"])``, ``k = 1 .. ring_orbits``.
+    Points may lie off the energy surface; :func:`section_study` skips those.
+    """
+    launches = [(frac * r_max, 0.0) for frac in np.linspace(0, 1, section_orbits + 2)[1:-1]]
+    launches += [(f["r"] + k * ring_step * r_max, f["p_r"]) for f in fixed for k in range(1, ring_orbits + 1)]
+    return launches
+
+
+def section_study(params: P.PulleyParams, E, y0, *, dt=0.001, scan_n=30, n_seeds=24, section_orbits=6,
+                  ring_orbits=4, ring_step=0.04, section_points=120, section_budget=600.0,
+                  r_stop=0.0) -> SectionStudy:
+    """Poincare section at energy ``E``, fixed points of its return map, their digits and symmetry.
+
+    Scans ``|P(x) - x|`` on a ``scan_n x scan_n`` grid, root-finds from the
+    ``n_seeds`` best grid points, re-solves each root with ``dt / 4``, and
+    collects section crossings of the orbit from ``y0`` and of orbits launched
+    on the section: ``section_orbits`` at ``p_r = 0`` spread over ``0 < r < r_max``
+    and ``ring_orbits`` next to each fixed point (same ``p_r``, ``r`` larger by
+    ``k * ring_step * r_max``); launches off the energy surface are skipped.
+
+    Parameters
+    ----------
+    params : PulleyParams
+        Needs ``M > m`` (bounded section).
+    E : float
+        Energy in J.
+    y0 : sequence of 4 floats
+        ``[r, r', theta, theta']`` of the reference orbit (m, m/s, rad, rad/s).
+    dt : float
+        RK4 step in s.
+    scan_n, n_seeds, section_orbits, ring_orbits, section_points : int
+    ring_step : float
+        Fraction of ``r_max``.
+    section_budget : float
+        Time budget per orbit in s.
+    r_stop : float
+        Orbits reaching ``r <= r_stop`` (m) are stopped there.
+
+    Returns
+    -------
+    SectionStudy
+    """
+    if not params.M > params.m:
+        raise ValueError(f"section_study needs M > m for a bounded section (got M={params.M!r}, m={params.m!r})")
+    dt = _positive("dt", dt)
+    scan_n = _count("scan_n", scan_n, 1)
+    n_seeds = _count("n_seeds", n_seeds, 1)
+    section_orbits = _count("section_orbits", section_orbits, 0)
+    ring_orbits = _count("ring_orbits", ring_orbits, 0)
+    ring_step = _nonnegative("ring_step", ring_step)
+    E = check_finite("E", E)
+    r_max, _ = P.section_bounds(params, E)
+    rs, ps, D = P.scan_return_map(params, E, n=scan_n, dt=dt)
+    fixed = P.find_fixed_points(params, E, P.seeds_from_scan(rs, ps, D, n_seeds), dt=dt)
+    orbits = [P.section_crossings(params, y0, n_cross=section_points, dt=dt, t_max=section_budget, r_stop=r_stop)]
+    for r_l, p_l in section_launches(r_max, fixed, section_orbits, ring_orbits, ring_step):
+        try:
+            y = P.section_state(params, E, r_l, p_l)
+        except ValueError:  # outside the energy surface
+            continue
+        orbits.append(P.section_crossings(params, y, n_cross=section_points, dt=dt, t_max=section_budget,
+                                          r_stop=r_stop))
+    fixed_fine = P.find_fixed_points(params, E, [(f["r"], f["p_r"]) for f in fixed], dt=dt / 4)
+    return SectionStudy(
+        params=params, energy=E, fixed=tuple(fixed), fixed_fine=tuple(fixed_fine),
+        changes=tuple(digit_change(f, fixed_fine) for f in fixed), orbits=tuple(orbits),
+        symmetry_mismatch=symmetry_mismatch(fixed), dt=dt,
+    )
+
+
+def fixed_point_table(studies) -> str:
+    """Markdown table of the fixed points of each radius (m) in ``studies`` (radius -> :class:`SectionStudy`)."""
+    lines = ["| R (cm) | r* (m) | p_r* (kg m/s) | $\\dot\\theta$* (rad/s) | period (s) | residual | change with dt/4 |",
+             "|---|---|---|---|---|---|---|"]
+    for R, s in studies.items():
+        if not s.fixed:
+            lines.append(f"| {100 * R:g} | none found | | | | | |")
+        for f, change in zip(s.fixed, s.changes):
+            lines.append(f"| {100 * R:g} | {f['r']:.6f} | {f['p_r']:.6f} | {f['thetadot']:.6f} | {f['period']:.6f} | "
+                         f"{f['residual']:.1e} | {change:.1e} |")
+    return "\n".join(lines)
+
+
+def digit_verdict(studies) -> str:
+    """One sentence: are all printed digits of every fixed point stable under ``dt / 4``?"""
+    if all(s.stable for s in studies.values()):
+        return "Every printed digit is unchanged (to within half a unit in the sixth decimal) when the step is divided by four."
+    return "**Some printed sixth decimals change when the step is divided by four**: they are not all significant."
+
+
+def fixed_point_lines(studies) -> str:
+    """Plain-text lines ``R = .. cm  fixed point i: r = .. m, p_r = .. kg m/s``."""
+    return "\n".join(f"R = {100 * R:g} cm  fixed point {i + 1}: r = {f['r']:.6f} m, p_r = {f['p_r']:.6f} kg m/s"
+                     for R, s in studies.items() for i, f in enumerate(s.fixed))
+
+
+def symmetry_verdicts(studies) -> str:
+    """Markdown list: for each radius, how many fixed points and whether the set is symmetric under ``p_r -> -p_r``."""
+    return "\n".join(
+        f"- R = {100 * R:g} cm: {len(s.fixed)} fixed point{'s' if len(s.fixed) != 1 else ''}; "
+        + ("the set is symmetric under $p_r \\to -p_r$ (largest mismatch "
+           f"{s.symmetry_mismatch:.1e})." if s.symmetric else
+           f"the set is **not** symmetric under $p_r \\to -p_r$ (mismatch {s.symmetry_mismatch:.3g}).")
+        for R, s in studies.items())
+
+
+def section_figure(studies) -> Figure:
+    """Section crossings (black: from rest; colours: launched) and fixed points (red x), one panel per radius."""
+    radii = list(studies)
+    fig = Figure(figsize=(4.2 * len(radii), 4.2))
+    axes = np.atleast_1d(fig.subplots(1, len(radii), sharey=True))
+    cmap = matplotlib.colormaps["viridis"]
+    for ax, R in zip(axes, radii):
+        st = studies[R]
+        for i, s in enumerate(st.orbits):
+            ax.plot(s["r"], s["p_r"], ".", ms=1.5, color="k" if i == 0 else cmap(i / len(st.orbits)))
+        for f in st.fixed:
+            ax.plot(f["r"], f["p_r"], "x", color="r", ms=9, mew=2)
+        ax.set_title(f"R = {100 * R:g} cm, E = {st.energy:.4f} J", fontsize=10)
+        ax.set_xlabel("r (m)")
+    axes[0].set_ylabel(r"$p_r$ (kg m/s)")
+    fig.tight_layout()
+    return fig
+
+
+def periodic_orbit(study: SectionStudy, f) -> P.PulleyTrajectory:
+    """One period of the periodic orbit through fixed point ``f`` of ``study`` (RK4, step ``dt / 4``, no threshold)."""
+    p = study.params
+    y = P.section_state(p, study.energy, f["r"], f["p_r"])
+    return P.simulate_pulleys(p.m, p.M, R=p.R, I_p=p.I_p, g=p.g, r0=y[0], rdot0=y[1], theta0=y[2], thetadot0=y[3],
+                              t_max=f["period"], dt=study.dt / 4, threshold=0.0)
+
+
+def periodic_figure(studies) -> Figure:
+    """The periodic orbits through the fixed points, in the plane over one period, one panel per radius."""
+    radii = list(studies)
+    fig = Figure(figsize=(4.2 * len(radii), 4.2))
+    axes = np.atleast_1d(fig.subplots(1, len(radii), sharex=True, sharey=True))
+    for ax, R in zip(axes, radii):
+        st = studies[R]
+        for f, c in zip(st.fixed, _COLOURS * 4):
+            x, yy = periodic_orbit(st, f).position()
+            ax.plot(x, yy, color=c, lw=1.0, label=f"r* = {f['r']:.3f} m, p_r* = {f['p_r']:+.3f}")
+        _draw_pulley(ax, R)
+        ax.set_aspect("equal")
+        ax.set_title(f"R = {100 * R:g} cm", fontsize=10)
+        ax.set_xlabel("x (m)")
+        ax.legend(fontsize=7, loc="lower left")
+    axes[0].set_ylabel("y (m)")
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,237 @@
+"""The massive-pulleys chapter's computations (sam.pulleyreport)."""
+import math
+
+import matplotlib
+
+matplotlib.use("Agg")
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+
+from sam import pulleyreport as PR  # noqa: E402
+from sam.pulleys import reduced_energy, return_map, section_bounds  # noqa: E402
+
+# The chapter's apparatus, with short runs.
+BASE = dict(m=0.118, M=0.35, I_p=6.85e-6, radii=[0.0, 0.05], g=9.81, t_max=2.0, reference_t_max=1.0,
+            mirror_window=1.0, scan_n=6, n_seeds=6, section_orbits=1, ring_orbits=1, section_points=8,
+            section_budget=60.0)
+
+
+def chapter(**kw):
+    return PR.PulleyChapter(**{**BASE, **kw})
+
+
+@pytest.fixture(scope="module")
+def runs():
+    c = chapter()
+    return c, {R: c.run(R) for R in c.radii}, {R: c.run(R, sign=-1.0) for R in c.radii}
+
+
+@pytest.fixture(scope="module")
+def study_R0():
+    return chapter(radii=[0.0]).section_study(0.0)
+
+
+# --- settings -------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "kw, name",
+    [
+        (dict(dt=0.0), "dt"),
+        (dict(m=-1.0), "m"),
+        (dict(I_p=-1e-6), "I_p"),
+        (dict(mirror_window=0.0), "mirror_window"),
+        (dict(scan_n=0), "scan_n"),
+        (dict(scan_n=2.5), "scan_n"),
+        (dict(section_points=0), "section_points"),
+        (dict(ring_orbits=-1), "ring_orbits"),
+        (dict(radii=[]), "radii"),
+        (dict(radii=[0.0, -0.01]), "radii"),
+        (dict(radii=0.025), "radii"),
+        (dict(theta0_deg=float("nan")), "theta0_deg"),
+    ],
+)
+def test_chapter_rejects_bad_settings_naming_the_parameter(kw, name):
+    with pytest.raises(ValueError, match=name):
+        chapter(**kw)
+
+
+def test_chapter_settings_are_frozen_and_derived():
+    c = chapter(radii=[0, 0.025], theta0_deg=90, t_max=2.0, reference_t_max=5.0)
+    assert c.radii == (0.0, 0.025) and c.theta0 == math.pi / 2 and c.reference_t == 2.0
+    with pytest.raises(AttributeError):
+        c.dt = 0.002
+    assert c.params_for(0.0).I_p == 0.0 and c.params_for(0.025).I_p == 6.85e-6
+    assert c.section_bounded and not chapter(M=0.1).section_bounded
+
+
+def test_chapter_run_uses_the_settings():
+    c = chapter(t_max=0.5, reference_t_max=0.2)
+    a, b = c.run(0.05, sign=-1.0), c.run(0.05, reference=True)
+    assert a.theta[0] == -math.pi / 2 and a.config.t_max == 0.5 and a.params.R == 0.05
+    assert a.config.dt == c.dt and a.config.threshold == c.threshold
+    assert b.method == "dop853" and b.config.t_max == 0.2 and len(b) < len(a)
+
+
+# --- cross-check and mirror gap ---------------------------------------------------
+
+
+def test_cross_check_reports_the_worst_values(runs):
+    c, plus, _ = runs
+    refs = {R: c.run(R, reference=True) for R in c.radii}
+    check = PR.cross_check(c, plus, refs)
+    assert len(check.table.splitlines()) == 2 + len(c.radii)
+    assert check.worst_drift == max(plus[R].energy_drift() for R in c.radii)
+    assert check.worst_ref_drift == max(refs[R].energy_drift() for R in c.radii)
+    assert check.worst_gap == max(PR.max_r_gap(plus[R], refs[R]) for R in c.radii)
+    assert 0 < check.worst_gap < 1e-6
+
+
+def test_mirror_gap_is_zero_exactly_without_pulleys_and_not_with(runs):
+    c, plus, minus = runs
+    assert PR.mirror_gap(plus[0.0], minus[0.0], c.mirror_window) == 0.0
+    gap = PR.mirror_gap(plus[0.05], minus[0.05], c.mirror_window)
+    # at release the string leaves the pulley on opposite sides: the paths start 2 R apart, then diverge
+    assert PR.mirror_gap(plus[0.05], minus[0.05], 0.001) == pytest.approx(2 * 0.05, abs=1e-9)
+    assert gap > 0.2
+    # the run against itself (not mirrored) is far from its mirror image, since it starts at x = 1 m
+    assert PR.mirror_gap(plus[0.0], plus[0.0], c.mirror_window) == pytest.approx(2.0, abs=1e-9)
+
+
+def test_mirror_gap_rejects_bad_window_and_mismatched_grids(runs):
+    c, plus, minus = runs
+    with pytest.raises(ValueError, match="window"):
+        PR.mirror_gap(plus[0.0], minus[0.0], 0.0)
+    coarse = chapter(dt=0.002).run(0.0, sign=-1.0)
+    with pytest.raises(ValueError, match="dt"):
+        PR.mirror_gap(plus[0.0], coarse, 1.0)
+
+
+def test_mirror_verdicts_follow_the_gaps():
+    text = PR.mirror_verdicts({0.0: 0.0, 0.025: 0.5})
+    lines = text.splitlines()
+    assert "R = 0 cm" in lines[0] and "exactly mirror images" in lines[0]
+    assert "R = 2.5 cm" in lines[1] and "**0.5 m**" in lines[1] and "no mirror symmetry" in lines[1]
+
+
+# --- fixed-point helpers ---------------------------------------------------------------
+
+
+def test_digit_change_is_the_distance_to_the_nearest_refined_point():
+    f = dict(r=0.5, p_r=0.1)
+    fine = [dict(r=0.9, p_r=0.1), dict(r=0.5 + 2e-7, p_r=0.1 - 3e-7)]
+    assert PR.digit_change(f, fine) == pytest.approx(3e-7)
+    assert math.isnan(PR.digit_change(f, []))
+
+
+def test_symmetry_mismatch_measures_the_missing_mirror_partner():
+    pair = [dict(r=0.3, p_r=0.2), dict(r=0.3, p_r=-0.2)]
+    assert PR.symmetry_mismatch(pair) == 0.0
+    assert PR.symmetry_mismatch([dict(r=0.3, p_r=0.0)]) == 0.0
+    assert PR.symmetry_mismatch([dict(r=0.3, p_r=0.2), dict(r=0.4, p_r=-0.25)]) == pytest.approx(0.15)
+    assert math.isnan(PR.symmetry_mismatch([]))
+
+
+def _fake_study(changes, fixed, mismatch):
+    return PR.SectionStudy(params=chapter().params_for(0.0), energy=1.0, fixed=tuple(fixed), fixed_fine=(),
+                           changes=tuple(changes), orbits=(), symmetry_mismatch=mismatch, dt=0.001)
+
+
+def test_study_verdicts_and_text():
+    f = dict(r=0.25, p_r=-0.125, thetadot=3.0, period=2.0, residual=1e-14)
+    good = _fake_study([1e-9], [f], 0.0)
+    lost = _fake_study([math.nan], [f], 0.0)
+    moved = _fake_study([1e-6], [f], 0.3)
+    none = _fake_study([], [], math.nan)
+    assert good.stable and not lost.stable and not moved.stable and none.stable
+    assert good.symmetric and not moved.symmetric and not none.symmetric
+    assert PR.digit_verdict({0.0: good}).startswith("Every printed digit")
+    assert PR.digit_verdict({0.0: good, 0.05: lost}).startswith("**Some")
+    table = PR.fixed_point_table({0.0: good, 0.05: none}).splitlines()
+    assert table[2] == "| 0 | 0.250000 | -0.125000 | 3.000000 | 2.000000 | 1.0e-14 | 1.0e-09 |"
+    assert table[3].startswith("| 5 | none found")
+    assert PR.fixed_point_lines({0.0: good}) == "R = 0 cm  fixed point 1: r = 0.250000 m, p_r = -0.125000 kg m/s"
+    sym = PR.symmetry_verdicts({0.0: good, 0.05: moved}).splitlines()
+    assert "1 fixed point;" in sym[0] and "is symmetric" in sym[0]
+    assert "**not** symmetric" in sym[1] and "0.3" in sym[1]
+
+
+# --- section study ---------------------------------------------------------------------
+
+
+def test_section_study_finds_fixed_mirror_symmetric_points_at_R0(study_R0):
+    s = study_R0
+    p = s.params
+    assert len(s.fixed) >= 2 and len(s.fixed_fine) == len(s.fixed) and len(s.changes) == len(s.fixed)
+    for f in s.fixed:
+        r, pr, t = return_map(p, s.energy, f["r"], f["p_r"], dt=s.dt)
+        assert abs(r - f["r"]) < 1e-9 and abs(pr - f["p_r"]) < 1e-9 and t == pytest.approx(f["period"])
+    assert s.symmetric and s.symmetry_mismatch < 1e-6
+    # the fine roots were re-solved with dt / 4: fixed for that step, and (slightly) moved
+    for h in s.fixed_fine:
+        r, pr, _ = return_map(p, s.energy, h["r"], h["p_r"], dt=s.dt / 4)
+        assert abs(r - h["r"]) < 1e-9 and abs(pr - h["p_r"]) < 1e-9
+    assert min(s.changes) > 0
+    assert s.stable and max(s.changes) < PR.DIGIT_TOLERANCE
+    # the orbit from rest comes first and lies on the section's energy level
+    first = s.orbits[0]
+    assert len(first["r"]) == BASE["section_points"]
+    np.testing.assert_allclose(reduced_energy(p, first["r"], first["p_r"], first["thetadot"]), s.energy, rtol=1e-6)
+    # the orbit from rest, then one per launch (one at p_r = 0, one next to each fixed point) on the surface
+    launches = PR.section_launches(section_bounds(p, s.energy)[0], s.fixed, 1, 1, BASE.get("ring_step", 0.04))
+    assert len(launches) == 1 + len(s.fixed)
+    on_surface = [x for x in launches if reduced_energy(p, x[0], x[1], 0.0) < s.energy]
+    assert len(s.orbits) == 1 + len(on_surface) > 2
+
+
+def test_section_launches_spread_on_p_r_0_and_step_outwards_from_fixed_points():
+    fixed = [dict(r=0.25, p_r=0.5), dict(r=0.5, p_r=-0.25)]
+    got = PR.section_launches(1.0, fixed, 3, 2, 0.125)
+    assert got == [(0.25, 0.0), (0.5, 0.0), (0.75, 0.0),
+                   (0.375, 0.5), (0.5, 0.5), (0.625, -0.25), (0.75, -0.25)]
+    assert PR.section_launches(1.0, fixed, 0, 0, 0.125) == []
+
+
+def test_section_study_is_not_symmetric_with_a_pulley():
+    s = chapter(radii=[0.05], ring_orbits=0, section_orbits=0).section_study(0.05)
+    assert len(s.fixed) >= 1 and not s.symmetric
+    assert len(s.orbits) == 1
+
+
+def test_section_study_rejects_unbounded_section_and_bad_counts():
+    c = chapter(M=0.1)
+    with pytest.raises(ValueError, match="M > m"):
+        c.section_study(0.0)
+    p = chapter().params_for(0.0)
+    with pytest.raises(ValueError, match="scan_n"):
+        PR.section_study(p, 1.0, [1.0, 0.0, 1.0, 0.0], scan_n=0)
+
+
+# --- figures ------------------------------------------------------------------------------
+
+
+def test_run_figures_have_one_panel_per_radius(runs):
+    c, plus, minus = runs
+    fig = PR.mirror_figure(plus, minus, c.mirror_window)
+    assert isinstance(fig, Figure) and len(fig.axes) == len(c.radii)
+    assert fig.axes[0].get_title() == "R = 0 cm: largest gap 0 m"
+    k = int(c.mirror_window / c.dt) + 1
+    assert len(fig.axes[1].lines[0].get_xdata()) == k
+    fig = PR.r_figure(plus, minus)
+    assert len(fig.axes) == len(c.radii) and len(fig.axes[0].lines) == 2
+    assert len(fig.axes[0].lines[0].get_xdata()) == len(plus[0.0])
+
+
+def test_section_figures_draw_every_orbit_and_fixed_point(study_R0):
+    s = study_R0
+    fig = PR.section_figure({0.0: s})
+    assert isinstance(fig, Figure) and len(fig.axes) == 1
+    assert len(fig.axes[0].lines) == len(s.orbits) + len(s.fixed)
+    fig = PR.periodic_figure({0.0: s})
+    assert len(fig.axes[0].lines) == len(s.fixed)
+    orbit = PR.periodic_orbit(s, s.fixed[0])
+    x, y = orbit.position()
+    # one period (to the last grid point before it): the orbit closes on itself after a real loop
+    assert math.hypot(x[-1] - x[0], y[-1] - y[0]) < 1e-2
+    assert np.max(np.hypot(x - x[0], y - y[0])) > 0.2
