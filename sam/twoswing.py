@@ -48,6 +48,15 @@ __all__ = [
     "twoswing_energy",
     "simulate_twoswing",
     "simulate_twoswing_reference",
+    "TwoSwingChapter",
+    "Reduction",
+    "reduction",
+    "reduction_text",
+    "state_gap",
+    "gallery_table",
+    "draw_twoswing",
+    "main_figure",
+    "gallery_figure",
     "register",
 ]
 
@@ -396,6 +405,189 @@ def simulate_twoswing_reference(
                                          hit, rtol, atol)
     return TwoSwingTrajectory(t, *y, status=status, t_end=t_end, params=params, initial=initial,
                               config=config, method="dop853")
+
+
+# --- the two-masses chapter (notebooks/two_masses.ipynb) ------------------------
+
+
+@dataclass(frozen=True)
+class TwoSwingChapter:
+    """Settings of the two-masses chapter (the notebook's parameters cell), validated.
+
+    Angles are in degrees (and deg/s) as in the parameters cell; every other
+    field is in the units of :func:`simulate_twoswing`. ``d`` (m, ``> 0``)
+    only places pulley 2 in the drawings; ``reference_t_max`` (s, ``> 0``) is
+    the length of the DOP853 cross-check; ``gallery_theta2_deg`` the initial
+    ``theta2`` of the gallery runs (at least one).
+    """
+
+    m1: float
+    m2: float
+    theta1_deg: float
+    theta2_deg: float
+    thetadot1_deg: float = 0.0
+    thetadot2_deg: float = 0.0
+    r1_0: float = 1.0
+    r2_0: float = 1.0
+    r1dot0: float = 0.0
+    g: float = 9.8
+    t_max: float = 20.0
+    dt: float = 0.001
+    threshold: float = 0.01
+    d: float = 3.0
+    reference_t_max: float = 5.0
+    gallery_theta2_deg: tuple = (0.0,)
+
+    def __post_init__(self):
+        for name in ("theta1_deg", "theta2_deg", "thetadot1_deg", "thetadot2_deg", "r1dot0"):
+            object.__setattr__(self, name, check_finite(name, getattr(self, name)))
+        for name in ("d", "reference_t_max"):
+            object.__setattr__(self, name, _positive(name, getattr(self, name)))
+        try:
+            angles = tuple(self.gallery_theta2_deg)
+        except TypeError:
+            raise ValueError(f"gallery_theta2_deg must be a sequence of angles in deg "
+                             f"(got {self.gallery_theta2_deg!r})") from None
+        if not angles:
+            raise ValueError("gallery_theta2_deg must hold at least one angle (got an empty sequence)")
+        object.__setattr__(self, "gallery_theta2_deg",
+                           tuple(check_finite("gallery_theta2_deg", a) for a in angles))
+        _build(self.m1, self.m2, self.r1_0, self.r2_0, self.r1dot0, 0.0, 0.0, 0.0, 0.0, self.g, self.t_max,
+               self.dt, self.threshold)  # validates the physical and run parameters, naming the bad one
+
+    def simulate_kwargs(self, **overrides) -> dict:
+        """Keyword arguments of :func:`simulate_twoswing` (angles in rad), updated with ``overrides``."""
+        kw = dict(theta1_0=math.radians(self.theta1_deg), theta2_0=math.radians(self.theta2_deg), r1_0=self.r1_0,
+                  r2_0=self.r2_0, r1dot0=self.r1dot0, thetadot1_0=math.radians(self.thetadot1_deg),
+                  thetadot2_0=math.radians(self.thetadot2_deg), g=self.g, t_max=self.t_max, dt=self.dt,
+                  threshold=self.threshold)
+        kw.update(overrides)
+        return kw
+
+    def run(self, **overrides) -> TwoSwingTrajectory:
+        """The RK4 run of the settings (with ``overrides`` of :meth:`simulate_kwargs`)."""
+        return simulate_twoswing(self.m1, self.m2, **self.simulate_kwargs(**overrides))
+
+    def reference(self) -> TwoSwingTrajectory:
+        """The DOP853 cross-check over ``min(t_max, reference_t_max)`` s."""
+        return simulate_twoswing_reference(self.m1, self.m2,
+                                           **self.simulate_kwargs(t_max=min(self.t_max, self.reference_t_max)))
+
+    def gallery(self) -> list:
+        """One run per angle of ``gallery_theta2_deg`` (all else as the settings)."""
+        return [self.run(theta2_0=math.radians(a)) for a in self.gallery_theta2_deg]
+
+
+def state_gap(a, b) -> float:
+    """Largest absolute difference of the states of two runs on the same grid, over their common points."""
+    n = min(len(a), len(b))
+    return float(np.max(np.abs(a.state[:, :n] - b.state[:, :n])))
+
+
+@dataclass(frozen=True)
+class Reduction:
+    """The two-mass run with mass 2 hanging still against :func:`sam.simulate` with ``mu = m2/m1``.
+
+    ``still``: ``theta2`` stayed exactly 0; ``gap_early`` / ``gap``: largest
+    ``|r1 - r|`` in m over the first ``early`` s / over the common run.
+    """
+
+    two: TwoSwingTrajectory = field(repr=False)
+    sam_run: object = field(repr=False)
+    still: bool
+    early: float
+    gap_early: float
+    gap: float
+
+
+def reduction(chapter: TwoSwingChapter, early=5.0) -> Reduction:
+    """Run ``chapter`` with ``theta2 = theta2' = 0`` and the SAM with ``mu = m2/m1``; compare ``r1`` with ``r``."""
+    from . import simulate
+
+    early = _positive("early", early)
+    kw = chapter.simulate_kwargs(theta2_0=0.0, thetadot2_0=0.0)
+    red = simulate_twoswing(chapter.m1, chapter.m2, **kw)
+    one = simulate(chapter.m2 / chapter.m1, theta0=kw["theta1_0"], r0=chapter.r1_0, rdot0=chapter.r1dot0,
+                   thetadot0=kw["thetadot1_0"], g=chapter.g, t_max=chapter.t_max, dt=chapter.dt,
+                   threshold=chapter.threshold)
+    n = min(len(red), len(one))
+    k = min(n, int(early / chapter.dt))
+    return Reduction(two=red, sam_run=one, still=bool(np.all(red.theta2 == 0)), early=early,
+                     gap_early=float(np.max(np.abs(red.r1[:k] - one.r[:k]))),
+                     gap=float(np.max(np.abs(red.r1[:n] - one.r[:n]))))
+
+
+def reduction_text(red: Reduction) -> str:
+    """Markdown list of the :class:`Reduction` verdicts."""
+    a, b = red.two, red.sam_run
+    return (
+        f"- mass 2 stays exactly vertical: **{red.still}**\n"
+        f"- outcomes: two-mass model **{a.status}** at t = {a.t_end:.3f} s, SAM **{b.status}** at t = {b.t_end:.3f} s\n"
+        f"- largest $|r_1 - r|$: **{red.gap_early:.1e} m** over the first {red.early:g} s, **{red.gap:.1e} m** over "
+        "the common run (the two codes order the arithmetic differently, so they agree to rounding, not bit for bit)"
+        + ("\n- the runs end differently because the two-mass run also stops when $r_2$ (the counterweight's "
+           "length, unlimited in the SAM) reaches its threshold" if a.status != b.status or a.t_end != b.t_end else ""))
+
+
+def gallery_table(angles, runs) -> str:
+    """Markdown table of the gallery: one row per initial ``theta2`` (deg) and its run."""
+    lines = ["| $\\theta_2(0)$ (deg) | outcome | t reached (s) | $r_1$ range (m) | energy drift |",
+             "|---|---|---|---|---|"]
+    for a, tr in zip(angles, runs):
+        lines.append(f"| {a:g} | {tr.status} | {tr.t_end:.2f} | {tr.r1.min():.3f} - {tr.r1.max():.3f} | "
+                     f"{tr.energy_drift():.1e} |")
+    return "\n".join(lines)
+
+
+def draw_twoswing(ax, traj, d, title=None) -> None:
+    """Paths of mass 1 (red) and mass 2 (blue), start points (dots) and pulleys (triangles) on ``ax``."""
+    x1, y1, x2, y2 = traj.positions(d=d)
+    ax.plot(x1, y1, color="r", lw=0.7, label="mass 1")
+    ax.plot(x2, y2, color="b", lw=0.7, label="mass 2")
+    ax.plot([x1[0], x2[0]], [y1[0], y2[0]], "ko", ms=4)
+    ax.plot([0, d], [0, 0], "k^", ms=7)
+    ax.set_aspect("equal")
+    if title:
+        ax.set_title(title, fontsize=9)
+
+
+def main_figure(traj, d):
+    """Paths (left) and ``r1, r2`` and ``theta1, theta2`` against time (right) of one run; a ``Figure``."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(11, 4.6))
+    ax = fig.add_subplot(1, 2, 1)
+    draw_twoswing(ax, traj, d, f"{traj.status}, t = {traj.t_end:.2f} s")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.legend(fontsize=8, loc="lower right")
+    for i, (name, ys, unit) in enumerate([("r", (traj.r1, traj.r2), "m"),
+                                          ("theta", (traj.theta1, traj.theta2), "rad")]):
+        a = fig.add_subplot(2, 2, 2 * (i + 1))
+        a.plot(traj.t, ys[0], color="r", lw=0.7)
+        a.plot(traj.t, ys[1], color="b", lw=0.7)
+        a.set_ylabel(f"{name}1, {name}2 ({unit})")
+        if i == 1:
+            a.set_xlabel("t (s)")
+    fig.tight_layout()
+    return fig
+
+
+def gallery_figure(angles, runs, d):
+    """One panel per gallery run (initial ``theta2`` in deg), two columns; a ``Figure``."""
+    from matplotlib.figure import Figure
+
+    runs = list(runs)
+    cols = min(2, len(runs))
+    rows = math.ceil(len(runs) / cols)
+    fig = Figure(figsize=(5.5 * cols, 3.4 * rows))
+    axes = fig.subplots(rows, cols, squeeze=False)
+    for ax, a, tr in zip(axes.flat, angles, runs):
+        draw_twoswing(ax, tr, d, f"theta2(0) = {a:g} deg: {tr.status}, t = {tr.t_end:.1f} s")
+    for ax in list(axes.flat)[len(runs):]:
+        ax.axis("off")
+    fig.tight_layout()
+    return fig
 
 
 # --- command line -----------------------------------------------------------

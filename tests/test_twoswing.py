@@ -6,6 +6,7 @@ import pytest
 
 import sam
 from sam import symbolic_extensions as se
+from sam import twoswing as W
 from sam.cli import main
 from sam.twoswing import (
     TwoSwingInitial,
@@ -152,3 +153,112 @@ def test_symbolic_reduction_is_the_seed_papers_equations():
 
 def test_rhs_max_error_helper():
     assert se.twoswing_rhs_max_error(50) < 1e-10
+
+
+# --- the two-masses chapter ---------------------------------------------------------
+
+
+CH = dict(m1=0.118, m2=0.118, theta1_deg=90.0, theta2_deg=45.0, t_max=2.0, reference_t_max=0.5, d=3.0,
+          gallery_theta2_deg=[0.0, 30.0, 60.0])
+
+
+def _chapter(**kw):
+    return W.TwoSwingChapter(**{**CH, **kw})
+
+
+@pytest.mark.parametrize(
+    "kw, name",
+    [
+        (dict(m1=0.0), "m1"),
+        (dict(r2_0=-1.0), "r2_0"),
+        (dict(dt=0.0), "dt"),
+        (dict(d=0.0), "d"),
+        (dict(reference_t_max=-1.0), "reference_t_max"),
+        (dict(theta2_deg=float("nan")), "theta2_deg"),
+        (dict(gallery_theta2_deg=[]), "gallery_theta2_deg"),
+        (dict(gallery_theta2_deg=5.0), "gallery_theta2_deg"),
+        (dict(gallery_theta2_deg=[0.0, "x"]), "gallery_theta2_deg"),
+    ],
+)
+def test_chapter_rejects_bad_settings_naming_the_parameter(kw, name):
+    with pytest.raises(ValueError, match=name):
+        _chapter(**kw)
+
+
+def test_chapter_runs_in_radians_with_the_settings():
+    c = _chapter(thetadot1_deg=10.0, thetadot2_deg=20.0, r1dot0=0.5)
+    kw = c.simulate_kwargs(t_max=1.0)
+    assert kw["theta1_0"] == math.pi / 2 and kw["theta2_0"] == math.pi / 4 and kw["t_max"] == 1.0
+    assert kw["thetadot1_0"] == math.radians(10.0) and kw["thetadot2_0"] == math.radians(20.0)
+    assert kw["r1dot0"] == 0.5 and kw["dt"] == c.dt and kw["threshold"] == c.threshold and kw["g"] == c.g
+    c = _chapter()
+    tr = c.run()
+    assert tr.theta2[0] == math.pi / 4 and tr.config.t_max == 2.0
+    ref = c.reference()
+    assert ref.method == "dop853" and ref.config.t_max == 0.5
+    assert 0 < W.state_gap(tr, ref) < 1e-6
+    gal = c.gallery()
+    assert [g.theta2[0] for g in gal] == [math.radians(a) for a in c.gallery_theta2_deg]
+    with pytest.raises(AttributeError):
+        c.m1 = 1.0
+
+
+def test_state_gap_sees_every_component():
+    c = _chapter()
+    a = c.run()
+    b = c.run(thetadot2_0=1e-3)
+    assert W.state_gap(a, a) == 0.0
+    assert W.state_gap(a, b) >= 1e-3
+
+
+def test_reduction_to_the_sam():
+    red = W.reduction(_chapter(t_max=3.0), early=1.0)
+    assert red.still and red.early == 1.0
+    assert red.gap_early <= red.gap < 1e-12
+    assert red.sam_run.params.mu == pytest.approx(1.0)
+    text = W.reduction_text(red)
+    assert "**True**" in text and "over the first 1 s" in text
+    # equal masses from 90 deg: mass 2 reaches its pulley first, so the endings differ and the text says why
+    assert red.two.status != red.sam_run.status and "runs end differently" in text
+    # a case where both complete: no such remark
+    calm = W.reduction(_chapter(m2=0.3, theta1_deg=10.0, t_max=1.0))
+    assert calm.two.status == calm.sam_run.status == "completed"
+    assert "runs end differently" not in W.reduction_text(calm)
+    # the early window is the first `early` s of the common run, the full gap the whole of it
+    k = int(calm.early / 0.001)
+    assert calm.gap_early == float(np.max(np.abs(calm.two.r1[:k] - calm.sam_run.r[:k])))
+    long = W.reduction(_chapter(m2=0.3, theta1_deg=10.0, t_max=3.0), early=1.0)
+    assert long.gap_early < long.gap == float(np.max(np.abs(long.two.r1 - long.sam_run.r[:len(long.two)])))
+
+
+def test_reduction_reports_a_mass_2_that_moves(monkeypatch):
+    run = W.simulate_twoswing
+
+    def tilted(m1, m2, **kw):  # a model in which the hanging mass would not stay vertical
+        return run(m1, m2, **{**kw, "theta2_0": 0.1})
+
+    monkeypatch.setattr(W, "simulate_twoswing", tilted)
+    red = W.reduction(_chapter(t_max=0.5))
+    assert not red.still and "**False**" in W.reduction_text(red)
+
+
+def test_gallery_table_and_figures():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    c = _chapter()
+    gal = c.gallery()
+    lines = W.gallery_table(c.gallery_theta2_deg, gal).splitlines()
+    assert len(lines) == 2 + len(gal)
+    assert lines[3].startswith(f"| 30 | {gal[1].status} | {gal[1].t_end:.2f} |")
+    fig = W.gallery_figure(c.gallery_theta2_deg, gal, c.d)
+    assert isinstance(fig, Figure) and len(fig.axes) == 4
+    assert not fig.axes[3].axison and fig.axes[0].get_title().startswith("theta2(0) = 0 deg")
+    # pulley 2 is drawn at (d, 0)
+    assert list(fig.axes[0].lines[3].get_xdata()) == [0, c.d]
+    fig = W.main_figure(gal[0], c.d)
+    assert isinstance(fig, Figure) and len(fig.axes) == 3
+    assert fig.axes[0].get_title() == f"{gal[0].status}, t = {gal[0].t_end:.2f} s"
+    assert len(fig.axes[1].lines[0].get_xdata()) == len(gal[0])
