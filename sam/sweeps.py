@@ -20,7 +20,21 @@ about 10,000 images in 3 hours. This module does the same with
   (default: local processes);
 * for the command line, results streamed to disk in chunks, each written
   atomically, so an interrupted sweep resumes without recomputing finished
-  chunks and ends with a byte-identical ``summary.csv``.
+  chunks and ends with a byte-identical ``summary.csv``;
+* opt-in diagnostics (``diagnostics=True``, ``--diagnostics``): each row also
+  carries :func:`sam.classify.classify` of the same trajectory
+  (:attr:`SweepRow.diagnostics`, a :class:`sam.classify.Classification`) and
+  ``summary.csv`` gains one column per field of ``Classification`` that is not
+  already a summary column (:data:`DIAGNOSTICS_COLUMNS`: ``size``,
+  ``singular``, ``bounded``, ``unbounded``, ``lyapunov``, ``lyapunov_half``,
+  ``lyapunov_status``, ``lyapunov_t``, ``chaotic``, ``return_distance``,
+  ``return_time``, ``periodic``, ``motion``). Those chunks integrate with
+  :func:`sam.simulate` (classify needs the trajectory) and each ``mu`` also
+  pays for a Lyapunov run (two trajectories) over ``max(lyap_horizon,
+  t_max)`` s (default :data:`sam.classify.LYAP_HORIZON`), several times the
+  cost of the plain summary (``benchmarks/sweep.py --quick`` prints both
+  per ``mu`` in one run). Without it the rows, ``summary.csv`` and the chunk
+  files are byte-identical to those of a sweep without the option.
 
 Python API
 ----------
@@ -38,13 +52,16 @@ Command line
 ::
 
     python -m sam sweep --mu-start 1 --mu-stop 20 --mu-step 0.002 \\
-        --theta0 90 --t-max 80 --out DIR [--images] [--workers N] [--resume]
+        --theta0 90 --t-max 80 --out DIR [--images] [--diagnostics]
+        [--lyap-horizon S] [--workers N] [--resume]
 
 writes ``DIR/sweep.json`` (the parameters), ``DIR/chunks/`` (one CSV per
 chunk, the resume record), ``DIR/summary.csv`` and, with ``--images``,
 ``DIR/images/mu_01.000.png`` ... (one paper-style PNG per ``mu``, named by
 the exact grid value, so the names sort in ``mu`` order). Angles are in
-degrees at the command line and in radians in the Python API.
+degrees at the command line and in radians in the Python API. ``sweep.json``
+records ``diagnostics`` and ``lyap_horizon``; ``--resume`` with a different
+setting is refused (exit status 2), as for any other parameter.
 
 The grid is ``mu_k = start + k * step`` evaluated in exact decimal arithmetic
 on the numbers as written and rounded once to float (so ``1 + 4500 * 0.002``
@@ -89,6 +106,7 @@ from pathlib import Path
 import numba
 import numpy as np
 
+from .classify import LYAP_HORIZON, MOTIONS, Classification, classify
 from .integrate import STATUS_CODES, _warn_equilibrium, build_run, rk4_step, simulate
 from .model import energy_bound
 from .params import SAMParams, check_finite
@@ -99,6 +117,7 @@ __all__ = [
     "DEFAULT_CHUNK_SIZE",
     "IMAGE_DPI",
     "SUMMARY_COLUMNS",
+    "DIAGNOSTICS_COLUMNS",
     "MuGrid",
     "SweepRow",
     "SweepReport",
@@ -127,6 +146,11 @@ DEFAULT_CHUNK_SIZE = 64
 IMAGE_DPI = 72
 #: Columns of ``summary.csv``, in order (the fields of :class:`SweepRow`).
 SUMMARY_COLUMNS = ("mu", "status", "t_end", "n_points", "r_min", "r_max", "energy_bound", "energy_drift")
+#: Extra columns of ``summary.csv`` with diagnostics: the fields of
+#: :class:`sam.classify.Classification` (in its order) that are not already in
+#: :data:`SUMMARY_COLUMNS` (``status``, ``t_end``, ``r_min``, ``r_max`` and
+#: ``energy_bound`` are the same numbers, computed the same way).
+DIAGNOSTICS_COLUMNS = tuple(f for f in Classification.__dataclass_fields__ if f not in SUMMARY_COLUMNS)
 
 _MANIFEST = "sweep.json"
 _SUMMARY = "summary.csv"
@@ -260,6 +284,9 @@ class SweepRow:
         :meth:`sam.Trajectory.energy_bound`.
     energy_drift : float
         Largest relative energy error, :meth:`sam.Trajectory.energy_drift`.
+    diagnostics : sam.classify.Classification or None
+        ``classify(trajectory)`` in diagnostics mode, else ``None``; in CSV
+        its fields :data:`DIAGNOSTICS_COLUMNS` follow :data:`SUMMARY_COLUMNS`.
     """
 
     mu: float
@@ -270,10 +297,14 @@ class SweepRow:
     r_max: float
     energy_bound: float
     energy_drift: float
+    diagnostics: Classification | None = None
 
     @classmethod
-    def from_trajectory(cls, traj) -> "SweepRow":
-        """The row of a :class:`sam.Trajectory`, from its own methods."""
+    def from_trajectory(cls, traj, *, diagnostics=False, lyap_horizon=LYAP_HORIZON) -> "SweepRow":
+        """The row of a :class:`sam.Trajectory`, from its own methods.
+
+        With ``diagnostics``, also ``sam.classify.classify(traj, lyap_horizon=lyap_horizon)``.
+        """
         return cls(
             mu=float(traj.mu),
             status=traj.status,
@@ -283,19 +314,34 @@ class SweepRow:
             r_max=float(traj.r.max()),
             energy_bound=float(traj.energy_bound()),
             energy_drift=float(traj.energy_drift()),
+            diagnostics=classify(traj, lyap_horizon=lyap_horizon) if diagnostics else None,
         )
 
     def csv_fields(self) -> list[str]:
-        """The row as CSV fields; floats as ``repr`` (shortest exact round trip)."""
-        return [self.status if f == "status" else repr(getattr(self, f)) for f in SUMMARY_COLUMNS]
+        """The row as CSV fields; floats, booleans and ``None`` as ``repr`` (exact round trip)."""
+        fields = [self.status if f == "status" else repr(getattr(self, f)) for f in SUMMARY_COLUMNS]
+        if self.diagnostics is not None:
+            for f in DIAGNOSTICS_COLUMNS:
+                v = getattr(self.diagnostics, f)
+                fields.append(v if isinstance(v, str) else repr(v))
+        return fields
 
     @classmethod
     def from_csv_fields(cls, values) -> "SweepRow":
-        if len(values) != len(SUMMARY_COLUMNS):
-            raise ValueError(f"a summary row has {len(SUMMARY_COLUMNS)} fields (got {len(values)}: {values!r})")
+        n, nd = len(SUMMARY_COLUMNS), len(SUMMARY_COLUMNS) + len(DIAGNOSTICS_COLUMNS)
+        if len(values) not in (n, nd):
+            raise ValueError(
+                f"a summary row has {n} fields, or {nd} with diagnostics (got {len(values)}: {values!r})"
+            )
         d = dict(zip(SUMMARY_COLUMNS, values))
         if d["status"] not in STATUSES:
             raise ValueError(f"status must be one of {STATUSES} (got {d['status']!r})")
+        diagnostics = None
+        if len(values) == nd:
+            extra = {f: _parse_field(f, v) for f, v in zip(DIAGNOSTICS_COLUMNS, values[n:])}
+            shared = {f: d[f] if f == "status" else float(d[f])
+                      for f in Classification.__dataclass_fields__ if f in SUMMARY_COLUMNS}
+            diagnostics = Classification(**shared, **extra)
         return cls(
             mu=float(d["mu"]),
             status=d["status"],
@@ -305,14 +351,45 @@ class SweepRow:
             r_max=float(d["r_max"]),
             energy_bound=float(d["energy_bound"]),
             energy_drift=float(d["energy_drift"]),
+            diagnostics=diagnostics,
         )
 
 
-def _csv_text(rows, *, header: bool) -> str:
+_BOOLS = {"True": True, "False": False}
+
+
+def _parse_field(name: str, text: str):
+    """One diagnostics field from its CSV text, by the type ``Classification`` declares."""
+    kind = str(Classification.__dataclass_fields__[name].type)
+    if kind == "str":
+        return text
+    if kind == "float":
+        return float(text)
+    if kind in ("bool", "bool | None"):
+        allowed = dict(_BOOLS, **({"None": None} if kind != "bool" else {}))
+        if text not in allowed:
+            raise ValueError(f"{name} must be one of {sorted(allowed)} in a summary row (got {text!r})")
+        return allowed[text]
+    raise ValueError(f"diagnostics column {name} has an unsupported type {kind!r}")  # pragma: no cover
+
+
+def _columns(diagnostics: bool) -> tuple:
+    return SUMMARY_COLUMNS + DIAGNOSTICS_COLUMNS if diagnostics else SUMMARY_COLUMNS
+
+
+def _has_diagnostics(rows) -> bool:
+    """Whether the rows carry diagnostics: all of them or none (else ValueError)."""
+    flags = {row.diagnostics is not None for row in rows}
+    if len(flags) > 1:
+        raise ValueError("rows must all have diagnostics or none of them (got a mixture)")
+    return flags == {True}
+
+
+def _csv_text(rows, *, header: bool, diagnostics: bool = False) -> str:
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     if header:
-        w.writerow(SUMMARY_COLUMNS)
+        w.writerow(_columns(diagnostics))
     for row in rows:
         w.writerow(row.csv_fields())
     return buf.getvalue()
@@ -329,21 +406,31 @@ def _atomic_write(path: Path, data: bytes) -> None:
 
 
 def write_summary(rows, path) -> None:
-    """Write rows as CSV (header :data:`SUMMARY_COLUMNS`) to ``path``, atomically."""
-    _atomic_write(Path(path), _csv_text(rows, header=True).encode())
+    """Write rows as CSV to ``path``, atomically.
+
+    Header :data:`SUMMARY_COLUMNS`, followed by :data:`DIAGNOSTICS_COLUMNS`
+    when the rows carry diagnostics (all of them or none, else ``ValueError``).
+    """
+    rows = list(rows)
+    _atomic_write(Path(path), _csv_text(rows, header=True, diagnostics=_has_diagnostics(rows)).encode())
 
 
 def read_summary(path) -> list[SweepRow]:
-    """Read a ``summary.csv`` (or a chunk file without header) back into rows, exactly."""
+    """Read a ``summary.csv`` (or a chunk file without header) back into rows, exactly (diagnostics too)."""
     with open(path, newline="", encoding="utf-8") as fh:
         lines = list(csv.reader(fh))
-    if lines and tuple(lines[0]) == SUMMARY_COLUMNS:
+    if lines and tuple(lines[0]) in (_columns(False), _columns(True)):
         lines = lines[1:]
     return [SweepRow.from_csv_fields(v) for v in lines]
 
 
 def as_columns(rows) -> dict[str, np.ndarray]:
-    """Rows as a dict of numpy arrays keyed by :data:`SUMMARY_COLUMNS`."""
+    """Rows as a dict of numpy arrays keyed by :data:`SUMMARY_COLUMNS`.
+
+    When the rows carry diagnostics, also by :data:`DIAGNOSTICS_COLUMNS`
+    (booleans as ``bool``, ``bounded`` as ``object`` since it may be ``None``,
+    text as ``str``, numbers as ``float64``).
+    """
     rows = list(rows)
     out = {}
     for f in SUMMARY_COLUMNS:
@@ -351,6 +438,11 @@ def as_columns(rows) -> dict[str, np.ndarray]:
         dtype = object if f == "status" else np.int64 if f == "n_points" else np.float64
         out[f] = np.array(vals, dtype=dtype)
     out["status"] = out["status"].astype(str)
+    if rows and _has_diagnostics(rows):
+        for f in DIAGNOSTICS_COLUMNS:
+            kind = str(Classification.__dataclass_fields__[f].type)
+            dtype = {"str": str, "float": np.float64, "bool": np.bool_}.get(kind, object)
+            out[f] = np.array([getattr(r.diagnostics, f) for r in rows], dtype=dtype)
     return out
 
 
@@ -642,19 +734,37 @@ class _ChunkTask:
     mus: tuple
     run: dict
     image_dpi: int | None = None  # None: no images
+    lyap_horizon: float | None = None  # None: no diagnostics
 
 
 def _run_chunk(task: _ChunkTask):
-    """Compute one chunk: ``(index, rows, pngs)`` (``pngs[i]`` is None without images or on overflow)."""
-    if not task.image_dpi:
+    """Compute one chunk: ``(index, rows, pngs)`` (``pngs[i]`` is None without images or on overflow).
+
+    Without images and diagnostics, the compiled summary kernel; otherwise
+    :func:`sam.simulate` per ``mu`` (the images and ``classify`` need the trajectory).
+    """
+    diagnostics = task.lyap_horizon is not None
+    if not task.image_dpi and not diagnostics:
         return task.index, summary_rows(task.mus, task.run), [None] * len(task.mus)
-    writer = PaperImageWriter(task.image_dpi)
+    writer = PaperImageWriter(task.image_dpi) if task.image_dpi else None
     rows, pngs = [], []
     for mu in task.mus:
         traj = simulate(mu, **task.run)
-        rows.append(SweepRow.from_trajectory(traj))
-        pngs.append(writer.png(traj) if traj.status != "overflow" else None)
+        rows.append(SweepRow.from_trajectory(traj, diagnostics=diagnostics, lyap_horizon=task.lyap_horizon))
+        pngs.append(writer.png(traj) if writer is not None and traj.status != "overflow" else None)
     return task.index, rows, pngs
+
+
+def _check_lyap_horizon(diagnostics, lyap_horizon):
+    """``lyap_horizon`` as a float when ``diagnostics`` (validated), else ``None``."""
+    if not isinstance(diagnostics, (bool, np.bool_)):
+        raise ValueError(f"diagnostics must be True or False (got {diagnostics!r})")
+    if not diagnostics:
+        return None
+    h = check_finite("lyap_horizon", lyap_horizon)
+    if h <= 0:
+        raise ValueError(f"lyap_horizon must be > 0 s (got {lyap_horizon!r}); allowed range: (0, inf)")
+    return float(h)
 
 
 def _ignore_sigint():  # pragma: no cover - runs in worker processes
@@ -696,6 +806,8 @@ def _warm(tasks):
     run = dict(first.run, t_max=2.5 * first.run["dt"])
     simulate(first.mus[0], **run)
     summary_rows(first.mus[:1], run)
+    if first.lyap_horizon is not None:  # the Lyapunov kernel
+        classify(simulate(first.mus[0], **dict(run, t_max=0.5)), lyap_horizon=0.5)
     if first.image_dpi:
         import matplotlib.backends.backend_agg  # noqa: F401
         import matplotlib.figure  # noqa: F401
@@ -816,6 +928,8 @@ def sweep(
     workers=None,
     chunk_size=DEFAULT_CHUNK_SIZE,
     max_pending=None,
+    diagnostics=False,
+    lyap_horizon=LYAP_HORIZON,
 ) -> list[SweepRow]:
     """Integrate one trajectory per ``mu`` and summarise each (the paper's Program 2, without images).
 
@@ -839,20 +953,28 @@ def sweep(
         Tasks in flight at once, which bounds memory (default: 4 per worker;
         for a foreign executor 4 per ``executor._max_workers``, or 64 when it
         has no such attribute, as a Dask executor: pass it for a large cluster).
+    diagnostics : bool, default False
+        Also classify each trajectory (:attr:`SweepRow.diagnostics`, from
+        :func:`sam.classify.classify`); integrates with :func:`sam.simulate`
+        and costs a Lyapunov run per ``mu``.
+    lyap_horizon : float, default :data:`sam.classify.LYAP_HORIZON`
+        Passed to ``classify`` (s, ``> 0``); used only with ``diagnostics``.
 
     Returns
     -------
     list of SweepRow
         One row per ``mu``, in the order given; equal to
-        ``SweepRow.from_trajectory(sam.simulate(mu, ...))``.
+        ``SweepRow.from_trajectory(sam.simulate(mu, ...), diagnostics=diagnostics,
+        lyap_horizon=lyap_horizon)``.
 
     Raises
     ------
     ValueError
         Before any work, for a bad ``mu`` (naming ``mu``), a bad shared
         parameter (by :mod:`sam.params`), too many values, or bad
-        ``workers`` / ``chunk_size``.
+        ``workers`` / ``chunk_size`` / ``lyap_horizon``.
     """
+    horizon = _check_lyap_horizon(diagnostics, lyap_horizon)
     mus = [float(m) for m in (mus.values() if isinstance(mus, MuGrid) else mus)]
     if len(mus) > MAX_SWEEP_VALUES:
         raise ValueError(f"mus has {len(mus):,} values, more than the cap of {MAX_SWEEP_VALUES:,} (sam.sweeps.MAX_SWEEP_VALUES)")
@@ -869,7 +991,7 @@ def sweep(
     if executor is None and n_chunks == 1:
         workers = 1
     tasks = (
-        _ChunkTask(index=i, mus=tuple(mus[i * chunk_size : (i + 1) * chunk_size]), run=run)
+        _ChunkTask(index=i, mus=tuple(mus[i * chunk_size : (i + 1) * chunk_size]), run=run, lyap_horizon=horizon)
         for i in range(n_chunks)
     )
     results: dict[int, list] = {}
@@ -910,6 +1032,9 @@ class SweepReport:
         Wall time of this call in s.
     statuses : dict
         Number of rows per outcome over the whole sweep.
+    motions : dict or None
+        With diagnostics, the number of rows per ``motion``
+        (:data:`sam.classify.MOTIONS`) over the whole sweep; else ``None``.
     """
 
     out: Path
@@ -920,13 +1045,14 @@ class SweepReport:
     images: int
     elapsed: float
     statuses: dict
+    motions: dict | None = None
 
     @property
     def summary_path(self) -> Path:
         return self.out / _SUMMARY
 
 
-def _manifest(grid: MuGrid, run: dict, chunk_size: int, image_dpi) -> dict:
+def _manifest(grid: MuGrid, run: dict, chunk_size: int, image_dpi, lyap_horizon=None) -> dict:
     return {
         "format": _FORMAT,
         "grid": {"mu_start": grid.start, "mu_stop": grid.stop, "mu_step": grid.step, "count": grid.count},
@@ -934,7 +1060,9 @@ def _manifest(grid: MuGrid, run: dict, chunk_size: int, image_dpi) -> dict:
         "chunk_size": chunk_size,
         "images": bool(image_dpi),
         "image_dpi": image_dpi,
-        "columns": list(SUMMARY_COLUMNS),
+        "diagnostics": lyap_horizon is not None,
+        "lyap_horizon": lyap_horizon,
+        "columns": list(_columns(lyap_horizon is not None)),
     }
 
 
@@ -945,6 +1073,8 @@ def _compare_manifest(old: dict, new: dict, out: Path) -> None:
     pairs = [(k, old["grid"].get(k), v) for k, v in new["grid"].items()]
     pairs += [(k, old["run"].get(k), v) for k, v in new["run"].items()]
     pairs += [(k, old.get(k), new[k]) for k in ("chunk_size", "images", "image_dpi")]
+    # sweeps from before the diagnostics mode have no such keys: they had none
+    pairs += [(k, old.get(k, default), new[k]) for k, default in (("diagnostics", False), ("lyap_horizon", None))]
     for name, a, b in pairs:
         if a != b:
             raise ValueError(
@@ -997,6 +1127,8 @@ def run_to_directory(
     max_pending=None,
     progress=False,
     stop=None,
+    diagnostics=False,
+    lyap_horizon=LYAP_HORIZON,
 ) -> SweepReport:
     """Run a sweep over ``grid``, streaming results to ``out`` (what ``python -m sam sweep`` does).
 
@@ -1017,6 +1149,9 @@ def run_to_directory(
         As in :func:`sam.simulate` (radians).
     images : bool
         Also write one paper-style PNG per mu at ``image_dpi``.
+    diagnostics, lyap_horizon
+        As in :func:`sweep`: with ``diagnostics`` the chunk files and
+        ``summary.csv`` also have the columns :data:`DIAGNOSTICS_COLUMNS`.
     resume : bool
         Continue an interrupted sweep in ``out``: finished chunks are kept,
         the others computed; the parameters must equal those in ``out/sweep.json``.
@@ -1045,6 +1180,7 @@ def run_to_directory(
     run = _validated_run(grid.start, theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold)
     workers = _check_workers(workers)
     chunk_size = _check_chunk_size(chunk_size)
+    horizon = _check_lyap_horizon(diagnostics, lyap_horizon)
     if images:
         if isinstance(image_dpi, bool) or not isinstance(image_dpi, (int, np.integer)) or not 10 <= image_dpi <= 600:
             raise ValueError(f"image_dpi must be an integer in [10, 600] (got {image_dpi!r})")
@@ -1052,7 +1188,7 @@ def run_to_directory(
     else:
         image_dpi = None
     out = Path(out)
-    manifest = _manifest(grid, run, chunk_size, image_dpi)
+    manifest = _manifest(grid, run, chunk_size, image_dpi, horizon)
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} exists and is not a directory")
     existing = out.is_dir() and any(out.iterdir())
@@ -1081,7 +1217,9 @@ def run_to_directory(
     def tasks():
         for i in todo:
             k0, k1 = i * chunk_size, min(grid.count, (i + 1) * chunk_size)
-            yield _ChunkTask(index=i, mus=tuple(grid.values(k0, k1)), run=run, image_dpi=image_dpi)
+            yield _ChunkTask(
+                index=i, mus=tuple(grid.values(k0, k1)), run=run, image_dpi=image_dpi, lyap_horizon=horizon
+            )
 
     state = {"computed": 0, "chunks": 0, "images": 0, "bar": None}
 
@@ -1122,13 +1260,16 @@ def run_to_directory(
 
     # The summary, from the chunk files in order (streamed: flat memory).
     counts = dict.fromkeys(STATUSES, 0)
+    motions = dict.fromkeys(MOTIONS, 0) if horizon is not None else None
     tmp = out / f".{_SUMMARY}.{os.getpid()}.tmp"
     with open(tmp, "wb") as fh:
-        fh.write(_csv_text([], header=True).encode())
+        fh.write(_csv_text([], header=True, diagnostics=horizon is not None).encode())
         for i in range(n_chunks):
             data = _chunk_path(out, i).read_bytes()
             for line in data.decode().splitlines():
                 counts[line.split(",", 2)[1]] += 1
+                if motions is not None:  # motion is the last column
+                    motions[line.rsplit(",", 1)[1]] += 1
             fh.write(data)
         fh.flush()
         os.fsync(fh.fileno())
@@ -1142,6 +1283,7 @@ def run_to_directory(
         images=state["images"],
         elapsed=time.perf_counter() - t_start,
         statuses=counts,
+        motions=motions,
     )
 
 
@@ -1277,6 +1419,8 @@ def _cmd_sweep(args) -> int:
             chunk_size=args.chunk_size,
             progress=not args.quiet,
             stop=requested.is_set,
+            diagnostics=args.diagnostics,
+            lyap_horizon=args.lyap_horizon,
         )
     except KeyboardInterrupt:
         print(
@@ -1291,6 +1435,8 @@ def _cmd_sweep(args) -> int:
     counts = ", ".join(f"{n} {s}" for s, n in report.statuses.items())
     print(f"{report.count} values of mu ({counts}); computed {report.computed} now, "
           f"{report.count - report.computed} from an earlier run")
+    if report.motions is not None:
+        print("motion: " + ", ".join(f"{n} {m}" for m, n in report.motions.items()))
     print(f"summary written to {report.summary_path}")
     if args.images:
         print(f"{report.images} images written to {report.out / _IMAGES}")
@@ -1309,7 +1455,9 @@ def register(subparsers) -> None:
             "Integrate one trajectory per mu = mu_start + k * mu_step (up to mu_stop, exact decimal grid, "
             f"at most {MAX_SWEEP_VALUES:,} values) with the paper's RK4 and write DIR/summary.csv "
             "(mu, status, t_end, n_points, r_min, r_max, energy_bound, energy_drift) and, with --images, "
-            "one paper-style PNG per mu. Results are saved in chunks as they finish: after an "
+            "one paper-style PNG per mu; with --diagnostics, also the verdicts and numbers of "
+            "sam.classify (size, singular, bounded, unbounded, lyapunov, lyapunov_half, lyapunov_status, "
+            "lyapunov_t, chaotic, return_distance, return_time, periodic, motion). Results are saved in chunks as they finish: after an "
             "interruption, rerun with --resume. Angles are in degrees."
         ),
     )
@@ -1320,6 +1468,11 @@ def register(subparsers) -> None:
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (must be empty unless --resume)")
     p.add_argument("--images", action="store_true", help="also write DIR/images/mu_<mu>.png for every mu")
     p.add_argument("--image-dpi", type=int, default=IMAGE_DPI, help=f"image resolution (default {IMAGE_DPI})")
+    p.add_argument("--diagnostics", action="store_true",
+                   help="also classify every trajectory (sam.classify: extra columns in summary.csv; "
+                   "each mu also pays for a Lyapunov run of --lyap-horizon s, see benchmarks/sweep.py)")
+    p.add_argument("--lyap-horizon", type=float, default=LYAP_HORIZON,
+                   help=f"with --diagnostics: integration time of the Lyapunov exponent in s (default {LYAP_HORIZON:g})")
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: the CPUs available)")
     p.add_argument("--chunk-size", type=int, default=DEFAULT_CHUNK_SIZE,
                    help=f"mu values per task and per saved chunk (default {DEFAULT_CHUNK_SIZE})")

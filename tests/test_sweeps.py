@@ -460,3 +460,190 @@ def test_summary_rows_rejects_bad_lanes():
 
     with pytest.raises(ValueError, match="lanes"):
         summary_rows([2.0], dict(theta0=TH90), lanes=0)
+
+
+# -- diagnostics mode ------------------------------------------------------------------
+from sam.classify import Classification, classify  # noqa: E402
+from sam.sweeps import DIAGNOSTICS_COLUMNS, as_columns, write_summary  # noqa: E402
+
+# 0.9: escaping (mu <= 1); 1.5, 2.2, 4.0: completed, regular; 2.5, 13.7: singular (stopped at the threshold)
+DIAG_MUS = [0.9, 1.5, 2.2, 2.5, 4.0, 13.7]
+SHORT_LYAP = 20.0  # s, the shortest horizon classify calls usable (LYAP_MIN_TIME): 10x cheaper than the default
+
+
+def _same(a, b):
+    """Equal, NaN equal to NaN, and of the same type (True is not 1.0)."""
+    if isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
+        return True
+    return type(a) is type(b) and a == b
+
+
+def _assert_classification_equal(got: Classification, want: Classification):
+    for f in Classification.__dataclass_fields__:
+        assert _same(getattr(got, f), getattr(want, f)), (f, getattr(got, f), getattr(want, f))
+
+
+def _assert_rows_are_classify_of_simulate(rows, mus, lyap_horizon, **kw):
+    assert [r.mu for r in rows] == list(mus)
+    for row, mu in zip(rows, mus):
+        traj = sam.simulate(mu, **kw)
+        assert _as_dict(row) == _expected(mu, **kw)
+        _assert_classification_equal(row.diagnostics, classify(traj, lyap_horizon=lyap_horizon))
+
+
+def test_diagnostics_columns_are_the_classification_fields():
+    fields = tuple(Classification.__dataclass_fields__)
+    assert DIAGNOSTICS_COLUMNS == tuple(f for f in fields if f not in SUMMARY_COLUMNS)
+    # every field of Classification is in the CSV, once
+    assert set(SUMMARY_COLUMNS + DIAGNOSTICS_COLUMNS) >= set(fields)
+    assert not set(SUMMARY_COLUMNS) & set(DIAGNOSTICS_COLUMNS)
+    assert {"motion", "lyapunov", "return_distance", "singular", "bounded"} <= set(DIAGNOSTICS_COLUMNS)
+
+
+def test_diagnostics_rows_equal_classify_of_simulate_default_horizon():
+    rows = sam.sweep(DIAG_MUS, **FAST, diagnostics=True, workers=1)
+    _assert_rows_are_classify_of_simulate(rows, DIAG_MUS, sam.classify.LYAP_HORIZON, **FAST)
+    motions = {r.diagnostics.motion for r in rows}
+    assert {"escaping", "undetermined"} <= motions and motions & {"periodic", "quasiperiodic"}
+    assert {r.status for r in rows} == {"completed", "singular"}
+
+
+@pytest.mark.parametrize("pool", [None, cf.ThreadPoolExecutor, cf.ProcessPoolExecutor])
+def test_diagnostics_rows_equal_classify_on_every_executor(pool):
+    if pool is None:
+        rows = sam.sweep(DIAG_MUS, **FAST, diagnostics=True, lyap_horizon=SHORT_LYAP, workers=2, chunk_size=2)
+    else:
+        with pool(max_workers=2) as ex:
+            rows = sam.sweep(DIAG_MUS, **FAST, diagnostics=True, lyap_horizon=SHORT_LYAP, executor=ex, chunk_size=4)
+    _assert_rows_are_classify_of_simulate(rows, DIAG_MUS, SHORT_LYAP, **FAST)
+
+
+def test_diagnostics_overflow_row():
+    kw = {k: v for k, v in OVERFLOW.items() if k != "mu"}
+    (row,) = sam.sweep([OVERFLOW["mu"]], **kw, diagnostics=True, lyap_horizon=SHORT_LYAP)
+    assert row.status == "overflow"
+    _assert_rows_are_classify_of_simulate([row], [OVERFLOW["mu"]], SHORT_LYAP, **kw)
+
+
+def test_default_rows_have_no_diagnostics():
+    (row,) = sam.sweep([2.0], **FAST)
+    assert row.diagnostics is None and len(row.csv_fields()) == len(SUMMARY_COLUMNS)
+    assert set(as_columns([row])) == set(SUMMARY_COLUMNS)
+
+
+def test_diagnostics_csv_round_trips_exactly(tmp_path):
+    kw = {k: v for k, v in OVERFLOW.items() if k != "mu"}
+    rows = sam.sweep(DIAG_MUS, **FAST, diagnostics=True, lyap_horizon=SHORT_LYAP, workers=1)
+    rows += sam.sweep([OVERFLOW["mu"]], **kw, diagnostics=True, lyap_horizon=SHORT_LYAP)
+    write_summary(rows, tmp_path / "s.csv")
+    text = (tmp_path / "s.csv").read_text()
+    assert text.splitlines()[0] == ",".join(SUMMARY_COLUMNS + DIAGNOSTICS_COLUMNS)
+    back = read_summary(tmp_path / "s.csv")
+    assert [_as_dict(b) for b in back] == [_as_dict(r) for r in rows]
+    for b, r in zip(back, rows):
+        _assert_classification_equal(b.diagnostics, r.diagnostics)
+    # bounded is True, False or None (undetermined); all three survive the round trip
+    assert {r.diagnostics.bounded for r in back} >= {True, False}
+    cols = as_columns(back)
+    assert list(cols["motion"]) == [r.diagnostics.motion for r in rows]
+    assert cols["singular"].dtype == bool and cols["lyapunov"].dtype == np.float64
+
+
+def test_diagnostics_csv_rejects_bad_fields(tmp_path):
+    rows = sam.sweep([2.0], **FAST, diagnostics=True, lyap_horizon=SHORT_LYAP)
+    fields = rows[0].csv_fields()
+    i = len(SUMMARY_COLUMNS) + DIAGNOSTICS_COLUMNS.index("singular")
+    with pytest.raises(ValueError, match="singular must be one of"):
+        sam.sweeps.SweepRow.from_csv_fields(fields[:i] + ["yes"] + fields[i + 1:])
+    with pytest.raises(ValueError, match="with diagnostics"):
+        sam.sweeps.SweepRow.from_csv_fields(fields[:-1])
+    with pytest.raises(ValueError, match="all have diagnostics or none"):
+        write_summary(rows + sam.sweep([2.0], **FAST), tmp_path / "mixed.csv")
+    assert not (tmp_path / "mixed.csv").exists()
+
+
+@pytest.mark.parametrize("bad", [0.0, -5.0, math.nan, "long"])
+def test_bad_lyap_horizon_rejected_before_work(tmp_path, bad):
+    with pytest.raises(ValueError, match="lyap_horizon"):
+        sam.sweep([2.0], **FAST, diagnostics=True, lyap_horizon=bad)
+    with pytest.raises(ValueError, match="lyap_horizon"):
+        run_to_directory(MuGrid(2, 2.1, 0.1), tmp_path / "x", **FAST, diagnostics=True, lyap_horizon=bad)
+    assert not (tmp_path / "x").exists()
+    # ignored without diagnostics
+    assert sam.sweep([2.0], **FAST, lyap_horizon=bad)[0].diagnostics is None
+
+
+def test_run_to_directory_with_diagnostics(tmp_path):
+    grid = MuGrid(2.0, 2.6, 0.1)
+    rep = run_to_directory(grid, tmp_path / "s", **FAST, workers=2, chunk_size=3, diagnostics=True,
+                           lyap_horizon=SHORT_LYAP)
+    header = rep.summary_path.read_text().splitlines()[0]
+    assert header == ",".join(SUMMARY_COLUMNS + DIAGNOSTICS_COLUMNS)
+    rows = read_summary(rep.summary_path)
+    _assert_rows_are_classify_of_simulate(rows, grid.values(), SHORT_LYAP, **FAST)
+    assert rep.motions == {m: sum(r.diagnostics.motion == m for r in rows) for m in sam.classify.MOTIONS}
+    manifest = json.loads((tmp_path / "s" / "sweep.json").read_text())
+    assert manifest["diagnostics"] is True and manifest["lyap_horizon"] == SHORT_LYAP
+    assert manifest["columns"] == list(SUMMARY_COLUMNS + DIAGNOSTICS_COLUMNS)
+    # the default run of the same grid: the same summary columns, no extra ones
+    plain = run_to_directory(grid, tmp_path / "p", **FAST, workers=1, chunk_size=3)
+    assert plain.motions is None
+    assert [_as_dict(r) for r in read_summary(plain.summary_path)] == [_as_dict(r) for r in rows]
+    plain_manifest = json.loads((tmp_path / "p" / "sweep.json").read_text())
+    assert plain_manifest["diagnostics"] is False and plain_manifest["lyap_horizon"] is None
+
+
+def test_cli_diagnostics_columns_and_resume_refusals(tmp_path, capsys):
+    out = tmp_path / "run"
+    base = ["--mu-start", 2, "--mu-stop", 2.3, "--mu-step", 0.1, "--theta0", 90, "--t-max", 5, "--out", out, "-q",
+            "--workers", 1]
+    args = [*base, "--diagnostics", "--lyap-horizon", SHORT_LYAP]
+    assert _cli(*args) == 0
+    o = capsys.readouterr().out
+    assert "motion: " in o and "Total calculation time:" in o
+    text = (out / "summary.csv").read_text()
+    assert text.splitlines()[0] == ",".join(SUMMARY_COLUMNS + DIAGNOSTICS_COLUMNS)
+    rows = read_summary(out / "summary.csv")
+    _assert_rows_are_classify_of_simulate(rows, [2.0, 2.1, 2.2, 2.3], SHORT_LYAP, theta0=TH90, t_max=5.0)
+    before = (out / "summary.csv").read_bytes()
+    # --resume without --diagnostics, or with another horizon, is refused
+    assert _cli(*base, "--resume") == 2
+    err = capsys.readouterr().err
+    assert "diagnostics differs" in err and "Traceback" not in err
+    assert _cli(*base, "--diagnostics", "--lyap-horizon", 30, "--resume") == 2
+    assert "lyap_horizon differs" in capsys.readouterr().err
+    assert (out / "summary.csv").read_bytes() == before
+    # the same setting resumes (nothing left to do) and rewrites the same bytes
+    assert _cli(*args, "--resume") == 0
+    assert "computed 0 now, 4 from an earlier run" in capsys.readouterr().out
+    assert (out / "summary.csv").read_bytes() == before
+    # a default sweep cannot be resumed with --diagnostics
+    plain = tmp_path / "plain"
+    plain_args = [a if a != out else plain for a in base]
+    assert _cli(*plain_args) == 0
+    capsys.readouterr()
+    assert _cli(*plain_args, "--diagnostics", "--resume") == 2
+    assert "diagnostics differs" in capsys.readouterr().err
+    # bad horizon: exit 2 naming it, before any work
+    never = tmp_path / "never"
+    assert _cli(*[a if a != out else never for a in base], "--diagnostics", "--lyap-horizon", 0) == 2
+    assert "lyap_horizon must be > 0" in capsys.readouterr().err
+    assert not never.exists()
+
+
+def test_resume_of_a_sweep_from_before_the_diagnostics_mode(tmp_path, capsys):
+    # its manifest has no diagnostics keys: it resumes as a default sweep
+    out = tmp_path / "old"
+    args = ["--mu-start", 2, "--mu-stop", 2.3, "--mu-step", 0.1, "--theta0", 90, "--t-max", 5, "--out", out, "-q",
+            "--workers", 1, "--chunk-size", 2]
+    assert _cli(*args) == 0
+    before = (out / "summary.csv").read_bytes()
+    m = json.loads((out / "sweep.json").read_text())
+    del m["diagnostics"], m["lyap_horizon"]
+    (out / "sweep.json").write_text(json.dumps(m))
+    (out / "chunks" / "chunk-000001.csv").unlink()
+    (out / "summary.csv").unlink()
+    assert _cli(*args, "--resume") == 0
+    assert "computed 2 now, 2 from an earlier run" in capsys.readouterr().out
+    assert (out / "summary.csv").read_bytes() == before
+    assert _cli(*args, "--diagnostics", "--resume") == 2
