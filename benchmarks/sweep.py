@@ -23,15 +23,21 @@ This package, measured on the same machine in the same run:
 * images: the same, with ``--images``, on an evenly spaced subset of the grid
   (``--image-step``), minus the time of that subset without images, per
   image (wall time with all workers busy); budget 50 ms per image. The render
-  time per image in one process (no integration) is printed too.
+  time per image in one process (no integration) is printed too;
+* diagnostics: the same sweep routine on an evenly spaced subset
+  (``--diag-step``) with ``diagnostics=True`` (``sam.classify.classify`` of
+  every trajectory, default Lyapunov horizon) against without, same workers,
+  same run, one after the other: wall and CPU time per mu and their ratio; the
+  summary columns of the two must be equal. No budget (opt-in mode).
 
-    python benchmarks/sweep.py [--workers N] [--quick]
+    python benchmarks/sweep.py [--workers N] [--quick] [--diag-step S]
 
 ``--quick`` times the sweep on every 10th grid value instead of all 9,501 (and
 says so). Exit status 1 if a budget is missed or the two approaches disagree
 on a trajectory's outcome.
 """
 import argparse
+import dataclasses
 import math
 import os
 import resource
@@ -49,8 +55,9 @@ import numpy as np  # noqa: E402
 
 import sam  # noqa: E402
 from sam.figures import paper_figure  # noqa: E402
+from sam.classify import LYAP_HORIZON  # noqa: E402
 from sam.paper import program1  # noqa: E402
-from sam.sweeps import SWEEP_LANES, MuGrid, PaperImageWriter, SweepRow, read_summary, run_to_directory, summary_rows  # noqa: E402,E501
+from sam.sweeps import DEFAULT_CHUNK_SIZE, SWEEP_LANES, MuGrid, PaperImageWriter, SweepRow, read_summary, run_to_directory, summary_rows  # noqa: E402,E501
 
 SWEEP_BUDGET_S = 60.0
 IMAGE_BUDGET_S = 0.050
@@ -81,12 +88,13 @@ def _cpu():
     return s.ru_utime + s.ru_stime + c.ru_utime + c.ru_stime
 
 
-def timed_sweep(grid, workers, images, tmp):
+def timed_sweep(grid, workers, images, tmp, diagnostics=False, chunk_size=DEFAULT_CHUNK_SIZE):
     """Wall and CPU time of a sweep (the pool is shut down, so its workers' CPU time is counted)."""
-    out = os.path.join(tmp, f"sweep-{len(grid)}-{int(images)}")
+    out = os.path.join(tmp, f"sweep-{len(grid)}-{int(images)}-{int(diagnostics)}")
     shutil.rmtree(out, ignore_errors=True)
     c0, t0 = _cpu(), time.perf_counter()
-    rep = run_to_directory(grid, out, **RUN, images=images, workers=workers)
+    rep = run_to_directory(grid, out, **RUN, images=images, workers=workers, diagnostics=diagnostics,
+                           chunk_size=chunk_size)
     wall, cpu = time.perf_counter() - t0, _cpu() - c0
     return wall, cpu, rep
 
@@ -122,6 +130,8 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="time the sweep on every 10th grid value only")
     ap.add_argument("--kernel-step", type=float, default=0.1,
                     help="grid step of the kernel comparison subset (default 0.1: 191 values)")
+    ap.add_argument("--diag-step", type=float, default=0.25,
+                    help="grid step of the diagnostics subset (default 0.25: 77 values)")
     args = ap.parse_args(argv)
     if args.workers < 1:
         ap.exit(2, "error: --workers must be >= 1\n")
@@ -152,6 +162,13 @@ def main(argv=None):
         wall_noimg_sub, _, _ = timed_sweep(img_grid, args.workers, False, tmp)
         wall_img_sub, cpu_img_sub, rep_img = timed_sweep(img_grid, args.workers, True, tmp)
         per_image = (wall_img_sub - wall_noimg_sub) / max(1, rep_img.images)
+
+        diag_grid = MuGrid(1.0, 20.0, args.diag_step)
+        # small chunks, so that both workers stay busy on a subset of a few dozen values
+        d_wall0, d_cpu0, d_rep0 = timed_sweep(diag_grid, args.workers, False, tmp, chunk_size=4)
+        d_wall1, d_cpu1, d_rep1 = timed_sweep(diag_grid, args.workers, False, tmp, diagnostics=True, chunk_size=4)
+        d_rows0, d_rows1 = read_summary(d_rep0.summary_path), read_summary(d_rep1.summary_path)
+        d_equal = [dataclasses.replace(r, diagnostics=None) for r in d_rows1] == d_rows0
 
         k_steps, k_old, k_ours, k_equal = kernel_comparison(MuGrid(1.0, 20.0, args.kernel_step).values())
 
@@ -201,6 +218,17 @@ def main(argv=None):
           "the difference counts both the image and that)")
     print(f"  sweep with images {wall_img_sub:.2f} s - without {wall_noimg_sub:.2f} s, per image  {per_image * 1e3:9.2f} ms")
     print(f"  render + PNG in one process (median of {len(render)})     {render_med * 1e3:9.2f} ms")
+    n_d = len(diag_grid)
+    print(f"diagnostics (sam.classify per mu, Lyapunov horizon {LYAP_HORIZON:g} s) on mu = 1..20 step "
+          f"{args.diag_step:g} ({n_d} values), {args.workers} workers, chunks of 4, same run:")
+    print(f"  without diagnostics (summary kernel)         {d_wall0 / n_d * 1e3:9.2f} ms per mu wall, "
+          f"{d_cpu0 / n_d * 1e3:.2f} ms CPU")
+    print(f"  with --diagnostics (simulate + classify)     {d_wall1 / n_d * 1e3:9.2f} ms per mu wall, "
+          f"{d_cpu1 / n_d * 1e3:.2f} ms CPU")
+    print(f"  cost ratio with / without                    {d_wall1 / d_wall0:9.2f}x wall, "
+          f"{d_cpu1 / d_cpu0:.2f}x CPU; motions {d_rep1.motions}")
+    print(f"  projected full {n_full:,}-value sweep with diagnostics: {d_wall1 / n_d * n_full:.0f} s wall; "
+          f"summary columns equal: {d_equal}")
     print()
     print(f"speed-up per mu without images (program1 vs sweep): {statistics.mean(comp) / ours_mu:8.1f}x wall, "
           f"{statistics.mean(comp_cpu) / (cpu / len(grid)):.1f}x CPU time (less sensitive to other jobs)")
@@ -212,7 +240,7 @@ def main(argv=None):
     label = "measured" if not args.quick else "projected from --quick"
     print(f"budget {SWEEP_BUDGET_S:.0f} s for the full sweep: {'met' if ok_sweep else 'MISSED'} ({label} {est_full:.1f} s)")
     print(f"budget {IMAGE_BUDGET_S * 1e3:.0f} ms per image: {'met' if ok_img else 'MISSED'} ({per_image * 1e3:.1f} ms)")
-    return 0 if (ok_sweep and ok_img and same and k_equal) else 1
+    return 0 if (ok_sweep and ok_img and same and k_equal and d_equal) else 1
 
 
 if __name__ == "__main__":
