@@ -287,6 +287,8 @@ class SweepRow:
     diagnostics : sam.classify.Classification or None
         ``classify(trajectory)`` in diagnostics mode, else ``None``; in CSV
         its fields :data:`DIAGNOSTICS_COLUMNS` follow :data:`SUMMARY_COLUMNS`.
+        Its numbers may be NaN (not computed), so two rows computed apart
+        compare unequal with ``==`` then; compare fields NaN-aware (as the tests do).
     """
 
     mu: float
