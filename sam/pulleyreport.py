@@ -192,7 +192,7 @@ def cross_check(chapter: PulleyChapter, runs, refs) -> CrossCheck:
     ``runs`` and ``refs`` map each radius of ``chapter.radii`` to its RK4 run
     and its DOP853 run (:meth:`PulleyChapter.run`).
     """
-    rows = ["| R (cm) | $\\mu_t$ | RK4 outcome | RK4 energy drift | DOP853 energy drift | max $|r_{RK4} - r_{DOP853}|$ (m) |",
+    rows = ["| R (cm) | $\\mu_t$ | RK4 outcome | RK4 energy drift | DOP853 energy drift | max $\\lvert r_{RK4} - r_{DOP853}\\rvert$ (m) |",
             "|---|---|---|---|---|---|"]
     for R in chapter.radii:
         a, b = runs[R], refs[R]
