@@ -47,14 +47,14 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numba
 import numpy as np
 
 from .integrate import RK4_STAGE_DIVISORS, RK4_WEIGHT_DIVISORS, EquilibriumWarning
 from .params import InitialState, RunConfig, check_finite
-from .trajectory import STATUSES, paper_message
+from .trajectory import GridTrajectory
 
 __all__ = [
     "PulleyParams",
@@ -210,73 +210,24 @@ def mass_position(r, theta, R):
     return R * np.cos(theta) + r * np.sin(theta), R * np.sin(theta) - r * np.cos(theta)
 
 
-def _frozen(a):
-    a = np.ascontiguousarray(a, dtype=np.float64)
-    a.setflags(write=False)
-    return a
-
-
 @dataclass(frozen=True, eq=False)
-class PulleyTrajectory:
+class PulleyTrajectory(GridTrajectory):
     """A trajectory of the massive-pulley SAM on the RK4 grid.
 
-    Same fields as :class:`sam.Trajectory` (``t, r, rdot, theta, thetadot,
-    status, t_end, initial, config, method, message``), so
-    :func:`sam.figures.paper_figure` can draw it; ``params`` is a
-    :class:`PulleyParams` and :meth:`energy` is in J (not per unit mass).
-    ``method`` is ``"rk4-paper"`` when ``R = 0`` was dispatched to
-    :func:`sam.simulate`, ``"rk4-pulleys"`` for the pulley kernel and
-    ``"dop853"`` for the reference.
+    Same fields and validation as :class:`sam.Trajectory` (both are
+    :class:`sam.trajectory.GridTrajectory`), so :func:`sam.figures.paper_figure`
+    can draw it; ``params`` is a :class:`PulleyParams` and :meth:`energy` is
+    in J (not per unit mass). ``method`` is ``"rk4-paper"`` when ``R = 0`` was
+    dispatched to :func:`sam.simulate`, ``"rk4-pulleys"`` for the pulley
+    kernel and ``"dop853"`` for the reference.
     """
 
-    t: np.ndarray
-    r: np.ndarray
-    rdot: np.ndarray
-    theta: np.ndarray
-    thetadot: np.ndarray
-    status: str
-    t_end: float
     params: PulleyParams
-    initial: InitialState
-    config: RunConfig
     method: str = "rk4-pulleys"
-    message: str = field(default="")
-
-    def __post_init__(self):
-        for name in ("t", "r", "rdot", "theta", "thetadot"):
-            object.__setattr__(self, name, _frozen(getattr(self, name)))
-        if self.status not in STATUSES:
-            raise ValueError(f"status must be one of {STATUSES} (got {self.status!r})")
-        if not self.message:
-            object.__setattr__(
-                self, "message", paper_message(self.status, self.t_end, self.config, self.initial.r0)
-            )
-
-    @property
-    def mu(self) -> float:
-        return self.params.mu
-
-    @property
-    def g(self) -> float:
-        return self.params.g
-
-    @property
-    def state(self) -> np.ndarray:
-        """States, shape (4, n)."""
-        return np.vstack([self.r, self.rdot, self.theta, self.thetadot])
-
-    def __len__(self) -> int:
-        return len(self.t)
 
     def energy(self) -> np.ndarray:
         """Total energy in J at every point."""
         return pulley_energy(self.state, self.params)
-
-    def energy_drift(self) -> float:
-        """``max |E - E0| / |E0|`` (absolute if ``E0 = 0``)."""
-        e = self.energy()
-        scale = abs(e[0]) if e[0] != 0 else 1.0
-        return float(np.max(np.abs(e - e[0])) / scale)
 
     def p_r(self) -> np.ndarray:
         """Canonical momentum ``p_r`` in kg m/s at every point."""

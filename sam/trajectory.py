@@ -9,7 +9,7 @@ import numpy as np
 from . import model
 from .params import InitialState, RunConfig, SAMParams
 
-__all__ = ["Trajectory", "STATUSES", "paper_message"]
+__all__ = ["GridTrajectory", "Trajectory", "STATUSES", "paper_message"]
 
 #: Outcomes of a run. ``completed``: the whole grid was integrated;
 #: ``singular``: ``r <= threshold * r0`` was reached (the paper stops there);
@@ -41,26 +41,13 @@ def _frozen(a) -> np.ndarray:
 
 
 @dataclass(frozen=True, eq=False)
-class Trajectory:
-    """A trajectory of the SAM on the paper's time grid.
+class GridTrajectory:
+    """Arrays on the paper's time grid, the outcome and the run's parameters.
 
-    Attributes
-    ----------
-    t, r, rdot, theta, thetadot : ndarray
-        float64 arrays of equal length, one entry per grid point actually
-        computed, starting at ``t = 0``. Read-only.
-    status : str
-        One of :data:`STATUSES`.
-    t_end : float
-        Time reached: the last grid time for ``completed``; the time of the
-        grid point where the threshold test fired for ``singular``; the time
-        of the last good point for ``overflow``.
-    params, initial, config
-        The parameters the run was made with.
-    method : str
-        ``"rk4-paper"`` or ``"dop853"``.
-    message : str
-        The paper's message for the outcome.
+    The part every model's trajectory shares (:class:`Trajectory` for the
+    paper's SAM, :class:`sam.pulleys.PulleyTrajectory` for massive pulleys):
+    validation, read-only float64 arrays, the paper's message, ``state`` and
+    :meth:`energy_drift` from the model's own :meth:`energy`.
     """
 
     t: np.ndarray
@@ -70,7 +57,7 @@ class Trajectory:
     thetadot: np.ndarray
     status: str
     t_end: float
-    params: SAMParams
+    params: object
     initial: InitialState
     config: RunConfig
     method: str = "rk4-paper"
@@ -89,7 +76,6 @@ class Trajectory:
                 self, "message", paper_message(self.status, self.t_end, self.config, self.initial.r0)
             )
 
-    # -- convenience -------------------------------------------------------
     @property
     def mu(self) -> float:
         return self.params.mu
@@ -106,6 +92,44 @@ class Trajectory:
     def __len__(self) -> int:
         return len(self.t)
 
+    def energy(self) -> np.ndarray:  # pragma: no cover - every model defines it
+        raise NotImplementedError
+
+    def energy_drift(self) -> float:
+        """Largest relative energy error ``max |E - E0| / |E0|`` (absolute if E0 = 0)."""
+        e = self.energy()
+        if not len(e):
+            return math.nan
+        e0 = e[0]
+        scale = abs(e0) if e0 != 0 else 1.0
+        return float(np.max(np.abs(e - e0)) / scale)
+
+
+@dataclass(frozen=True, eq=False)
+class Trajectory(GridTrajectory):
+    """A trajectory of the SAM on the paper's time grid.
+
+    Attributes
+    ----------
+    t, r, rdot, theta, thetadot : ndarray
+        float64 arrays of equal length, one entry per grid point actually
+        computed, starting at ``t = 0``. Read-only.
+    status : str
+        One of :data:`STATUSES`.
+    t_end : float
+        Time reached: the last grid time for ``completed``; the time of the
+        grid point where the threshold test fired for ``singular``; the time
+        of the last good point for ``overflow``.
+    params, initial, config
+        The parameters the run was made with (``params`` a :class:`SAMParams`).
+    method : str
+        ``"rk4-paper"`` or ``"dop853"``.
+    message : str
+        The paper's message for the outcome.
+    """
+
+    params: SAMParams
+
     def energy(self) -> np.ndarray:
         """Energy per unit swinging mass at every point (J/kg)."""
         return model.energy(self.state, self.params)
@@ -121,13 +145,6 @@ class Trajectory:
     def energy_bound(self) -> float:
         """Largest r allowed by energy conservation (``inf`` for mu <= 1)."""
         return model.energy_bound(np.array(self.initial.as_tuple()), self.params)
-
-    def energy_drift(self) -> float:
-        """Largest relative energy error ``max |E - E0| / |E0|`` (absolute if E0 = 0)."""
-        e = self.energy()
-        e0 = e[0]
-        scale = abs(e0) if e0 != 0 else 1.0
-        return float(np.max(np.abs(e - e0)) / scale) if len(e) else math.nan
 
     def summary(self) -> str:
         """One line: outcome, time reached, r range, energy drift."""
