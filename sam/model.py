@@ -78,7 +78,7 @@ def rhs(t, y, params: SAMParams):
     -------
     ndarray, shape (4,)
     """
-    r, rd, th, thd = (float(v) for v in y)
+    r, rd, th, thd = np.asarray(y, dtype=np.float64).tolist()  # Python floats: the compiled call's fast path
     return np.array(accel(r, rd, th, thd, params.mu, params.g))
 
 

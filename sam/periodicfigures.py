@@ -65,13 +65,12 @@ def brake_orbits_figure(orbits, *, ncols: int = 8, size: float = 1.45, labels=No
         ax = fig.add_subplot(nrows, ncols, i + 1, projection="polar")
         draw_paper_axes(ax, brake_orbit_trajectory(b, threshold))
         ax.lines[-1].set_linewidth(THUMB_LINEWIDTH)
-        ax.set_xticklabels([])
-        ax.set_yticklabels([])
-        ax.tick_params(pad=0)
+        # no tick labels (the grid stays): matplotlib then lays out no tick text, the cost of 200 panels
+        ax.tick_params(labelbottom=False, labelleft=False, pad=0)
         title = f"$\\mu^*$={b.mu:.5f}\nT={b.period:.3f} s"
         if labels is not None and labels[i]:
             title += "\n" + labels[i]
-        ax.set_title(title, fontsize=6.5, pad=2)
+        ax.set_title(title, fontsize=6.5, pad=2, y=1.0)  # a fixed y: no search for overlapping tick labels
     # fixed margins (tight_layout would draw the figure twice): panels fill the width, titles above each
     fig.subplots_adjust(left=0.01, right=0.99, bottom=0.02 / nrows, top=1 - th / height, wspace=0.08,
                         hspace=th / size)
