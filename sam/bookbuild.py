@@ -8,14 +8,13 @@
    entry's :meth:`~sam.catalogue.FigureEntry.parameters` (plus
    ``outdir="."``), two at a time.
 2. **Chapter notebooks.** Every other ``notebooks/<name>.ipynb`` (not the
-   template, not in :data:`EXCLUDE`) into ``<outdir>/<name>.ipynb``, started
-   after all the figures were started (a worker that frees up while the last
-   figures run takes the first chapter). A first-wave chapter must not read
-   figure outputs; the later waves of :data:`CHAPTER_WAVES` start only when
-   every notebook of the earlier waves, figures included, has finished (so
-   they may read what those wrote). Within a wave the longest notebook (last
-   recorded time) starts first. ``provenance`` runs last, alone, because it
-   reports the others.
+   template, not in :data:`EXCLUDE`) into ``<outdir>/<name>.ipynb``. Figures
+   and first-wave chapters form one wave, executed longest first
+   (:func:`schedule`), so a first-wave chapter must not read figure outputs;
+   the later waves of :data:`CHAPTER_WAVES` start only when every notebook of
+   the earlier waves, figures included, has finished (so they may read what
+   those wrote). ``provenance`` runs last, alone, because it reports the
+   others.
 3. **Pages generated from the catalogue:** ``<outdir>/gallery.md`` and the
    root ``_toc.yml`` (rewritten only when it changed; a test checks the
    committed one).
@@ -492,20 +491,27 @@ def _record(outdir: Path, job: Job, result: dict) -> None:
 #: Execution seconds of the longest chapters on this project's 2-core machine, used only to order a
 #: cold build (no recorded times yet) so that the longest start first.
 COLD_SECONDS = {"atlas": 90.0, "periodic_orbits": 60.0, "paper_code": 25.0, "pulleys": 20.0, "collisions": 13.0}
+#: Guessed seconds of a notebook with no recorded time and no :data:`COLD_SECONDS` entry, per kind.
+COLD_GUESS = {"figure": 5.0, "chapter": 10.0}
 
 
 def schedule(jobs: list[Job], outdir: Path) -> list[Job]:
-    """Start order: figures, then chapters by wave; within each, longest first
-    by the last recorded execution time (unknown ones first, in plan order)."""
+    """Start order: by wave, and within a wave longest first (longest-processing-time scheduling).
+
+    A notebook's length is its last recorded execution time; without one
+    (a cold build) :data:`COLD_SECONDS`, else :data:`COLD_GUESS` for its
+    kind. Figures and first-wave chapters are one wave (a first-wave chapter
+    reads no figure output), so the long chapters start at once and the short
+    figures fill the workers at the end. Ties keep plan order.
+    """
     prov = _load_json(Path(outdir) / PROVENANCE).get("notebooks", {})
 
     def key(ij):
         i, j = ij
         seconds = prov.get(j.name, {}).get("seconds")
-        # unknown (a cold build): the known long chapters first, then the rest in plan order
-        guess = (float("inf"), COLD_SECONDS.get(j.name, 0.0))
-        return ({"figure": 0, "chapter": 1}.get(j.kind, 2), j.wave,
-                (-guess[0], -guess[1]) if seconds is None else (-seconds, 0.0), i)
+        if seconds is None:
+            seconds = COLD_SECONDS.get(j.name, COLD_GUESS.get(j.kind, COLD_GUESS["chapter"]))
+        return (j.wave, -float(seconds), i)
 
     return [j for _, j in sorted(enumerate(jobs), key=key)]
 

@@ -39,6 +39,7 @@ is reported as such, not replaced by the answer of one tolerance.
 """
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass
 
@@ -47,7 +48,8 @@ import numpy as np
 from .integrate import build_run, simulate_reference
 from .params import check_finite
 
-__all__ = ["DEFAULT_RTOLS", "AGREEMENT_FRACTION", "ToleranceRun", "OutcomeScan", "outcome_scan", "position_distance"]
+__all__ = ["DEFAULT_RTOLS", "AGREEMENT_FRACTION", "SCAN_GROUP", "SCANS_FILE", "ToleranceRun", "OutcomeScan",
+           "outcome_scan", "position_distance", "figure_scans", "write_scans", "read_scans", "scans_table"]
 
 #: Relative tolerances of the scan, loosest first.
 DEFAULT_RTOLS = (1e-10, 1e-11, 1e-12, 1e-13)
@@ -348,3 +350,68 @@ def outcome_scan(mu, *, theta0, r0=1.0, rdot0=0.0, thetadot0=0.0, g=9.8, t_max, 
         same_outcome=same,
         decidable=decidable, outcome=runs[0].status if decidable else None, statement=statement,
     )
+
+
+# ----------------------------------------------------------------------------
+# the book's scans of the paper's figures
+# ----------------------------------------------------------------------------
+#: Catalogue group whose figures (with ``mu > 1``, where orbits are bounded) the book scans.
+SCAN_GROUP = "paper-own"
+#: File, in the book's output folder, holding those scans (written by the Lyapunov chapter, read by the
+#: conclusions, so that the scans run in the first wave of the build).
+SCANS_FILE = "decidable.json"
+
+
+def figure_scans(entries, *, group=SCAN_GROUP, rtols=DEFAULT_RTOLS) -> list:
+    """:func:`outcome_scan` of every catalogue entry of ``group`` with ``mu > 1``: ``[(entry, scan)]``."""
+    out = []
+    for e in entries:
+        if e.group == group and e.mu > 1:
+            out.append((e, outcome_scan(e.mu, theta0=math.radians(e.theta0), r0=e.r0, rdot0=e.rdot0,
+                                        thetadot0=math.radians(e.thetadot0), g=e.g, t_max=e.t_max, dt=e.dt,
+                                        threshold=e.threshold, rtols=rtols)))
+    return out
+
+
+def write_scans(scans, path) -> None:
+    """Write ``[(entry, scan)]`` to ``path`` as JSON (``{"scans": [{"figure_id", ...scan.as_dict()}]}``), whole or not at all."""
+    from .atomicio import write_text
+
+    data = {"scans": [dict(figure_id=e.id, **s.as_dict()) for e, s in scans]}
+    write_text(path, json.dumps(data, indent=1, sort_keys=True) + "\n")
+
+
+def read_scans(path) -> list | None:
+    """The scans :func:`write_scans` wrote (a list of dicts), or None when ``path`` does not exist."""
+    from pathlib import Path
+
+    path = Path(path)
+    if not path.exists():
+        return None
+    return json.loads(path.read_text(encoding="utf-8"))["scans"]
+
+
+def scans_table(scans, paper_rows=None) -> tuple:
+    """``(headers, rows, statements)`` of a table of scans (dicts, as :func:`read_scans` returns them).
+
+    ``paper_rows`` maps a figure id to its outcome row (``status``, ``t_end``: the paper's RK4), shown
+    beside the DOP853 runs; without it that column is left out.
+    """
+    if not scans:
+        return [], [], []
+    rtols = [r["rtol"] for r in scans[0]["runs"]]
+    headers = ["figure"] + (["paper's RK4 (dt = 0.001 s)"] if paper_rows is not None else []) + [
+        "DOP853 at rtol " + " / ".join(f"{x:g}" for x in rtols), "horizon of the two most accurate runs",
+        "outcome decided"]
+    rows = []
+    for s in scans:
+        fid = s["figure_id"]
+        row = [f"[{fid}]({fid}.ipynb)"]
+        if paper_rows is not None:
+            r = paper_rows.get(fid)
+            row.append(f"{r['status']} at {r['t_end']:.2f} s" if r else "n/a")
+        row += [" / ".join(f"{r['status']} {r['t_end']:.2f} s" for r in s["runs"]),
+                "n/a" if s["horizon"] is None else f"{s['horizon']:.2f} s",
+                "yes: " + s["outcome"] if s["decidable"] else "**no**"]
+        rows.append(tuple(row))
+    return headers, rows, [s["statement"] for s in scans]

@@ -253,12 +253,22 @@ def _jobs(tmp_path, spec):
     return [bb.Job(n, k, bb.TEMPLATE, tmp_path / f"{n}.ipynb", {}, f"h-{n}", wave=w) for n, k, w in spec]
 
 
-def test_schedule_puts_figures_first_then_waves_longest_first(tmp_path):
+def test_schedule_is_longest_first_within_each_wave(tmp_path):
     (tmp_path / bb.PROVENANCE).write_text(json.dumps({"notebooks": {
-        "f1": {"seconds": 1}, "f2": {"seconds": 5}, "c1": {"seconds": 2}, "c2": {"seconds": 9}}}))
+        "f1": {"seconds": 1}, "f2": {"seconds": 5}, "c1": {"seconds": 2}, "c2": {"seconds": 9},
+        "late": {"seconds": 99}}}))
     jobs = _jobs(tmp_path, [("c2", "chapter", 0), ("late", "chapter", 1), ("f1", "figure", 0),
                             ("c1", "chapter", 0), ("f2", "figure", 0), ("new", "chapter", 0)])
-    assert [j.name for j in bb.schedule(jobs, tmp_path)] == ["f2", "f1", "new", "c2", "c1", "late"]
+    # "new" has no recorded time: COLD_GUESS["chapter"] (10 s) puts it before c2 (9 s)
+    assert bb.COLD_GUESS["chapter"] > 9
+    assert [j.name for j in bb.schedule(jobs, tmp_path)] == ["new", "c2", "f2", "c1", "f1", "late"]
+
+
+def test_cold_schedule_starts_the_long_chapters_first(tmp_path):
+    jobs = _jobs(tmp_path, [("fig-a", "figure", 0), ("ledger", "chapter", 1), ("explorer", "chapter", 0),
+                            ("periodic_orbits", "chapter", 0), ("atlas", "chapter", 0), ("fig-b", "figure", 0)])
+    order = [j.name for j in bb.schedule(jobs, tmp_path)]
+    assert order == ["atlas", "periodic_orbits", "explorer", "fig-a", "fig-b", "ledger"]
 
 
 def test_later_waves_wait_for_earlier_ones_and_hashes_are_recorded(tmp_path, monkeypatch):

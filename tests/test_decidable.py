@@ -86,3 +86,27 @@ def test_bad_input_is_rejected(kw, name):
 def test_bad_mass_ratio_is_rejected():
     with pytest.raises(ValueError, match="mu"):
         outcome_scan(-1.0, **PAPER)
+
+
+def test_figure_scans_round_trip_through_the_book_file(tmp_path):
+    """The Lyapunov chapter writes the scans, the conclusions read them: the same table from both."""
+    from sam import decidable as D
+    from sam.catalogue import load_catalogue
+
+    entries = [e for e in load_catalogue() if e.id in ("paper-mu10", "paper-mu0.9", "wiki-mu2.394")]
+    scans = D.figure_scans(entries, rtols=(1e-10, 1e-11))
+    # only the paper's own figures with mu > 1 are scanned
+    assert [e.id for e, _ in scans] == ["paper-mu10"]
+    path = tmp_path / D.SCANS_FILE
+    D.write_scans(scans, path)
+    back = D.read_scans(path)
+    assert back == [dict(figure_id="paper-mu10", **scans[0][1].as_dict())]
+    headers, rows, statements = D.scans_table(back, {"paper-mu10": {"status": "singular", "t_end": 1.234}})
+    assert len(headers) == len(rows[0]) == 5
+    assert rows[0][0] == "[paper-mu10](paper-mu10.ipynb)" and rows[0][1] == "singular at 1.23 s"
+    assert rows[0][-1] == ("yes: singular" if scans[0][1].decidable else "**no**")
+    assert statements == [scans[0][1].statement]
+    # without the paper's rows the column is left out; no scans give an empty table; no file gives None
+    assert len(D.scans_table(back)[0]) == 4
+    assert D.scans_table([]) == ([], [], [])
+    assert D.read_scans(tmp_path / "missing.json") is None
