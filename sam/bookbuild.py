@@ -412,13 +412,24 @@ def execute_job(job: Job, env: dict | None = None) -> dict:
     logdir = job.output.parent / ".logs"
     logdir.mkdir(exist_ok=True)
     saved_err = os.dup(2)
+    cpu0 = _cpu_seconds()
     with open(logdir / f"{job.name}.stderr", "w") as log:
         os.dup2(log.fileno(), 2)
         try:
-            return _execute(job)
+            res = _execute(job)
         finally:
             os.dup2(saved_err, 2)
             os.close(saved_err)
+    res["cpu_seconds"] = _cpu_seconds() - cpu0
+    return res
+
+
+def _cpu_seconds() -> float:
+    """CPU seconds (user + system) of this process and its finished children (the kernels it ran)."""
+    import resource
+
+    return sum(u.ru_utime + u.ru_stime for u in (resource.getrusage(resource.RUSAGE_SELF),
+                                                 resource.getrusage(resource.RUSAGE_CHILDREN)))
 
 
 def _execute(job: Job) -> dict:
@@ -577,7 +588,8 @@ def run_jobs(jobs: list[Job], outdir: Path, *, n_jobs: int = 2, force: bool = Fa
                 if res["ok"]:
                     _record(outdir, job, res)
                     executed.append(job.name)
-                    log(f"[{counter[0]}/{total}] {job.name} executed in {res['seconds']:.1f} s")
+                    cpu = f", CPU {res['cpu_seconds']:.1f} s" if "cpu_seconds" in res else ""
+                    log(f"[{counter[0]}/{total}] {job.name} executed in {res['seconds']:.1f} s{cpu}")
                 else:
                     failures.append((job, res))
                     log(f"[{counter[0]}/{total}] {job.name} FAILED after {res['seconds']:.1f} s")
