@@ -49,7 +49,6 @@ Beyond the threshold the exponent is undefined (the flow is singular at
 from __future__ import annotations
 
 import math
-import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -233,45 +232,3 @@ def classify(traj, *, lyap_horizon=LYAP_HORIZON) -> Classification:
         lyapunov_half=lam_half, lyapunov_status=lam_status, lyapunov_t=lam_t, chaotic=chaotic,
         return_distance=d_ret, return_time=t_ret, periodic=periodic, motion=motion,
     )
-
-
-def _cmd_classify(args) -> int:
-    import warnings
-
-    from .cli import run_kwargs
-    from .integrate import simulate
-
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        traj = simulate(args.mu, **run_kwargs(args))
-    for w in caught:
-        print(f"Warning: {w.message}", file=sys.stderr)
-    if not (math.isfinite(args.lyap_horizon) and args.lyap_horizon > 0):
-        raise ValueError(f"lyap_horizon must be > 0 s (got {args.lyap_horizon!r})")
-    c = classify(traj, lyap_horizon=args.lyap_horizon)
-    print(f"run:       {c.status} at t = {c.t_end:.3f} s")
-    print(f"singular:  {'yes' if c.singular else 'no'}  (r_min = {c.r_min:.6g} m, size = {c.size:.6g} m, "
-          f"criterion: stopped at the threshold r <= {traj.config.threshold:g} r0, the paper's definition)")
-    bound = {True: "bounded", False: "unbounded", None: "undetermined"}[c.bounded]
-    print(f"bounded:   {bound}  (r_max = {c.r_max:.6g} m, energy bound = {c.energy_bound:.6g} m)")
-    print(f"lyapunov:  {c.lyapunov:.6g} 1/s at T = {c.lyapunov_t:.1f} s, {c.lyapunov_half:.6g} at T/2 "
-          f"({c.lyapunov_status or 'not run'}; chaotic if > {CHAOS_THRESHOLD:g} and >= {CHAOS_RATIO:g} x the T/2 value)")
-    print(f"return:    {c.return_distance:.3g} at t = {c.return_time:.3f} s (periodic if < {PERIODIC_TOL:g})")
-    print(f"motion:    {c.motion}")
-    return 0
-
-
-def register(subparsers) -> None:
-    """Add the ``classify`` sub-command to ``python -m sam``."""
-    from .cli import add_run_arguments
-
-    p = subparsers.add_parser(
-        "classify",
-        help="classify one trajectory: singular, bounded, periodic / quasiperiodic / chaotic, with the numbers",
-        description="Integrate one trajectory with the paper's RK4 and print each verdict of sam.classify "
-        "next to the number it was decided from. Angles are in degrees.",
-    )
-    add_run_arguments(p)
-    p.add_argument("--lyap-horizon", type=float, default=LYAP_HORIZON,
-                   help=f"integration time of the Lyapunov exponent in s (default {LYAP_HORIZON:g})")
-    p.set_defaults(func=_cmd_classify)

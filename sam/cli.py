@@ -1,19 +1,36 @@
 """Command line: ``python -m sam <command> ...`` (also installed as ``sam``).
 
-Commands register themselves through :data:`COMMANDS`: each entry is a
-module exposing ``register(subparsers)``, which adds a sub-parser whose
-``func(args)`` returns the exit status. Bad input exits with status 2 and a
-one-line message naming the parameter, never a traceback.
+This module is the top layer of the package: it imports the library (the
+models, integrators and analyses) and nothing in the library imports it.
+Each command is a ``_register_<name>(subparsers)`` function here, adding a
+sub-parser whose ``func(args)`` returns the exit status; :data:`COMMANDS`
+lists them in ``--help`` order. Bad input exits with status 2 and a one-line
+message naming the parameter, never a traceback.
 """
 from __future__ import annotations
 
 import argparse
-import importlib
+import concurrent.futures as cf
+import contextlib
 import math
 import re
+import signal
 import sys
+import threading
 import warnings
 from pathlib import Path
+
+from .classify import CHAOS_RATIO, CHAOS_THRESHOLD, LYAP_HORIZON, PERIODIC_TOL, classify
+from .cluster import add_cluster_arguments, executor_from_args
+from .csvfile import write_csv
+from .integrate import simulate
+from .periodic import CLI_OPTIONS as PERIODIC_OPTIONS
+from .periodic import check_periodic_inputs, check_scan_inputs, find_periodic_orbit, scan_brake_orbits
+from .pulleys import CLI_OPTIONS as PULLEY_OPTIONS
+from .pulleys import check_pulley_params, simulate_pulleys
+from .sweeps import _IMAGES, DEFAULT_CHUNK_SIZE, IMAGE_DPI, MAX_SWEEP_VALUES, MuGrid, run_to_directory
+from .twoswing import _build as _twoswing_build
+from .twoswing import simulate_twoswing
 
 __all__ = [
     "main",
@@ -42,15 +59,6 @@ class Parser(argparse.ArgumentParser):
 
     def error(self, message):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
-
-#: Modules that add sub-commands besides ``trajectory`` (imported lazily).
-COMMANDS = [
-    "sam.sweeps",
-    "sam.pulleys",
-    "sam.twoswing",
-    "sam.classify",
-    "sam.periodic",
-]
 
 
 def add_run_arguments(p: argparse.ArgumentParser, *, mu_required: bool = True) -> None:
@@ -137,7 +145,6 @@ def report_run(args, run) -> int:
     one-line summary. The outputs are checked before the run
     (:func:`check_outputs`) and written atomically (:mod:`sam.atomicio`).
     """
-    from .csvfile import write_csv
     from .figures import paper_figure
 
     check_outputs(args)
@@ -184,17 +191,13 @@ def _summary(traj) -> str:
 
 
 def _cmd_trajectory(args) -> int:
-    from . import simulate
-
     return report_run(args, lambda: simulate(args.mu, **run_kwargs(args)))
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = Parser(
-        prog="python -m sam",
-        description="The swinging Atwood's machine: the seed paper's RK4, figures and sweeps.",
-    )
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+# --------------------------------------------------------------------------
+# commands
+# --------------------------------------------------------------------------
+def _register_trajectory(sub) -> None:
     p = sub.add_parser(
         "trajectory",
         help="integrate one trajectory (the paper's Program 1)",
@@ -207,14 +210,333 @@ def build_parser() -> argparse.ArgumentParser:
                    help="write t (s), r (m), rdot (m/s), theta (rad), thetadot (rad/s) here, with the run's "
                    "parameters as '#' comment lines and a header line of named columns")
     p.set_defaults(func=_cmd_trajectory)
-    for name in COMMANDS:
-        try:
-            mod = importlib.import_module(name)
-        except ModuleNotFoundError as exc:
-            if exc.name != name:
-                raise
-            continue
-        mod.register(sub)
+
+
+def _cmd_sweep(args) -> int:
+    if args.lyap_horizon is not None and not args.diagnostics:
+        raise ValueError("--lyap-horizon is used only with --diagnostics (the Lyapunov run of sam.classify); "
+                         "add --diagnostics or drop --lyap-horizon")
+    grid = MuGrid(args.mu_start, args.mu_stop, args.mu_step)
+    kwargs = run_kwargs(args)
+    requested = threading.Event()
+    previous = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
+
+    def _request_stop(signum, frame):
+        # Stop between chunks (raising here could land inside compiled code);
+        # a second signal interrupts at once.
+        requested.set()
+        for sig in previous:
+            signal.signal(sig, signal.default_int_handler)
+
+    cluster = contextlib.ExitStack()  # --scheduler / --local-cluster: a Dask client, closed at the end
+    executor, max_pending = cluster.enter_context(executor_from_args(args))
+    for sig in previous:
+        signal.signal(sig, _request_stop)
+    try:
+        report = run_to_directory(
+            grid,
+            args.out,
+            **kwargs,
+            images=args.images,
+            image_dpi=args.image_dpi,
+            resume=args.resume,
+            workers=args.workers,
+            chunk_size=args.chunk_size,
+            progress=not args.quiet,
+            stop=requested.is_set,
+            diagnostics=args.diagnostics,
+            lyap_horizon=LYAP_HORIZON if args.lyap_horizon is None else args.lyap_horizon,
+            executor=executor,
+            max_pending=max_pending,
+        )
+    except KeyboardInterrupt:
+        print(
+            f"interrupted: the finished chunks are saved in {args.out}; "
+            f"rerun the same command with --resume to finish",
+            file=sys.stderr,
+        )
+        return 130
+    except cf.BrokenExecutor:
+        print(
+            f"python -m sam sweep: error: a worker process died (killed, or out of memory); the finished chunks "
+            f"are saved in {args.out}: rerun the same command with --resume to finish",
+            file=sys.stderr,
+        )
+        return 1
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+        cluster.close()
+    counts = ", ".join(f"{n} {s}" for s, n in report.statuses.items())
+    print(f"{report.count} values of mu ({counts}); computed {report.computed} now, "
+          f"{report.count - report.computed} from an earlier run")
+    if report.motions is not None:
+        print("motion: " + ", ".join(f"{n} {m}" for m, n in report.motions.items()))
+    print(f"summary written to {report.summary_path}")
+    if args.images:
+        print(f"{report.images} images written to {report.out / _IMAGES}")
+    print(f"Total calculation time: {report.elapsed:.2f} s")
+    return 0
+
+
+def _register_sweep(subparsers) -> None:
+    """Add the ``sweep`` sub-command to ``python -m sam``."""
+    p = subparsers.add_parser(
+        "sweep",
+        help="sweep mu over a grid (the paper's Program 2): summary CSV, optional images, resumable",
+        description=(
+            "Integrate one trajectory per mu = mu_start + k * mu_step (up to mu_stop, exact decimal grid, "
+            f"at most {MAX_SWEEP_VALUES:,} values) with the paper's RK4 and write DIR/summary.csv "
+            "(mu, status, t_end, n_points, r_min, r_max, energy_bound, energy_drift) and, with --images, "
+            "one paper-style PNG per mu; with --diagnostics, also the verdicts and numbers of "
+            "sam.classify (size, singular, bounded, unbounded, lyapunov, lyapunov_half, lyapunov_status, "
+            "lyapunov_t, chaotic, return_distance, return_time, periodic, motion). Results are saved in chunks as they finish: after an "
+            "interruption, rerun with --resume. Angles are in degrees."
+        ),
+    )
+    p.add_argument("--mu-start", type=float, required=True, help="first mass ratio M/m (> 0)")
+    p.add_argument("--mu-stop", type=float, required=True, help="last mass ratio (>= mu-start; included if on the grid)")
+    p.add_argument("--mu-step", type=float, required=True, help="grid spacing (> 0)")
+    add_run_arguments(p, mu_required=False)
+    p.add_argument("--out", required=True, metavar="DIR", help="output directory (must be empty unless --resume)")
+    p.add_argument("--images", action="store_true", help="also write DIR/images/mu_<mu>.png for every mu")
+    p.add_argument("--image-dpi", type=int, default=IMAGE_DPI, help=f"image resolution (default {IMAGE_DPI})")
+    p.add_argument("--diagnostics", action="store_true",
+                   help="also classify every trajectory (sam.classify: extra columns in summary.csv; "
+                   "each mu also pays for a Lyapunov run of --lyap-horizon s, see benchmarks/sweep.py)")
+    p.add_argument("--lyap-horizon", type=float, default=None,
+                   help=f"with --diagnostics: integration time of the Lyapunov exponent in s (default {LYAP_HORIZON:g})")
+    p.add_argument("--workers", type=int, default=None, help="worker processes (default: the CPUs available)")
+    add_cluster_arguments(p)
+    p.add_argument("--chunk-size", type=int, default=DEFAULT_CHUNK_SIZE,
+                   help=f"mu values per task and per saved chunk (default {DEFAULT_CHUNK_SIZE})")
+    p.add_argument("--resume", action="store_true", help="finish an interrupted sweep in DIR")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_sweep)
+
+
+def _cmd_pulleys(args) -> int:
+    # at the door, before the outputs are checked and the run starts, naming the options the user typed
+    check_pulley_params(args.m, args.M, args.R, args.I_p, args.g, names=PULLEY_OPTIONS)
+    return report_run(args, lambda: simulate_pulleys(args.m, args.M, R=args.R, I_p=args.I_p, **run_kwargs(args)))
+
+
+def _register_pulleys(subparsers) -> None:
+    """Add the ``pulleys`` sub-command to ``python -m sam``."""
+    p = subparsers.add_parser(
+        "pulleys",
+        help="integrate the SAM with massive pulleys (Pujol et al. 2010)",
+        description="Integrate the SAM with two pulleys of radius R and moment of inertia I_p with the "
+        "paper's RK4. Angles in degrees, positive away from the counterweight's pulley. "
+        "R = 0 (with I_p = 0) runs the pulley-less SAM (python -m sam trajectory, mu = M/m).",
+    )
+    p.add_argument("--m", type=float, required=True, metavar="KG", help="swinging mass in kg (> 0)")
+    p.add_argument("--M", type=float, required=True, metavar="KG", help="counterweight in kg (> 0)")
+    p.add_argument("--R", type=float, default=0.0, metavar="METRES", help="pulley radius in m (>= 0; default 0)")
+    p.add_argument("--I-p", dest="I_p", type=float, default=0.0, metavar="KG_M2",
+                   help="moment of inertia of each pulley in kg m^2 (>= 0, 0 if R = 0; default 0)")
+    add_run_arguments(p, mu_required=False)
+    p.add_argument("-o", "--output", metavar="FIG.png", help="write the paper-style polar figure here")
+    p.add_argument("--csv", metavar="DATA.csv", help="write t, r, rdot, theta (rad), thetadot (rad/s) here")
+    p.set_defaults(func=_cmd_pulleys)
+
+
+def _check_d(d) -> float:
+    """``--d``, the pulley separation of the figure, in m: finite and ``> 0``, else ``ValueError`` naming ``--d``."""
+    x = float(d)
+    if not (math.isfinite(x) and x > 0):
+        raise ValueError(f"--d must be a finite number > 0 (got {d!r}); allowed range: (0, inf) m")
+    return x
+
+
+def _cmd_twoswing(args) -> int:
+    # at the door: every option and output checked before the run
+    d = _check_d(args.d)
+    kw = dict(
+        theta1_0=math.radians(args.theta1), theta2_0=math.radians(args.theta2), r1_0=args.r1, r2_0=args.r2,
+        r1dot0=args.r1dot, thetadot1_0=math.radians(args.thetadot1), thetadot2_0=math.radians(args.thetadot2),
+        g=args.g, t_max=args.t_max, dt=args.dt, threshold=args.threshold,
+    )
+    _twoswing_build(args.m1, args.m2, kw["r1_0"], kw["r2_0"], kw["r1dot0"], kw["theta1_0"], kw["thetadot1_0"],
+                    kw["theta2_0"], kw["thetadot2_0"], kw["g"], kw["t_max"], kw["dt"], kw["threshold"])
+    check_outputs(args)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        traj = simulate_twoswing(args.m1, args.m2, **kw)
+    for w in caught:
+        print(f"Warning: {w.message}", file=sys.stderr)
+    print(traj.message)
+    if args.csv:
+        write_csv(traj, args.csv)
+        print(f"data written to {args.csv}")
+    if args.output:
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(figsize=(6.4, 4.8))
+        x1, y1, x2, y2 = traj.positions(d=d)
+        ax.plot(x1, y1, lw=0.8, label="mass 1")
+        ax.plot(x2, y2, lw=0.8, label="mass 2")
+        ax.plot([0, d], [0, 0], "ko")
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+        ax.legend()
+        save_figure(fig, args.output)
+        plt.close(fig)
+        print(f"figure written to {args.output}")
+    print(_summary(traj))
+    return 0
+
+
+def _register_twoswing(subparsers) -> None:
+    """Add the ``twoswing`` sub-command to ``python -m sam``."""
+    p = subparsers.add_parser(
+        "twoswing",
+        help="integrate two swinging masses on one string over two point pulleys",
+        description="Integrate two masses that both swing, each below its own point pulley, joined by one "
+        "string (r1 + r2 fixed), with the paper's RK4. Angles in degrees from the downward vertical.",
+    )
+    p.add_argument("--m1", type=float, required=True, help="mass 1 in kg (> 0)")
+    p.add_argument("--m2", type=float, required=True, help="mass 2 in kg (> 0)")
+    p.add_argument("--theta1", type=float, required=True, help="initial angle of mass 1, degrees")
+    p.add_argument("--theta2", type=float, default=0.0, help="initial angle of mass 2, degrees (default 0)")
+    p.add_argument("--r1", type=float, default=1.0, help="initial length below pulley 1 in m (> 0; default 1)")
+    p.add_argument("--r2", type=float, default=1.0, help="initial length below pulley 2 in m (> 0; default 1)")
+    p.add_argument("--r1dot", type=float, default=0.0, help="initial dr1/dt in m/s (default 0)")
+    p.add_argument("--thetadot1", type=float, default=0.0, help="initial angular velocity of mass 1, deg/s")
+    p.add_argument("--thetadot2", type=float, default=0.0, help="initial angular velocity of mass 2, deg/s")
+    p.add_argument("--g", type=float, default=9.8, help="gravity in m/s^2 (> 0; default 9.8)")
+    p.add_argument("--t-max", type=float, default=20.0, help="maximum time in s (> 0; default 20)")
+    p.add_argument("--dt", type=float, default=0.001, help="RK4 step in s (0 < dt < t_max; default 0.001)")
+    p.add_argument("--threshold", type=float, default=0.01,
+                   help="stop when r1 or r2 falls to this fraction of its initial value, in [0, 1) (default 0.01)")
+    p.add_argument("--d", type=float, default=1.0,
+                   help="pulley separation in m, for the figure only (finite, > 0; default 1)")
+    p.add_argument("-o", "--output", metavar="FIG.png", help="write a figure of both masses' paths here")
+    p.add_argument("--csv", metavar="DATA.csv",
+                   help="write t (s), r1 (m), r1dot (m/s), theta1 (rad), thetadot1 (rad/s), theta2 (rad), thetadot2 "
+                   "(rad/s) here, with the run's parameters as '#' comment lines and a header line of named columns")
+    p.set_defaults(func=_cmd_twoswing)
+
+
+def _cmd_classify(args) -> int:
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        traj = simulate(args.mu, **run_kwargs(args))
+    for w in caught:
+        print(f"Warning: {w.message}", file=sys.stderr)
+    if not (math.isfinite(args.lyap_horizon) and args.lyap_horizon > 0):
+        raise ValueError(f"lyap_horizon must be > 0 s (got {args.lyap_horizon!r})")
+    c = classify(traj, lyap_horizon=args.lyap_horizon)
+    print(f"run:       {c.status} at t = {c.t_end:.3f} s")
+    print(f"singular:  {'yes' if c.singular else 'no'}  (r_min = {c.r_min:.6g} m, size = {c.size:.6g} m, "
+          f"criterion: stopped at the threshold r <= {traj.config.threshold:g} r0, the paper's definition)")
+    bound = {True: "bounded", False: "unbounded", None: "undetermined"}[c.bounded]
+    print(f"bounded:   {bound}  (r_max = {c.r_max:.6g} m, energy bound = {c.energy_bound:.6g} m)")
+    print(f"lyapunov:  {c.lyapunov:.6g} 1/s at T = {c.lyapunov_t:.1f} s, {c.lyapunov_half:.6g} at T/2 "
+          f"({c.lyapunov_status or 'not run'}; chaotic if > {CHAOS_THRESHOLD:g} and >= {CHAOS_RATIO:g} x the T/2 value)")
+    print(f"return:    {c.return_distance:.3g} at t = {c.return_time:.3f} s (periodic if < {PERIODIC_TOL:g})")
+    print(f"motion:    {c.motion}")
+    return 0
+
+
+def _register_classify(subparsers) -> None:
+    """Add the ``classify`` sub-command to ``python -m sam``."""
+    p = subparsers.add_parser(
+        "classify",
+        help="classify one trajectory: singular, bounded, periodic / quasiperiodic / chaotic, with the numbers",
+        description="Integrate one trajectory with the paper's RK4 and print each verdict of sam.classify "
+        "next to the number it was decided from. Angles are in degrees.",
+    )
+    add_run_arguments(p)
+    p.add_argument("--lyap-horizon", type=float, default=LYAP_HORIZON,
+                   help=f"integration time of the Lyapunov exponent in s (default {LYAP_HORIZON:g})")
+    p.set_defaults(func=_cmd_classify)
+
+
+def _cmd_periodic(args) -> int:
+    # at the door, naming the options the user typed
+    check_periodic_inputs(args.mu, args.r0, args.g, args.max_period, args.half_width, args.dt, names=PERIODIC_OPTIONS)
+    p = find_periodic_orbit(
+        args.mu, theta0=math.radians(args.theta0), r0=args.r0, g=args.g, max_period=args.max_period,
+        half_width=args.half_width, dt=args.dt,
+    )
+    if not p.found:
+        print(f"no periodic orbit from rest with period <= {args.max_period:g} s in "
+              f"[{args.mu - args.half_width:g}, {args.mu + args.half_width:g}]")
+        return 1
+    print(f"mu* = {p.mu:.12g}  (mu* - mu = {p.offset:+.3e})")
+    print(f"period = {p.period:.9g} s  (minimal; {p.kind} symmetry, event {p.event_index} at t = {p.event_time:.6g} s, "
+          f"{p.turning_points} angular turning points per period)")
+    if p.period_divisor > 1:
+        print(f"the closing event implies {p.event_period:.9g} s = {p.period_divisor} periods "
+              f"(T/k checked for k <= {p.divisors_checked}, return tolerance {p.period_tol:g})")
+    print(f"residuals: event {p.event_residual:.2e}, return after one period {p.return_residual:.2e}")
+    return 0
+
+
+def _cmd_brake_scan(args) -> int:
+    check_scan_inputs(args.mu_min, args.mu_max, args.mu_step, args.r0, args.g, args.max_period, args.dt,
+                      names=PERIODIC_OPTIONS)
+    scan = scan_brake_orbits(args.mu_min, args.mu_max, theta0=math.radians(args.theta0), r0=args.r0, g=args.g,
+                             max_period=args.max_period, mu_step=args.mu_step, dt=args.dt)
+    print(f"{len(scan.orbits)} brake orbits with period <= {scan.max_period:g} s in ({scan.mu_min:g}, {scan.mu_max:g}] "
+          f"(grid step {scan.mu_step:g}, {scan.n_grid} points; {scan.n_brackets} sign changes, {scan.n_jumps} jumps; "
+          f"{scan.n_seen_coarse} also seen at step {2 * scan.mu_step:g})")
+    print("mu*            period (s)  turning points  turns    r_min    resolved")
+    for b in scan.orbits:
+        print(f"{b.mu:<14.9f} {b.period:<11.6f} {b.orbit.turning_points:<15d} {b.turns:<+8.3f} {b.r_min:<8.4f} "
+              f"{'yes' if b.resolved else 'no'}")
+    return 0
+
+
+def _register_periodic(subparsers) -> None:
+    """Add the ``periodic`` and ``brake-scan`` sub-commands to ``python -m sam``."""
+    p = subparsers.add_parser(
+        "periodic",
+        help="find the exactly periodic orbit from rest nearest a given mu (root finding on mu)",
+        description="Find mu* near MU at which the orbit from rest at (r0, theta0) is exactly periodic "
+        "(a symmetric return to rest), with its period and residuals. Angles are in degrees.",
+    )
+    p.add_argument("--mu", type=float, required=True, help="starting mass ratio M/m (> 0)")
+    p.add_argument("--theta0", type=float, required=True, help="release angle from the downward vertical, degrees")
+    p.add_argument("--r0", type=float, default=1.0, help="initial length in m (> 0; default 1)")
+    p.add_argument("--g", type=float, default=9.8, help="gravity in m/s^2 (> 0; default 9.8)")
+    p.add_argument("--max-period", type=float, default=20.0, help="largest period considered, s (> --dt, at most 20,000,000 steps; default 20)")
+    p.add_argument("--half-width", type=float, default=0.02, help="half-width of the mu window (in (0, --mu); default 0.02)")
+    p.add_argument("--dt", type=float, default=1e-3, help="RK4 step in s (default 0.001)")
+    p.set_defaults(func=_cmd_periodic)
+
+    q = subparsers.add_parser(
+        "brake-scan",
+        help="list every symmetric periodic orbit from rest (brake orbit) over a range of mu",
+        description="Scan (MU_MIN, MU_MAX] for the orbits from rest at (r0, theta0) that come to rest again "
+        "(brake orbits), with their minimal periods. Angles are in degrees.",
+    )
+    q.add_argument("--mu-min", type=float, default=1.0, help="lower end of the range, excluded (>= 1; default 1)")
+    q.add_argument("--mu-max", type=float, default=25.0, help="upper end of the range (> --mu-min; default 25)")
+    q.add_argument("--theta0", type=float, default=90.0, help="release angle from the downward vertical, degrees")
+    q.add_argument("--r0", type=float, default=1.0, help="initial length in m (> 0; default 1)")
+    q.add_argument("--g", type=float, default=9.8, help="gravity in m/s^2 (> 0; default 9.8)")
+    q.add_argument("--max-period", type=float, default=15.0, help="largest minimal period, s (> --dt, at most 20,000,000 steps; default 15)")
+    q.add_argument("--mu-step", type=float, default=1e-3, help="grid spacing in mu (in (0, --mu-max - --mu-min]; default 0.001)")
+    q.add_argument("--dt", type=float, default=1e-3, help="RK4 step in s (default 0.001)")
+    q.set_defaults(func=_cmd_brake_scan)
+
+
+#: The commands, in ``--help`` order: each adds its sub-parser(s).
+COMMANDS = (_register_trajectory, _register_sweep, _register_pulleys, _register_twoswing, _register_classify,
+            _register_periodic)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = Parser(
+        prog="python -m sam",
+        description="The swinging Atwood's machine: the seed paper's RK4, figures and sweeps.",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for register in COMMANDS:
+        register(sub)
     return parser
 
 

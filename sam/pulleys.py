@@ -79,7 +79,6 @@ __all__ = [
     "scan_return_map",
     "seeds_from_scan",
     "find_fixed_points",
-    "register",
 ]
 
 _A2, _A3, _A4 = RK4_STAGE_DIVISORS
@@ -800,36 +799,3 @@ def seeds_from_scan(rs, ps, D, n_seeds=12):
     flat = np.nan_to_num(D, nan=np.inf).ravel()
     idx = np.argsort(flat, kind="stable")[: int(n_seeds)]
     return [(float(rs[k // D.shape[1]]), float(ps[k % D.shape[1]])) for k in idx if math.isfinite(flat[k])]
-
-
-# --- command line -----------------------------------------------------------
-
-
-def _cmd(args) -> int:
-    from .cli import report_run, run_kwargs
-
-    # at the door, before the outputs are checked and the run starts, naming the options the user typed
-    check_pulley_params(args.m, args.M, args.R, args.I_p, args.g, names=CLI_OPTIONS)
-    return report_run(args, lambda: simulate_pulleys(args.m, args.M, R=args.R, I_p=args.I_p, **run_kwargs(args)))
-
-
-def register(subparsers) -> None:
-    """Add the ``pulleys`` sub-command to ``python -m sam``."""
-    from .cli import add_run_arguments
-
-    p = subparsers.add_parser(
-        "pulleys",
-        help="integrate the SAM with massive pulleys (Pujol et al. 2010)",
-        description="Integrate the SAM with two pulleys of radius R and moment of inertia I_p with the "
-        "paper's RK4. Angles in degrees, positive away from the counterweight's pulley. "
-        "R = 0 (with I_p = 0) runs the pulley-less SAM (python -m sam trajectory, mu = M/m).",
-    )
-    p.add_argument("--m", type=float, required=True, metavar="KG", help="swinging mass in kg (> 0)")
-    p.add_argument("--M", type=float, required=True, metavar="KG", help="counterweight in kg (> 0)")
-    p.add_argument("--R", type=float, default=0.0, metavar="METRES", help="pulley radius in m (>= 0; default 0)")
-    p.add_argument("--I-p", dest="I_p", type=float, default=0.0, metavar="KG_M2",
-                   help="moment of inertia of each pulley in kg m^2 (>= 0, 0 if R = 0; default 0)")
-    add_run_arguments(p, mu_required=False)
-    p.add_argument("-o", "--output", metavar="FIG.png", help="write the paper-style polar figure here")
-    p.add_argument("--csv", metavar="DATA.csv", help="write t, r, rdot, theta (rad), thetadot (rad/s) here")
-    p.set_defaults(func=_cmd)

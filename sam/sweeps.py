@@ -90,7 +90,6 @@ file system.
 from __future__ import annotations
 
 import concurrent.futures as cf
-import contextlib
 import csv
 import io
 import json
@@ -136,7 +135,6 @@ __all__ = [
     "thumbnail_figure",
     "image_title",
     "PaperImageWriter",
-    "register",
 ]
 
 #: Largest number of mu values in one sweep (a grid or a list). At 1e6 values
@@ -1442,117 +1440,3 @@ def thumbnail_figure(trajectories, *, ncols=4, size=2.2):
         ax.set_yticklabels([])
         ax.set_title(f"\u03bc = {traj.mu:.3f}\n{traj.status}", fontsize="small")
     return fig
-
-
-# --------------------------------------------------------------------------
-# command line
-# --------------------------------------------------------------------------
-def _cmd_sweep(args) -> int:
-    from .cli import run_kwargs
-
-    if args.lyap_horizon is not None and not args.diagnostics:
-        raise ValueError("--lyap-horizon is used only with --diagnostics (the Lyapunov run of sam.classify); "
-                         "add --diagnostics or drop --lyap-horizon")
-    grid = MuGrid(args.mu_start, args.mu_stop, args.mu_step)
-    kwargs = run_kwargs(args)
-    requested = threading.Event()
-    previous = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
-
-    def _request_stop(signum, frame):
-        # Stop between chunks (raising here could land inside compiled code);
-        # a second signal interrupts at once.
-        requested.set()
-        for sig in previous:
-            signal.signal(sig, signal.default_int_handler)
-
-    from .cluster import executor_from_args
-
-    cluster = contextlib.ExitStack()  # --scheduler / --local-cluster: a Dask client, closed at the end
-    executor, max_pending = cluster.enter_context(executor_from_args(args))
-    for sig in previous:
-        signal.signal(sig, _request_stop)
-    try:
-        report = run_to_directory(
-            grid,
-            args.out,
-            **kwargs,
-            images=args.images,
-            image_dpi=args.image_dpi,
-            resume=args.resume,
-            workers=args.workers,
-            chunk_size=args.chunk_size,
-            progress=not args.quiet,
-            stop=requested.is_set,
-            diagnostics=args.diagnostics,
-            lyap_horizon=LYAP_HORIZON if args.lyap_horizon is None else args.lyap_horizon,
-            executor=executor,
-            max_pending=max_pending,
-        )
-    except KeyboardInterrupt:
-        print(
-            f"interrupted: the finished chunks are saved in {args.out}; "
-            f"rerun the same command with --resume to finish",
-            file=sys.stderr,
-        )
-        return 130
-    except cf.BrokenExecutor:
-        print(
-            f"python -m sam sweep: error: a worker process died (killed, or out of memory); the finished chunks "
-            f"are saved in {args.out}: rerun the same command with --resume to finish",
-            file=sys.stderr,
-        )
-        return 1
-    finally:
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
-        cluster.close()
-    counts = ", ".join(f"{n} {s}" for s, n in report.statuses.items())
-    print(f"{report.count} values of mu ({counts}); computed {report.computed} now, "
-          f"{report.count - report.computed} from an earlier run")
-    if report.motions is not None:
-        print("motion: " + ", ".join(f"{n} {m}" for m, n in report.motions.items()))
-    print(f"summary written to {report.summary_path}")
-    if args.images:
-        print(f"{report.images} images written to {report.out / _IMAGES}")
-    print(f"Total calculation time: {report.elapsed:.2f} s")
-    return 0
-
-
-def register(subparsers) -> None:
-    """Add the ``sweep`` sub-command to ``python -m sam``."""
-    from .cli import add_run_arguments
-
-    p = subparsers.add_parser(
-        "sweep",
-        help="sweep mu over a grid (the paper's Program 2): summary CSV, optional images, resumable",
-        description=(
-            "Integrate one trajectory per mu = mu_start + k * mu_step (up to mu_stop, exact decimal grid, "
-            f"at most {MAX_SWEEP_VALUES:,} values) with the paper's RK4 and write DIR/summary.csv "
-            "(mu, status, t_end, n_points, r_min, r_max, energy_bound, energy_drift) and, with --images, "
-            "one paper-style PNG per mu; with --diagnostics, also the verdicts and numbers of "
-            "sam.classify (size, singular, bounded, unbounded, lyapunov, lyapunov_half, lyapunov_status, "
-            "lyapunov_t, chaotic, return_distance, return_time, periodic, motion). Results are saved in chunks as they finish: after an "
-            "interruption, rerun with --resume. Angles are in degrees."
-        ),
-    )
-    p.add_argument("--mu-start", type=float, required=True, help="first mass ratio M/m (> 0)")
-    p.add_argument("--mu-stop", type=float, required=True, help="last mass ratio (>= mu-start; included if on the grid)")
-    p.add_argument("--mu-step", type=float, required=True, help="grid spacing (> 0)")
-    add_run_arguments(p, mu_required=False)
-    p.add_argument("--out", required=True, metavar="DIR", help="output directory (must be empty unless --resume)")
-    p.add_argument("--images", action="store_true", help="also write DIR/images/mu_<mu>.png for every mu")
-    p.add_argument("--image-dpi", type=int, default=IMAGE_DPI, help=f"image resolution (default {IMAGE_DPI})")
-    p.add_argument("--diagnostics", action="store_true",
-                   help="also classify every trajectory (sam.classify: extra columns in summary.csv; "
-                   "each mu also pays for a Lyapunov run of --lyap-horizon s, see benchmarks/sweep.py)")
-    p.add_argument("--lyap-horizon", type=float, default=None,
-                   help=f"with --diagnostics: integration time of the Lyapunov exponent in s (default {LYAP_HORIZON:g})")
-    p.add_argument("--workers", type=int, default=None, help="worker processes (default: the CPUs available)")
-    from .cluster import add_cluster_arguments
-
-    add_cluster_arguments(p)
-    p.add_argument("--chunk-size", type=int, default=DEFAULT_CHUNK_SIZE,
-                   help=f"mu values per task and per saved chunk (default {DEFAULT_CHUNK_SIZE})")
-    p.add_argument("--resume", action="store_true", help="finish an interrupted sweep in DIR")
-    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
-    p.set_defaults(func=_cmd_sweep)

@@ -29,7 +29,6 @@ pulley). :func:`simulate_twoswing_reference` is the DOP853 cross-check.
 from __future__ import annotations
 
 import math
-import sys
 from dataclasses import dataclass, field
 
 import numba
@@ -59,7 +58,6 @@ __all__ = [
     "draw_twoswing",
     "main_figure",
     "gallery_figure",
-    "register",
 ]
 
 _A2, _A3, _A4 = RK4_STAGE_DIVISORS
@@ -585,88 +583,3 @@ def gallery_figure(angles, runs, d):
         ax.axis("off")
     fig.tight_layout()
     return fig
-
-
-# --- command line -----------------------------------------------------------
-
-
-def _check_d(d) -> float:
-    """``--d``, the pulley separation of the figure, in m: finite and ``> 0``, else ``ValueError`` naming ``--d``."""
-    x = float(d)
-    if not (math.isfinite(x) and x > 0):
-        raise ValueError(f"--d must be a finite number > 0 (got {d!r}); allowed range: (0, inf) m")
-    return x
-
-
-def _cmd(args) -> int:
-    import warnings
-
-    from .cli import _summary, check_outputs, save_figure
-
-    # at the door: every option and output checked before the run
-    d = _check_d(args.d)
-    kw = dict(
-        theta1_0=math.radians(args.theta1), theta2_0=math.radians(args.theta2), r1_0=args.r1, r2_0=args.r2,
-        r1dot0=args.r1dot, thetadot1_0=math.radians(args.thetadot1), thetadot2_0=math.radians(args.thetadot2),
-        g=args.g, t_max=args.t_max, dt=args.dt, threshold=args.threshold,
-    )
-    _build(args.m1, args.m2, kw["r1_0"], kw["r2_0"], kw["r1dot0"], kw["theta1_0"], kw["thetadot1_0"],
-           kw["theta2_0"], kw["thetadot2_0"], kw["g"], kw["t_max"], kw["dt"], kw["threshold"])
-    check_outputs(args)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        traj = simulate_twoswing(args.m1, args.m2, **kw)
-    for w in caught:
-        print(f"Warning: {w.message}", file=sys.stderr)
-    print(traj.message)
-    if args.csv:
-        write_csv(traj, args.csv)
-        print(f"data written to {args.csv}")
-    if args.output:
-        import matplotlib.pyplot as plt
-
-        fig, ax = plt.subplots(figsize=(6.4, 4.8))
-        x1, y1, x2, y2 = traj.positions(d=d)
-        ax.plot(x1, y1, lw=0.8, label="mass 1")
-        ax.plot(x2, y2, lw=0.8, label="mass 2")
-        ax.plot([0, d], [0, 0], "ko")
-        ax.set_aspect("equal")
-        ax.set_xlabel("x (m)")
-        ax.set_ylabel("y (m)")
-        ax.legend()
-        save_figure(fig, args.output)
-        plt.close(fig)
-        print(f"figure written to {args.output}")
-    print(_summary(traj))
-    return 0
-
-
-def register(subparsers) -> None:
-    """Add the ``twoswing`` sub-command to ``python -m sam``."""
-    p = subparsers.add_parser(
-        "twoswing",
-        help="integrate two swinging masses on one string over two point pulleys",
-        description="Integrate two masses that both swing, each below its own point pulley, joined by one "
-        "string (r1 + r2 fixed), with the paper's RK4. Angles in degrees from the downward vertical.",
-    )
-    p.add_argument("--m1", type=float, required=True, help="mass 1 in kg (> 0)")
-    p.add_argument("--m2", type=float, required=True, help="mass 2 in kg (> 0)")
-    p.add_argument("--theta1", type=float, required=True, help="initial angle of mass 1, degrees")
-    p.add_argument("--theta2", type=float, default=0.0, help="initial angle of mass 2, degrees (default 0)")
-    p.add_argument("--r1", type=float, default=1.0, help="initial length below pulley 1 in m (> 0; default 1)")
-    p.add_argument("--r2", type=float, default=1.0, help="initial length below pulley 2 in m (> 0; default 1)")
-    p.add_argument("--r1dot", type=float, default=0.0, help="initial dr1/dt in m/s (default 0)")
-    p.add_argument("--thetadot1", type=float, default=0.0, help="initial angular velocity of mass 1, deg/s")
-    p.add_argument("--thetadot2", type=float, default=0.0, help="initial angular velocity of mass 2, deg/s")
-    p.add_argument("--g", type=float, default=9.8, help="gravity in m/s^2 (> 0; default 9.8)")
-    p.add_argument("--t-max", type=float, default=20.0, help="maximum time in s (> 0; default 20)")
-    p.add_argument("--dt", type=float, default=0.001, help="RK4 step in s (0 < dt < t_max; default 0.001)")
-    p.add_argument("--threshold", type=float, default=0.01,
-                   help="stop when r1 or r2 falls to this fraction of its initial value, in [0, 1) (default 0.01)")
-    p.add_argument("--d", type=float, default=1.0,
-                   help="pulley separation in m, for the figure only (finite, > 0; default 1)")
-    p.add_argument("-o", "--output", metavar="FIG.png", help="write a figure of both masses' paths here")
-    p.add_argument("--csv", metavar="DATA.csv",
-                   help="write t (s), r1 (m), r1dot (m/s), theta1 (rad), thetadot1 (rad/s), theta2 (rad), thetadot2 "
-                   "(rad/s) here, with the run's parameters as '#' comment lines and a header line of named columns")
-    p.set_defaults(func=_cmd)

@@ -17,8 +17,8 @@ from packaging.utils import canonicalize_name
 
 REPO = Path(__file__).resolve().parent.parent
 PYPROJECT = tomllib.loads((REPO / "pyproject.toml").read_text(encoding="utf-8"))
-#: The command line's modules: sam.cli, the package itself and the sub-commands of sam.cli.COMMANDS.
-CLI_ROOTS = ("cli", "__init__", "sweeps", "pulleys", "twoswing", "classify", "periodic")
+#: The command line's modules: sam.cli (which imports every sub-command's library module) and the package itself.
+CLI_ROOTS = ("cli", "__init__")
 
 
 def _imports(path: Path):
@@ -86,6 +86,7 @@ def test_the_command_lines_imports_come_with_the_core_dependencies():
         third |= t
         todo += sorted(internal)
     assert "catalogue" in seen and "csvfile" in seen  # the walk follows lazy imports
+    assert {"sweeps", "pulleys", "twoswing", "classify", "periodic"} <= seen  # every sub-command's module
     missing = _distributions(third) - _closure(_core())
     assert not missing, f"imported by python -m sam but not brought by [project] dependencies: {sorted(missing)}"
 
