@@ -6,11 +6,13 @@
 """
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import yaml
+
+from . import runspec
+from .params import RunSpec
 
 __all__ = [
     "CATALOGUE_PATH",
@@ -28,8 +30,8 @@ __all__ = [
 REPO_ROOT = Path(__file__).resolve().parent.parent
 CATALOGUE_PATH = REPO_ROOT / "book" / "figures.yml"
 
-#: Parameters of an entry, in the notebook template's units.
-PARAMETERS = ("mu", "theta0", "r0", "rdot0", "thetadot0", "t_max", "dt", "threshold", "g")
+#: Parameters of an entry, in the notebook template's units and order (:data:`sam.runspec.TEMPLATE_ORDER`).
+PARAMETERS = runspec.TEMPLATE_ORDER
 
 
 @dataclass(frozen=True)
@@ -64,17 +66,12 @@ class FigureEntry:
         return d
 
     def simulate_kwargs(self) -> dict:
-        """Keyword arguments of ``sam.simulate`` (SI units, radians)."""
-        return dict(
-            theta0=math.radians(self.theta0),
-            r0=self.r0,
-            rdot0=self.rdot0,
-            thetadot0=math.radians(self.thetadot0),
-            g=self.g,
-            t_max=self.t_max,
-            dt=self.dt,
-            threshold=self.threshold,
-        )
+        """Keyword arguments of ``sam.simulate`` (SI units, radians; :func:`sam.runspec.si_kwargs`)."""
+        return runspec.si_kwargs(self)
+
+    def run_spec(self) -> RunSpec:
+        """The validated run of this entry (:class:`sam.params.RunSpec`)."""
+        return RunSpec(mu=self.mu, **self.simulate_kwargs())
 
     def simulate(self):
         from .integrate import simulate
@@ -247,8 +244,6 @@ def load_catalogue(path=None) -> list[FigureEntry]:
     schema :data:`SCHEMA_PATH` does not allow, a duplicate id, an undeclared
     group, or a value outside the physics ranges of :mod:`sam.params`.
     """
-    from .integrate import build_run
-
     data = _read(path)
     shown = _display(path or CATALOGUE_PATH)
     defaults = data.get("defaults") or {}
@@ -264,7 +259,7 @@ def load_catalogue(path=None) -> list[FigureEntry]:
             **{k: float(merged[k]) for k in PARAMETERS},
         )
         try:  # the physics ranges, so a bad catalogue fails before any notebook runs
-            build_run(entry.mu, **entry.simulate_kwargs())
+            entry.run_spec()
         except ValueError as exc:
             raise CatalogueError(f"{shown}: figure {entry.id!r} (figures[{i}]): {exc}") from None
         entries.append(entry)

@@ -20,6 +20,7 @@ import threading
 import warnings
 from pathlib import Path
 
+from . import runspec
 from .classify import CHAOS_RATIO, CHAOS_THRESHOLD, LYAP_HORIZON, PERIODIC_TOL, classify
 from .cluster import add_cluster_arguments, executor_from_args
 from .csvfile import write_csv
@@ -62,40 +63,22 @@ class Parser(argparse.ArgumentParser):
 
 
 def add_run_arguments(p: argparse.ArgumentParser, *, mu_required: bool = True) -> None:
-    """Options shared by every command that integrates (units in the help)."""
-    if mu_required:
-        p.add_argument("--mu", type=float, required=True, help="mass ratio M/m (> 0)")
-    p.add_argument(
-        "--theta0", type=float, required=True, help="initial angle from the downward vertical, degrees"
-    )
-    p.add_argument("--r0", type=float, default=1.0, help="initial length in m (> 0; default 1)")
-    p.add_argument("--rdot0", type=float, default=0.0, help="initial radial velocity in m/s (default 0)")
-    p.add_argument(
-        "--thetadot0", type=float, default=0.0, help="initial angular velocity in degrees/s (default 0)"
-    )
-    p.add_argument("--g", type=float, default=9.8, help="gravity in m/s^2 (> 0; default 9.8)")
-    p.add_argument("--t-max", type=float, default=20.0, help="maximum time in s (> 0; default 20)")
-    p.add_argument("--dt", type=float, default=0.001, help="RK4 step in s (0 < dt < t_max; default 0.001)")
-    p.add_argument(
-        "--threshold",
-        type=float,
-        default=0.01,
-        help="singularity threshold, fraction of r0 in [0, 1) (default 0.01)",
-    )
+    """Options shared by every command that integrates: one per run parameter of
+    :mod:`sam.runspec` (its flag, default and help with units), ``--mu`` only if
+    ``mu_required``."""
+    for param in runspec.PARAMETERS:
+        if param.name == "mu" and not mu_required:
+            continue
+        if param.required:
+            p.add_argument(param.flag, type=float, required=True, help=param.help)
+        else:
+            p.add_argument(param.flag, type=float, default=param.default, help=param.help)
 
 
 def run_kwargs(args) -> dict:
-    """Keyword arguments of ``sam.simulate`` from parsed options (degrees -> radians)."""
-    return dict(
-        theta0=math.radians(args.theta0),
-        r0=args.r0,
-        rdot0=args.rdot0,
-        thetadot0=math.radians(args.thetadot0),
-        g=args.g,
-        t_max=args.t_max,
-        dt=args.dt,
-        threshold=args.threshold,
-    )
+    """Keyword arguments of ``sam.simulate`` from parsed options (degrees -> radians,
+    :func:`sam.runspec.si_kwargs`; the run validates them)."""
+    return runspec.si_kwargs(args)
 
 
 def figure_format(path) -> str:

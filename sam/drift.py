@@ -135,6 +135,7 @@ from pathlib import Path
 import numba
 import numpy as np
 
+from . import runspec
 from .catalogue import CATALOGUE_PATH, REPO_ROOT, load_catalogue
 from .integrate import RK4_STAGE_DIVISORS, RK4_WEIGHT_DIVISORS, rk4_stages, rk4_step
 from .model import accel
@@ -215,8 +216,9 @@ LEDGER_NAME = "ledger.json"
 MANIFEST_NAME = "manifest.json"
 FORMAT = 2
 
-#: The run parameters stored in a build npz (SI units, radians) and compared.
-PARAM_KEYS = ("mu", "g", "r0", "rdot0", "theta0", "thetadot0", "t_max", "dt", "threshold")
+#: The run parameters stored in a build npz (SI units, radians) and compared,
+#: in the order of the run's dataclasses (:data:`sam.runspec.SI_ORDER`).
+PARAM_KEYS = runspec.SI_ORDER
 
 
 # --------------------------------------------------------------------------

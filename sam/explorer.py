@@ -42,6 +42,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Mapping
 
+from . import runspec
+
 __all__ = [
     "SliderSpec",
     "SLIDERS",
@@ -81,9 +83,9 @@ VOILA_DATA_DIR = Path(__file__).resolve().parent / "jupyter"
 #: The steps offered for ``dt`` (s): a SelectionSlider over 1e-4 .. 1e-2.
 DT_OPTIONS = (1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2)
 
-#: Parameters of a run, in the explorer's (and the catalogue's) units:
-#: angles in degrees, thetadot0 in degrees/s, everything else SI.
-PARAMETERS = ("mu", "theta0", "r0", "rdot0", "thetadot0", "t_max", "dt", "threshold", "g")
+#: Parameters of a run, in the explorer's (and the catalogue's) units and order:
+#: angles in degrees, thetadot0 in degrees/s, everything else SI (:mod:`sam.runspec`).
+PARAMETERS = runspec.TEMPLATE_ORDER
 
 #: The catalogue figure (``book/figures.yml``) the sliders start from by default.
 DEFAULT_FIGURE = "wiki-mu2.394"
@@ -92,6 +94,10 @@ DEFAULT_FIGURE = "wiki-mu2.394"
 @dataclass(frozen=True)
 class SliderSpec:
     """One slider: name (a :data:`PARAMETERS` entry), label, unit and range.
+
+    The unit is the parameter's display unit in :mod:`sam.runspec` (empty for a
+    dimensionless one, :func:`slider_unit`); the range is the explorer's own and
+    lies inside the parameter's allowed range (a test checks it).
 
     ``options`` set means a ``SelectionSlider`` over those values; otherwise a
     ``FloatSlider`` from ``min`` to ``max`` in steps of ``step``.
@@ -123,16 +129,23 @@ class SliderSpec:
             )
 
 
+def slider_unit(name: str) -> str:
+    """The unit a slider shows for run parameter ``name``: its display unit
+    (:mod:`sam.runspec`), empty for a dimensionless one (mu, threshold)."""
+    p = runspec.parameter(name)
+    return "" if p.display_unit == "-" or p.display_unit.startswith("fraction") else p.display_unit
+
+
 #: The sliders, in display order. Ranges cover every catalogue figure.
 SLIDERS = (
-    SliderSpec("mu", "\u03bc = M/m", "", 0.05, 30.0, 0.001, ".3f"),
-    SliderSpec("theta0", "\u03b8\u2080 (deg)", "deg", -180.0, 180.0, 0.5, ".1f"),
-    SliderSpec("r0", "r\u2080 (m)", "m", 0.01, 5.0, 0.01, ".2f"),
-    SliderSpec("rdot0", "\u1e59\u2080 (m/s)", "m/s", -10.0, 10.0, 0.01, ".2f"),
-    SliderSpec("thetadot0", "\u03b8\u0307\u2080 (deg/s)", "deg/s", -720.0, 720.0, 1.0, ".0f"),
-    SliderSpec("t_max", "t_max (s)", "s", 0.5, 200.0, 0.5, ".1f"),
-    SliderSpec("dt", "dt (s)", "s", options=DT_OPTIONS),
-    SliderSpec("threshold", "threshold (\u00d7r\u2080)", "", 0.0, 0.9, 0.001, ".3f"),
+    SliderSpec("mu", "\u03bc = M/m", slider_unit("mu"), 0.05, 30.0, 0.001, ".3f"),
+    SliderSpec("theta0", "\u03b8\u2080 (deg)", slider_unit("theta0"), -180.0, 180.0, 0.5, ".1f"),
+    SliderSpec("r0", "r\u2080 (m)", slider_unit("r0"), 0.01, 5.0, 0.01, ".2f"),
+    SliderSpec("rdot0", "\u1e59\u2080 (m/s)", slider_unit("rdot0"), -10.0, 10.0, 0.01, ".2f"),
+    SliderSpec("thetadot0", "\u03b8\u0307\u2080 (deg/s)", slider_unit("thetadot0"), -720.0, 720.0, 1.0, ".0f"),
+    SliderSpec("t_max", "t_max (s)", slider_unit("t_max"), 0.5, 200.0, 0.5, ".1f"),
+    SliderSpec("dt", "dt (s)", slider_unit("dt"), options=DT_OPTIONS),
+    SliderSpec("threshold", "threshold (\u00d7r\u2080)", slider_unit("threshold"), 0.0, 0.9, 0.001, ".3f"),
 )
 
 
@@ -174,17 +187,7 @@ def compute(values: Mapping) -> Outcome:
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
-            traj = simulate(
-                v["mu"],
-                theta0=math.radians(float(v["theta0"])),
-                r0=v["r0"],
-                rdot0=v["rdot0"],
-                thetadot0=math.radians(float(v["thetadot0"])),
-                g=v["g"],
-                t_max=v["t_max"],
-                dt=v["dt"],
-                threshold=v["threshold"],
-            )
+            traj = simulate(v["mu"], **runspec.si_kwargs(v))
         except (ValueError, TypeError) as exc:
             return Outcome(values=v, error=str(exc))
     return Outcome(values=v, trajectory=traj, warnings=tuple(str(w.message) for w in caught))

@@ -8,7 +8,9 @@ range, before any work is done.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
+
+from .runspec import DT, NAMES, G, T_MAX, THRESHOLD, check_finite, parameter
 
 __all__ = [
     "MAX_POINTS",
@@ -16,6 +18,7 @@ __all__ = [
     "SAMParams",
     "InitialState",
     "RunConfig",
+    "RunSpec",
     "check_finite",
 ]
 
@@ -32,22 +35,9 @@ MAX_POINTS = 20_000_000
 MAX_ANGLE = 1e4
 
 
-def check_finite(name: str, value) -> float:
-    """Return ``value`` as a float, or raise ``ValueError`` naming ``name``."""
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a real number (got {value!r})") from None
-    if not math.isfinite(x):
-        raise ValueError(f"{name} must be finite (got {value!r})")
-    return x
-
-
-def _positive(name: str, value) -> float:
-    x = check_finite(name, value)
-    if x <= 0:
-        raise ValueError(f"{name} must be > 0 (got {value!r}); allowed range: (0, inf)")
-    return x
+def _checked(name: str, value) -> float:
+    """``value`` checked against the declared range of run parameter ``name`` (:mod:`sam.runspec`)."""
+    return parameter(name).check(value)
 
 
 @dataclass(frozen=True)
@@ -63,11 +53,11 @@ class SAMParams:
     """
 
     mu: float
-    g: float = 9.8
+    g: float = G
 
     def __post_init__(self):
-        object.__setattr__(self, "mu", _positive("mu", self.mu))
-        object.__setattr__(self, "g", _positive("g", self.g))
+        object.__setattr__(self, "mu", _checked("mu", self.mu))
+        object.__setattr__(self, "g", _checked("g", self.g))
 
 
 @dataclass(frozen=True)
@@ -79,15 +69,14 @@ class InitialState:
     figure layer (:func:`sam.figures.paper_figure`).
     """
 
-    r0: float = 1.0
-    rdot0: float = 0.0
+    r0: float = parameter("r0").default
+    rdot0: float = parameter("rdot0").default
     theta0: float = 0.0
-    thetadot0: float = 0.0
+    thetadot0: float = parameter("thetadot0").default
 
     def __post_init__(self):
-        object.__setattr__(self, "r0", _positive("r0", self.r0))
-        for name in ("rdot0", "theta0", "thetadot0"):
-            object.__setattr__(self, name, check_finite(name, getattr(self, name)))
+        for name in ("r0", "rdot0", "theta0", "thetadot0"):
+            object.__setattr__(self, name, _checked(name, getattr(self, name)))
         if abs(self.theta0) > MAX_ANGLE:
             raise ValueError(
                 f"theta0 must be in [-{MAX_ANGLE:g}, {MAX_ANGLE:g}] rad, i.e. within "
@@ -116,23 +105,19 @@ class RunConfig:
         the run stops before a step when ``r <= threshold * r0``.
     """
 
-    t_max: float = 20.0
-    dt: float = 0.001
-    threshold: float = 0.01
+    t_max: float = T_MAX
+    dt: float = DT
+    threshold: float = THRESHOLD
 
     def __post_init__(self):
-        t_max = _positive("t_max", self.t_max)
-        dt = _positive("dt", self.dt)
+        t_max = _checked("t_max", self.t_max)
+        dt = _checked("dt", self.dt)
         if dt >= t_max:
             raise ValueError(
                 f"dt must be < t_max (got dt={self.dt!r}, t_max={self.t_max!r}); "
                 f"allowed range: 0 < dt < t_max"
             )
-        threshold = check_finite("threshold", self.threshold)
-        if not 0.0 <= threshold < 1.0:
-            raise ValueError(
-                f"threshold must be in [0, 1) (got {self.threshold!r}); it is a fraction of r0"
-            )
+        threshold = _checked("threshold", self.threshold)
         ratio = t_max / dt
         if int(ratio) > MAX_POINTS:
             count = f"{int(ratio):,}" if ratio < 1e15 else f"about {ratio:.3g}"
@@ -149,3 +134,53 @@ class RunConfig:
     def n_points(self) -> int:
         """Number of grid points, ``int(t_max / dt)`` as in the paper."""
         return int(self.t_max / self.dt)
+
+
+@dataclass(frozen=True, kw_only=True)
+class RunSpec:
+    """One SAM run's parameters, validated, in API units (SI, radians).
+
+    The fields are the run parameters of :mod:`sam.runspec` in the order of
+    the dataclasses below (``SAMParams``, ``InitialState``, ``RunConfig``), with
+    their defaults; ``mu`` and ``theta0`` are required. Construction
+    validates every value in that order (``ValueError`` naming the first bad
+    parameter and its allowed range).
+
+    >>> spec = RunSpec.from_degrees(mu=2.394, theta0=90.0, t_max=80.0)
+    >>> sorted(spec.to_simulate_kwargs())[:3]
+    ['dt', 'g', 'r0']
+    """
+
+    mu: float
+    g: float = G
+    r0: float = parameter("r0").default
+    rdot0: float = parameter("rdot0").default
+    theta0: float
+    thetadot0: float = parameter("thetadot0").default
+    t_max: float = T_MAX
+    dt: float = DT
+    threshold: float = THRESHOLD
+
+    def __post_init__(self):
+        params, initial, config = self.build()
+        for part in (params, initial, config):
+            for f in fields(part):
+                object.__setattr__(self, f.name, getattr(part, f.name))
+
+    @classmethod
+    def from_degrees(cls, **values) -> "RunSpec":
+        """A run from parameters in display units (``theta0`` in degrees,
+        ``thetadot0`` in degrees/s), as the command line, the notebook templates
+        and the catalogue give them; missing ones take their defaults."""
+        return cls(**{name: parameter(name).to_si(v) for name, v in values.items()})
+
+    def build(self):
+        """``(SAMParams, InitialState, RunConfig)`` of this run."""
+        return (SAMParams(mu=self.mu, g=self.g),
+                InitialState(r0=self.r0, rdot0=self.rdot0, theta0=self.theta0, thetadot0=self.thetadot0),
+                RunConfig(t_max=self.t_max, dt=self.dt, threshold=self.threshold))
+
+    def to_simulate_kwargs(self) -> dict:
+        """Keyword arguments of ``sam.simulate`` (every parameter but ``mu``):
+        ``sam.simulate(spec.mu, **spec.to_simulate_kwargs())``."""
+        return {name: getattr(self, name) for name in NAMES if name != "mu"}

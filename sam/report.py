@@ -23,6 +23,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import runspec
+from .params import RunSpec, check_finite
+
 __all__ = [
     "AGREEMENT_TOL",
     "BOUND_RTOL",
@@ -47,19 +50,12 @@ AGREEMENT_TOL = 1e-6
 #: about the relative energy drift.
 BOUND_RTOL = 1e-6
 
-#: The notebook template's parameters: (name, unit, meaning). The template's
-#: ``parameters`` cell carries the same units as comments (a test checks it).
-PARAMETER_DOC = (
-    ("figure_id", "-", "catalogue id; names the output files"),
-    ("mu", "-", "mass ratio M/m"),
-    ("theta0", "deg", "initial angle from the downward vertical"),
-    ("r0", "m", "initial length"),
-    ("rdot0", "m/s", "initial radial velocity"),
-    ("thetadot0", "deg/s", "initial angular velocity"),
-    ("t_max", "s", "maximum time"),
-    ("dt", "s", "RK4 step"),
-    ("threshold", "fraction of r0", "singularity threshold"),
-    ("g", "m/s^2", "gravitational acceleration"),
+#: The notebook template's parameters: (name, unit, meaning): ``figure_id``, then
+#: the run parameters of :mod:`sam.runspec` in the template's order, with their
+#: display units. The template's ``parameters`` cell carries the same units as
+#: comments (a test checks it).
+PARAMETER_DOC = (("figure_id", "-", "catalogue id; names the output files"),) + tuple(
+    (p.name, p.display_unit, p.meaning) for p in map(runspec.parameter, runspec.TEMPLATE_ORDER)
 )
 
 
@@ -114,8 +110,6 @@ def agreement_time(t, a, b, tol: float = AGREEMENT_TOL) -> Agreement:
     ValueError
         If ``tol`` is not a positive finite number or there is no common point.
     """
-    from .params import check_finite
-
     tol_f = check_finite("tol", tol) if not isinstance(tol, float) else tol
     if not (math.isfinite(tol_f) and tol_f > 0):
         raise ValueError(f"tol must be > 0 and finite (got {tol!r}); allowed range: (0, inf)")
@@ -240,7 +234,6 @@ def validate_parameters(figure_id, mu, theta0, r0, rdot0, thetadot0, t_max, dt, 
     (``-r mu 2.5``) is refused, as is a ``figure_id`` that is not a string.
     """
     from .artifacts import artifact_paths
-    from .integrate import build_run
 
     if not isinstance(figure_id, str):
         raise ValueError(f"figure_id must be a string (got {figure_id!r}, {type(figure_id).__name__})")
@@ -249,17 +242,10 @@ def validate_parameters(figure_id, mu, theta0, r0, rdot0, thetadot0, t_max, dt, 
                   threshold=threshold, g=g)
     for name, value in values.items():
         _number(name, value)
-    kwargs = dict(
-        theta0=math.radians(_finite_deg("theta0", theta0)),
-        r0=r0,
-        rdot0=rdot0,
-        thetadot0=math.radians(_finite_deg("thetadot0", thetadot0)),
-        g=g,
-        t_max=t_max,
-        dt=dt,
-        threshold=threshold,
-    )
-    build_run(mu, **kwargs)
+    for name in ("theta0", "thetadot0"):  # finite before the conversion to radians
+        check_finite(name, values[name])
+    kwargs = runspec.si_kwargs(values)
+    RunSpec(mu=mu, **kwargs)
     return kwargs
 
 
@@ -271,12 +257,6 @@ def _number(name: str, value) -> None:
             f"{name} must be a number{f' in {unit}' if unit not in ('', '-') else ''} "
             f"(got {value!r}, a {type(value).__name__}); e.g. papermill ... -p {name} 2.5"
         )
-
-
-def _finite_deg(name, value) -> float:
-    from .params import check_finite
-
-    return check_finite(name, value)
 
 
 def markdown_table(headers, rows) -> str:
