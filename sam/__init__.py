@@ -8,22 +8,37 @@ Public API::
     sam.rhs(t, y, params)         # pure right-hand side, params = sam.SAMParams(mu, g)
     sam.energy(y, params), sam.tufillaro_invariant(y, params)
     sam.paper_figure(traj)        # the paper's polar figure
+    sam.RunSpec.from_degrees(mu=..., theta0=...)   # one validated run (sam.runspec: the parameters)
+
+``import sam`` loads only the parameters (:mod:`sam.params`, :mod:`sam.runspec`);
+the integrators (numba), the trajectories, the sweeps and the figures
+(matplotlib) are imported on first use of their names (PEP 562).
 """
+from __future__ import annotations
+
+import importlib
+
 from . import _jit  # noqa: F401  (first: keys numba's cache by the package sources)
-from .integrate import EquilibriumWarning, simulate, simulate_reference
-from .model import (
-    energy,
-    energy_bound,
-    rhs,
-    string_tension,
-    tufillaro_invariant,
-    tufillaro_invariant_rate,
-)
-from .params import MAX_POINTS, InitialState, RunConfig, SAMParams
-from .trajectory import STATUSES, Trajectory
-from .sweeps import sweep
+from .params import MAX_POINTS, InitialState, RunConfig, RunSpec, SAMParams
 
 __version__ = "0.1.0"
+
+#: Public names defined in the heavier modules, imported on first access.
+_LAZY = {
+    "simulate": "integrate",
+    "simulate_reference": "integrate",
+    "EquilibriumWarning": "integrate",
+    "Trajectory": "trajectory",
+    "STATUSES": "trajectory",
+    "rhs": "model",
+    "energy": "model",
+    "energy_bound": "model",
+    "string_tension": "model",
+    "tufillaro_invariant": "model",
+    "tufillaro_invariant_rate": "model",
+    "paper_figure": "figures",
+    "sweep": "sweeps",
+}
 
 __all__ = [
     "simulate",
@@ -33,6 +48,7 @@ __all__ = [
     "SAMParams",
     "InitialState",
     "RunConfig",
+    "RunSpec",
     "MAX_POINTS",
     "EquilibriumWarning",
     "rhs",
@@ -47,9 +63,13 @@ __all__ = [
 
 
 def __getattr__(name):
-    # Lazy: importing matplotlib is not needed to integrate.
-    if name == "paper_figure":
-        from .figures import paper_figure
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'sam' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value  # later look-ups skip __getattr__
+    return value
 
-        return paper_figure
-    raise AttributeError(f"module 'sam' has no attribute {name!r}")
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))

@@ -10,14 +10,21 @@ The directory is ``$NUMBA_CACHE_DIR/sam-<hash>`` when ``NUMBA_CACHE_DIR`` is
 set, else ``sam/__pycache__/numba-<hash>`` (git-ignored). This module must be
 imported before any module that defines a cached kernel (``sam/__init__.py``
 does it first).
+
+It does not import numba itself, so that ``import sam`` stays light: if numba
+is already imported, its ``config.CACHE_DIR`` is set now; otherwise a one-shot
+import hook sets it as soon as numba's package has been executed, i.e. before
+any ``sam`` module can define a kernel with it. Either way, as before, the
+cache directory of the process is ``CACHE_DIR`` from ``import sam`` on.
 """
 from __future__ import annotations
 
 import hashlib
+import importlib.abc
+import importlib.util
 import os
+import sys
 from pathlib import Path
-
-import numba
 
 __all__ = ["SOURCE_HASH", "CACHE_DIR"]
 
@@ -37,4 +44,34 @@ _base = os.environ.get("NUMBA_CACHE_DIR")
 CACHE_DIR = (
     os.path.join(_base, f"sam-{SOURCE_HASH}") if _base else str(_PKG / "__pycache__" / f"numba-{SOURCE_HASH}")
 )
-numba.config.CACHE_DIR = CACHE_DIR
+
+
+def _configure(numba) -> None:
+    numba.config.CACHE_DIR = CACHE_DIR
+
+
+class _WhenNumbaLoads(importlib.abc.MetaPathFinder):
+    """Finds numba's spec with the other finders and runs :func:`_configure` right
+    after numba's package is executed (then removes itself)."""
+
+    def find_spec(self, name, path=None, target=None):
+        if name != "numba":
+            return None
+        sys.meta_path.remove(self)
+        spec = importlib.util.find_spec(name)
+        if spec is None or spec.loader is None:
+            return spec
+        exec_module = spec.loader.exec_module
+
+        def exec_and_configure(module):
+            exec_module(module)
+            _configure(module)
+
+        spec.loader.exec_module = exec_and_configure
+        return spec
+
+
+if "numba" in sys.modules:
+    _configure(sys.modules["numba"])
+elif not any(isinstance(f, _WhenNumbaLoads) for f in sys.meta_path):
+    sys.meta_path.insert(0, _WhenNumbaLoads())

@@ -118,3 +118,20 @@ def test_every_direct_dependency_is_pinned_exactly():
         name = canonicalize_name(Requirement(req).name)
         assert name in pins, f"{name} is not pinned as name==version in requirements.txt"
     assert pins["pandas"] and pins["jsonschema"]
+
+
+def test_import_sam_is_light_and_its_lazy_names_resolve():
+    """``import sam`` loads the parameters only; numba, scipy and matplotlib come with the first use."""
+    import subprocess
+
+    code = ("import sys, sam\n"
+            "heavy = sorted(m for m in ('numba', 'scipy', 'matplotlib', 'sam.integrate', 'sam.sweeps') if m in sys.modules)\n"
+            "print(heavy)\n"
+            "import numba, sam._jit\n"
+            "print(numba.config.CACHE_DIR == sam._jit.CACHE_DIR)\n"
+            "from sam.integrate import simulate\n"
+            "from sam.sweeps import sweep\n"
+            "print(sam.simulate is simulate, sam.sweep is sweep, set(sam.__all__) <= set(dir(sam)))\n")
+    env = {**__import__("os").environ, "PYTHONPATH": str(REPO)}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True).stdout
+    assert out.splitlines() == ["[]", "True", "True True True"], out
