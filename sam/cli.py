@@ -66,9 +66,13 @@ def add_run_arguments(p: argparse.ArgumentParser, *, mu_required: bool = True) -
     """Options shared by every command that integrates: one per run parameter of
     :mod:`sam.runspec` (its flag, default and help with units), ``--mu`` only if
     ``mu_required``."""
-    for param in runspec.PARAMETERS:
-        if param.name == "mu" and not mu_required:
-            continue
+    add_run_option(p, *(n for n in runspec.NAMES if mu_required or n != "mu"))
+
+
+def add_run_option(p: argparse.ArgumentParser, *names: str) -> None:
+    """One option per run parameter ``names`` of :mod:`sam.runspec`: its flag, and its
+    default and help (with units) or ``required``."""
+    for param in map(runspec.parameter, names):
         if param.required:
             p.add_argument(param.flag, type=float, required=True, help=param.help)
         else:
@@ -388,11 +392,9 @@ def _register_twoswing(subparsers) -> None:
     p.add_argument("--r1dot", type=float, default=0.0, help="initial dr1/dt in m/s (default 0)")
     p.add_argument("--thetadot1", type=float, default=0.0, help="initial angular velocity of mass 1, deg/s")
     p.add_argument("--thetadot2", type=float, default=0.0, help="initial angular velocity of mass 2, deg/s")
-    p.add_argument("--g", type=float, default=9.8, help="gravity in m/s^2 (> 0; default 9.8)")
-    p.add_argument("--t-max", type=float, default=20.0, help="maximum time in s (> 0; default 20)")
-    p.add_argument("--dt", type=float, default=0.001, help="RK4 step in s (0 < dt < t_max; default 0.001)")
-    p.add_argument("--threshold", type=float, default=0.01,
-                   help="stop when r1 or r2 falls to this fraction of its initial value, in [0, 1) (default 0.01)")
+    add_run_option(p, "g", "t_max", "dt")
+    p.add_argument("--threshold", type=float, default=runspec.THRESHOLD,
+                   help=f"stop when r1 or r2 falls to this fraction of its initial value, in [0, 1) (default {runspec.THRESHOLD:g})")
     p.add_argument("--d", type=float, default=1.0,
                    help="pulley separation in m, for the figure only (finite, > 0; default 1)")
     p.add_argument("-o", "--output", metavar="FIG.png", help="write a figure of both masses' paths here")
@@ -483,8 +485,7 @@ def _register_periodic(subparsers) -> None:
     )
     p.add_argument("--mu", type=float, required=True, help="starting mass ratio M/m (> 0)")
     p.add_argument("--theta0", type=float, required=True, help="release angle from the downward vertical, degrees")
-    p.add_argument("--r0", type=float, default=1.0, help="initial length in m (> 0; default 1)")
-    p.add_argument("--g", type=float, default=9.8, help="gravity in m/s^2 (> 0; default 9.8)")
+    add_run_option(p, "r0", "g")
     p.add_argument("--max-period", type=float, default=20.0, help="largest period considered, s (> --dt, at most 20,000,000 steps; default 20)")
     p.add_argument("--half-width", type=float, default=0.02, help="half-width of the mu window (in (0, --mu); default 0.02)")
     p.add_argument("--dt", type=float, default=1e-3, help="RK4 step in s (default 0.001)")
@@ -499,8 +500,7 @@ def _register_periodic(subparsers) -> None:
     q.add_argument("--mu-min", type=float, default=1.0, help="lower end of the range, excluded (>= 1; default 1)")
     q.add_argument("--mu-max", type=float, default=25.0, help="upper end of the range (> --mu-min; default 25)")
     q.add_argument("--theta0", type=float, default=90.0, help="release angle from the downward vertical, degrees")
-    q.add_argument("--r0", type=float, default=1.0, help="initial length in m (> 0; default 1)")
-    q.add_argument("--g", type=float, default=9.8, help="gravity in m/s^2 (> 0; default 9.8)")
+    add_run_option(q, "r0", "g")
     q.add_argument("--max-period", type=float, default=15.0, help="largest minimal period, s (> --dt, at most 20,000,000 steps; default 15)")
     q.add_argument("--mu-step", type=float, default=1e-3, help="grid spacing in mu (in (0, --mu-max - --mu-min]; default 0.001)")
     q.add_argument("--dt", type=float, default=1e-3, help="RK4 step in s (default 0.001)")
