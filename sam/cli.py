@@ -21,6 +21,7 @@ import warnings
 from pathlib import Path
 
 from . import runspec
+from .argparsing import Parser
 from .classify import CHAOS_RATIO, CHAOS_THRESHOLD, LYAP_HORIZON, PERIODIC_TOL, classify
 from .cluster import add_cluster_arguments, executor_from_args
 from .csvfile import write_csv
@@ -43,24 +44,6 @@ __all__ = [
     "figure_format",
     "report_run",
 ]
-
-#: A value that starts with "-" but is a number (also -1e-3, -inf, -nan), so
-#: ``--mu -inf`` works like ``--mu=-inf`` (argparse's own pattern knows only
-#: ``-1`` and ``-1.5``).
-_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)(e[-+]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE)
-
-
-class Parser(argparse.ArgumentParser):
-    """An ``ArgumentParser`` whose errors are one line (no usage block) and
-    that takes negative numbers in any float notation as option values."""
-
-    def __init__(self, *args, **kwargs):
-        super().__init__(*args, **kwargs)
-        self._negative_number_matcher = _NEGATIVE_NUMBER
-
-    def error(self, message):
-        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
-
 
 def add_run_arguments(p: argparse.ArgumentParser, *, mu_required: bool = True) -> None:
     """Options shared by every command that integrates: one per run parameter of

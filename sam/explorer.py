@@ -587,7 +587,7 @@ def _serve(args) -> int:
 
 def main(argv=None) -> int:
     """``python -m sam.explorer serve [--port N]``: the explorer as a Voila app on 127.0.0.1."""
-    from .cli import Parser
+    from .argparsing import Parser
 
     p = Parser(prog="python -m sam.explorer", description=main.__doc__)  # one-line errors, no usage block
     sub = p.add_subparsers(dest="command", required=True)
