@@ -20,7 +20,6 @@ cache directory of the process is ``CACHE_DIR`` from ``import sam`` on.
 from __future__ import annotations
 
 import hashlib
-import importlib.abc
 import importlib.util
 import os
 import sys
@@ -50,9 +49,9 @@ def _configure(numba) -> None:
     numba.config.CACHE_DIR = CACHE_DIR
 
 
-class _WhenNumbaLoads(importlib.abc.MetaPathFinder):
-    """Finds numba's spec with the other finders and runs :func:`_configure` right
-    after numba's package is executed (then removes itself)."""
+class _WhenNumbaLoads:
+    """A meta path finder (``find_spec``): finds numba's spec with the other finders
+    and runs :func:`_configure` right after numba's package is executed (then removes itself)."""
 
     def find_spec(self, name, path=None, target=None):
         if name != "numba":

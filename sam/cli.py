@@ -426,7 +426,7 @@ def _cmd_periodic(args) -> int:
     # at the door, naming the options the user typed
     check_periodic_inputs(args.mu, args.r0, args.g, args.max_period, args.half_width, args.dt, names=PERIODIC_OPTIONS)
     p = find_periodic_orbit(
-        args.mu, theta0=math.radians(args.theta0), r0=args.r0, g=args.g, max_period=args.max_period,
+        args.mu, theta0=runspec.to_si("theta0", args.theta0), r0=args.r0, g=args.g, max_period=args.max_period,
         half_width=args.half_width, dt=args.dt,
     )
     if not p.found:
@@ -446,7 +446,7 @@ def _cmd_periodic(args) -> int:
 def _cmd_brake_scan(args) -> int:
     check_scan_inputs(args.mu_min, args.mu_max, args.mu_step, args.r0, args.g, args.max_period, args.dt,
                       names=PERIODIC_OPTIONS)
-    scan = scan_brake_orbits(args.mu_min, args.mu_max, theta0=math.radians(args.theta0), r0=args.r0, g=args.g,
+    scan = scan_brake_orbits(args.mu_min, args.mu_max, theta0=runspec.to_si("theta0", args.theta0), r0=args.r0, g=args.g,
                              max_period=args.max_period, mu_step=args.mu_step, dt=args.dt)
     print(f"{len(scan.orbits)} brake orbits with period <= {scan.max_period:g} s in ({scan.mu_min:g}, {scan.mu_max:g}] "
           f"(grid step {scan.mu_step:g}, {scan.n_grid} points; {scan.n_brackets} sign changes, {scan.n_jumps} jumps; "
