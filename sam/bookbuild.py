@@ -854,7 +854,7 @@ def build_html(repo: Path = REPO_ROOT, log=print, force: bool = False) -> bool:
 
 # -- command line ------------------------------------------------------------
 def _parser() -> argparse.ArgumentParser:
-    from .cli import Parser  # one-line errors, exit status 2
+    from .argparsing import Parser  # one-line errors, exit status 2
 
     p = Parser(prog="python -m sam.bookbuild", description=__doc__.split("\n")[0],
                formatter_class=argparse.RawDescriptionHelpFormatter)
