@@ -59,6 +59,7 @@ from .collision import collision_peak, invariant_drift
 from .diagnostics import SURVEY, integrate_to, lyapunov, section_survey
 from .integrate import EquilibriumWarning, simulate
 from .periodic import PRINTED_ROUNDING, find_periodic_orbit, state_distance
+from .report import fmt
 
 __all__ = [
     "VERDICTS",
@@ -623,7 +624,7 @@ def load_survey(outdir):
 # the checks (one per `check:` name of book/claims.yml)
 # ----------------------------------------------------------------------------
 def _g(x, spec=".4g"):
-    return "n/a" if x is None or (isinstance(x, float) and not math.isfinite(x)) else format(x, spec)
+    return fmt(x, spec)
 
 
 def _label(e):

@@ -259,6 +259,11 @@ def _number(name: str, value) -> None:
         )
 
 
+def fmt(x, spec: str = ".4g") -> str:
+    """``format(x, spec)``, or ``"n/a"`` for ``None`` and a non-finite float: the chapters' one number formatter."""
+    return "n/a" if x is None or (isinstance(x, float) and not math.isfinite(x)) else format(x, spec)
+
+
 def markdown_table(headers, rows) -> str:
     """A Markdown (GFM) table; cells are formatted with ``str`` and ``|`` escaped."""
     def cell(x):

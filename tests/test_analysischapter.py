@@ -1,0 +1,56 @@
+"""The analysis chapter's tables and sentences (sam.analysischapter): the same numbers as sam.classify."""
+import math
+
+import pytest
+
+from sam import analysischapter as A
+from sam import classify as C
+from sam.periodic import PRINTED_ROUNDING
+from sam.report import fmt, markdown_table
+
+
+@pytest.fixture(scope="module")
+def ctx():
+    return A.context()
+
+
+def test_fmt_is_the_one_number_formatter():
+    assert fmt(None) == fmt(math.nan) == fmt(math.inf) == "n/a"
+    assert fmt(1.23456) == "1.235" and fmt(1.23456, ".2f") == "1.23" and fmt(3) == "3"
+
+
+def test_figures_table_has_one_row_per_figure_with_its_class(ctx):
+    headers, rows = A.figures_table(ctx)
+    assert len(rows) == len(ctx.entries) and all(len(r) == len(headers) for r in rows)
+    for e, row in zip(ctx.entries, rows):
+        c = ctx.classes[e.id]
+        assert row[0] == f"[{e.id}]({e.id}.ipynb)"
+        assert row[-1] == f"**{c.motion}**"
+        assert row[4].startswith("yes" if c.singular else "no")
+    assert markdown_table(headers, rows).count("\n") == len(rows) + 1
+
+
+def test_summary_counts_add_up(ctx):
+    s = A.figures_summary(ctx)
+    n = len(ctx.entries)
+    assert s.startswith(f"Of the {n} figures, {sum(c.singular for c in ctx.classes.values())} are singular")
+    motions = [c.motion for c in ctx.classes.values()]
+    for m in set(motions):
+        assert f"{motions.count(m)} {m}" in s
+
+
+def test_criteria_state_the_constants(ctx):
+    text = A.criteria_markdown(ctx, 200.0)
+    for value in (C.CHAOS_THRESHOLD, C.CHAOS_RATIO, C.LYAP_MIN_TIME, C.PERIODIC_TOL):
+        assert f"{value:g}" in text
+    assert "over 200 s" in text
+
+
+def test_periodic_summary_uses_the_printed_rounding(ctx):
+    headers, rows = A.periodic_table(ctx)
+    assert len(headers) == 10 and rows
+    s = A.periodic_summary(ctx)
+    assert f"half a unit: {PRINTED_ROUNDING:g}" in s
+    # wiki-mu2.394 lies within the rounding of mu* = 2.394327 (issue 11), wiki-mu21 does not
+    inside = s.split("Within that rounding of an exactly periodic orbit: ")[1].split(". Outside it")[0]
+    assert "wiki-mu2.394" in inside and "wiki-mu21" not in inside
