@@ -1182,7 +1182,8 @@ def run_to_directory(
     stop=None,
     diagnostics=False,
     lyap_horizon=LYAP_HORIZON,
-) -> SweepReport:
+    dry_run=False,
+) -> SweepReport | None:
     """Run a sweep over ``grid``, streaming results to ``out`` (what ``python -m sam sweep`` does).
 
     Files: ``out/sweep.json`` (parameters), ``out/chunks/chunk-NNNNNN.csv``
@@ -1216,10 +1217,15 @@ def run_to_directory(
         Polled between chunks; when it returns true, the run stops with
         ``KeyboardInterrupt`` after saving every finished chunk (the command
         line sets it from SIGINT and SIGTERM).
+    dry_run : bool
+        Only check: raise what a run would raise before any work, then
+        return ``None``, having written, created and removed nothing (the
+        command line checks its options so before it starts a cluster).
 
     Returns
     -------
     SweepReport
+        ``None`` with ``dry_run``.
 
     Raises
     ------
@@ -1256,6 +1262,9 @@ def run_to_directory(
         if not mpath.is_file():
             raise ValueError(f"--resume: {out} is not empty and has no {_MANIFEST}; it is not a sweep directory")
         _compare_manifest(_read_manifest(mpath), manifest, out)
+    if dry_run:
+        return None
+    if existing:
         _remove_temporaries(out)
     created = not out.exists()
     try:
@@ -1447,14 +1456,46 @@ def thumbnail_figure(trajectories, *, ncols=4, size=2.2):
 # --------------------------------------------------------------------------
 # command line
 # --------------------------------------------------------------------------
+#: The options of ``python -m sam sweep`` by the parameter names of the
+#: validators' messages (``MuGrid``, :func:`run_to_directory`, :mod:`sam.params`).
+_OPTIONS = {"mu_start": "--mu-start", "mu_stop": "--mu-stop", "mu_step": "--mu-step", "theta0": "--theta0",
+            "r0": "--r0", "rdot0": "--rdot0", "thetadot0": "--thetadot0", "g": "--g", "t_max": "--t-max",
+            "dt": "--dt", "threshold": "--threshold", "workers": "--workers", "chunk_size": "--chunk-size",
+            "image_dpi": "--image-dpi", "lyap_horizon": "--lyap-horizon"}
+
+
+def _as_options(message: str) -> str:
+    """``message`` of a validator, led by the sweep options it is about (``--theta0: theta0 must be ...``).
+
+    The options are those of the names the message starts with, gives a
+    value of (``(got dt=..., t_max=...)``) or divides by (``t_max/dt``);
+    elsewhere a short name (``g``, ``dt``) could be an ordinary word. A message that names no parameter
+    (``--out ...``) is returned as it is.
+    """
+    import re
+
+    names = "|".join(sorted(_OPTIONS, key=len, reverse=True))
+    found = [a or b or c for a, b, c in re.findall(rf"^({names})\b|(?<=[(, ])({names})(?==)|(?<=/)({names})\b",
+                                                     message)]
+    options = list(dict.fromkeys(_OPTIONS[n] for n in found))
+    return f"{', '.join(options)}: {message}" if options else message
+
+
 def _cmd_sweep(args) -> int:
     from .cli import run_kwargs
 
     if args.lyap_horizon is not None and not args.diagnostics:
         raise ValueError("--lyap-horizon is used only with --diagnostics (the Lyapunov run of sam.classify); "
                          "add --diagnostics or drop --lyap-horizon")
-    grid = MuGrid(args.mu_start, args.mu_stop, args.mu_step)
     kwargs = run_kwargs(args)
+    options = dict(images=args.images, image_dpi=args.image_dpi, resume=args.resume, workers=args.workers,
+                   chunk_size=args.chunk_size, diagnostics=args.diagnostics,
+                   lyap_horizon=LYAP_HORIZON if args.lyap_horizon is None else args.lyap_horizon)
+    try:  # every option checked before a cluster is started (the same checks as the run's)
+        grid = MuGrid(args.mu_start, args.mu_stop, args.mu_step)
+        run_to_directory(grid, args.out, **kwargs, **options, dry_run=True)
+    except ValueError as exc:
+        raise ValueError(_as_options(" ".join(str(exc).split()))) from None
     requested = threading.Event()
     previous = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
 
@@ -1476,15 +1517,9 @@ def _cmd_sweep(args) -> int:
             grid,
             args.out,
             **kwargs,
-            images=args.images,
-            image_dpi=args.image_dpi,
-            resume=args.resume,
-            workers=args.workers,
-            chunk_size=args.chunk_size,
+            **options,
             progress=not args.quiet,
             stop=requested.is_set,
-            diagnostics=args.diagnostics,
-            lyap_horizon=LYAP_HORIZON if args.lyap_horizon is None else args.lyap_horizon,
             executor=executor,
             max_pending=max_pending,
         )
