@@ -1180,7 +1180,8 @@ def run_to_directory(
     stop=None,
     diagnostics=False,
     lyap_horizon=LYAP_HORIZON,
-) -> SweepReport:
+    dry_run=False,
+) -> SweepReport | None:
     """Run a sweep over ``grid``, streaming results to ``out`` (what ``python -m sam sweep`` does).
 
     Files: ``out/sweep.json`` (parameters), ``out/chunks/chunk-NNNNNN.csv``
@@ -1214,10 +1215,15 @@ def run_to_directory(
         Polled between chunks; when it returns true, the run stops with
         ``KeyboardInterrupt`` after saving every finished chunk (the command
         line sets it from SIGINT and SIGTERM).
+    dry_run : bool
+        Only check: raise what a run would raise before any work, then
+        return ``None``, having written, created and removed nothing (the
+        command line checks its options so before it starts a cluster).
 
     Returns
     -------
     SweepReport
+        ``None`` with ``dry_run``.
 
     Raises
     ------
@@ -1254,6 +1260,9 @@ def run_to_directory(
         if not mpath.is_file():
             raise ValueError(f"--resume: {out} is not empty and has no {_MANIFEST}; it is not a sweep directory")
         _compare_manifest(_read_manifest(mpath), manifest, out)
+    if dry_run:
+        return None
+    if existing:
         _remove_temporaries(out)
     created = not out.exists()
     try:
