@@ -20,8 +20,10 @@
 """
 from __future__ import annotations
 
+import inspect
+import json
 import math
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 
 import numpy as np
 
@@ -414,6 +416,20 @@ class CollisionLimit:
     def order_asymmetry(self) -> float:
         return self.asym.order
 
+    def as_dict(self) -> dict:
+        """The fields as JSON-ready data (tuples as lists; :meth:`from_dict` reads it back exactly)."""
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "CollisionLimit":
+        """The inverse of :meth:`as_dict` (floats round-trip exactly through JSON)."""
+        def rich(d):
+            return Richardson(orders=tuple(d["orders"]), order=d["order"], limit=d["limit"], error=d["error"])
+
+        fields = {k: (tuple(v) if isinstance(v, list) else v) for k, v in data.items()}
+        fields["time"], fields["asym"] = rich(data["time"]), rich(data["asym"])
+        return cls(**fields)
+
     def rows(self):
         """``(eps, launch speed, T g / v, return angle, asymmetry, order T, order asym)`` per launch.
 
@@ -589,3 +605,47 @@ def first_order_return_time(launch_angle, *, speed, eps, threshold, matched_ener
     x = params.g * check_finite("eps", eps) / check_finite("speed", speed) ** 2
     extra = 0.0 if matched_energy else 4.0 * (params.mu - math.cos(launch_angle)) / (1.0 + params.mu)
     return 4.0 + x * (extra - (1.0 + check_finite("threshold", threshold)))
+
+
+# ----------------------------------------------------------------------------
+# limits shared between the book's pages
+# ----------------------------------------------------------------------------
+#: File, in the book's output folder, where the collisions chapter stores the limits it computed at the
+#: catalogue launch's speed; the claims ledger reads it instead of computing them again.
+LIMITS_FILE = "collisions.json"
+
+
+def limit_settings(**kw) -> dict:
+    """Every keyword of :func:`collision_limit` but ``theta_launch``: ``kw`` over the function's defaults."""
+    defaults = {k: p.default for k, p in inspect.signature(collision_limit).parameters.items()
+                if p.kind is inspect.Parameter.KEYWORD_ONLY}
+    unknown = set(kw) - set(defaults)
+    if unknown:
+        raise ValueError(f"not a keyword of collision_limit: {sorted(unknown)}")
+    return {**defaults, **kw}
+
+
+def write_limits(path, limits: dict, settings: dict) -> None:
+    """Store ``{launch angle in degrees: CollisionLimit}`` computed with ``settings`` (whole or not at all)."""
+    from .atomicio import write_text
+
+    data = {"settings": limit_settings(**settings),
+            "limits": [{"angle_deg": a, **L.as_dict()} for a, L in limits.items()]}
+    write_text(path, json.dumps(data, indent=1, sort_keys=True) + "\n")
+
+
+def read_limits(path, settings: dict, angles) -> dict | None:
+    """The limits :func:`write_limits` stored, if they were computed with ``settings`` for every one of
+    ``angles`` (degrees); else None (absent or other settings: the caller computes them)."""
+    from pathlib import Path
+
+    path = Path(path)
+    if not path.exists():
+        return None
+    data = json.loads(path.read_text(encoding="utf-8"))
+    if data.get("settings") != limit_settings(**settings):
+        return None
+    stored = {row["angle_deg"]: row for row in data["limits"]}
+    if any(a not in stored for a in angles):
+        return None
+    return {a: CollisionLimit.from_dict({k: v for k, v in stored[a].items() if k != "angle_deg"}) for a in angles}

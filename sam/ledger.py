@@ -502,11 +502,15 @@ class LedgerContext:
     def collision_limits(self) -> dict:
         """``{launch angle in degrees: sam.collision.collision_limit(...)}`` for :data:`COLLISION_ANGLES`."""
         if self._collisions is None:
-            from .collision import collision_limit
+            from .collision import LIMITS_FILE, collision_limit, read_limits
 
             e = self.entry("pivot-mu3-teardrop")
-            self._collisions = {a: collision_limit(math.radians(a), speed=e.rdot0, g=e.g, eps0=e.r0,
-                                                   threshold=e.threshold) for a in COLLISION_ANGLES}
+            settings = dict(speed=e.rdot0, g=e.g, eps0=e.r0, threshold=e.threshold)
+            # the collisions chapter's limits when it computed these (same settings), else computed here
+            if self.outdir is not None:
+                self._collisions = read_limits(Path(self.outdir) / LIMITS_FILE, settings, COLLISION_ANGLES)
+            if self._collisions is None:
+                self._collisions = {a: collision_limit(math.radians(a), **settings) for a in COLLISION_ANGLES}
         return self._collisions
 
     def pujol(self):

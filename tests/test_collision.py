@@ -139,3 +139,24 @@ def test_collision_limit_rejects_bad_input(kw, name):
     args = dict(speed=1.0, eps0=0.01) | kw
     with pytest.raises(ValueError, match=name):
         collision_limit(0.5, **args)
+
+
+def test_limits_round_trip_through_the_book_file(tmp_path):
+    """The collisions chapter stores its limits; the ledger reads them only when made with its settings."""
+    from sam.collision import LIMITS_FILE, collision_limit, limit_settings, read_limits, write_limits
+
+    settings = dict(speed=3.0, eps0=0.01, threshold=0.5, n_halvings=3)
+    lim = {30.0: collision_limit(math.radians(30.0), **settings)}
+    path = tmp_path / LIMITS_FILE
+    write_limits(path, lim, settings)
+    back = read_limits(path, settings, (30.0,))
+    assert back == lim  # every float exactly (NaN-free here), the Richardson fields included
+    assert back[30.0].tg_over_v_limit == lim[30.0].tg_over_v_limit
+    # other settings, a missing angle or no file: None, and the caller computes
+    assert read_limits(path, dict(settings, n_halvings=4), (30.0,)) is None
+    assert read_limits(path, settings, (30.0, 60.0)) is None
+    assert read_limits(tmp_path / "none.json", settings, (30.0,)) is None
+    # the defaults fill the settings, so an explicit default equals an omitted one
+    assert limit_settings(speed=3.0) == limit_settings(speed=3.0, mu=3.0)
+    with pytest.raises(ValueError, match="not a keyword"):
+        limit_settings(speeed=3.0)
