@@ -457,6 +457,9 @@ def _execute(job: Job) -> dict:
                 progress_bar=False,
                 log_output=False,
                 request_save_on_cell_execute=False,
+                # every output is in hand when the last cell has run (and every file the kernel wrote is
+                # closed): stop the kernel at once instead of its graceful shutdown (0.3 s a notebook)
+                shutdown_kernel="immediate",
             )
         _postprocess(tmp, job.title)
         with atomic_path(job.output) as final_tmp:
