@@ -30,6 +30,7 @@ import numpy as np
 from .integrate import build_run, simulate
 from .model import rhs, string_tension, tufillaro_invariant, tufillaro_invariant_rate
 from .params import SAMParams, check_finite
+from .runspec import DT, G, T_MAX
 
 __all__ = [
     "InvariantDrift",
@@ -71,7 +72,7 @@ class InvariantDrift:
     max_relative_change: float
 
 
-def invariant_drift(mu, *, theta0, r0=1.0, rdot0=0.0, thetadot0=0.0, g=9.8, window=1.0, t_max=20.0, dt=1e-3):
+def invariant_drift(mu, *, theta0, r0=1.0, rdot0=0.0, thetadot0=0.0, g=G, window=1.0, t_max=T_MAX, dt=DT):
     """Measure the drift of Tufillaro's invariant (see :class:`InvariantDrift`).
 
     Parameters are those of :func:`sam.simulate` (radians, SI); ``window``
@@ -95,7 +96,7 @@ def invariant_drift(mu, *, theta0, r0=1.0, rdot0=0.0, thetadot0=0.0, g=9.8, wind
     )
 
 
-def invariant_rate_at(state, mu, *, g=9.8, h=1e-4):
+def invariant_rate_at(state, mu, *, g=G, h=1e-4):
     """Instantaneous ``dI/dt`` at one state: measured and closed form.
 
     The measured rate is the central difference ``(I(y(h)) - I(y(-h))) / (2 h)``
@@ -155,7 +156,7 @@ class CollisionReturn:
     traj: object
 
 
-def collision_return(launch_angle, *, speed, eps, dt, threshold, mu=3.0, g=9.8, t_max=None) -> CollisionReturn:
+def collision_return(launch_angle, *, speed, eps, dt, threshold, mu=3.0, g=G, t_max=None) -> CollisionReturn:
     """Launch from ``r = eps`` outward at ``speed`` and measure the return.
 
     Parameters
@@ -215,7 +216,7 @@ class CollisionPeak:
     tension_peak: float
 
 
-def collision_peak(launch_angle, *, speed, eps, mu=3.0, g=9.8, t_max=None, rtol=1e-12, atol=1e-14) -> CollisionPeak:
+def collision_peak(launch_angle, *, speed, eps, mu=3.0, g=G, t_max=None, rtol=1e-12, atol=1e-14) -> CollisionPeak:
     """Closest approach and peak string tension of the near-collision.
 
     DOP853 (``scipy``) on :func:`sam.rhs`, without a threshold, from the
@@ -492,7 +493,7 @@ def _validated_limit_args(launch_angle, speed, mu, eps0, n_halvings, g, threshol
     return launch_angle, params, threshold, rtol, t_max
 
 
-def collision_limit(theta_launch, *, speed, mu=3.0, eps0=0.01, n_halvings=8, g=9.8, threshold=0.5, rtol=1e-11,
+def collision_limit(theta_launch, *, speed, mu=3.0, eps0=0.01, n_halvings=8, g=G, threshold=0.5, rtol=1e-11,
                     t_max=None) -> CollisionLimit:
     """Return time and angle of a launch from the pivot, as the limit ``eps -> 0``.
 
@@ -577,7 +578,7 @@ def collision_limit(theta_launch, *, speed, mu=3.0, eps0=0.01, n_halvings=8, g=9
     )
 
 
-def first_order_return_time(launch_angle, *, speed, eps, threshold, matched_energy, mu=3.0, g=9.8) -> float:
+def first_order_return_time(launch_angle, *, speed, eps, threshold, matched_energy, mu=3.0, g=G) -> float:
     """``T g / v`` of a ``mu = 3`` launch from ``r = eps``, to first order in ``g eps / v^2``.
 
     Near the pivot the orbit is a straight line at speed ``v``: a launch

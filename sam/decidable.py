@@ -47,6 +47,7 @@ import numpy as np
 
 from .integrate import build_run, simulate_reference
 from .params import check_finite
+from .runspec import DT, G, THRESHOLD
 
 __all__ = ["DEFAULT_RTOLS", "AGREEMENT_FRACTION", "SCAN_GROUP", "SCANS_FILE", "ToleranceRun", "OutcomeScan",
            "outcome_scan", "position_distance", "figure_scans", "write_scans", "read_scans", "scans_table"]
@@ -278,7 +279,7 @@ def _statement(scan_args, runs, horizon, decided_at, same, decidable, agreement_
             f"{outcomes} (singular: r reaches {threshold:g} r0), and {parted}{late}.")
 
 
-def outcome_scan(mu, *, theta0, r0=1.0, rdot0=0.0, thetadot0=0.0, g=9.8, t_max, dt=0.001, threshold=0.01,
+def outcome_scan(mu, *, theta0, r0=1.0, rdot0=0.0, thetadot0=0.0, g=G, t_max, dt=DT, threshold=THRESHOLD,
                  rtols=DEFAULT_RTOLS, atol=None, agreement_tol=None) -> OutcomeScan:
     """Integrate one initial state at several tolerances and decide whether its outcome is a fact.
 

@@ -26,6 +26,7 @@ import numpy as np
 from .integrate import build_run, rk4_step
 from .model import accel, energy
 from .params import SAMParams, check_finite
+from .runspec import DT, G, THRESHOLD
 
 __all__ = [
     "integrate_to",
@@ -284,10 +285,10 @@ def lyapunov(
     r0=1.0,
     rdot0=0.0,
     thetadot0=0.0,
-    g=9.8,
+    g=G,
     t_max=LYAP_T,
     dt=LYAP_DT,
-    threshold=0.01,
+    threshold=THRESHOLD,
     d0=LYAP_D0,
     renorm=LYAP_RENORM,
 ) -> LyapunovResult:
@@ -427,7 +428,7 @@ class PoincareSection:
 
 
 def poincare_section(
-    mu, energy_value, states, *, g=9.8, t_max=200.0, dt=1e-3, max_cross=400, r_stop_fraction=1e-5,
+    mu, energy_value, states, *, g=G, t_max=200.0, dt=DT, max_cross=400, r_stop_fraction=1e-5,
     r_slow_fraction=0.1, energy_tol=1e-5, d0=LYAP_D0, renorm=LYAP_RENORM,
 ):
     """Event-based Poincare section of many orbits at one energy, with their exponents.
@@ -526,7 +527,7 @@ def poincare_section(
 SURVEY = {"r_rest": 1.0, "n_r": 6, "n_p": 3, "t_max": 200.0, "dt": 1e-3}
 
 
-def section_survey(mu, *, g=9.8) -> PoincareSection:
+def section_survey(mu, *, g=G) -> PoincareSection:
     """:func:`poincare_section` over :func:`section_grid` with the settings :data:`SURVEY`.
 
     The energy is that of rest at ``r = SURVEY["r_rest"]``, ``theta = 90 deg``:

@@ -42,6 +42,7 @@ import numpy as np
 from .diagnostics import EVENT_AXIS, EVENT_TURN, symmetry_events, integrate_to
 from .integrate import build_run
 from .params import check_finite
+from .runspec import DT, G, THRESHOLD
 
 __all__ = [
     "PeriodicOrbit",
@@ -213,7 +214,7 @@ def _turn_times(mu, theta0, r0, g, dt, t_end, r_stop):
     return t[t <= t_end]
 
 
-def minimal_period(mu, period, *, theta0, r0=1.0, g=9.8, dt=1e-3, threshold=0.01, period_tol=PERIOD_TOL):
+def minimal_period(mu, period, *, theta0, r0=1.0, g=G, dt=DT, threshold=THRESHOLD, period_tol=PERIOD_TOL):
     """The minimal period of an orbit from rest known to return after ``period``.
 
     Every ``period / k`` (``k = 2 .. K``) is re-integrated with the RK4 at
@@ -391,12 +392,12 @@ def find_periodic_orbit(
     *,
     theta0,
     r0=1.0,
-    g=9.8,
+    g=G,
     max_period=20.0,
     half_width=0.02,
     n_grid=41,
-    dt=1e-3,
-    threshold=0.01,
+    dt=DT,
+    threshold=THRESHOLD,
     xtol=1e-13,
     period_tol=PERIOD_TOL,
 ) -> PeriodicOrbit:
@@ -618,11 +619,11 @@ def scan_brake_orbits(
     *,
     theta0=math.pi / 2,
     r0=1.0,
-    g=9.8,
+    g=G,
     max_period=15.0,
     mu_step=1e-3,
-    dt=1e-3,
-    threshold=0.01,
+    dt=DT,
+    threshold=THRESHOLD,
     margin=0.1,
     xtol=1e-13,
     period_tol=PERIOD_TOL,

@@ -112,6 +112,7 @@ from .integrate import STATUS_CODES, warn_equilibrium, build_run, rk4_step, simu
 from .model import energy_bound
 from .params import SAMParams, check_finite
 from .trajectory import STATUSES
+from .runspec import DT, G, THRESHOLD, T_MAX
 
 __all__ = [
     "MAX_SWEEP_VALUES",
@@ -959,10 +960,10 @@ def sweep(
     r0=1.0,
     rdot0=0.0,
     thetadot0=0.0,
-    g=9.8,
-    t_max=20.0,
-    dt=0.001,
-    threshold=0.01,
+    g=G,
+    t_max=T_MAX,
+    dt=DT,
+    threshold=THRESHOLD,
     executor=None,
     workers=None,
     chunk_size=DEFAULT_CHUNK_SIZE,
@@ -1165,10 +1166,10 @@ def run_to_directory(
     r0=1.0,
     rdot0=0.0,
     thetadot0=0.0,
-    g=9.8,
-    t_max=20.0,
-    dt=0.001,
-    threshold=0.01,
+    g=G,
+    t_max=T_MAX,
+    dt=DT,
+    threshold=THRESHOLD,
     images=False,
     image_dpi=IMAGE_DPI,
     resume=False,
