@@ -1,0 +1,155 @@
+"""The atlas chapter (``notebooks/atlas.ipynb``): the paper's Program 2 grid as one sweep, and what it says.
+
+The notebook holds the parameters, the narrative and calls of these
+functions; the sweep is :func:`sam.sweep` (the compiled RK4 of every figure),
+the radius criterion :func:`sam.classify.within_radius` (the claims ledger's).
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import sweeps
+from .classify import RADIUS_SLACK, within_radius
+from .report import markdown_table
+
+__all__ = ["PAPER_GRID", "Atlas", "run_atlas", "sweep_values", "outcome_table", "bound_values", "radius_findings",
+           "marks_table", "montage"]
+
+#: The grid the paper's Program 2 names: "from mu = 1 to mu = 20 in steps of 0.002".
+PAPER_GRID = (1.0, 20.0, 0.002)
+
+
+@dataclass(frozen=True)
+class Atlas:
+    """One sweep of the atlas.
+
+    Attributes
+    ----------
+    grid : sam.sweeps.MuGrid
+    run : dict
+        The keyword arguments of :func:`sam.simulate` of every run (radians, SI).
+    rows : list of sam.sweeps.SweepRow
+    cols : dict of ndarray
+        ``sam.sweeps.as_columns(rows)``.
+    marks : list of (FigureEntry, SweepRow)
+        The catalogue figures with the same release, each at its own ``mu``.
+    seconds : float
+        Wall time of the sweep, s.
+    workers : int
+    """
+
+    grid: object
+    run: dict
+    rows: list
+    cols: dict
+    marks: list
+    seconds: float
+    workers: int
+
+    @property
+    def r0(self) -> float:
+        return self.run["r0"]
+
+
+def run_atlas(mu_start, mu_stop, mu_step, *, theta0_deg, r0, g, t_max, dt, threshold, workers=1,
+              catalogue=None) -> Atlas:
+    """Sweep ``mu`` over the exact decimal grid, from rest at ``theta0_deg``, and mark the catalogue figures."""
+    from .catalogue import load_catalogue
+
+    run = dict(theta0=math.radians(theta0_deg), r0=r0, rdot0=0.0, thetadot0=0.0, g=g, t_max=t_max, dt=dt,
+               threshold=threshold)
+    grid = sweeps.MuGrid(mu_start, mu_stop, mu_step)
+    t0 = time.perf_counter()
+    rows = sweeps.sweep(grid, **run, workers=workers)
+    seconds = time.perf_counter() - t0
+    entries = load_catalogue() if catalogue is None else catalogue
+    marks = sweeps.catalogue_marks(entries, mu_min=grid.start, mu_max=grid.stop, **run)
+    return Atlas(grid=grid, run=run, rows=rows, cols=sweeps.as_columns(rows), marks=marks, seconds=seconds,
+                 workers=workers)
+
+
+def sweep_values(atlas: Atlas, theta0_deg: float) -> dict:
+    """The numbers the sweep's paragraph prints (glue keys without the ``atlas/`` prefix)."""
+    paper = sweeps.MuGrid(*PAPER_GRID)
+    n = len(atlas.rows)
+    return dict(n=n, start=atlas.grid.start, stop=atlas.grid.stop, step=atlas.grid.step, theta0=theta0_deg,
+                r0=atlas.r0, t_max=atlas.run["t_max"], dt=atlas.run["dt"], threshold=atlas.run["threshold"],
+                seconds=atlas.seconds, workers=atlas.workers, paper_n=len(paper),
+                paper_estimate=atlas.seconds * atlas.workers / n * len(paper))
+
+
+def outcome_table(atlas: Atlas) -> str:
+    """Markdown table: each outcome, its number of values of ``mu`` and its share."""
+    from .trajectory import STATUSES
+
+    n = len(atlas.rows)
+    counts = {s: int(np.sum(atlas.cols["status"] == s)) for s in STATUSES}
+    return markdown_table(["outcome", "values of $\\mu$", "share"], [(s, k, f"{k / n:.1%}") for s, k in counts.items()])
+
+
+def bound_values(atlas: Atlas) -> dict:
+    """The energy bound and energy drift over the sweep (glue keys without the ``atlas/`` prefix)."""
+    cols = atlas.cols
+    finite = np.isfinite(cols["energy_bound"])
+    done = cols["status"] == "completed"
+    sing = cols["status"] == "singular"
+    return dict(
+        bound_ok=int(np.sum(cols["r_max"][finite] <= cols["energy_bound"][finite])),
+        bound_n=int(finite.sum()),
+        bound_ratio=float(np.max(cols["r_max"][finite] / cols["energy_bound"][finite])),
+        drift_completed=float(np.max(cols["energy_drift"][done])) if done.any() else math.nan,
+        drift_singular=float(np.max(cols["energy_drift"][sing])) if sing.any() else math.nan,
+    )
+
+
+def radius_findings(atlas: Atlas, theta0_deg: float) -> str:
+    """Markdown list: how many bounded runs reach beyond ``r0`` (the paper's radius sentence), and the verdict."""
+    cols, r0 = atlas.cols, atlas.r0
+    finite = np.isfinite(cols["energy_bound"])
+    bounded = (cols["status"] == "completed") & finite
+    over = bounded & ~within_radius(cols["r_max"], r0)
+    k = int(np.argmax(np.where(bounded, cols["r_max"], -np.inf))) if bounded.any() else None
+    lines = [f"- {int(bounded.sum())} runs are completed and bounded ($\\mu > 1$); "
+             f"**{int(over.sum())}** of them ({over.sum() / max(1, bounded.sum()):.1%}) reach beyond $r_0$ = {r0:g} m "
+             f"(by `sam.classify.within_radius`, $r_{{max}} > r_0 (1 + {RADIUS_SLACK:g})$, the same criterion as the "
+             "[claims ledger](ledger.ipynb)'s paper-radius claim)."]
+    if k is not None:
+        lines.append(f"- The farthest reaches $r$ = {cols['r_max'][k]:.4f} m, at $\\mu$ = {cols['mu'][k]:g} "
+                     f"(energy bound {cols['energy_bound'][k]:.4f} m).")
+    within = [e.id for e, row in atlas.marks if row.status == "completed" and within_radius(row.r_max, r0)]
+    beyond = [e.id for e, row in atlas.marks if row.status == "completed" and not within_radius(row.r_max, r0)]
+    if atlas.marks:
+        lines.append(f"- Of the catalogue figures released this way (table below), {len(within)} stay within $r_0$ "
+                     f"({', '.join(within) or 'none'}) and {len(beyond)} go beyond it ({', '.join(beyond) or 'none'}).")
+    verdict = "holds over the whole sweep" if not over.any() else "does not hold as a statement about bounded orbits"
+    lines.append(f"- Verdict on this sweep: the sentence **{verdict}** from rest at {theta0_deg:g} deg; "
+                 "the bound that holds for every run is the energy bound above.")
+    return "\n".join(lines)
+
+
+def marks_table(atlas: Atlas) -> str:
+    """Markdown table of the catalogue figures on the atlas (or a sentence when there are none)."""
+    if not atlas.marks:
+        return "No catalogue figure has this release and a $\\mu$ in the range."
+    return markdown_table(
+        ["figure", "$\\mu$", "outcome", "$t_{end}$ (s)", "$r_{min}$ (m)", "$r_{max}$ (m)", "energy bound (m)"],
+        [(e.id, f"{row.mu:g}", row.status, f"{row.t_end:.3f}", f"{row.r_min:.4f}", f"{row.r_max:.4f}",
+          f"{row.energy_bound:.4f}") for e, row in atlas.marks])
+
+
+def montage(atlas: Atlas, start: float, count: int) -> tuple:
+    """``(mus, trajectories)``: ``count`` consecutive grid values from ``start``, each re-integrated with
+    :func:`sam.simulate`; raises ``AssertionError`` unless each summarises to its row of the sweep."""
+    from .integrate import simulate
+
+    values = atlas.grid.values()
+    k0 = int(np.searchsorted(values, start))
+    chosen = values[k0:k0 + count]
+    trajs = [simulate(float(mu), **atlas.run) for mu in chosen]
+    if [sweeps.SweepRow.from_trajectory(t) for t in trajs] != atlas.rows[k0:k0 + len(chosen)]:
+        raise AssertionError("the montage's trajectories do not summarise to their rows of the sweep")
+    return chosen, trajs

@@ -1,0 +1,51 @@
+"""The atlas chapter's numbers and sentences (sam.atlaschapter) on a small sweep."""
+import numpy as np
+import pytest
+
+from sam import atlaschapter as A
+from sam import sweeps
+from sam.classify import within_radius
+
+
+@pytest.fixture(scope="module")
+def atlas():
+    return A.run_atlas(1.5, 3.0, 0.25, theta0_deg=90.0, r0=1.0, g=9.8, t_max=10.0, dt=0.001, threshold=0.01)
+
+
+def test_the_sweep_is_sam_sweep_on_the_exact_grid(atlas):
+    assert [r.mu for r in atlas.rows] == [1.5, 1.75, 2.0, 2.25, 2.5, 2.75, 3.0]
+    assert atlas.rows == sweeps.sweep([1.5, 1.75, 2.0, 2.25, 2.5, 2.75, 3.0], **atlas.run)
+    v = A.sweep_values(atlas, 90.0)
+    assert v["n"] == 7 and v["paper_n"] == 9501 and v["theta0"] == 90.0
+    assert v["paper_estimate"] == pytest.approx(atlas.seconds / 7 * 9501)
+
+
+def test_outcome_table_counts_every_run(atlas):
+    table = A.outcome_table(atlas)
+    rows = table.splitlines()[2:]
+    assert sum(int(r.split("|")[2]) for r in rows) == 7
+    assert [r.split("|")[1].strip() for r in rows] == ["completed", "singular", "overflow"]
+
+
+def test_radius_findings_use_the_ledger_criterion(atlas):
+    cols = atlas.cols
+    bounded = (cols["status"] == "completed") & np.isfinite(cols["energy_bound"])
+    over = int(np.sum(bounded & ~within_radius(cols["r_max"], 1.0)))
+    text = A.radius_findings(atlas, 90.0)
+    assert f"**{over}** of them" in text
+    assert ("does not hold" in text) == (over > 0)
+    b = A.bound_values(atlas)
+    assert b["bound_ok"] == b["bound_n"] and b["bound_ratio"] <= 1.0
+
+
+def test_montage_is_checked_against_the_sweep(atlas):
+    mus, trajs = A.montage(atlas, 2.0, 3)
+    assert list(mus) == [2.0, 2.25, 2.5] and [t.mu for t in trajs] == [2.0, 2.25, 2.5]
+    broken = A.Atlas(**{**atlas.__dict__, "rows": list(reversed(atlas.rows))})
+    with pytest.raises(AssertionError, match="do not summarise"):
+        A.montage(broken, 2.0, 3)
+
+
+def test_marks_table_without_marks_says_so(atlas):
+    empty = A.Atlas(**{**atlas.__dict__, "marks": []})
+    assert A.marks_table(empty).startswith("No catalogue figure")
