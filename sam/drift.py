@@ -449,8 +449,12 @@ def _sample_indices(horizon_index: int) -> np.ndarray:
 
 
 def _load_npz(path: Path) -> dict:
+    out = {}
     with np.load(path, allow_pickle=False) as z:
-        return {k: (z[k].item() if z[k].ndim == 0 else z[k]) for k in z.files}
+        for k in z.files:
+            v = z[k]  # each z[k] reads and parses the member again: once only
+            out[k] = v.item() if v.ndim == 0 else v
+    return out
 
 
 # --------------------------------------------------------------------------
