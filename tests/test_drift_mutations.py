@@ -32,8 +32,10 @@ builds it first); without it these tests skip, or fail under
 ``SAM_REQUIRE_BUILD=1`` / ``CI``.
 """
 import copy
+import hashlib
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -46,8 +48,9 @@ import numpy as np
 import pytest
 import yaml
 
-from sam import drift
-from sam.catalogue import CATALOGUE_PATH, REPO_ROOT
+import sam
+from sam import _jit, drift
+from sam.catalogue import CATALOGUE_PATH, REPO_ROOT, load_catalogue
 
 PY = sys.executable
 pytestmark = pytest.mark.build
@@ -167,6 +170,65 @@ def _patched_tree(root: Path, edits) -> Path:
     return root
 
 
+_IMPORT_RE = re.compile(r"^\s*(?:from\s+(?:\.|sam\.)(\w+)\s+import|from\s+(?:\.|sam)\s+import\s+([\w, ()]+)|import\s+sam\.(\w+))",
+                        re.MULTILINE)
+
+
+def _imports(pkg: Path) -> dict:
+    """``{module: set of the sam modules it imports}`` (any import statement, also inside functions)."""
+    out = {}
+    for path in pkg.glob("*.py"):
+        names = set()
+        for module, listed, dotted in _IMPORT_RE.findall(path.read_text()):
+            names |= {module or dotted} if (module or dotted) else set(re.findall(r"\w+", listed))
+        out[path.stem] = names
+    return out
+
+
+def _source_hash(pkg: Path) -> str:
+    """The key of ``sam._jit``'s numba cache folder for the package folder ``pkg`` (checked below against sam._jit)."""
+    h = hashlib.sha256()
+    for path in sorted(pkg.glob("*.py")):
+        h.update(path.name.encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def _seed_numba_cache(tree: Path, cache_root: Path, edited: set) -> list:
+    """Copy the checkout's compiled kernels into a tree's numba cache where the edits cannot reach them.
+
+    ``sam._jit`` keys the cache folder by a hash of *every* ``sam/*.py``, so
+    each tree, patched or not, compiles its kernels again (numba also keys by
+    the source folder's path). A kernel of module M is copied only when
+    neither M nor any module M imports, directly or not, is edited: its
+    source is then byte for byte the checkout's (the copies keep the files'
+    times and sizes, which numba's index checks), so compiling it in the tree
+    gives the same machine code. A kernel of an edited module, or of one that
+    reaches it (the equations, the integrator), is compiled in the tree.
+    Returns the names of the modules whose kernels were copied.
+    """
+    from numba.core.caching import UserProvidedCacheLocator as Locator
+
+    src_pkg, dst_pkg = REPO_ROOT / "sam", tree / "sam"
+    if _source_hash(src_pkg) != _jit.SOURCE_HASH:  # sam._jit changed its recipe: compile, as without seeding
+        return []
+    deps = _imports(src_pkg)
+
+    def reaches(mod, seen=()):
+        return mod in edited or any(reaches(d, seen + (mod,)) for d in deps.get(mod, ()) if d not in seen)
+
+    src = Path(_jit.CACHE_DIR) / Locator.get_suitable_cache_subpath(str(src_pkg / "integrate.py"))
+    dst = cache_root / f"sam-{_source_hash(dst_pkg)}" / Locator.get_suitable_cache_subpath(str(dst_pkg / "integrate.py"))
+    copied = set()
+    for f in sorted(src.glob("*.nb[ic]")) if src.is_dir() else ():
+        mod = f.name.split(".")[0]
+        if mod in deps and not reaches(mod):
+            dst.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(f, dst / f.name)
+            copied.add(mod)
+    return sorted(copied)
+
+
 def _wanted(items) -> set:
     """The builds the selected tests of this module need (``pytest -k NAME`` builds one only)."""
     out = set()
@@ -192,7 +254,20 @@ def altered(request, tmp_path_factory):
     require_build()
     wanted = _wanted(request.session.items)
     base = tmp_path_factory.mktemp("mutations")
-    tasks = {}
+    tasks, seeded = {}, {}
+    # the checkout's compiled kernels, which _seed_numba_cache copies: loaded from its
+    # numba cache after a build, else compiled here once instead of once per tree (the
+    # figure template's: the RK4 loop, and the equations the DOP853 reference calls)
+    control = next(e for e in load_catalogue() if e.id == CONTROL)
+    control.simulate()
+    control.simulate_reference()
+
+    def tree_env(name, edits):
+        tree = _patched_tree(base / f"tree-{name}", edits)
+        cache = base / f"numba-{name}"
+        seeded[name] = _seed_numba_cache(tree, cache, {Path(f).stem for f, _, _ in edits})
+        return tree, {"PYTHONPATH": str(tree), "NUMBA_CACHE_DIR": str(cache)}
+
     if "catalogue" in wanted:
         data = yaml.safe_load(CATALOGUE_PATH.read_text())
         by_id = {f["id"]: f for f in data["figures"]}
@@ -202,16 +277,14 @@ def altered(request, tmp_path_factory):
         cat.write_text(yaml.safe_dump(data, sort_keys=False))
         cat_ids = [fid for fid, _, _ in CATALOGUE_MUTATIONS.values()] + [CONTROL]
         assert CONTROL not in {fid for fid, _, _ in CATALOGUE_MUTATIONS.values()}
-        tree = _patched_tree(base / "tree-catalogue", [])
-        env = {"PYTHONPATH": str(tree), "NUMBA_CACHE_DIR": str(base / "numba-catalogue")}
+        tree, env = tree_env("catalogue", [])
         tasks["catalogue"] = lambda tree=tree, env=env: _bookbuild(cat_ids, base / "catalogue", cwd=tree, env=env, catalogue=cat)
     code = {name: ([fid], edits) for name, (fid, edits) in CODE_MUTATIONS.items()}
     code.update({f"roundoff-{name}": (ids, edits) for name, (ids, edits) in ROUNDOFF_BUILDS.items()})
     for name, (ids, edits) in code.items():
         if name not in wanted:
             continue
-        tree = _patched_tree(base / f"tree-{name}", edits)
-        env = {"PYTHONPATH": str(tree), "NUMBA_CACHE_DIR": str(base / f"numba-{name}")}
+        tree, env = tree_env(name, edits)
         tasks[name] = lambda ids=ids, tree=tree, env=env, name=name: _bookbuild(ids, base / name, cwd=tree, env=env)
     t0 = time.perf_counter()
     with ThreadPoolExecutor(max_workers=2) as pool:
@@ -219,6 +292,7 @@ def altered(request, tmp_path_factory):
         seconds = {k: f.result() for k, f in futures.items()}
     seconds["wall"] = time.perf_counter() - t0
     print("mutation builds:", {k: round(v, 1) for k, v in seconds.items()})
+    print("numba kernels copied from the checkout (the others compiled in the tree):", seeded)
     return base, seconds
 
 
