@@ -10,13 +10,17 @@ sam.bookbuild --only ID --outdir DIR --no-html --no-chapters`` executes
   template and catalogue) that is first on ``PYTHONPATH`` of the build and
   therefore of its kernel (papermill's kernel inherits the environment and
   runs in the output folder, so the checkout's ``sam`` is not on its path),
-  with ``NUMBA_CACHE_DIR`` in a temporary folder.
+  with ``NUMBA_CACHE_DIR`` in a temporary folder. The checkout's compiled
+  kernels are copied into it for the modules no edit reaches (the unpatched
+  and figure-layer trees; :func:`_seed_numba_cache`); the others compile there.
 
 The other outputs of the real build (``book/generated``) are linked into the
 altered build folder, so the gate sees a complete build with the altered
-entries. A control runs the same patched-copy path with an unpatched copy (in
-the same run as the catalogue mutations) and must give the real build's
-outputs bit for bit. The figure of each mutation is one where its effect is real (see
+entries; the gate runs once per kind of alteration (catalogue, code,
+round-off) on a build with all of that kind's figures altered (see
+:func:`gated`: it compares figure by figure). A control runs the same
+patched-copy path with an unpatched copy (in the same run as the catalogue
+mutations) and must give the real build's outputs bit for bit. The figure of each mutation is one where its effect is real (see
 the comments in ``CATALOGUE_MUTATIONS`` and ``CODE_MUTATIONS``); two of them
 sit just above the noise floor (mu x (1 + 1e-7), a 1 % wider line).
 
@@ -296,18 +300,20 @@ def altered(request, tmp_path_factory):
     return base, seconds
 
 
-def assemble(dest: Path, altered_dir: Path | None = None, ids=(), drop=()):
-    """A complete build: the real build's outputs linked, ``ids`` taken from ``altered_dir``."""
+def assemble(dest: Path, altered_dir: Path | None = None, ids=(), drop=(), *, sources=None):
+    """A complete build: the real build's outputs linked, ``ids`` taken from ``altered_dir``
+    (and each figure of ``sources``, ``{id: folder}``, from its folder)."""
+    sources = {**{fid: altered_dir for fid in ids}, **(sources or {})}
     dest.mkdir()
     src = drift.GENERATED_DIR
     for p in list(src.glob("*.npz")) + list(src.glob("*.drift.png")) + [src / "ledger.json"]:
         fid = p.name.split(".npz")[0].split(".drift.png")[0]
-        if p.exists() and fid not in ids and fid not in drop:
+        if p.exists() and fid not in sources and fid not in drop:
             (dest / p.name).symlink_to(p)
-    for fid in ids:
+    for fid, folder in sources.items():
         for suffix in (".npz", ".drift.png"):
-            if (altered_dir / f"{fid}{suffix}").exists():
-                shutil.copyfile(altered_dir / f"{fid}{suffix}", dest / f"{fid}{suffix}")
+            if (folder / f"{fid}{suffix}").exists():
+                shutil.copyfile(folder / f"{fid}{suffix}", dest / f"{fid}{suffix}")
     return dest
 
 
@@ -319,6 +325,41 @@ def run_gate(build, tmp_path, baselines=BASELINES):
 
 def checks(res, fid):
     return {f.check for f in res.failures if f.figure_id == fid}
+
+
+@pytest.fixture(scope="module")
+def gated(altered, tmp_path_factory):
+    """``gated(kind)``: the gate's result on the real build with every built figure of one kind altered.
+
+    Kinds: ``"catalogue"`` (the four catalogue mutations), ``"code"`` (the code
+    mutations), ``"roundoff"`` (the round-off builds' figures; Python warnings
+    are errors). One run per kind: the figures of a kind are distinct, each is
+    taken from its own build, and the gate compares figure by figure (a
+    figure's checks read only its own npz, render and baseline), so a
+    mutation's failures are those under its figure's id, as in a run with that
+    figure alone; that no other figure fails is asserted on the whole run.
+    """
+    base, _ = altered
+    runs = {}
+
+    def result(kind):
+        if kind not in runs:
+            if kind == "catalogue":
+                sources = {fid: base / "catalogue" for fid, _, _ in CATALOGUE_MUTATIONS.values()}
+            elif kind == "code":
+                sources = {fid: base / name for name, (fid, _) in CODE_MUTATIONS.items() if (base / name).is_dir()}
+            else:
+                sources = {fid: base / f"roundoff-{name}" for name, (ids, _) in ROUNDOFF_BUILDS.items()
+                           if (base / f"roundoff-{name}").is_dir() for fid in ids}
+            assert sources and all(folder.is_dir() for folder in sources.values()), (kind, sources)
+            tmp = tmp_path_factory.mktemp(f"gate-{kind}")
+            with warnings.catch_warnings():
+                if kind == "roundoff":
+                    warnings.simplefilter("error")
+                runs[kind] = (run_gate(assemble(tmp / "build", sources=sources), tmp), set(sources))
+        return runs[kind]
+
+    return result
 
 
 def test_unaltered_build_passes_three_times_in_a_row(tmp_path):
@@ -343,44 +384,46 @@ def test_control_the_patched_copy_path_unchanged_passes(altered, tmp_path):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(CATALOGUE_MUTATIONS))
-def test_catalogue_mutation_fails_naming_the_figure(altered, tmp_path, name):
-    base, _ = altered
+def test_catalogue_mutation_fails_naming_the_figure(gated, name):
+    res, altered_ids = gated("catalogue")
     fid, param, _ = CATALOGUE_MUTATIONS[name]
-    res = run_gate(assemble(tmp_path / "build", base / "catalogue", [fid]), tmp_path)
     assert not res.ok
-    assert res.failed_figures() == {fid}, res.summary()
+    # the altered figures fail, each under its own id, and no other
+    assert res.failed_figures() == altered_ids and fid in altered_ids, res.summary()
     got = checks(res, fid)
+    mine = [f for f in res.failures if f.figure_id == fid]
     # named as a parameter mismatch, and caught in the data too (the gate does
     # not rely on the labels in the npz)
-    assert "parameters" in got and f"{param} = " in next(f.message for f in res.failures if f.check == "parameters")
+    assert "parameters" in got and f"{param} = " in next(f.message for f in mine if f.check == "parameters")
     expected_data = {"mu": {"arrays"}, "mu-1e-7": {"arrays"}, "dt": {"grid", "arrays"}, "threshold": {"t_end"}}[name]
     assert expected_data <= got, res.summary()
     assert (res.report_dir / fid / "expected.png").exists()
     # each data failure says whether round-off could explain it
-    assert all("round-off cannot explain this" in f.message for f in res.failures if f.check in expected_data - {"grid"})
+    assert all("round-off cannot explain this" in f.message for f in mine if f.check in expected_data - {"grid"})
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["sign", "coefficient", "zero", "linewidth"])
-def test_code_mutation_fails_naming_the_figure(altered, tmp_path, name):
-    base, _ = altered
+def test_code_mutation_fails_naming_the_figure(gated, name):
+    res, altered_ids = gated("code")
     fid = CODE_MUTATIONS[name][0]
-    res = run_gate(assemble(tmp_path / "build", base / name, [fid]), tmp_path)
     assert not res.ok
-    assert res.failed_figures() == {fid}, res.summary()
+    # the altered figures fail, each under its own id, and no other
+    assert res.failed_figures() == altered_ids and fid in altered_ids, res.summary()
     got = checks(res, fid)
+    mine = [f for f in res.failures if f.figure_id == fid]
     if name == "coefficient":
         assert "arrays" in got and "parameters" not in got and "pixels" not in got, res.summary()
     else:  # the figure layer: same arrays, different pixels
         assert got == {"pixels"}, res.summary()
         rep = res.report_dir / fid
         assert {p.name for p in rep.iterdir()} == {"expected.png", "actual.png", "diff.png"}
-    assert all("round-off cannot explain this" in f.message for f in res.failures)
+    assert all("round-off cannot explain this" in f.message for f in mine)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(ROUNDOFF_BUILDS))
-def test_roundoff_build_passes_with_no_difference(altered, tmp_path, name):
+def test_roundoff_build_passes_with_no_difference(altered, gated, name):
     """Another machine's arithmetic, simulated: the gate reports nothing, although the data differ."""
     base, _ = altered
     built = base / f"roundoff-{name}"
@@ -391,9 +434,8 @@ def test_roundoff_build_passes_with_no_difference(altered, tmp_path, name):
             if a["r"].shape == b["r"].shape and np.array_equal(a["r"], b["r"]):
                 unchanged.append(fid)
     assert not unchanged, f"the round-off build {name} left {unchanged} bit for bit unchanged: it tests nothing there"
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        res = run_gate(assemble(tmp_path / "build", built, ids), tmp_path)
+    res, altered_ids = gated("roundoff")  # Python warnings were errors in this run
+    assert set(ids) <= altered_ids
     assert res.ok and not res.warnings, res.summary()
 
 
