@@ -20,9 +20,10 @@ entries; the gate runs once per kind of alteration (catalogue, code,
 round-off) on a build with all of that kind's figures altered (see
 :func:`gated`: it compares figure by figure). A control runs the same
 patched-copy path with an unpatched copy (in the same run as the catalogue
-mutations) and must give the real build's outputs bit for bit. The figure of each mutation is one where its effect is real (see
-the comments in ``CATALOGUE_MUTATIONS`` and ``CODE_MUTATIONS``); two of them
-sit just above the noise floor (mu x (1 + 1e-7), a 1 % wider line).
+mutations) and must give the real build's outputs bit for bit. The figure of
+each mutation is one where its effect is real (see the comments in
+``CATALOGUE_MUTATIONS`` and ``CODE_MUTATIONS``); two of them sit just above
+the noise floor (mu x (1 + 1e-7), a 1 % wider line).
 
 The round-off builds (``ROUNDOFF_BUILDS``) go the same patched-copy path with
 arithmetic changed at round-off level only (the square as ``x * x`` instead of
@@ -52,7 +53,6 @@ import numpy as np
 import pytest
 import yaml
 
-import sam
 from sam import _jit, drift
 from sam.catalogue import CATALOGUE_PATH, REPO_ROOT, load_catalogue
 
