@@ -10,9 +10,10 @@ sam.bookbuild --only ID --outdir DIR --no-html --no-chapters`` executes
   template and catalogue) that is first on ``PYTHONPATH`` of the build and
   therefore of its kernel (papermill's kernel inherits the environment and
   runs in the output folder, so the checkout's ``sam`` is not on its path),
-  with ``NUMBA_CACHE_DIR`` in a temporary folder. The checkout's compiled
-  kernels are copied into it for the modules no edit reaches (the unpatched
-  and figure-layer trees; :func:`_seed_numba_cache`); the others compile there.
+  with ``NUMBA_CACHE_DIR`` in a temporary folder. In a patched tree the
+  checkout's compiled kernels are copied into it for the modules no edit
+  reaches (the figure-layer mutations; :func:`_seed_numba_cache`); the others
+  compile there, and so does every kernel of the unpatched tree.
 
 The other outputs of the real build (``book/generated``) are linked into the
 altered build folder, so the gate sees a complete build with the altered
@@ -269,7 +270,8 @@ def altered(request, tmp_path_factory):
     def tree_env(name, edits):
         tree = _patched_tree(base / f"tree-{name}", edits)
         cache = base / f"numba-{name}"
-        seeded[name] = _seed_numba_cache(tree, cache, {Path(f).stem for f, _, _ in edits})
+        # not the unpatched tree: the control also proves that compiling in a tree gives the real build's bits
+        seeded[name] = _seed_numba_cache(tree, cache, {Path(f).stem for f, _, _ in edits}) if edits else []
         return tree, {"PYTHONPATH": str(tree), "NUMBA_CACHE_DIR": str(cache)}
 
     if "catalogue" in wanted:
