@@ -10,15 +10,21 @@ sam.bookbuild --only ID --outdir DIR --no-html --no-chapters`` executes
   template and catalogue) that is first on ``PYTHONPATH`` of the build and
   therefore of its kernel (papermill's kernel inherits the environment and
   runs in the output folder, so the checkout's ``sam`` is not on its path),
-  with ``NUMBA_CACHE_DIR`` in a temporary folder.
+  with ``NUMBA_CACHE_DIR`` in a temporary folder. In a patched tree the
+  checkout's compiled kernels are copied into it for the modules no edit
+  reaches (the figure-layer mutations; :func:`_seed_numba_cache`); the others
+  compile there, and so does every kernel of the unpatched tree.
 
 The other outputs of the real build (``book/generated``) are linked into the
 altered build folder, so the gate sees a complete build with the altered
-entries. A control runs the same patched-copy path with an unpatched copy (in
-the same run as the catalogue mutations) and must give the real build's
-outputs bit for bit. The figure of each mutation is one where its effect is real (see
-the comments in ``CATALOGUE_MUTATIONS`` and ``CODE_MUTATIONS``); two of them
-sit just above the noise floor (mu x (1 + 1e-7), a 1 % wider line).
+entries; the gate runs once per kind of alteration (catalogue, code,
+round-off) on a build with all of that kind's figures altered (see
+:func:`gated`: it compares figure by figure). A control runs the same
+patched-copy path with an unpatched copy (in the same run as the catalogue
+mutations) and must give the real build's outputs bit for bit. The figure of
+each mutation is one where its effect is real (see the comments in
+``CATALOGUE_MUTATIONS`` and ``CODE_MUTATIONS``); two of them sit just above
+the noise floor (mu x (1 + 1e-7), a 1 % wider line).
 
 The round-off builds (``ROUNDOFF_BUILDS``) go the same patched-copy path with
 arithmetic changed at round-off level only (the square as ``x * x`` instead of
@@ -32,8 +38,10 @@ builds it first); without it these tests skip, or fail under
 ``SAM_REQUIRE_BUILD=1`` / ``CI``.
 """
 import copy
+import hashlib
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -46,8 +54,8 @@ import numpy as np
 import pytest
 import yaml
 
-from sam import drift
-from sam.catalogue import CATALOGUE_PATH, REPO_ROOT
+from sam import _jit, drift
+from sam.catalogue import CATALOGUE_PATH, REPO_ROOT, load_catalogue
 
 PY = sys.executable
 pytestmark = pytest.mark.build
@@ -167,6 +175,65 @@ def _patched_tree(root: Path, edits) -> Path:
     return root
 
 
+_IMPORT_RE = re.compile(r"^\s*(?:from\s+(?:\.|sam\.)(\w+)\s+import|from\s+(?:\.|sam)\s+import\s+([\w, ()]+)|import\s+sam\.(\w+))",
+                        re.MULTILINE)
+
+
+def _imports(pkg: Path) -> dict:
+    """``{module: set of the sam modules it imports}`` (any import statement, also inside functions)."""
+    out = {}
+    for path in pkg.glob("*.py"):
+        names = set()
+        for module, listed, dotted in _IMPORT_RE.findall(path.read_text()):
+            names |= {module or dotted} if (module or dotted) else set(re.findall(r"\w+", listed))
+        out[path.stem] = names
+    return out
+
+
+def _source_hash(pkg: Path) -> str:
+    """The key of ``sam._jit``'s numba cache folder for the package folder ``pkg`` (checked below against sam._jit)."""
+    h = hashlib.sha256()
+    for path in sorted(pkg.glob("*.py")):
+        h.update(path.name.encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def _seed_numba_cache(tree: Path, cache_root: Path, edited: set) -> list:
+    """Copy the checkout's compiled kernels into a tree's numba cache where the edits cannot reach them.
+
+    ``sam._jit`` keys the cache folder by a hash of *every* ``sam/*.py``, so
+    each tree, patched or not, compiles its kernels again (numba also keys by
+    the source folder's path). A kernel of module M is copied only when
+    neither M nor any module M imports, directly or not, is edited: its
+    source is then byte for byte the checkout's (the copies keep the files'
+    times and sizes, which numba's index checks), so compiling it in the tree
+    gives the same machine code. A kernel of an edited module, or of one that
+    reaches it (the equations, the integrator), is compiled in the tree.
+    Returns the names of the modules whose kernels were copied.
+    """
+    from numba.core.caching import UserProvidedCacheLocator as Locator
+
+    src_pkg, dst_pkg = REPO_ROOT / "sam", tree / "sam"
+    if _source_hash(src_pkg) != _jit.SOURCE_HASH:  # sam._jit changed its recipe: compile, as without seeding
+        return []
+    deps = _imports(src_pkg)
+
+    def reaches(mod, seen=()):
+        return mod in edited or any(reaches(d, seen + (mod,)) for d in deps.get(mod, ()) if d not in seen)
+
+    src = Path(_jit.CACHE_DIR) / Locator.get_suitable_cache_subpath(str(src_pkg / "integrate.py"))
+    dst = cache_root / f"sam-{_source_hash(dst_pkg)}" / Locator.get_suitable_cache_subpath(str(dst_pkg / "integrate.py"))
+    copied = set()
+    for f in sorted(src.glob("*.nb[ic]")) if src.is_dir() else ():
+        mod = f.name.split(".")[0]
+        if mod in deps and not reaches(mod):
+            dst.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(f, dst / f.name)
+            copied.add(mod)
+    return sorted(copied)
+
+
 def _wanted(items) -> set:
     """The builds the selected tests of this module need (``pytest -k NAME`` builds one only)."""
     out = set()
@@ -192,7 +259,21 @@ def altered(request, tmp_path_factory):
     require_build()
     wanted = _wanted(request.session.items)
     base = tmp_path_factory.mktemp("mutations")
-    tasks = {}
+    tasks, seeded = {}, {}
+    # the checkout's compiled kernels, which _seed_numba_cache copies: loaded from its
+    # numba cache after a build, else compiled here once instead of once per tree (the
+    # figure template's: the RK4 loop, and the equations the DOP853 reference calls)
+    control = next(e for e in load_catalogue() if e.id == CONTROL)
+    control.simulate()
+    control.simulate_reference()
+
+    def tree_env(name, edits):
+        tree = _patched_tree(base / f"tree-{name}", edits)
+        cache = base / f"numba-{name}"
+        # not the unpatched tree: the control also proves that compiling in a tree gives the real build's bits
+        seeded[name] = _seed_numba_cache(tree, cache, {Path(f).stem for f, _, _ in edits}) if edits else []
+        return tree, {"PYTHONPATH": str(tree), "NUMBA_CACHE_DIR": str(cache)}
+
     if "catalogue" in wanted:
         data = yaml.safe_load(CATALOGUE_PATH.read_text())
         by_id = {f["id"]: f for f in data["figures"]}
@@ -202,16 +283,14 @@ def altered(request, tmp_path_factory):
         cat.write_text(yaml.safe_dump(data, sort_keys=False))
         cat_ids = [fid for fid, _, _ in CATALOGUE_MUTATIONS.values()] + [CONTROL]
         assert CONTROL not in {fid for fid, _, _ in CATALOGUE_MUTATIONS.values()}
-        tree = _patched_tree(base / "tree-catalogue", [])
-        env = {"PYTHONPATH": str(tree), "NUMBA_CACHE_DIR": str(base / "numba-catalogue")}
+        tree, env = tree_env("catalogue", [])
         tasks["catalogue"] = lambda tree=tree, env=env: _bookbuild(cat_ids, base / "catalogue", cwd=tree, env=env, catalogue=cat)
     code = {name: ([fid], edits) for name, (fid, edits) in CODE_MUTATIONS.items()}
     code.update({f"roundoff-{name}": (ids, edits) for name, (ids, edits) in ROUNDOFF_BUILDS.items()})
     for name, (ids, edits) in code.items():
         if name not in wanted:
             continue
-        tree = _patched_tree(base / f"tree-{name}", edits)
-        env = {"PYTHONPATH": str(tree), "NUMBA_CACHE_DIR": str(base / f"numba-{name}")}
+        tree, env = tree_env(name, edits)
         tasks[name] = lambda ids=ids, tree=tree, env=env, name=name: _bookbuild(ids, base / name, cwd=tree, env=env)
     t0 = time.perf_counter()
     with ThreadPoolExecutor(max_workers=2) as pool:
@@ -219,21 +298,24 @@ def altered(request, tmp_path_factory):
         seconds = {k: f.result() for k, f in futures.items()}
     seconds["wall"] = time.perf_counter() - t0
     print("mutation builds:", {k: round(v, 1) for k, v in seconds.items()})
+    print("numba kernels copied from the checkout (the others compiled in the tree):", seeded)
     return base, seconds
 
 
-def assemble(dest: Path, altered_dir: Path | None = None, ids=(), drop=()):
-    """A complete build: the real build's outputs linked, ``ids`` taken from ``altered_dir``."""
+def assemble(dest: Path, altered_dir: Path | None = None, ids=(), drop=(), *, sources=None):
+    """A complete build: the real build's outputs linked, ``ids`` taken from ``altered_dir``
+    (and each figure of ``sources``, ``{id: folder}``, from its folder)."""
+    sources = {**{fid: altered_dir for fid in ids}, **(sources or {})}
     dest.mkdir()
     src = drift.GENERATED_DIR
     for p in list(src.glob("*.npz")) + list(src.glob("*.drift.png")) + [src / "ledger.json"]:
         fid = p.name.split(".npz")[0].split(".drift.png")[0]
-        if p.exists() and fid not in ids and fid not in drop:
+        if p.exists() and fid not in sources and fid not in drop:
             (dest / p.name).symlink_to(p)
-    for fid in ids:
+    for fid, folder in sources.items():
         for suffix in (".npz", ".drift.png"):
-            if (altered_dir / f"{fid}{suffix}").exists():
-                shutil.copyfile(altered_dir / f"{fid}{suffix}", dest / f"{fid}{suffix}")
+            if (folder / f"{fid}{suffix}").exists():
+                shutil.copyfile(folder / f"{fid}{suffix}", dest / f"{fid}{suffix}")
     return dest
 
 
@@ -245,6 +327,41 @@ def run_gate(build, tmp_path, baselines=BASELINES):
 
 def checks(res, fid):
     return {f.check for f in res.failures if f.figure_id == fid}
+
+
+@pytest.fixture(scope="module")
+def gated(altered, tmp_path_factory):
+    """``gated(kind)``: the gate's result on the real build with every built figure of one kind altered.
+
+    Kinds: ``"catalogue"`` (the four catalogue mutations), ``"code"`` (the code
+    mutations), ``"roundoff"`` (the round-off builds' figures; Python warnings
+    are errors). One run per kind: the figures of a kind are distinct, each is
+    taken from its own build, and the gate compares figure by figure (a
+    figure's checks read only its own npz, render and baseline), so a
+    mutation's failures are those under its figure's id, as in a run with that
+    figure alone; that no other figure fails is asserted on the whole run.
+    """
+    base, _ = altered
+    runs = {}
+
+    def result(kind):
+        if kind not in runs:
+            if kind == "catalogue":
+                sources = {fid: base / "catalogue" for fid, _, _ in CATALOGUE_MUTATIONS.values()}
+            elif kind == "code":
+                sources = {fid: base / name for name, (fid, _) in CODE_MUTATIONS.items() if (base / name).is_dir()}
+            else:
+                sources = {fid: base / f"roundoff-{name}" for name, (ids, _) in ROUNDOFF_BUILDS.items()
+                           if (base / f"roundoff-{name}").is_dir() for fid in ids}
+            assert sources and all(folder.is_dir() for folder in sources.values()), (kind, sources)
+            tmp = tmp_path_factory.mktemp(f"gate-{kind}")
+            with warnings.catch_warnings():
+                if kind == "roundoff":
+                    warnings.simplefilter("error")
+                runs[kind] = (run_gate(assemble(tmp / "build", sources=sources), tmp), set(sources))
+        return runs[kind]
+
+    return result
 
 
 def test_unaltered_build_passes_three_times_in_a_row(tmp_path):
@@ -269,44 +386,46 @@ def test_control_the_patched_copy_path_unchanged_passes(altered, tmp_path):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(CATALOGUE_MUTATIONS))
-def test_catalogue_mutation_fails_naming_the_figure(altered, tmp_path, name):
-    base, _ = altered
+def test_catalogue_mutation_fails_naming_the_figure(gated, name):
+    res, altered_ids = gated("catalogue")
     fid, param, _ = CATALOGUE_MUTATIONS[name]
-    res = run_gate(assemble(tmp_path / "build", base / "catalogue", [fid]), tmp_path)
     assert not res.ok
-    assert res.failed_figures() == {fid}, res.summary()
+    # the altered figures fail, each under its own id, and no other
+    assert res.failed_figures() == altered_ids and fid in altered_ids, res.summary()
     got = checks(res, fid)
+    mine = [f for f in res.failures if f.figure_id == fid]
     # named as a parameter mismatch, and caught in the data too (the gate does
     # not rely on the labels in the npz)
-    assert "parameters" in got and f"{param} = " in next(f.message for f in res.failures if f.check == "parameters")
+    assert "parameters" in got and f"{param} = " in next(f.message for f in mine if f.check == "parameters")
     expected_data = {"mu": {"arrays"}, "mu-1e-7": {"arrays"}, "dt": {"grid", "arrays"}, "threshold": {"t_end"}}[name]
     assert expected_data <= got, res.summary()
     assert (res.report_dir / fid / "expected.png").exists()
     # each data failure says whether round-off could explain it
-    assert all("round-off cannot explain this" in f.message for f in res.failures if f.check in expected_data - {"grid"})
+    assert all("round-off cannot explain this" in f.message for f in mine if f.check in expected_data - {"grid"})
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["sign", "coefficient", "zero", "linewidth"])
-def test_code_mutation_fails_naming_the_figure(altered, tmp_path, name):
-    base, _ = altered
+def test_code_mutation_fails_naming_the_figure(gated, name):
+    res, altered_ids = gated("code")
     fid = CODE_MUTATIONS[name][0]
-    res = run_gate(assemble(tmp_path / "build", base / name, [fid]), tmp_path)
     assert not res.ok
-    assert res.failed_figures() == {fid}, res.summary()
+    # the altered figures fail, each under its own id, and no other
+    assert res.failed_figures() == altered_ids and fid in altered_ids, res.summary()
     got = checks(res, fid)
+    mine = [f for f in res.failures if f.figure_id == fid]
     if name == "coefficient":
         assert "arrays" in got and "parameters" not in got and "pixels" not in got, res.summary()
     else:  # the figure layer: same arrays, different pixels
         assert got == {"pixels"}, res.summary()
         rep = res.report_dir / fid
         assert {p.name for p in rep.iterdir()} == {"expected.png", "actual.png", "diff.png"}
-    assert all("round-off cannot explain this" in f.message for f in res.failures)
+    assert all("round-off cannot explain this" in f.message for f in mine)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(ROUNDOFF_BUILDS))
-def test_roundoff_build_passes_with_no_difference(altered, tmp_path, name):
+def test_roundoff_build_passes_with_no_difference(altered, gated, name):
     """Another machine's arithmetic, simulated: the gate reports nothing, although the data differ."""
     base, _ = altered
     built = base / f"roundoff-{name}"
@@ -317,9 +436,8 @@ def test_roundoff_build_passes_with_no_difference(altered, tmp_path, name):
             if a["r"].shape == b["r"].shape and np.array_equal(a["r"], b["r"]):
                 unchanged.append(fid)
     assert not unchanged, f"the round-off build {name} left {unchanged} bit for bit unchanged: it tests nothing there"
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        res = run_gate(assemble(tmp_path / "build", built, ids), tmp_path)
+    res, altered_ids = gated("roundoff")  # Python warnings were errors in this run
+    assert set(ids) <= altered_ids
     assert res.ok and not res.warnings, res.summary()
 
 
