@@ -4,7 +4,7 @@ numba invalidates a cached kernel only when the source file *of the kernel
 itself* changes. ``sam``'s kernels inline :func:`sam.model.accel` from
 another file, so an edit of the equations would silently keep running the old
 machine code. To rule that out, the cache directory is keyed by a hash of
-every ``sam/*.py`` source: any edit of the package starts a fresh cache.
+every source of the package (``sam/**/*.py``): any edit of the package starts a fresh cache.
 
 The directory is ``$NUMBA_CACHE_DIR/sam-<hash>`` when ``NUMBA_CACHE_DIR`` is
 set, else ``sam/__pycache__/numba-<hash>`` (git-ignored). This module must be
@@ -25,20 +25,27 @@ import os
 import sys
 from pathlib import Path
 
-__all__ = ["SOURCE_HASH", "CACHE_DIR"]
+__all__ = ["SOURCE_HASH", "CACHE_DIR", "package_sources", "source_hash"]
 
 _PKG = Path(__file__).resolve().parent
 
 
-def _source_hash() -> str:
+def package_sources(pkg: Path = _PKG) -> list:
+    """Every ``.py`` file of the package folder ``pkg``, its subpackages included, sorted by relative path."""
+    return sorted((p for p in Path(pkg).rglob("*.py") if "__pycache__" not in p.parts),
+                  key=lambda p: p.relative_to(pkg).as_posix())
+
+
+def source_hash(pkg: Path = _PKG) -> str:
+    """The key of the numba cache folder: a hash of every source of ``pkg`` and its relative path."""
     h = hashlib.sha256()
-    for path in sorted(_PKG.glob("*.py")):
-        h.update(path.name.encode())
+    for path in package_sources(pkg):
+        h.update(path.relative_to(pkg).as_posix().encode())
         h.update(path.read_bytes())
     return h.hexdigest()[:16]
 
 
-SOURCE_HASH = _source_hash()
+SOURCE_HASH = source_hash()
 _base = os.environ.get("NUMBA_CACHE_DIR")
 CACHE_DIR = (
     os.path.join(_base, f"sam-{SOURCE_HASH}") if _base else str(_PKG / "__pycache__" / f"numba-{SOURCE_HASH}")

@@ -235,13 +235,16 @@ EXECUTION_VERSION = "1"
 
 
 def common_inputs(repo: Path = REPO_ROOT) -> str:
-    """Hash of what every notebook depends on: ``sam/*.py`` (except this module,
-    see :data:`EXECUTION_VERSION`) and ``requirements.txt``."""
+    """Hash of what every notebook depends on: the package's sources (``sam/**/*.py``, except this
+    module, see :data:`EXECUTION_VERSION`) and ``requirements.txt``."""
+    from ._jit import package_sources
+
     parts = ["execution-version", EXECUTION_VERSION]
-    for p in sorted((repo / "sam").glob("*.py")):
-        if p.name == "bookbuild.py":
+    pkg = repo / "sam"
+    for p in package_sources(pkg):
+        if p == pkg / "bookbuild.py":
             continue
-        parts += [p.name, p.read_bytes()]
+        parts += [p.relative_to(pkg).as_posix(), p.read_bytes()]
     req = repo / "requirements.txt"
     parts += ["requirements.txt", req.read_bytes() if req.exists() else b""]
     return _sha(*parts)

@@ -1144,7 +1144,9 @@ def _inputs_hash() -> str:
     import hashlib
 
     h = hashlib.sha256()
-    files = sorted((REPO_ROOT / "sam").glob("*.py")) + sorted((REPO_ROOT / "notebooks").glob("*.ipynb"))
+    from ._jit import package_sources
+
+    files = package_sources(REPO_ROOT / "sam") + sorted((REPO_ROOT / "notebooks").glob("*.ipynb"))
     files += [REPO_ROOT / "requirements.txt", REPO_ROOT / "book" / "figures.yml", REPO_ROOT / "book" / "claims.yml"]
     for p in files:
         if p.exists():

@@ -38,7 +38,6 @@ builds it first); without it these tests skip, or fail under
 ``SAM_REQUIRE_BUILD=1`` / ``CI``.
 """
 import copy
-import hashlib
 import json
 import os
 import re
@@ -190,13 +189,7 @@ def _imports(pkg: Path) -> dict:
     return out
 
 
-def _source_hash(pkg: Path) -> str:
-    """The key of ``sam._jit``'s numba cache folder for the package folder ``pkg`` (checked below against sam._jit)."""
-    h = hashlib.sha256()
-    for path in sorted(pkg.glob("*.py")):
-        h.update(path.name.encode())
-        h.update(path.read_bytes())
-    return h.hexdigest()[:16]
+_source_hash = _jit.source_hash  # the key of sam._jit's numba cache folder for a package folder
 
 
 def _seed_numba_cache(tree: Path, cache_root: Path, edited: set) -> list:
@@ -215,8 +208,6 @@ def _seed_numba_cache(tree: Path, cache_root: Path, edited: set) -> list:
     from numba.core.caching import UserProvidedCacheLocator as Locator
 
     src_pkg, dst_pkg = REPO_ROOT / "sam", tree / "sam"
-    if _source_hash(src_pkg) != _jit.SOURCE_HASH:  # sam._jit changed its recipe: compile, as without seeding
-        return []
     deps = _imports(src_pkg)
 
     def reaches(mod, seen=()):

@@ -21,26 +21,51 @@ PYPROJECT = tomllib.loads((REPO / "pyproject.toml").read_text(encoding="utf-8"))
 CLI_ROOTS = ("cli", "__init__")
 
 
-def _imports(path: Path):
-    """(third-party top-level names, sibling sam modules) imported anywhere in ``path`` (lazy imports too)."""
+def _module_path(mod: str) -> Path | None:
+    """The file of the sam module ``mod`` (dotted below ``sam``: ``"cli"``, ``"sweeps"``, ``"sweeps.grid"``)."""
+    base = REPO / "sam" / Path(*mod.split("."))
+    for cand in (base.with_suffix(".py"), base / "__init__.py"):
+        if cand.exists():
+            return cand
+    return None
+
+
+def _imports(path: Path, mod: str = ""):
+    """(third-party top-level names, sam modules) imported anywhere in ``path`` (lazy imports too).
+
+    ``mod`` is the module's dotted name below ``sam`` (to resolve relative imports); the sam
+    modules are returned by the same kind of name, and a package brings its submodules.
+    """
     third, internal = set(), set()
+    package = mod.split(".")[:-1] if path.name != "__init__.py" else (mod.split(".") if mod != "__init__" else [])
     for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
         if isinstance(node, ast.Import):
             names = [a.name.split(".") for a in node.names]
         elif isinstance(node, ast.ImportFrom):
             if node.level or (node.module or "").split(".")[0] == "sam":
-                parts = (node.module or "").split(".")[0 if node.level else 1:]
-                internal |= {parts[0]} if parts and parts[0] else {a.name for a in node.names}
+                if node.level:
+                    base = package[:len(package) - (node.level - 1)] if node.level > 1 else list(package)
+                else:
+                    base = []
+                parts = base + [x for x in (node.module or "").split(".")[0 if node.level else 1:] if x]
+                if node.module is None or (not node.level and len(parts) == 0):
+                    internal |= {".".join(base + [a.name]) for a in node.names}
+                else:
+                    internal.add(".".join(parts))
+                    internal |= {".".join(parts + [a.name]) for a in node.names}
                 continue
             names = [node.module.split(".")]
         else:
             continue
         for parts in names:
             if parts[0] == "sam":
-                internal.add(parts[1] if len(parts) > 1 else "__init__")
+                internal.add(".".join(parts[1:]) if len(parts) > 1 else "__init__")
             elif parts[0] not in sys.stdlib_module_names:
                 third.add(parts[0])
-    return third, {m for m in internal if (REPO / "sam" / f"{m}.py").exists()}
+    found = {m for m in internal if _module_path(m) is not None}
+    if path.name == "__init__.py" and mod != "__init__":  # a package brings its submodules
+        found |= {f"{mod}.{q.stem}" for q in path.parent.glob("*.py") if q.name != "__init__.py"}
+    return third, found
 
 
 def _distributions(modules) -> set:
@@ -82,7 +107,7 @@ def test_the_command_lines_imports_come_with_the_core_dependencies():
         if mod in seen:
             continue
         seen.add(mod)
-        t, internal = _imports(REPO / "sam" / f"{mod}.py")
+        t, internal = _imports(_module_path(mod), mod)
         third |= t
         todo += sorted(internal)
     assert "catalogue" in seen and "csvfile" in seen  # the walk follows lazy imports
