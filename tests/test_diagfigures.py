@@ -5,6 +5,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import numpy as np
+import pytest
 from matplotlib.figure import Figure
 
 import sam
@@ -62,3 +63,70 @@ def test_section_panels_are_one_figure_per_section_with_the_same_points():
     plt.close(row)
     for fig in panels:
         plt.close(fig)
+
+
+def _same_drawing(panel_ax, row_ax):
+    """The panel draws exactly the row's lines, with the same title and labels (a label may be added)."""
+    got = [np.asarray(line.get_xydata()) for line in panel_ax.lines]
+    want = [np.asarray(line.get_xydata()) for line in row_ax.lines]
+    assert len(got) == len(want) and all(np.array_equal(a, b) for a, b in zip(got, want))
+    assert [line.get_label() for line in panel_ax.lines] == [line.get_label() for line in row_ax.lines]
+    assert panel_ax.get_title() == row_ax.get_title()
+    assert panel_ax.get_xlabel() == row_ax.get_xlabel()
+
+
+def _close(*figs):
+    import matplotlib.pyplot as plt
+
+    for f in figs:
+        plt.close(f)
+
+
+def test_collision_panels_are_the_panels_of_the_rows():
+    ret = collision_return(math.radians(30.0), speed=3.0, eps=0.01, dt=1e-4, threshold=0.5)
+    ret2 = collision_return(math.radians(120.0), speed=3.0, eps=0.01, dt=1e-4, threshold=0.5)
+    drifts = [invariant_drift(m, theta0=1.0, t_max=2.0) for m in (2.0, 3.0, 4.0)]
+    fixed = [(m, *invariant_rate_at((1.0, 0.0, 1.0, 2.0), m)) for m in (2.0, 3.0, 4.0)]
+    peaks = [collision_peak(math.radians(30.0), speed=3.0, eps=e) for e in (0.02, 0.01)]
+    cases = [
+        (F.drift_figure(drifts, fixed, "at a state"), F.drift_panels(drifts, fixed, "at a state")),
+        (F.collision_shapes_figure([ret, ret2]), F.collision_shapes_panels([ret, ret2])),
+        (F.collision_return_figure({3.0: [ret, ret2], 4.0: [ret]}), F.collision_return_panels({3.0: [ret, ret2], 4.0: [ret]})),
+        (F.tension_figure(ret, peaks), F.tension_panels(ret, peaks)),
+    ]
+    for row, panels in cases:
+        assert len(panels) == len(row.axes) == 2
+        for fig, ax in zip(panels, row.axes):
+            assert isinstance(fig, Figure) and len(fig.axes) == 1
+            assert fig.axes[0].name == ax.name          # polar stays polar
+            _same_drawing(fig.axes[0], ax)
+            assert fig.axes[0].get_ylabel() == ax.get_ylabel()
+        _close(row, *panels)
+    # without the fixed state the drift has one panel only (the row keeps an empty second axes)
+    one = F.drift_panels(drifts)
+    assert len(one) == 1 and one[0].axes[0].get_title() == "along the orbit from rest"
+    _close(*one)
+
+
+def test_panel_pastes_is_one_glue_block_per_panel():
+    assert F.panel_pastes("two/main_fig", 2) == "```{glue} two/main_fig/0\n```\n\n```{glue} two/main_fig/1\n```"
+    assert F.panel_pastes("k", 1) == "```{glue} k/0\n```"
+    for key, n, named in (("", 1, "key"), ("a`b", 1, "key"), ("a\nb", 1, "key"), ("k", 0, "n must"),
+                          ("k", 1.0, "n must"), ("k", True, "n must")):
+        with pytest.raises(ValueError, match=named):
+            F.panel_pastes(key, n)
+
+
+def test_glue_panels_glues_each_panel_then_the_figure(monkeypatch):
+    import matplotlib.pyplot as plt
+    import myst_nb
+    from IPython.display import Markdown
+
+    calls = []
+    monkeypatch.setattr(myst_nb, "glue", lambda name, value, display=True: calls.append((name, value, display)))
+    figs = [plt.figure(), Figure()]
+    assert F.glue_panels("p/fig", figs) == 2
+    assert [c[0] for c in calls] == ["p/fig/0", "p/fig/1", "p/fig"]
+    assert [c[1] for c in calls[:2]] == figs and not any(c[2] for c in calls)
+    assert isinstance(calls[2][1], Markdown) and calls[2][1].data == F.panel_pastes("p/fig", 2)
+    assert not plt.fignum_exists(figs[0].number)     # the pyplot figure is closed once glued
