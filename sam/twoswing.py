@@ -58,7 +58,9 @@ __all__ = [
     "gallery_table",
     "draw_twoswing",
     "main_figure",
+    "main_panels",
     "gallery_figure",
+    "gallery_panels",
     "register",
 ]
 
@@ -548,26 +550,72 @@ def draw_twoswing(ax, traj, d, title=None) -> None:
         ax.set_title(title, fontsize=9)
 
 
+def _draw_main_paths(ax, traj, d) -> None:
+    draw_twoswing(ax, traj, d, f"{traj.status}, t = {traj.t_end:.2f} s")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.legend(fontsize=8, loc="lower right")
+
+
+#: The state against time of :func:`main_figure`: (name, the run's attributes, unit).
+_MAIN_SERIES = (("r", ("r1", "r2"), "m"), ("theta", ("theta1", "theta2"), "rad"))
+
+
+def _draw_main_series(ax, traj, i, xlabel) -> None:
+    name, attrs, unit = _MAIN_SERIES[i]
+    ax.plot(traj.t, getattr(traj, attrs[0]), color="r", lw=0.7)
+    ax.plot(traj.t, getattr(traj, attrs[1]), color="b", lw=0.7)
+    ax.set_ylabel(f"{name}1, {name}2 ({unit})")
+    if xlabel:
+        ax.set_xlabel("t (s)")
+
+
 def main_figure(traj, d):
     """Paths (left) and ``r1, r2`` and ``theta1, theta2`` against time (right) of one run; a ``Figure``."""
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(11, 4.6))
-    ax = fig.add_subplot(1, 2, 1)
-    draw_twoswing(ax, traj, d, f"{traj.status}, t = {traj.t_end:.2f} s")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.legend(fontsize=8, loc="lower right")
-    for i, (name, ys, unit) in enumerate([("r", (traj.r1, traj.r2), "m"),
-                                          ("theta", (traj.theta1, traj.theta2), "rad")]):
-        a = fig.add_subplot(2, 2, 2 * (i + 1))
-        a.plot(traj.t, ys[0], color="r", lw=0.7)
-        a.plot(traj.t, ys[1], color="b", lw=0.7)
-        a.set_ylabel(f"{name}1, {name}2 ({unit})")
-        if i == 1:
-            a.set_xlabel("t (s)")
+    _draw_main_paths(fig.add_subplot(1, 2, 1), traj, d)
+    for i in range(len(_MAIN_SERIES)):
+        _draw_main_series(fig.add_subplot(2, 2, 2 * (i + 1)), traj, i, xlabel=i == len(_MAIN_SERIES) - 1)
     fig.tight_layout()
     return fig
+
+
+def main_panels(traj, d):
+    """The panels of :func:`main_figure`, one ``Figure`` each.
+
+    Parameters
+    ----------
+    traj : TwoSwingTrajectory
+        The run.
+    d : float
+        Pulley separation of the drawing, m.
+
+    Returns
+    -------
+    list of matplotlib.figure.Figure
+        Three figures of one axes each (not managed by pyplot): the paths of
+        both masses, then ``r1, r2`` and ``theta1, theta2`` against time, each
+        with its own time axis label.
+    """
+    from matplotlib.figure import Figure
+
+    figs = []
+    fig = Figure(figsize=(4.2, 4.2))
+    _draw_main_paths(fig.add_subplot(1, 1, 1), traj, d)
+    figs.append(fig)
+    for i in range(len(_MAIN_SERIES)):
+        fig = Figure(figsize=(4.2, 2.8))
+        _draw_main_series(fig.add_subplot(1, 1, 1), traj, i, xlabel=True)
+        figs.append(fig)
+    for fig in figs:
+        fig.tight_layout()
+    return figs
+
+
+def _gallery_title(a, tr) -> str:
+    return f"theta2(0) = {a:g} deg: {tr.status}, t = {tr.t_end:.1f} s"
 
 
 def gallery_figure(angles, runs, d):
@@ -580,11 +628,40 @@ def gallery_figure(angles, runs, d):
     fig = Figure(figsize=(5.5 * cols, 3.4 * rows))
     axes = fig.subplots(rows, cols, squeeze=False)
     for ax, a, tr in zip(axes.flat, angles, runs):
-        draw_twoswing(ax, tr, d, f"theta2(0) = {a:g} deg: {tr.status}, t = {tr.t_end:.1f} s")
+        draw_twoswing(ax, tr, d, _gallery_title(a, tr))
     for ax in list(axes.flat)[len(runs):]:
         ax.axis("off")
     fig.tight_layout()
     return fig
+
+
+def gallery_panels(angles, runs, d):
+    """The panels of :func:`gallery_figure`, one ``Figure`` per gallery run.
+
+    Parameters
+    ----------
+    angles : sequence of float
+        Initial ``theta2`` of each run, deg (the panel titles).
+    runs : sequence of TwoSwingTrajectory
+        The gallery runs, in the order of ``angles``.
+    d : float
+        Pulley separation of the drawing, m.
+
+    Returns
+    -------
+    list of matplotlib.figure.Figure
+        One figure of one axes per run (not managed by pyplot), no empty
+        panel.
+    """
+    from matplotlib.figure import Figure
+
+    figs = []
+    for a, tr in zip(angles, runs):
+        fig = Figure(figsize=(4.2, 3.0))
+        draw_twoswing(fig.add_subplot(1, 1, 1), tr, d, _gallery_title(a, tr))
+        fig.tight_layout()
+        figs.append(fig)
+    return figs
 
 
 # --- command line -----------------------------------------------------------

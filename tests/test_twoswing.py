@@ -297,3 +297,31 @@ def test_gallery_table_and_figures():
     assert isinstance(fig, Figure) and len(fig.axes) == 3
     assert fig.axes[0].get_title() == f"{gal[0].status}, t = {gal[0].t_end:.2f} s"
     assert len(fig.axes[1].lines[0].get_xdata()) == len(gal[0])
+
+
+def test_panels_are_the_panels_of_the_figures():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import numpy as np
+    from matplotlib.figure import Figure
+
+    def same(p, a):
+        assert [np.asarray(x.get_xydata()).tolist() for x in p.lines] == [np.asarray(x.get_xydata()).tolist() for x in a.lines]
+        assert p.get_title() == a.get_title() and p.get_ylabel() == a.get_ylabel()
+
+    c = _chapter()
+    gal = c.gallery()
+    row = W.gallery_figure(c.gallery_theta2_deg, gal, c.d)
+    panels = W.gallery_panels(c.gallery_theta2_deg, gal, c.d)
+    assert len(panels) == len(gal) and all(isinstance(f, Figure) and len(f.axes) == 1 for f in panels)
+    for f, ax in zip(panels, row.axes):
+        same(f.axes[0], ax)
+    main = W.main_figure(gal[0], c.d)
+    panels = W.main_panels(gal[0], c.d)
+    assert len(panels) == 3 and all(len(f.axes) == 1 for f in panels)
+    for f, ax in zip(panels, main.axes):
+        same(f.axes[0], ax)
+    assert panels[0].axes[0].get_legend() is not None
+    assert [f.axes[0].get_xlabel() for f in panels] == ["x (m)", "t (s)", "t (s)"]   # each its own time axis
+    assert [ax.get_xlabel() for ax in main.axes] == ["x (m)", "", "t (s)"]
