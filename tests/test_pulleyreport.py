@@ -237,6 +237,43 @@ def test_section_figures_draw_every_orbit_and_fixed_point(study_R0):
     assert np.max(np.hypot(x - x[0], y - y[0])) > 0.2
 
 
+def _same_lines(p, a):
+    got = [np.asarray(x.get_xydata()) for x in p.lines]
+    want = [np.asarray(x.get_xydata()) for x in a.lines]
+    assert len(got) == len(want) and all(np.array_equal(u, v) for u, v in zip(got, want))
+    assert all(p.get_title(loc) == a.get_title(loc) for loc in ("center", "left"))
+    assert p.get_xlabel() == a.get_xlabel() or not a.get_xlabel()   # a panel may label its own shared axis
+
+
+def test_run_panels_are_the_panels_of_the_figures_with_shared_limits(runs):
+    c, plus, minus = runs
+    for row, panels, share in ((PR.mirror_figure(plus, minus, c.mirror_window),
+                                PR.mirror_panels(plus, minus, c.mirror_window), "xy"),
+                               (PR.r_figure(plus, minus), PR.r_panels(plus, minus), "x")):
+        assert len(panels) == len(c.radii) and all(isinstance(f, Figure) and len(f.axes) == 1 for f in panels)
+        axes = [f.axes[0] for f in panels]
+        for ax, rax in zip(axes, row.axes):
+            _same_lines(ax, rax)
+            assert ax.get_ylabel()                      # each panel labels its own axes
+        assert axes[0].get_legend() is not None and all(ax.get_legend() is None for ax in axes[1:])
+        for which in share:                             # the row's shared axes: the same limits on every panel
+            lims = {getattr(ax, f"get_{which}lim")() for ax in axes}
+            assert len(lims) == 1
+            lo, hi = lims.pop()
+            data = np.concatenate([np.asarray(x.get_xydata())[:, "xy".index(which)] for ax in axes for x in ax.lines])
+            assert lo <= data.min() and data.max() <= hi
+    assert [f.axes[0].get_xlabel() for f in PR.r_panels(plus, minus)] == ["t (s)"] * len(c.radii)
+
+
+def test_section_panels_are_the_panels_of_the_figures(study_R0):
+    s = study_R0
+    for row, panels in ((PR.section_figure({0.0: s}), PR.section_panels({0.0: s})),
+                        (PR.periodic_figure({0.0: s}), PR.periodic_panels({0.0: s}))):
+        assert len(panels) == 1 and len(panels[0].axes) == 1
+        _same_lines(panels[0].axes[0], row.axes[0])
+        assert panels[0].axes[0].get_ylabel() == row.axes[0].get_ylabel()
+
+
 # --- Pujol et al. (2010): the published numbers ----------------------------------------------
 
 
