@@ -107,27 +107,84 @@ def test_page_at_phone_width_cuts_nothing_and_loads_everything(phone, page):
     assert log.external("file:///") == []
 
 
-@pytest.mark.parametrize("width, min_px", [(420, 300), (768, 230), (1280, 300), (1920, 240)])
-def test_poincare_panels_wrap_instead_of_shrinking(phone, width, min_px):
-    """The five Poincare panels are separate images that wrap: at least ``min_px`` wide
-    each (one per row at 420 px), every one inside the viewport."""
-    from selenium.webdriver.common.by import By
+def _panel_figures():
+    """Every multi-panel figure of the book drawn as one image per panel, page by page in page
+    order: ``(label, number of panels)``; label ``None`` for a cell tagged ``sam-panels`` (no
+    caption), else the ``:name:`` of its ``glue:figure``. The numbers of panels follow the
+    chapters' parameters (papermill defaults, as the book executes them)."""
+    import ast
 
-    page = HTML / "book" / "generated" / "poincare.html"
-    bk.require_file(page)
+    import papermill
+
+    from sam.ledger import SECTION_MUS
+
+    def defaults(name):
+        nb = REPO_ROOT / "notebooks" / f"{name}.ipynb"
+        return {k: v["default"] for k, v in papermill.inspect_notebook(str(nb)).items()}
+
+    two, pulleys = defaults("two_masses"), defaults("pulleys")
+    n_gallery = len(ast.literal_eval(two["gallery_theta2_deg"]))  # the list literal of the parameters cell
+    n_radii = len(ast.literal_eval(pulleys["radii"]))
+    return {
+        "poincare": [(None, len(SECTION_MUS))],
+        # drift (along the orbit, at a fixed state), teardrop and heart, return angle and time,
+        # tension along the orbit and its peak
+        "collisions": [(None, 2)] * 4,
+        "two_masses": [("fig-two-main", 3), ("fig-two-gallery", n_gallery)],
+        "pulleys": [(f"fig-pulleys-{k}", n_radii) for k in ("mirror", "r", "section", "periodic")],
+    }
+
+
+# Each panel group (a cell tagged sam-panels, a figure of class sam-panels) in page order:
+# its label, the box of every panel image and, for a figure, the top of its caption.
+_PANELS = """
+return Array.from(document.querySelectorAll('.bd-article .tag_sam-panels .cell_output, .bd-article figure.sam-panels'))
+  .map(g => ({
+    label: g.tagName === 'FIGURE' ? g.id : null,
+    boxes: Array.from(g.querySelectorAll(':scope > img')).map(i => {
+      const r = i.getBoundingClientRect(); return [r.left, r.right, r.top, r.bottom]; }),
+    caption: g.tagName === 'FIGURE' && g.querySelector(':scope > figcaption')
+      ? g.querySelector(':scope > figcaption').getBoundingClientRect().top : null,
+    complete: Array.from(g.querySelectorAll(':scope > img')).every(i => i.complete && i.naturalWidth > 0),
+  }));
+"""
+
+#: The narrowest a panel may be drawn (CSS px) at each width tested. 300 px at 420: a panel
+#: image is drawn about 400 px wide (4 to 4.2 inches at the notebooks' 100 dpi, sam.css shows
+#: it at 240 to 400 px), so 300 px is 3/4 of its size or more, its 10 pt labels at least
+#: 10 px tall; one panel of a row of two to four, as before, got 124 to 194 px (less than
+#: half). 1280: two side by side in the 688 px column (332 to 340 px each).
+PANEL_MIN = [(420, 300), (768, 230), (1280, 300), (1920, 240)]
+
+
+@pytest.mark.parametrize("page", ["poincare", "collisions", "two_masses", "pulleys"])
+@pytest.mark.parametrize("width, min_px", PANEL_MIN)
+def test_multi_panel_figures_wrap_instead_of_shrinking(phone, page, width, min_px):
+    """Every multi-panel figure is separate images that wrap: each at least ``min_px`` wide and
+    inside the viewport; one per row at 420 px; side by side from 1280 px; the caption under
+    all the panels; the figure keeps its label."""
+    path = HTML / "book" / "generated" / f"{page}.html"
+    bk.require_file(path)
+    want = _panel_figures()[page]
     try:
         bk.set_viewport(phone, width, 900)
-        phone.get(page.as_uri())
-        imgs = bk.poll(lambda: phone.find_elements(By.CSS_SELECTOR, ".tag_sam-panels .cell_output img"),
-                       what="the panels")
-        boxes = [phone.execute_script("const r = arguments[0].getBoundingClientRect(); return [r.left, r.right, r.top]", i)
-                 for i in imgs]
-        from sam.ledger import SECTION_MUS
-        assert len(boxes) == len(SECTION_MUS)
-        assert all(right - left >= min_px for left, right, _ in boxes), boxes
-        assert all(left >= 0 and right <= width for left, right, _ in boxes), boxes
-        if width == PHONE:
-            assert len({round(top) for _, _, top in boxes}) == len(boxes)   # one per row
+        phone.get(path.as_uri())
+        bk.poll(lambda: phone.execute_script("return document.readyState") == "complete"
+                and all(g["complete"] for g in phone.execute_script(_PANELS)), what=f"the images of {page}")
+        groups = phone.execute_script(_PANELS)
+        assert [(g["label"] or None, len(g["boxes"])) for g in groups] == want
+        for g in groups:
+            boxes = g["boxes"]
+            narrow = [round(right - left) for left, right, _, _ in boxes if right - left < min_px]
+            assert narrow == [], f"{page} {g['label']}: panels {narrow} px wide at {width} px (< {min_px})"
+            assert all(left >= 0 and right <= width for left, right, _, _ in boxes), boxes
+            tops = [round(top) for _, _, top, _ in boxes]
+            if width == PHONE:
+                assert len(set(tops)) == len(boxes), f"{page} {g['label']}: not one per row: {boxes}"
+            elif width >= 1280 and len(boxes) >= 2:
+                assert tops[0] == tops[1], f"{page} {g['label']}: not side by side at {width} px: {boxes}"
+            if g["label"]:
+                assert g["caption"] >= max(bottom for *_, bottom in boxes) - 1, "the caption is not under the panels"
     finally:
         bk.set_viewport(phone, PHONE, 900)
 
