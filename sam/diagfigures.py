@@ -117,9 +117,9 @@ def invariant_figure(trajs):
     return fig
 
 
-#: Size in inches of one panel of a ``*_panels`` figure: about 400 px wide
-#: as the notebooks render it (100 dpi), the widest a panel is shown
-#: (``book/_static/sam.css``), so a panel is never scaled up.
+#: Size in inches of one panel of a ``*_panels`` figure: about 390 px wide
+#: as the notebooks render it (100 dpi, cropped), close to the 400 px at
+#: most that ``book/_static/sam.css`` shows a panel, so it is hardly scaled.
 PANEL_SIZE = (4.0, 3.6)
 
 

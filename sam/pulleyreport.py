@@ -245,8 +245,9 @@ def _draw_pulley(ax, R):
     ax.add_patch(Circle((0, 0), max(R, 0.004), color="k", fill=R > 0))
 
 
-#: Size in inches of one panel of a ``*_panels`` figure (about 420 px wide as
-#: the notebooks render it): see :func:`mirror_panels`.
+#: Size in inches of one panel of a ``*_panels`` figure (about 410 px wide as
+#: the notebooks render it, 100 dpi, cropped; ``book/_static/sam.css`` shows a
+#: panel 240 to 400 px wide).
 PANEL_SIZE = (4.2, 4.2)
 
 
