@@ -12,7 +12,7 @@ import math
 from . import classify as C
 from .diagnostics import LYAP_D0, LYAP_RENORM
 from .ledger import PERIODIC_CHECKS, LedgerContext
-from .periodic import PRINTED_ROUNDING
+from .periodicchapter import PRINTED_ROUNDING
 from .report import fmt
 
 __all__ = ["context", "criteria_markdown", "figures_table", "figures_summary", "periodic_table",
@@ -96,7 +96,7 @@ def periodic_table(ctx: LedgerContext) -> tuple:
 
 
 def periodic_summary(ctx: LedgerContext) -> str:
-    """Which printed ``mu`` lie within their rounding (:data:`sam.periodic.PRINTED_ROUNDING`) of an exactly
+    """Which printed ``mu`` lie within their rounding (:data:`sam.periodicchapter.PRINTED_ROUNDING`) of an exactly
     periodic orbit, and how far the others are."""
     found = [(key, ctx.periodic_orbit(key, spec)) for key, spec in PERIODIC_CHECKS]
 

@@ -58,7 +58,8 @@ from .classify import CHAOS_THRESHOLD, LYAP_MIN_TIME, PERIODIC_TOL, chaos_verdic
 from .collision import collision_peak, invariant_drift
 from .diagnostics import SURVEY, integrate_to, lyapunov, section_survey
 from .integrate import EquilibriumWarning, simulate
-from .periodic import PRINTED_ROUNDING, find_periodic_orbit, state_distance
+from .periodic import find_periodic_orbit, state_distance
+from .periodicchapter import PRINTED_ROUNDING, SCAN_FILE
 from .report import fmt
 
 __all__ = [
@@ -541,7 +542,7 @@ class Outcome:
 
 #: The brake-orbit scan the claims use (:func:`sam.periodic.scan_brake_orbits` keywords, the rest at
 #: their defaults): from rest at 90 deg, 1 < mu <= 25, periods up to PERIOD_CAP. The periodic-orbits
-#: chapter runs it with the same settings and writes sam.periodic.SCAN_FILE, which the ledger reads
+#: chapter runs it with the same settings and writes sam.periodicchapter.SCAN_FILE, which the ledger reads
 #: instead of scanning again.
 BRAKE_SCAN = {"mu_min": 1.0, "mu_max": 25.0, "theta0": math.pi / 2, "max_period": PERIOD_CAP}
 _ORBIT_FIELDS = ("mu", "period", "turning_points", "return_residual", "turns", "encircles")
@@ -566,10 +567,8 @@ def _brake_settings() -> dict:
 
 
 def load_brake_orbits(outdir):
-    """The orbits of the periodic-orbits chapter's scan file (:data:`sam.periodic.SCAN_FILE` in ``outdir``),
+    """The orbits of the periodic-orbits chapter's scan file (:data:`sam.periodicchapter.SCAN_FILE` in ``outdir``),
     or ``None`` if it is absent or was made with settings other than :data:`BRAKE_SCAN`."""
-    from .periodic import SCAN_FILE
-
     path = Path(outdir) / SCAN_FILE
     if not path.exists():
         return None

@@ -5,7 +5,7 @@ import pytest
 
 from sam import analysischapter as A
 from sam import classify as C
-from sam.periodic import PRINTED_ROUNDING
+from sam.periodicchapter import PRINTED_ROUNDING
 from sam.report import fmt, markdown_table
 
 

@@ -269,7 +269,7 @@ def test_scan_validates(kwargs, name):
 def test_scan_matches_the_printed_figures(small_scan, tmp_path):
     import json
 
-    from sam.periodic import PRINTED_ROUNDING, match_printed, nearest_orbits, printed_figures, write_scan_summary
+    from sam.periodicchapter import PRINTED_ROUNDING, match_printed, nearest_orbits, printed_figures, write_scan_summary
 
     figs = printed_figures(small_scan)
     ids = {e.id for e in figs}
