@@ -136,11 +136,8 @@ import numba
 import numpy as np
 
 from .catalogue import CATALOGUE_PATH, REPO_ROOT, load_catalogue
-from .integrate import RK4_STAGE_DIVISORS, RK4_WEIGHT_DIVISORS, rk4_stages, rk4_step
-from .model import accel
-
-_A2, _A3, _A4 = RK4_STAGE_DIVISORS
-_B1, _B2, _B3, _B4 = RK4_WEIGHT_DIVISORS
+from .model import accel_yp
+from .rk4 import first_length, rk4_loop
 
 __all__ = [
     "HORIZON_TOL",
@@ -473,72 +470,17 @@ ENSEMBLE = (
 )
 
 
-@numba.njit(cache=True, inline="always", error_model="numpy")
-def _rk4_step_reversed(y0, y1, y2, y3, mu, g, dt):
-    """:func:`sam.integrate.rk4_step` with the update summed the other way round.
-
-    The same stages; ``y + k4/6 + k3/3 + k2/3 + k1/6`` left to right instead of
-    ``y + k1/6 + k2/3 + k3/3 + k4/6``: mathematically equal, different in the
-    last bits (what another compiler's reassociation does).
-    """
-    a0, a1, a2, a3, b0, b1, b2, b3, c0, c1, c2, c3, d0, d1, d2, d3 = rk4_stages(y0, y1, y2, y3, mu, g, dt)
-    return (
-        y0 + d0 / _B4 + c0 / _B3 + b0 / _B2 + a0 / _B1,
-        y1 + d1 / _B4 + c1 / _B3 + b1 / _B2 + a1 / _B1,
-        y2 + d2 / _B4 + c2 / _B3 + b2 / _B2 + a2 / _B1,
-        y3 + d3 / _B4 + c3 / _B3 + b3 / _B2 + a3 / _B1,
-    )
-
-
 @numba.njit(cache=True, error_model="numpy")
-def _rk4_member(r0, rdot0, theta0, thetadot0, mu, g, dt, n, r_stop, reverse, seed):
-    """The loop of :func:`sam.integrate.simulate` with a round-off perturbation.
+def _rk4_member(y0, p, dt, n, stops, reverse, seed):
+    """The loop of :func:`sam.integrate.simulate` (:func:`sam.rk4.rk4_loop` on :func:`sam.model.accel`)
+    with a round-off perturbation.
 
-    ``reverse``: use :func:`_rk4_step_reversed`; ``seed > 0``: after every
-    step move each coordinate by -1, 0 or +1 ulp (numba's Mersenne twister,
-    seeded). With ``reverse = False, seed = 0`` it is ``simulate`` bit for bit.
-    Returns ``(states[4, n], m, code)`` like ``sam.integrate._rk4_paper``.
+    ``reverse``: every update summed in reverse order (:func:`sam.rk4.rk4_update`);
+    ``seed > 0``: after every step move each coordinate by -1, 0 or +1 ulp
+    (numba's Mersenne twister, seeded). With ``reverse = False, seed = 0`` it
+    is ``simulate`` bit for bit. Returns ``(states[4, n], m, code)``.
     """
-    out = np.empty((4, n))
-    out[0, 0] = r0
-    out[1, 0] = rdot0
-    out[2, 0] = theta0
-    out[3, 0] = thetadot0
-    if seed > 0:
-        np.random.seed(seed)
-    m = n
-    code = 0
-    y0 = r0
-    y1 = rdot0
-    y2 = theta0
-    y3 = thetadot0
-    for i in range(n - 1):
-        if y0 <= r_stop:
-            code = 1
-            m = i + 1
-            break
-        if reverse:
-            z0, z1, z2, z3 = _rk4_step_reversed(y0, y1, y2, y3, mu, g, dt)
-        else:
-            z0, z1, z2, z3 = rk4_step(y0, y1, y2, y3, mu, g, dt)
-        if not (math.isfinite(z0) and math.isfinite(z1) and math.isfinite(z2) and math.isfinite(z3)):
-            code = 2
-            m = i + 1
-            break
-        if seed > 0:
-            z0 += (np.random.randint(0, 3) - 1) * abs(np.spacing(z0))
-            z1 += (np.random.randint(0, 3) - 1) * abs(np.spacing(z1))
-            z2 += (np.random.randint(0, 3) - 1) * abs(np.spacing(z2))
-            z3 += (np.random.randint(0, 3) - 1) * abs(np.spacing(z3))
-        out[0, i + 1] = z0
-        out[1, i + 1] = z1
-        out[2, i + 1] = z2
-        out[3, i + 1] = z3
-        y0 = z0
-        y1 = z1
-        y2 = z2
-        y3 = z3
-    return out, m, code
+    return rk4_loop(accel_yp, first_length, y0, p, dt, n, stops, reverse, seed)
 
 
 def _ulp_up(x: float, scale: float) -> float:
@@ -581,7 +523,7 @@ def run_member(params: dict, member: int, *, dt: float | None = None):
         y[arg] = _ulp_up(y[arg], scales[arg])
     n = config.n_points
     out, m, code = _rk4_member(
-        y[0], y[1], y[2], y[3], sam_params.mu, sam_params.g, config.dt, n, config.threshold * initial.r0,
+        tuple(y), (sam_params.mu, sam_params.g), config.dt, n, (config.threshold * initial.r0,),
         kind == "reverse", arg if kind == "noise" else 0,
     )
     if m < n:

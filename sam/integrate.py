@@ -11,10 +11,12 @@
 
 The stage arithmetic is the paper's: ``k = dt * f(y)``, stage inputs
 ``y + k1/2``, ``y + k2/2``, ``y + k3`` and the update
-``y + k1/6 + k2/3 + k3/3 + k4/6`` evaluated left to right. The tableau below
-is stored as divisors rather than as fractions because ``k / 6`` and
-``k * (1/6)`` differ in the last bit; with it, the compiled loop reproduces the
-paper's numpy arithmetic bit for bit (tested against :mod:`sam.paper`).
+``y + k1/6 + k2/3 + k3/3 + k4/6`` evaluated left to right. Step and loop are
+the package's one RK4, :func:`sam.rk4.rk4_step` and :func:`sam.rk4.rk4_loop`,
+on :func:`sam.model.accel`; its tableau is stored as divisors rather than as
+fractions because ``k / 6`` and ``k * (1/6)`` differ in the last bit; with it,
+the compiled loop reproduces the paper's numpy arithmetic bit for bit (tested
+against :mod:`sam.paper`).
 
 One deliberate difference: the paper calls ``numpy.seterr(all='raise')``,
 which also aborts on *underflow* to a subnormal number. Underflow does not
@@ -29,8 +31,10 @@ import warnings
 import numba
 import numpy as np
 
-from .model import accel, rhs
+from . import rk4
+from .model import accel_yp, rhs
 from .params import InitialState, RunConfig, SAMParams
+from .rk4 import RK4_C, RK4_STAGE_DIVISORS, RK4_WEIGHT_DIVISORS, STATUSES, first_length, rk4_loop
 from .trajectory import Trajectory
 
 __all__ = [
@@ -44,18 +48,8 @@ __all__ = [
     "rk4_step",
 ]
 
-#: Classical RK4 tableau, the way the paper writes it.
-#: Stage times ``c`` (the system is autonomous, so they are unused).
-RK4_C = (0.0, 0.5, 0.5, 1.0)
-#: Stage ``s`` (s = 2, 3, 4) evaluates ``f(y + k_{s-1} / RK4_STAGE_DIVISORS[s-2])``.
-RK4_STAGE_DIVISORS = (2.0, 2.0, 1.0)
-#: Update ``y + k1/6 + k2/3 + k3/3 + k4/6``.
-RK4_WEIGHT_DIVISORS = (6.0, 3.0, 3.0, 6.0)
-
-_A2, _A3, _A4 = RK4_STAGE_DIVISORS
-_B1, _B2, _B3, _B4 = RK4_WEIGHT_DIVISORS
-
-STATUS_CODES = ("completed", "singular", "overflow")
+#: The outcome of compiled-loop code 0, 1, 2 (:data:`sam.rk4.STATUSES`; kept under this name).
+STATUS_CODES = STATUSES
 
 
 class EquilibriumWarning(UserWarning):
@@ -67,89 +61,26 @@ class EquilibriumWarning(UserWarning):
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
-def rk4_stages(y0, y1, y2, y3, mu, g, dt):
-    """The four stages of the paper's RK4, ``k_i = dt * f(...)``, as 16 numbers.
-
-    ``(k1[0..3], k2[0..3], k3[0..3], k4[0..3])``: stage inputs ``y + k1/2``,
-    ``y + k2/2``, ``y + k3`` (divisors :data:`RK4_STAGE_DIVISORS`). The one
-    home of the stages: :func:`rk4_step` sums them in the paper's order, the
-    drift gate's round-off ensemble in another.
-    """
-    f0, f1, f2, f3 = accel(y0, y1, y2, y3, mu, g)
-    a0 = dt * f0
-    a1 = dt * f1
-    a2 = dt * f2
-    a3 = dt * f3
-    f0, f1, f2, f3 = accel(y0 + a0 / _A2, y1 + a1 / _A2, y2 + a2 / _A2, y3 + a3 / _A2, mu, g)
-    b0 = dt * f0
-    b1 = dt * f1
-    b2 = dt * f2
-    b3 = dt * f3
-    f0, f1, f2, f3 = accel(y0 + b0 / _A3, y1 + b1 / _A3, y2 + b2 / _A3, y3 + b3 / _A3, mu, g)
-    c0 = dt * f0
-    c1 = dt * f1
-    c2 = dt * f2
-    c3 = dt * f3
-    f0, f1, f2, f3 = accel(y0 + c0 / _A4, y1 + c1 / _A4, y2 + c2 / _A4, y3 + c3 / _A4, mu, g)
-    return (a0, a1, a2, a3, b0, b1, b2, b3, c0, c1, c2, c3, dt * f0, dt * f1, dt * f2, dt * f3)
-
-
-@numba.njit(cache=True, inline="always", error_model="numpy")
 def rk4_step(y0, y1, y2, y3, mu, g, dt):
     """One step of the paper's RK4 for the SAM, in the paper's arithmetic.
 
-    ``k = dt * f(y)``; stage inputs ``y + k1/2``, ``y + k2/2``, ``y + k3``
-    (:func:`rk4_stages`); update ``y + k1/6 + k2/3 + k3/3 + k4/6`` left to
-    right (the divisors are :data:`RK4_STAGE_DIVISORS` and
-    :data:`RK4_WEIGHT_DIVISORS`). Every compiled kernel that steps the SAM
-    (this module's loop, the diagnostics) calls this one function, so they all
-    agree bit for bit with the paper's Program 1.
+    :func:`sam.rk4.rk4_step` on :func:`sam.model.accel`
+    (:func:`sam.model.accel_yp`): ``k = dt * f(y)``;
+    stage inputs ``y + k1/2``, ``y + k2/2``, ``y + k3``; update
+    ``y + k1/6 + k2/3 + k3/3 + k4/6`` left to right (the divisors are
+    :data:`RK4_STAGE_DIVISORS` and :data:`RK4_WEIGHT_DIVISORS`). Every
+    compiled kernel that steps the SAM (this module's loop through
+    :func:`sam.rk4.rk4_loop`, the sweeps, the diagnostics) uses this
+    arithmetic, so they all agree bit for bit with the paper's Program 1.
     """
-    a0, a1, a2, a3, b0, b1, b2, b3, c0, c1, c2, c3, d0, d1, d2, d3 = rk4_stages(y0, y1, y2, y3, mu, g, dt)
-    return (
-        y0 + a0 / _B1 + b0 / _B2 + c0 / _B3 + d0 / _B4,
-        y1 + a1 / _B1 + b1 / _B2 + c1 / _B3 + d1 / _B4,
-        y2 + a2 / _B1 + b2 / _B2 + c2 / _B3 + d2 / _B4,
-        y3 + a3 / _B1 + b3 / _B2 + c3 / _B3 + d3 / _B4,
-    )
+    return rk4.rk4_step(accel_yp, (y0, y1, y2, y3), (mu, g), dt)
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _rk4_paper(r0, rdot0, theta0, thetadot0, mu, g, dt, n, r_stop):
-    """Compiled loop of the paper's RK4. Returns ``(states[4, n], m, code)``."""
-    out = np.empty((4, n))
-    out[0, 0] = r0
-    out[1, 0] = rdot0
-    out[2, 0] = theta0
-    out[3, 0] = thetadot0
-    m = n
-    code = 0
-    y0 = r0
-    y1 = rdot0
-    y2 = theta0
-    y3 = thetadot0
-    for i in range(n - 1):
-        if y0 <= r_stop:
-            code = 1
-            m = i + 1
-            break
-        z0, z1, z2, z3 = rk4_step(y0, y1, y2, y3, mu, g, dt)
-        # Any overflow, division by zero or invalid operation in the step
-        # reaches the update as inf or nan: that is the paper's
-        # FloatingPointError, and the failed step is not stored.
-        if not (math.isfinite(z0) and math.isfinite(z1) and math.isfinite(z2) and math.isfinite(z3)):
-            code = 2
-            m = i + 1
-            break
-        out[0, i + 1] = z0
-        out[1, i + 1] = z1
-        out[2, i + 1] = z2
-        out[3, i + 1] = z3
-        y0 = z0
-        y1 = z1
-        y2 = z2
-        y3 = z3
-    return out, m, code
+def _rk4_paper(y0, p, dt, n, stops):
+    """The SAM's compiled loop: :func:`sam.rk4.rk4_loop` on :func:`sam.model.accel`, ``p = (mu, g)``,
+    ``stops = (threshold * r0,)``. Returns ``(states[4, n], m, code)``."""
+    return rk4_loop(accel_yp, first_length, y0, p, dt, n, stops)
 
 
 def build_run(mu, theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold):
@@ -233,21 +164,12 @@ def _simulate(params: SAMParams, initial: InitialState, config: RunConfig, _stac
     """Run the compiled loop on validated parameters."""
     warn_equilibrium(initial, _stacklevel)
     n = config.n_points
-    out, m, code = _rk4_paper(
-        initial.r0,
-        initial.rdot0,
-        initial.theta0,
-        initial.thetadot0,
-        params.mu,
-        params.g,
-        config.dt,
-        n,
-        config.threshold * initial.r0,
-    )
+    out, m, code = _rk4_paper(initial.as_tuple(), (params.mu, params.g), config.dt, n,
+                              (config.threshold * initial.r0,))
     if m < n:
         out = out[:, :m].copy()
     t = np.arange(m) * config.dt
-    status = STATUS_CODES[code]
+    status = STATUSES[code]
     return Trajectory(
         t=t,
         r=out[0],

@@ -23,6 +23,7 @@ from .params import SAMParams
 
 __all__ = [
     "accel",
+    "accel_yp",
     "rhs",
     "energy",
     "tufillaro_invariant",
@@ -59,6 +60,12 @@ def accel(radius, radiusdot, theta, thetadot, mu, g):
     )
     thetadotdot = -((g * math.sin(theta)) / radius) - (2 * ((radiusdot) * (thetadot)) / radius)
     return radiusdot, radiusdotdot, thetadot, thetadotdot
+
+
+@numba.njit(cache=True, inline="always")
+def accel_yp(y, p):
+    """:func:`accel` on the state tuple ``y`` and ``p = (mu, g)``: the form :mod:`sam.rk4` steps."""
+    return accel(y[0], y[1], y[2], y[3], p[0], p[1])
 
 
 def rhs(t, y, params: SAMParams):
