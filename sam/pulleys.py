@@ -34,11 +34,12 @@ bit-identical to the pulley-less SAM by construction; the pulley formula
 itself converges to it as ``R -> 0`` (``kernel="pulley"`` forces it; both are
 tested in ``tests/test_pulleys.py``).
 
-Integration: :func:`simulate_pulleys` uses a compiled sibling of the paper's
-RK4 (:func:`sam.integrate.simulate`): the same grid ``t_i = i dt``,
-``n = int(t_max/dt)``, the same stage arithmetic (tableau divisors imported
-from :mod:`sam.integrate`), the same threshold test (stop before a step when
-``r <= threshold * r0``) and the same overflow rule. :func:`simulate_pulleys_reference`
+Integration: :func:`simulate_pulleys` runs the package's one RK4
+(:func:`sam.rk4.rk4_loop`, the loop of :func:`sam.integrate.simulate`) on
+:func:`pulley_accel`: the same grid ``t_i = i dt``, ``n = int(t_max/dt)``, the
+same stage arithmetic, the same threshold test (stop before a step when
+``r <= threshold * r0``) and the same overflow rule (:data:`PULLEYS`, a
+:class:`sam.models.Model`). :func:`simulate_pulleys_reference`
 is the DOP853 cross-check. :func:`section_crossings`, :func:`return_map` and
 :func:`find_fixed_points` give the Poincaré section ``theta = 0 mod 2 pi``,
 ``theta' > 0`` in ``(r, p_r)``, ``p_r = M_t (r' - R theta')``.
@@ -47,15 +48,17 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass
+from dataclasses import KW_ONLY, dataclass
 
 import numba
 import numpy as np
 
 from .csvfile import write_csv
-from .integrate import RK4_STAGE_DIVISORS, RK4_WEIGHT_DIVISORS, EquilibriumWarning
+from .integrate import EquilibriumWarning
+from .models import Model, check_tolerance, dop853_on_grid  # noqa: F401  (dop853_on_grid: its former home)
 from .params import InitialState, RunConfig, check_finite
-from .trajectory import GridTrajectory
+from .rk4 import first_length, rk4_loop, rk4_step
+from .trajectory import PolarTrajectory
 
 __all__ = [
     "PulleyParams",
@@ -80,11 +83,9 @@ __all__ = [
     "seeds_from_scan",
     "find_fixed_points",
     "register",
+    "PULLEYS",
 ]
 
-_A2, _A3, _A4 = RK4_STAGE_DIVISORS
-_B1, _B2, _B3, _B4 = RK4_WEIGHT_DIVISORS
-_STATUS = ("completed", "singular", "overflow")
 TWO_PI = 2.0 * math.pi
 
 
@@ -220,6 +221,16 @@ def pulley_accel(r, rd, th, thd, R, mu, mu_t, g):
     return rd, rdd, thd, thdd
 
 
+@numba.njit(cache=True, inline="always")
+def _pulley_f(y, p):
+    """:func:`pulley_accel` on the state tuple ``y`` and ``p = (R, mu, mu_t, g)`` (:mod:`sam.rk4`)."""
+    return pulley_accel(y[0], y[1], y[2], y[3], p[0], p[1], p[2], p[3])
+
+
+def _pack(params: PulleyParams) -> tuple:
+    return (params.R, params.mu, params.mu_t, params.g)
+
+
 def pulley_rhs(t, y, params: PulleyParams):
     """Right-hand side ``dy/dt`` for ``scipy.integrate``; ``y = [r, r', theta, theta']``."""
     r, rd, th, thd = (float(v) for v in y)
@@ -267,18 +278,20 @@ def mass_position(r, theta, R):
 
 
 @dataclass(frozen=True, eq=False)
-class PulleyTrajectory(GridTrajectory):
+class PulleyTrajectory(PolarTrajectory):
     """A trajectory of the massive-pulley SAM on the RK4 grid.
 
     Same fields and validation as :class:`sam.Trajectory` (both are
-    :class:`sam.trajectory.GridTrajectory`), so :func:`sam.figures.paper_figure`
+    :class:`sam.trajectory.PolarTrajectory`), so :func:`sam.figures.paper_figure`
     can draw it; ``params`` is a :class:`PulleyParams` and :meth:`energy` is
     in J (not per unit mass). ``method`` is ``"rk4-paper"`` when ``R = 0`` was
     dispatched to :func:`sam.simulate`, ``"rk4-pulleys"`` for the pulley
     kernel and ``"dop853"`` for the reference.
     """
 
+    _: KW_ONLY
     params: PulleyParams
+    initial: InitialState
     method: str = "rk4-pulleys"
 
     def energy(self) -> np.ndarray:
@@ -310,71 +323,10 @@ class PulleyTrajectory(GridTrajectory):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _rk4_pulleys(r0, rdot0, theta0, thetadot0, R, mu, mu_t, g, dt, n, r_stop):
-    """The paper's RK4 loop (see :func:`sam.integrate._rk4_paper`) on :func:`pulley_accel`.
-
-    Returns ``(states[4, n], m, code)``, code 0/1/2 = completed/singular/overflow.
-    """
-    out = np.empty((4, n))
-    out[0, 0] = r0
-    out[1, 0] = rdot0
-    out[2, 0] = theta0
-    out[3, 0] = thetadot0
-    m = n
-    code = 0
-    y0 = r0
-    y1 = rdot0
-    y2 = theta0
-    y3 = thetadot0
-    for i in range(n - 1):
-        if y0 <= r_stop:
-            code = 1
-            m = i + 1
-            break
-        z0, z1, z2, z3 = _rk4_step(y0, y1, y2, y3, R, mu, mu_t, g, dt)
-        if not (math.isfinite(z0) and math.isfinite(z1) and math.isfinite(z2) and math.isfinite(z3)):
-            code = 2
-            m = i + 1
-            break
-        out[0, i + 1] = z0
-        out[1, i + 1] = z1
-        out[2, i + 1] = z2
-        out[3, i + 1] = z3
-        y0 = z0
-        y1 = z1
-        y2 = z2
-        y3 = z3
-    return out, m, code
-
-
-@numba.njit(cache=True, inline="always")
-def _rk4_step(y0, y1, y2, y3, R, mu, mu_t, g, dt):
-    """One step of the paper's RK4 arithmetic on :func:`pulley_accel`."""
-    f0, f1, f2, f3 = pulley_accel(y0, y1, y2, y3, R, mu, mu_t, g)
-    a0 = dt * f0
-    a1 = dt * f1
-    a2 = dt * f2
-    a3 = dt * f3
-    f0, f1, f2, f3 = pulley_accel(y0 + a0 / _A2, y1 + a1 / _A2, y2 + a2 / _A2, y3 + a3 / _A2, R, mu, mu_t, g)
-    b0 = dt * f0
-    b1 = dt * f1
-    b2 = dt * f2
-    b3 = dt * f3
-    f0, f1, f2, f3 = pulley_accel(y0 + b0 / _A3, y1 + b1 / _A3, y2 + b2 / _A3, y3 + b3 / _A3, R, mu, mu_t, g)
-    c0 = dt * f0
-    c1 = dt * f1
-    c2 = dt * f2
-    c3 = dt * f3
-    f0, f1, f2, f3 = pulley_accel(y0 + c0 / _A4, y1 + c1 / _A4, y2 + c2 / _A4, y3 + c3 / _A4, R, mu, mu_t, g)
-    d0 = dt * f0
-    d1 = dt * f1
-    d2 = dt * f2
-    d3 = dt * f3
-    z0 = y0 + a0 / _B1 + b0 / _B2 + c0 / _B3 + d0 / _B4
-    z1 = y1 + a1 / _B1 + b1 / _B2 + c1 / _B3 + d1 / _B4
-    z2 = y2 + a2 / _B1 + b2 / _B2 + c2 / _B3 + d2 / _B4
-    z3 = y3 + a3 / _B1 + b3 / _B2 + c3 / _B3 + d3 / _B4
-    return z0, z1, z2, z3
+def _rk4_pulleys(y0, p, dt, n, stops):
+    """The paper's RK4 loop (:func:`sam.rk4.rk4_loop`) on :func:`pulley_accel`, ``p = (R, mu, mu_t, g)``,
+    ``stops = (threshold * r0,)``. Returns ``(states[4, n], m, code)``."""
+    return rk4_loop(_pulley_f, first_length, y0, p, dt, n, stops)
 
 
 @numba.njit(cache=True, inline="always")
@@ -419,7 +371,7 @@ def _crossings(r0, rdot0, theta0, thetadot0, R, mu, mu_t, g, dt, n_steps, r_stop
         if y0 <= r_stop:
             code = 1
             break
-        z0, z1, z2, z3 = _rk4_step(y0, y1, y2, y3, R, mu, mu_t, g, dt)
+        z0, z1, z2, z3 = rk4_step(_pulley_f, (y0, y1, y2, y3), (R, mu, mu_t, g), dt)
         if not (math.isfinite(z0) and math.isfinite(z1) and math.isfinite(z2) and math.isfinite(z3)):
             code = 2
             break
@@ -442,6 +394,23 @@ def _crossings(r0, rdot0, theta0, thetadot0, R, mu, mu_t, g, dt, n_steps, r_stop
         y2 = z2
         y3 = z3
     return rows, count, code
+
+
+#: The massive-pulley SAM as :class:`sam.models.Model`: state ``[r, r', theta, theta']``, ``p = (R, mu, mu_t, g)``.
+PULLEYS = Model(
+    name="pulleys",
+    state_names=("r", "rdot", "theta", "thetadot"),
+    f=_pulley_f,
+    lengths=first_length,
+    kernel=_rk4_pulleys,
+    pack=_pack,
+    initial_lengths=lambda initial: (initial.r0,),
+    rhs=pulley_rhs,
+    energy=pulley_energy,
+    trajectory=PulleyTrajectory,
+    method="rk4-pulleys",
+    draw="sam.figures:paper_figure",
+)
 
 
 # --- Python API -------------------------------------------------------------
@@ -529,47 +498,7 @@ def simulate_pulleys(
                                 status=tr.status, t_end=tr.t_end, params=params, initial=initial,
                                 config=config, method="rk4-paper")
     warn_equilibrium(initial, params)
-    n = config.n_points
-    out, k, code = _rk4_pulleys(initial.r0, initial.rdot0, initial.theta0, initial.thetadot0,
-                                params.R, params.mu, params.mu_t, params.g, config.dt, n,
-                                config.threshold * initial.r0)
-    if k < n:
-        out = out[:, :k].copy()
-    return PulleyTrajectory(t=np.arange(k) * config.dt, r=out[0], rdot=out[1], theta=out[2],
-                            thetadot=out[3], status=_STATUS[code], t_end=(k - 1) * config.dt,
-                            params=params, initial=initial, config=config, method="rk4-pulleys")
-
-
-def _check_tol(name, tol):
-    if not (isinstance(tol, (int, float)) and math.isfinite(tol) and 0 < tol < 1):
-        raise ValueError(f"{name} must be in (0, 1) (got {tol!r})")
-
-
-def dop853_on_grid(fun, y0, config: RunConfig, r_stop_event, rtol, atol):
-    """Shared DOP853 driver: dense output on the RK4 grid, a terminal event.
-
-    Returns ``(t, y[k, n], status, t_end)`` with the semantics of
-    :func:`sam.simulate_reference` (``singular`` at the event, ``overflow`` on
-    solver failure). ``r_stop_event(t, y)`` is negative past the threshold.
-    """
-    from scipy.integrate import solve_ivp
-
-    _check_tol("rtol", rtol)
-    _check_tol("atol", atol)
-    grid = np.arange(config.n_points) * config.dt
-    y0 = np.asarray(y0, dtype=float)
-    if r_stop_event(0.0, y0) <= 0:
-        return grid[:1], y0[:, None], "singular", 0.0
-    r_stop_event.terminal = True
-    r_stop_event.direction = -1
-    with np.errstate(all="ignore"):
-        sol = solve_ivp(fun, (0.0, grid[-1]), y0, method="DOP853", t_eval=grid, rtol=rtol, atol=atol,
-                        events=r_stop_event)
-    if sol.status == 1:
-        return sol.t, sol.y, "singular", float(sol.t_events[0][0])
-    if sol.status == 0:
-        return sol.t, sol.y, "completed", float(grid[-1])
-    return sol.t, sol.y, "overflow", float(sol.t[-1]) if len(sol.t) else 0.0
+    return PULLEYS.simulate(params, initial, config)
 
 
 def simulate_pulleys_reference(
@@ -582,15 +511,7 @@ def simulate_pulleys_reference(
     ``(0, 1)``; the threshold is a terminal event (``t_end`` = event time).
     """
     params, initial, config = _build(m, M, R, I_p, g, theta0, r0, rdot0, thetadot0, t_max, dt, threshold)
-    r_stop = config.threshold * initial.r0
-
-    def hit(t, y):
-        return y[0] - r_stop
-
-    t, y, status, t_end = dop853_on_grid(lambda t, y: pulley_rhs(t, y, params), initial.as_tuple(),
-                                         config, hit, rtol, atol)
-    return PulleyTrajectory(t=t, r=y[0], rdot=y[1], theta=y[2], thetadot=y[3], status=status,
-                            t_end=t_end, params=params, initial=initial, config=config, method="dop853")
+    return PULLEYS.reference(params, initial, config, rtol, atol)
 
 
 def section_crossings(params: PulleyParams, y0, *, n_cross, dt=0.001, t_max=1000.0, r_stop=0.0,
@@ -702,8 +623,8 @@ def return_map_reference(params: PulleyParams, energy, r, p_r, *, t_max=50.0, r_
     """
     from scipy.integrate import solve_ivp
 
-    _check_tol("rtol", rtol)
-    _check_tol("atol", atol)
+    check_tolerance("rtol", rtol)
+    check_tolerance("atol", atol)
     t_max = _positive("t_max", t_max)
     r_stop = _nonnegative("r_stop", r_stop)
     y = section_state(params, energy, r, p_r)

@@ -2,7 +2,8 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import KW_ONLY, dataclass, field
+from typing import ClassVar
 
 import numpy as np
 
@@ -10,13 +11,9 @@ from . import model
 from .atomicio import atomic_open
 from .csvfile import write_csv
 from .params import InitialState, RunConfig, SAMParams
+from .rk4 import STATUSES  # the outcomes of a run (one home: sam.rk4)
 
-__all__ = ["GridTrajectory", "Trajectory", "STATUSES", "paper_message"]
-
-#: Outcomes of a run. ``completed``: the whole grid was integrated;
-#: ``singular``: ``r <= threshold * r0`` was reached (the paper stops there);
-#: ``overflow``: a floating-point overflow or invalid value ended the run.
-STATUSES = ("completed", "singular", "overflow")
+__all__ = ["GridTrajectory", "PolarTrajectory", "Trajectory", "STATUSES", "paper_message"]
 
 
 def paper_message(status: str, t_end: float, config: RunConfig, r0: float) -> str:
@@ -62,39 +59,44 @@ def _frozen(a) -> np.ndarray:
 
 @dataclass(frozen=True, eq=False)
 class GridTrajectory:
-    """Arrays on the paper's time grid, the outcome and the run's parameters.
+    """Arrays on the paper's time grid, the outcome and the run's parameters: what every model's trajectory shares.
 
-    The part every model's trajectory shares (:class:`Trajectory` for the
-    paper's SAM, :class:`sam.pulleys.PulleyTrajectory` for massive pulleys):
-    validation, read-only float64 arrays, the paper's message, ``state`` and
-    :meth:`energy_drift` from the model's own :meth:`energy`.
+    A model's trajectory declares its state arrays as fields after ``t`` and
+    lists them in ``_ARRAYS`` (``t`` first, then the state in order: the CSV
+    columns and the rows of :attr:`state`); everything after the arrays is
+    keyword-only. The base gives validation, read-only float64 arrays of equal
+    length, ``state``, ``len`` and :meth:`energy_drift` from the model's own
+    :meth:`energy`. Subclasses: :class:`PolarTrajectory` (one swinging mass:
+    :class:`Trajectory`, :class:`sam.pulleys.PulleyTrajectory`) and
+    :class:`sam.twoswing.TwoSwingTrajectory`.
     """
 
     t: np.ndarray
-    r: np.ndarray
-    rdot: np.ndarray
-    theta: np.ndarray
-    thetadot: np.ndarray
+    _: KW_ONLY
     status: str
     t_end: float
     params: object
-    initial: InitialState
+    initial: object
     config: RunConfig
     method: str = "rk4-paper"
     message: str = field(default="")
 
+    #: ``t``, then the names of the state arrays in state order.
+    _ARRAYS: ClassVar[tuple] = ("t",)
+
     def __post_init__(self):
-        for name in ("t", "r", "rdot", "theta", "thetadot"):
+        for name in self._ARRAYS:
             object.__setattr__(self, name, _frozen(getattr(self, name)))
         n = len(self.t)
-        if any(len(getattr(self, k)) != n for k in ("r", "rdot", "theta", "thetadot")):
+        if any(len(getattr(self, k)) != n for k in self._ARRAYS[1:]):
             raise ValueError("trajectory arrays must have equal lengths")
         if self.status not in STATUSES:
             raise ValueError(f"status must be one of {STATUSES} (got {self.status!r})")
         if not self.message:
-            object.__setattr__(
-                self, "message", paper_message(self.status, self.t_end, self.config, self.initial.r0)
-            )
+            object.__setattr__(self, "message", self._default_message())
+
+    def _default_message(self) -> str:  # pragma: no cover - every model defines it
+        raise NotImplementedError
 
     @property
     def mu(self) -> float:
@@ -106,8 +108,8 @@ class GridTrajectory:
 
     @property
     def state(self) -> np.ndarray:
-        """The states as an array of shape (4, n)."""
-        return np.vstack([self.r, self.rdot, self.theta, self.thetadot])
+        """The states as an array of shape (k, n), one row per state coordinate."""
+        return np.vstack([getattr(self, k) for k in self._ARRAYS[1:]])
 
     def __len__(self) -> int:
         return len(self.t)
@@ -126,7 +128,27 @@ class GridTrajectory:
 
 
 @dataclass(frozen=True, eq=False)
-class Trajectory(GridTrajectory):
+class PolarTrajectory(GridTrajectory):
+    """The trajectory of one swinging mass, state ``[r, rdot, theta, thetadot]``, with the paper's messages.
+
+    :class:`Trajectory` (the paper's SAM) and
+    :class:`sam.pulleys.PulleyTrajectory` (massive pulleys), so
+    :func:`sam.figures.paper_figure` can draw either.
+    """
+
+    r: np.ndarray
+    rdot: np.ndarray
+    theta: np.ndarray
+    thetadot: np.ndarray
+
+    _ARRAYS: ClassVar[tuple] = ("t", "r", "rdot", "theta", "thetadot")
+
+    def _default_message(self) -> str:
+        return paper_message(self.status, self.t_end, self.config, self.initial.r0)
+
+
+@dataclass(frozen=True, eq=False)
+class Trajectory(PolarTrajectory):
     """A trajectory of the SAM on the paper's time grid.
 
     Attributes
@@ -148,7 +170,9 @@ class Trajectory(GridTrajectory):
         The paper's message for the outcome.
     """
 
+    _: KW_ONLY
     params: SAMParams
+    initial: InitialState
 
     def energy(self) -> np.ndarray:
         """Energy per unit swinging mass at every point (J/kg)."""
