@@ -29,10 +29,10 @@ import math
 import warnings
 
 import numba
-import numpy as np
 
 from . import rk4
-from .model import accel_yp, rhs
+from .model import accel_yp, energy, rhs
+from .models import Model, check_tolerance
 from .params import InitialState, RunConfig, SAMParams
 from .rk4 import RK4_C, RK4_STAGE_DIVISORS, RK4_WEIGHT_DIVISORS, STATUSES, first_length, rk4_loop
 from .trajectory import Trajectory
@@ -81,6 +81,23 @@ def _rk4_paper(y0, p, dt, n, stops):
     """The SAM's compiled loop: :func:`sam.rk4.rk4_loop` on :func:`sam.model.accel`, ``p = (mu, g)``,
     ``stops = (threshold * r0,)``. Returns ``(states[4, n], m, code)``."""
     return rk4_loop(accel_yp, first_length, y0, p, dt, n, stops)
+
+
+#: The paper's SAM as :class:`sam.models.Model`: state ``[r, rdot, theta, thetadot]``, ``p = (mu, g)``.
+SAM = Model(
+    name="sam",
+    state_names=("r", "rdot", "theta", "thetadot"),
+    f=accel_yp,
+    lengths=first_length,
+    kernel=_rk4_paper,
+    pack=lambda params: (params.mu, params.g),
+    initial_lengths=lambda initial: (initial.r0,),
+    rhs=rhs,
+    energy=energy,
+    trajectory=Trajectory,
+    method="rk4-paper",
+    draw="sam.figures:paper_figure",
+)
 
 
 def build_run(mu, theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold):
@@ -163,26 +180,7 @@ def simulate(
 def _simulate(params: SAMParams, initial: InitialState, config: RunConfig, _stacklevel: int = 3) -> Trajectory:
     """Run the compiled loop on validated parameters."""
     warn_equilibrium(initial, _stacklevel)
-    n = config.n_points
-    out, m, code = _rk4_paper(initial.as_tuple(), (params.mu, params.g), config.dt, n,
-                              (config.threshold * initial.r0,))
-    if m < n:
-        out = out[:, :m].copy()
-    t = np.arange(m) * config.dt
-    status = STATUSES[code]
-    return Trajectory(
-        t=t,
-        r=out[0],
-        rdot=out[1],
-        theta=out[2],
-        thetadot=out[3],
-        status=status,
-        t_end=(m - 1) * config.dt,
-        params=params,
-        initial=initial,
-        config=config,
-        method="rk4-paper",
-    )
+    return SAM.simulate(params, initial, config)
 
 
 def simulate_reference(
@@ -212,59 +210,8 @@ def simulate_reference(
     rtol, atol : float, default 1e-12
         Tolerances passed to ``solve_ivp``; both must be in ``(0, 1)``.
     """
-    from scipy.integrate import solve_ivp
-
     params, initial, config = build_run(mu, theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold)
-    for name, tol in (("rtol", rtol), ("atol", atol)):
-        if not (isinstance(tol, (int, float)) and math.isfinite(tol) and 0 < tol < 1):
-            raise ValueError(f"{name} must be in (0, 1) (got {tol!r})")
+    check_tolerance("rtol", rtol)
+    check_tolerance("atol", atol)
     warn_equilibrium(initial, 3)
-    n = config.n_points
-    grid = np.arange(n) * config.dt
-    r_stop = config.threshold * initial.r0
-
-    def fun(t, y):
-        return rhs(t, y, params)
-
-    def hit(t, y):
-        return y[0] - r_stop
-
-    hit.terminal = True
-    hit.direction = -1
-
-    y0 = np.array(initial.as_tuple())
-    if y0[0] <= r_stop:  # the paper stops before the first step
-        sol_t, sol_y, status, t_end = grid[:1], y0[:, None], "singular", 0.0
-    else:
-        with np.errstate(all="ignore"):
-            sol = solve_ivp(
-                fun,
-                (0.0, grid[-1]),
-                y0,
-                method="DOP853",
-                t_eval=grid,
-                rtol=rtol,
-                atol=atol,
-                events=hit,
-            )
-        sol_t, sol_y = sol.t, sol.y
-        if sol.status == 1:
-            status, t_end = "singular", float(sol.t_events[0][0])
-        elif sol.status == 0:
-            status, t_end = "completed", float(grid[-1])
-        else:
-            status = "overflow"
-            t_end = float(sol_t[-1]) if len(sol_t) else 0.0
-    return Trajectory(
-        t=sol_t,
-        r=sol_y[0],
-        rdot=sol_y[1],
-        theta=sol_y[2],
-        thetadot=sol_y[3],
-        status=status,
-        t_end=t_end,
-        params=params,
-        initial=initial,
-        config=config,
-        method="dop853",
-    )
+    return SAM.reference(params, initial, config, rtol, atol)

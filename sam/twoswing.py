@@ -21,8 +21,9 @@ Equations of motion (:func:`twoswing_accel`, their one home)::
 With ``theta2 = theta2' = 0`` this is the SAM with ``mu = m2/m1``.
 
 State ``y = [r1, r1', theta1, theta1', theta2, theta2']``. :func:`simulate_twoswing`
-integrates it with a compiled sibling of the paper's RK4 (same grid, stage
-arithmetic, overflow rule); the threshold test stops before a step when
+integrates it with the package's one RK4 (:func:`sam.rk4.rk4_loop`: same grid,
+stage arithmetic, overflow rule as :func:`sam.simulate`; :data:`TWOSWING`, a
+:class:`sam.models.Model`); the threshold test stops before a step when
 ``r1 <= threshold * r1_0`` or ``r2 <= threshold * r2_0`` (either mass at its
 pulley). :func:`simulate_twoswing_reference` is the DOP853 cross-check.
 """
@@ -30,16 +31,16 @@ from __future__ import annotations
 
 import math
 import sys
-from dataclasses import dataclass, field
+from dataclasses import KW_ONLY, dataclass, field
 
 import numba
 import numpy as np
 
 from .csvfile import write_csv
-from .integrate import RK4_STAGE_DIVISORS, RK4_WEIGHT_DIVISORS
+from .models import Model
 from .params import RunConfig, check_finite
-from .pulleys import dop853_on_grid
-from .trajectory import STATUSES
+from .rk4 import rk4_loop
+from .trajectory import GridTrajectory
 
 __all__ = [
     "TwoSwingParams",
@@ -60,11 +61,8 @@ __all__ = [
     "main_figure",
     "gallery_figure",
     "register",
+    "TWOSWING",
 ]
-
-_A2, _A3, _A4 = RK4_STAGE_DIVISORS
-_B1, _B2, _B3, _B4 = RK4_WEIGHT_DIVISORS
-_STATUS = ("completed", "singular", "overflow")
 
 
 def _positive(name, value):
@@ -142,6 +140,22 @@ def twoswing_accel(r1, r1d, th1, th1d, th2, th2d, m1, m2, ell, g):
     return r1d, r1dd, th1d, th1dd, th2d, th2dd
 
 
+@numba.njit(cache=True, inline="always")
+def _twoswing_f(y, p):
+    """:func:`twoswing_accel` on the state tuple ``y`` and ``p = (m1, m2, ell, g)`` (:mod:`sam.rk4`)."""
+    return twoswing_accel(y[0], y[1], y[2], y[3], y[4], y[5], p[0], p[1], p[2], p[3])
+
+
+@numba.njit(cache=True, inline="always")
+def _lengths(y, p):
+    """``(r1, r2 = ell - r1)``: the threshold applies to each mass's distance from its pulley."""
+    return (y[0], p[2] - y[0])
+
+
+def _pack(params: TwoSwingParams) -> tuple:
+    return (params.m1, params.m2, params.ell, params.g)
+
+
 def twoswing_rhs(t, y, params: TwoSwingParams):
     """``dy/dt`` for ``scipy.integrate`` (autonomous; ``t`` unused)."""
     a = [float(v) for v in y]
@@ -168,12 +182,6 @@ def twoswing_energy(y, params: TwoSwingParams):
     )
 
 
-def _frozen(a):
-    a = np.ascontiguousarray(a, dtype=np.float64)
-    a.setflags(write=False)
-    return a
-
-
 def _message(status, t_end, config):
     if status == "singular":
         return (
@@ -186,8 +194,11 @@ def _message(status, t_end, config):
 
 
 @dataclass(frozen=True, eq=False)
-class TwoSwingTrajectory:
+class TwoSwingTrajectory(GridTrajectory):
     """A trajectory of the two-swinging-masses machine on the RK4 grid.
+
+    A :class:`sam.trajectory.GridTrajectory` (validation, read-only arrays,
+    ``state``, ``len``).
 
     Attributes
     ----------
@@ -197,43 +208,26 @@ class TwoSwingTrajectory:
         As in :class:`sam.Trajectory`; ``method`` is ``"rk4-twoswing"`` or ``"dop853"``.
     """
 
-    t: np.ndarray
     r1: np.ndarray
     r1dot: np.ndarray
     theta1: np.ndarray
     thetadot1: np.ndarray
     theta2: np.ndarray
     thetadot2: np.ndarray
-    status: str
-    t_end: float
+    _: KW_ONLY
     params: TwoSwingParams
     initial: TwoSwingInitial
-    config: RunConfig
     method: str = "rk4-twoswing"
-    message: str = field(default="")
 
     _ARRAYS = ("t", "r1", "r1dot", "theta1", "thetadot1", "theta2", "thetadot2")
 
-    def __post_init__(self):
-        for name in self._ARRAYS:
-            object.__setattr__(self, name, _frozen(getattr(self, name)))
-        if self.status not in STATUSES:
-            raise ValueError(f"status must be one of {STATUSES} (got {self.status!r})")
-        if not self.message:
-            object.__setattr__(self, "message", _message(self.status, self.t_end, self.config))
-
-    def __len__(self) -> int:
-        return len(self.t)
+    def _default_message(self) -> str:
+        return _message(self.status, self.t_end, self.config)
 
     @property
     def r2(self) -> np.ndarray:
         """``ell - r1`` (m)."""
         return self.params.ell - self.r1
-
-    @property
-    def state(self) -> np.ndarray:
-        """States, shape (6, n)."""
-        return np.vstack([getattr(self, k) for k in self._ARRAYS[1:]])
 
     def energy(self) -> np.ndarray:
         """Total energy in J at every point."""
@@ -278,49 +272,27 @@ class TwoSwingTrajectory:
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _rk4_twoswing(y0_, m1, m2, ell, g, dt, n, r1_stop, r2_stop):
-    """The paper's RK4 loop on :func:`twoswing_accel`. Returns ``(states[6, n], m, code)``."""
-    out = np.empty((6, n))
-    for j in range(6):
-        out[j, 0] = y0_[j]
-    y0, y1, y2, y3, y4, y5 = y0_[0], y0_[1], y0_[2], y0_[3], y0_[4], y0_[5]
-    m = n
-    code = 0
-    for i in range(n - 1):
-        if y0 <= r1_stop or ell - y0 <= r2_stop:
-            code = 1
-            m = i + 1
-            break
-        f0, f1, f2, f3, f4, f5 = twoswing_accel(y0, y1, y2, y3, y4, y5, m1, m2, ell, g)
-        a0, a1, a2, a3, a4, a5 = dt * f0, dt * f1, dt * f2, dt * f3, dt * f4, dt * f5
-        f0, f1, f2, f3, f4, f5 = twoswing_accel(y0 + a0 / _A2, y1 + a1 / _A2, y2 + a2 / _A2, y3 + a3 / _A2,
-                                                y4 + a4 / _A2, y5 + a5 / _A2, m1, m2, ell, g)
-        b0, b1, b2, b3, b4, b5 = dt * f0, dt * f1, dt * f2, dt * f3, dt * f4, dt * f5
-        f0, f1, f2, f3, f4, f5 = twoswing_accel(y0 + b0 / _A3, y1 + b1 / _A3, y2 + b2 / _A3, y3 + b3 / _A3,
-                                                y4 + b4 / _A3, y5 + b5 / _A3, m1, m2, ell, g)
-        c0, c1, c2, c3, c4, c5 = dt * f0, dt * f1, dt * f2, dt * f3, dt * f4, dt * f5
-        f0, f1, f2, f3, f4, f5 = twoswing_accel(y0 + c0 / _A4, y1 + c1 / _A4, y2 + c2 / _A4, y3 + c3 / _A4,
-                                                y4 + c4 / _A4, y5 + c5 / _A4, m1, m2, ell, g)
-        d0, d1, d2, d3, d4, d5 = dt * f0, dt * f1, dt * f2, dt * f3, dt * f4, dt * f5
-        z0 = y0 + a0 / _B1 + b0 / _B2 + c0 / _B3 + d0 / _B4
-        z1 = y1 + a1 / _B1 + b1 / _B2 + c1 / _B3 + d1 / _B4
-        z2 = y2 + a2 / _B1 + b2 / _B2 + c2 / _B3 + d2 / _B4
-        z3 = y3 + a3 / _B1 + b3 / _B2 + c3 / _B3 + d3 / _B4
-        z4 = y4 + a4 / _B1 + b4 / _B2 + c4 / _B3 + d4 / _B4
-        z5 = y5 + a5 / _B1 + b5 / _B2 + c5 / _B3 + d5 / _B4
-        if not (math.isfinite(z0) and math.isfinite(z1) and math.isfinite(z2) and math.isfinite(z3)
-                and math.isfinite(z4) and math.isfinite(z5)):
-            code = 2
-            m = i + 1
-            break
-        out[0, i + 1] = z0
-        out[1, i + 1] = z1
-        out[2, i + 1] = z2
-        out[3, i + 1] = z3
-        out[4, i + 1] = z4
-        out[5, i + 1] = z5
-        y0, y1, y2, y3, y4, y5 = z0, z1, z2, z3, z4, z5
-    return out, m, code
+def _rk4_twoswing(y0, p, dt, n, stops):
+    """The paper's RK4 loop (:func:`sam.rk4.rk4_loop`) on :func:`twoswing_accel`, ``p = (m1, m2, ell, g)``,
+    ``stops = (threshold * r1_0, threshold * r2_0)``. Returns ``(states[6, n], m, code)``."""
+    return rk4_loop(_twoswing_f, _lengths, y0, p, dt, n, stops)
+
+
+#: Two swinging masses as :class:`sam.models.Model`: state ``[r1, r1', theta1, theta1', theta2, theta2']``.
+TWOSWING = Model(
+    name="twoswing",
+    state_names=TwoSwingTrajectory._ARRAYS[1:],
+    f=_twoswing_f,
+    lengths=_lengths,
+    kernel=_rk4_twoswing,
+    pack=_pack,
+    initial_lengths=lambda initial: (initial.r1_0, initial.r2_0),
+    rhs=twoswing_rhs,
+    energy=twoswing_energy,
+    trajectory=TwoSwingTrajectory,
+    method="rk4-twoswing",
+    draw="sam.twoswing:main_figure",
+)
 
 
 def _build(m1, m2, r1_0, r2_0, r1dot0, theta1_0, thetadot1_0, theta2_0, thetadot2_0, g, t_max, dt, threshold):
@@ -376,13 +348,7 @@ def simulate_twoswing(
     """
     params, initial, config = _build(m1, m2, r1_0, r2_0, r1dot0, theta1_0, thetadot1_0, theta2_0,
                                      thetadot2_0, g, t_max, dt, threshold)
-    n = config.n_points
-    out, k, code = _rk4_twoswing(np.array(initial.as_tuple()), params.m1, params.m2, params.ell, params.g,
-                                 config.dt, n, config.threshold * initial.r1_0, config.threshold * initial.r2_0)
-    if k < n:
-        out = out[:, :k].copy()
-    return TwoSwingTrajectory(np.arange(k) * config.dt, *out, status=_STATUS[code], t_end=(k - 1) * config.dt,
-                              params=params, initial=initial, config=config, method="rk4-twoswing")
+    return TWOSWING.simulate(params, initial, config)
 
 
 def simulate_twoswing_reference(
@@ -392,16 +358,7 @@ def simulate_twoswing_reference(
     """The same problem with scipy's DOP853 on the same grid (see :func:`sam.simulate_reference`)."""
     params, initial, config = _build(m1, m2, r1_0, r2_0, r1dot0, theta1_0, thetadot1_0, theta2_0,
                                      thetadot2_0, g, t_max, dt, threshold)
-    s1 = config.threshold * initial.r1_0
-    s2 = config.threshold * initial.r2_0
-
-    def hit(t, y):
-        return min(y[0] - s1, params.ell - y[0] - s2)
-
-    t, y, status, t_end = dop853_on_grid(lambda t, y: twoswing_rhs(t, y, params), initial.as_tuple(), config,
-                                         hit, rtol, atol)
-    return TwoSwingTrajectory(t, *y, status=status, t_end=t_end, params=params, initial=initial,
-                              config=config, method="dop853")
+    return TWOSWING.reference(params, initial, config, rtol, atol)
 
 
 # --- the two-masses chapter (notebooks/two_masses.ipynb) ------------------------
