@@ -53,7 +53,6 @@ from dataclasses import KW_ONLY, dataclass
 import numba
 import numpy as np
 
-from .csvfile import write_csv
 from .integrate import EquilibriumWarning
 from .models import Model, check_tolerance, dop853_on_grid  # noqa: F401  (dop853_on_grid: its former home)
 from .params import InitialState, RunConfig, check_finite
@@ -306,17 +305,9 @@ class PulleyTrajectory(PolarTrajectory):
         """``(x, y)`` of the swinging mass in m (see :func:`mass_position`)."""
         return mass_position(self.r, self.theta, self.params.R)
 
-    def summary(self) -> str:
+    def _describe_params(self) -> str:
         p = self.params
-        return (
-            f"m={p.m:g} kg M={p.M:g} kg R={p.R:g} m I_p={p.I_p:g} kg m^2 status={self.status} "
-            f"t_end={self.t_end:.3f} s points={len(self)} r=[{self.r.min():.4g}, {self.r.max():.4g}] m "
-            f"energy_drift={self.energy_drift():.3g}"
-        )
-
-    def save_csv(self, path) -> None:
-        """Write the CSV of ``python -m sam pulleys --csv`` (:func:`sam.csvfile.write_csv`), atomically."""
-        write_csv(self, path)
+        return f"m={p.m:g} kg M={p.M:g} kg R={p.R:g} m I_p={p.I_p:g} kg m^2"
 
 
 # --- compiled kernels -------------------------------------------------------

@@ -117,6 +117,23 @@ class GridTrajectory:
     def energy(self) -> np.ndarray:  # pragma: no cover - every model defines it
         raise NotImplementedError
 
+    def _describe_params(self) -> str:  # pragma: no cover - every model with the shared summary defines it
+        raise NotImplementedError
+
+    def summary(self) -> str:
+        """One line: parameters, outcome, time reached, range of the first length, energy drift."""
+        name = self._ARRAYS[1]
+        a = getattr(self, name)
+        return (
+            f"{self._describe_params()} status={self.status} t_end={self.t_end:.3f} s points={len(self)} "
+            f"{name}=[{a.min():.4g}, {a.max():.4g}] m energy_drift={self.energy_drift():.3g}"
+        )
+
+    def save_csv(self, path) -> None:
+        """Write the arrays (``_ARRAYS``, with units) and the run's parameters as ``#`` comment lines, the CSV
+        of the model's ``python -m sam`` sub-command's ``--csv`` (:func:`sam.csvfile.write_csv`), atomically."""
+        write_csv(self, path)
+
     def energy_drift(self) -> float:
         """Largest relative energy error ``max |E - E0| / |E0|`` (absolute if E0 = 0)."""
         e = self.energy()
@@ -226,6 +243,3 @@ class Trajectory(PolarTrajectory):
         with atomic_open(path, "wb") as fh:
             np.savez(fh, **{k: np.asarray(v) for k, v in self.to_dict().items()})
 
-    def save_csv(self, path) -> None:
-        """Write the CSV of ``python -m sam trajectory --csv`` (:func:`sam.csvfile.write_csv`), atomically."""
-        write_csv(self, path)

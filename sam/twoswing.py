@@ -257,18 +257,9 @@ class TwoSwingTrajectory(GridTrajectory):
             -self.r2 * np.cos(self.theta2),
         )
 
-    def summary(self) -> str:
+    def _describe_params(self) -> str:
         p = self.params
-        return (
-            f"m1={p.m1:g} kg m2={p.m2:g} kg ell={p.ell:g} m status={self.status} t_end={self.t_end:.3f} s "
-            f"points={len(self)} r1=[{self.r1.min():.4g}, {self.r1.max():.4g}] m "
-            f"energy_drift={self.energy_drift():.3g}"
-        )
-
-    def save_csv(self, path) -> None:
-        """Write ``t, r1, r1dot, theta1, thetadot1, theta2, thetadot2`` with their units and the run's
-        parameters as ``#`` comment lines (:func:`sam.csvfile.write_csv`), atomically."""
-        write_csv(self, path)
+        return f"m1={p.m1:g} kg m2={p.m2:g} kg ell={p.ell:g} m"
 
 
 @numba.njit(cache=True, error_model="numpy")
