@@ -32,7 +32,7 @@ import numba
 
 from . import rk4
 from .model import accel_yp, energy, rhs
-from .models import Model, check_tolerance
+from .models import SAM_KEYWORDS, Model, check_tolerance
 from .params import InitialState, RunConfig, SAMParams
 from .rk4 import RK4_C, RK4_STAGE_DIVISORS, RK4_WEIGHT_DIVISORS, STATUSES, first_length, rk4_loop
 from .trajectory import Trajectory
@@ -123,18 +123,8 @@ def warn_equilibrium(initial: InitialState, stacklevel: int) -> None:
         )
 
 
-def simulate(
-    mu,
-    *,
-    theta0,
-    r0=1.0,
-    rdot0=0.0,
-    thetadot0=0.0,
-    g=9.8,
-    t_max=20.0,
-    dt=0.001,
-    threshold=0.01,
-) -> Trajectory:
+@SAM_KEYWORDS
+def simulate(mu, **run) -> Trajectory:
     """Integrate the SAM with the paper's fixed-step RK4 (compiled).
 
     Parameters
@@ -173,7 +163,7 @@ def simulate(
     EquilibriumWarning
         When the initial state is an equilibrium, as the paper does.
     """
-    params, initial, config = build_run(mu, theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold)
+    params, initial, config = build_run(mu, **SAM_KEYWORDS.bind("simulate", run))
     return _simulate(params, initial, config, _stacklevel=4)
 
 
@@ -183,20 +173,8 @@ def _simulate(params: SAMParams, initial: InitialState, config: RunConfig, _stac
     return SAM.simulate(params, initial, config)
 
 
-def simulate_reference(
-    mu,
-    *,
-    theta0,
-    r0=1.0,
-    rdot0=0.0,
-    thetadot0=0.0,
-    g=9.8,
-    t_max=20.0,
-    dt=0.001,
-    threshold=0.01,
-    rtol=1e-12,
-    atol=1e-12,
-) -> Trajectory:
+@SAM_KEYWORDS
+def simulate_reference(mu, *, rtol=1e-12, atol=1e-12, **run) -> Trajectory:
     """Integrate the same problem with ``scipy``'s DOP853 at tight tolerances.
 
     The independent cross-check of :func:`simulate`: same signature and the
@@ -210,7 +188,7 @@ def simulate_reference(
     rtol, atol : float, default 1e-12
         Tolerances passed to ``solve_ivp``; both must be in ``(0, 1)``.
     """
-    params, initial, config = build_run(mu, theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold)
+    params, initial, config = build_run(mu, **SAM_KEYWORDS.bind("simulate_reference", run))
     check_tolerance("rtol", rtol)
     check_tolerance("atol", atol)
     warn_equilibrium(initial, 3)

@@ -23,16 +23,82 @@ return rk4_loop(f, lengths, y0, p, dt, n, stops)``, a
 from __future__ import annotations
 
 import importlib
+import inspect
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Callable
 
 import numpy as np
 
-from .params import RunConfig
+from .params import InitialState, RunConfig, SAMParams
 from .rk4 import STATUSES
 
-__all__ = ["Model", "dop853_on_grid", "check_tolerance"]
+__all__ = ["Model", "Keywords", "REQUIRED", "dataclass_defaults", "GRID_KEYWORDS", "SAM_KEYWORDS", "dop853_on_grid", "check_tolerance"]
+
+#: The default of a :class:`Keywords` parameter that must be given.
+REQUIRED = inspect.Parameter.empty
+
+
+def dataclass_defaults(cls, *names) -> tuple:
+    """``(name, default)`` of the named fields of dataclass ``cls`` (the defaults' one home)."""
+    given = {f.name: f.default for f in fields(cls)}
+    return tuple((name, given[name]) for name in names)
+
+
+@dataclass(frozen=True)
+class Keywords:
+    """Keyword parameters that several entry points share, with their defaults, in one place.
+
+    ``items`` are ``(name, default)`` pairs (``REQUIRED``: no default). As a
+    decorator it shows the keywords in a function's signature in place of its
+    ``**run`` (``inspect.signature``, ``help``); the function's body calls
+    :meth:`bind` on ``run``. Used by :func:`sam.simulate`,
+    :func:`sam.simulate_reference`, :func:`sam.pulleys.simulate_pulleys` and
+    their siblings, so the paper's defaults (``r0 = 1`` m, ``g = 9.8``,
+    ``t_max = 20`` s, ``dt = 1`` ms, ``threshold = 0.01``) are not typed in
+    every signature.
+    """
+
+    items: tuple
+
+    def __add__(self, other: "Keywords") -> "Keywords":
+        return Keywords(self.items + other.items)
+
+    def bind(self, where: str, given: dict) -> dict:
+        """``given`` completed with the defaults, in :attr:`items` order.
+
+        Raises ``TypeError`` as Python does for an unexpected or a missing
+        keyword argument of ``where()``.
+        """
+        names = [name for name, _ in self.items]
+        for name in given:
+            if name not in names:
+                raise TypeError(f"{where}() got an unexpected keyword argument {name!r}")
+        missing = [name for name, default in self.items if default is REQUIRED and name not in given]
+        if missing:
+            listed = " and ".join(repr(m) for m in missing)
+            plural = "s" if len(missing) > 1 else ""
+            raise TypeError(f"{where}() missing {len(missing)} required keyword-only argument{plural}: {listed}")
+        return {name: given.get(name, default) for name, default in self.items}
+
+    def __call__(self, fn):
+        sig = inspect.signature(fn)
+        kinds = inspect.Parameter
+        own = [p for p in sig.parameters.values() if p.kind is not kinds.VAR_KEYWORD]
+        extra = [kinds(name, kinds.KEYWORD_ONLY, default=default) for name, default in self.items]
+        first = [p for p in own if p.kind is not kinds.KEYWORD_ONLY]
+        fn.__signature__ = sig.replace(parameters=first + extra + [p for p in own if p.kind is kinds.KEYWORD_ONLY])
+        return fn
+
+
+#: Gravity and the grid: ``g`` (m/s^2), ``t_max`` (s), ``dt`` (s), ``threshold`` (fraction), every model's.
+GRID_KEYWORDS = Keywords(dataclass_defaults(SAMParams, "g")
+                         + dataclass_defaults(RunConfig, "t_max", "dt", "threshold"))
+
+#: A run of one swinging mass (the SAM, massive pulleys): ``theta0`` (rad, required), ``r0`` (m),
+#: ``rdot0`` (m/s), ``thetadot0`` (rad/s), then :data:`GRID_KEYWORDS`.
+SAM_KEYWORDS = Keywords((("theta0", REQUIRED),)
+                        + dataclass_defaults(InitialState, "r0", "rdot0", "thetadot0")) + GRID_KEYWORDS
 
 
 def check_tolerance(name, tol) -> float:

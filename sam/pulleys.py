@@ -54,7 +54,7 @@ import numba
 import numpy as np
 
 from .integrate import EquilibriumWarning
-from .models import Model, check_tolerance, dop853_on_grid  # noqa: F401  (dop853_on_grid: its former home)
+from .models import SAM_KEYWORDS, Model, check_tolerance, dop853_on_grid  # noqa: F401  (dop853_on_grid: its former home)
 from .params import InitialState, RunConfig, check_finite
 from .rk4 import first_length, rk4_loop, rk4_step
 from .trajectory import PolarTrajectory
@@ -428,22 +428,8 @@ def warn_equilibrium(initial, params):
 _KERNELS = ("auto", "pulley")
 
 
-def simulate_pulleys(
-    m,
-    M,
-    *,
-    R=0.0,
-    I_p=0.0,
-    theta0,
-    r0=1.0,
-    rdot0=0.0,
-    thetadot0=0.0,
-    g=9.8,
-    t_max=20.0,
-    dt=0.001,
-    threshold=0.01,
-    kernel="auto",
-) -> PulleyTrajectory:
+@SAM_KEYWORDS
+def simulate_pulleys(m, M, *, R=0.0, I_p=0.0, kernel="auto", **run) -> PulleyTrajectory:
     """Integrate the massive-pulley SAM with the paper's fixed-step RK4 (compiled).
 
     Parameters
@@ -473,7 +459,7 @@ def simulate_pulleys(
     ValueError
         Naming the first bad parameter and its allowed range.
     """
-    params, initial, config = _build(m, M, R, I_p, g, theta0, r0, rdot0, thetadot0, t_max, dt, threshold)
+    params, initial, config = _build(m, M, R, I_p, **SAM_KEYWORDS.bind("simulate_pulleys", run))
     if kernel not in _KERNELS:
         raise ValueError(f"kernel must be one of {_KERNELS} (got {kernel!r})")
     if params.R == 0 and kernel == "auto":
@@ -492,16 +478,14 @@ def simulate_pulleys(
     return PULLEYS.simulate(params, initial, config)
 
 
-def simulate_pulleys_reference(
-    m, M, *, R=0.0, I_p=0.0, theta0, r0=1.0, rdot0=0.0, thetadot0=0.0, g=9.8, t_max=20.0,
-    dt=0.001, threshold=0.01, rtol=1e-12, atol=1e-12,
-) -> PulleyTrajectory:
+@SAM_KEYWORDS
+def simulate_pulleys_reference(m, M, *, R=0.0, I_p=0.0, rtol=1e-12, atol=1e-12, **run) -> PulleyTrajectory:
     """The same problem with scipy's DOP853 (dense output on the RK4 grid).
 
     Same parameters as :func:`simulate_pulleys` plus ``rtol``, ``atol`` in
     ``(0, 1)``; the threshold is a terminal event (``t_end`` = event time).
     """
-    params, initial, config = _build(m, M, R, I_p, g, theta0, r0, rdot0, thetadot0, t_max, dt, threshold)
+    params, initial, config = _build(m, M, R, I_p, **SAM_KEYWORDS.bind("simulate_pulleys_reference", run))
     return PULLEYS.reference(params, initial, config, rtol, atol)
 
 

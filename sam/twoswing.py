@@ -37,7 +37,7 @@ import numba
 import numpy as np
 
 from .csvfile import write_csv
-from .models import Model
+from .models import GRID_KEYWORDS, REQUIRED, Keywords, Model, dataclass_defaults
 from .params import RunConfig, check_finite
 from .rk4 import rk4_loop
 from .trajectory import GridTrajectory
@@ -294,22 +294,13 @@ def _build(m1, m2, r1_0, r2_0, r1dot0, theta1_0, thetadot1_0, theta2_0, thetadot
     return params, initial, config
 
 
-def simulate_twoswing(
-    m1,
-    m2,
-    *,
-    theta1_0,
-    theta2_0,
-    r1_0=1.0,
-    r2_0=1.0,
-    r1dot0=0.0,
-    thetadot1_0=0.0,
-    thetadot2_0=0.0,
-    g=9.8,
-    t_max=20.0,
-    dt=0.001,
-    threshold=0.01,
-) -> TwoSwingTrajectory:
+#: The keyword parameters of a two-mass run (:func:`simulate_twoswing`), defaults from :class:`TwoSwingInitial`.
+RUN_KEYWORDS = Keywords((("theta1_0", REQUIRED), ("theta2_0", REQUIRED)) + dataclass_defaults(
+    TwoSwingInitial, "r1_0", "r2_0", "r1dot0", "thetadot1_0", "thetadot2_0")) + GRID_KEYWORDS
+
+
+@RUN_KEYWORDS
+def simulate_twoswing(m1, m2, **run) -> TwoSwingTrajectory:
     """Integrate two swinging masses with the paper's fixed-step RK4 (compiled).
 
     Parameters
@@ -337,18 +328,14 @@ def simulate_twoswing(
     ValueError
         Naming the first bad parameter and its allowed range.
     """
-    params, initial, config = _build(m1, m2, r1_0, r2_0, r1dot0, theta1_0, thetadot1_0, theta2_0,
-                                     thetadot2_0, g, t_max, dt, threshold)
+    params, initial, config = _build(m1, m2, **RUN_KEYWORDS.bind("simulate_twoswing", run))
     return TWOSWING.simulate(params, initial, config)
 
 
-def simulate_twoswing_reference(
-    m1, m2, *, theta1_0, theta2_0, r1_0=1.0, r2_0=1.0, r1dot0=0.0, thetadot1_0=0.0, thetadot2_0=0.0,
-    g=9.8, t_max=20.0, dt=0.001, threshold=0.01, rtol=1e-12, atol=1e-12,
-) -> TwoSwingTrajectory:
+@RUN_KEYWORDS
+def simulate_twoswing_reference(m1, m2, *, rtol=1e-12, atol=1e-12, **run) -> TwoSwingTrajectory:
     """The same problem with scipy's DOP853 on the same grid (see :func:`sam.simulate_reference`)."""
-    params, initial, config = _build(m1, m2, r1_0, r2_0, r1dot0, theta1_0, thetadot1_0, theta2_0,
-                                     thetadot2_0, g, t_max, dt, threshold)
+    params, initial, config = _build(m1, m2, **RUN_KEYWORDS.bind("simulate_twoswing_reference", run))
     return TWOSWING.reference(params, initial, config, rtol, atol)
 
 
