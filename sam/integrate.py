@@ -84,20 +84,8 @@ def _rk4_paper(y0, p, dt, n, stops):
 
 
 #: The paper's SAM as :class:`sam.models.Model`: state ``[r, rdot, theta, thetadot]``, ``p = (mu, g)``.
-SAM = Model(
-    name="sam",
-    state_names=("r", "rdot", "theta", "thetadot"),
-    f=accel_yp,
-    lengths=first_length,
-    kernel=_rk4_paper,
-    pack=lambda params: (params.mu, params.g),
-    initial_lengths=lambda initial: (initial.r0,),
-    rhs=rhs,
-    energy=energy,
-    trajectory=Trajectory,
-    method="rk4-paper",
-    draw="sam.figures:paper_figure",
-)
+SAM = Model(name="sam", f=accel_yp, kernel=_rk4_paper, pack=lambda params: (params.mu, params.g), rhs=rhs,
+            energy=energy, trajectory=Trajectory, method="rk4-paper")
 
 
 def build_run(mu, theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold):

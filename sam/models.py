@@ -31,9 +31,9 @@ from typing import Callable
 import numpy as np
 
 from .params import InitialState, RunConfig, SAMParams
-from .rk4 import STATUSES
+from .rk4 import STATUSES, first_length
 
-__all__ = ["Model", "Keywords", "REQUIRED", "dataclass_defaults", "GRID_KEYWORDS", "SAM_KEYWORDS", "dop853_on_grid", "check_tolerance"]
+__all__ = ["Model", "initial_r0", "Keywords", "REQUIRED", "dataclass_defaults", "GRID_KEYWORDS", "SAM_KEYWORDS", "dop853_on_grid", "check_tolerance"]
 
 #: The default of a :class:`Keywords` parameter that must be given.
 REQUIRED = inspect.Parameter.empty
@@ -138,60 +138,66 @@ def dop853_on_grid(fun, y0, config: RunConfig, r_stop_event, rtol, atol):
     return sol.t, sol.y, "overflow", float(sol.t[-1]) if len(sol.t) else 0.0
 
 
+def initial_r0(initial) -> tuple:
+    """``(r0,)``: the initial length of a model with one swinging mass (:class:`sam.params.InitialState`)."""
+    return (initial.r0,)
+
+
 @dataclass(frozen=True)
 class Model:
     """What the integrators need to know about one model.
+
+    The last three fields default to a model with one swinging mass whose
+    threshold applies to ``r`` (the SAM, massive pulleys).
 
     Attributes
     ----------
     name : str
         Short name (``"sam"``, ``"pulleys"``, ``"twoswing"``).
-    state_names : tuple of str
-        The state coordinates in order, as the trajectory's array attributes.
     f : numba function
         Compiled right-hand side ``f(y, p)`` on the state tuple ``y`` and the
         parameter tuple ``p`` (:mod:`sam.rk4`).
-    lengths : numba function
-        ``lengths(y, p)``: the lengths the singularity threshold applies to.
     kernel : numba function
         ``kernel(y0, p, dt, n, stops) -> (states[k, n], m, code)``: the
         model's cached call of :func:`sam.rk4.rk4_loop` on ``f`` and ``lengths``.
     pack : callable
         ``pack(params)``: the parameter tuple ``p`` of ``f`` and ``lengths``.
-    initial_lengths : callable
-        ``initial_lengths(initial)``: the initial value of each length; the
-        threshold stops a run at ``threshold`` times it.
     rhs : callable
         The pure right-hand side ``rhs(t, y, params)`` (``scipy``'s convention
         once ``params`` is bound).
     energy : callable
         ``energy(y, params)`` for a state (k,) or states (k, n).
     trajectory : type
-        The :class:`sam.trajectory.GridTrajectory` subclass of a run.
+        The :class:`sam.trajectory.GridTrajectory` subclass of a run; its
+        ``_ARRAYS`` name the state (:attr:`state_names`).
     method : str
         The trajectory's ``method`` for an RK4 run.
-    draw : str
+    lengths : numba function, default :func:`sam.rk4.first_length`
+        ``lengths(y, p)``: the lengths the singularity threshold applies to.
+    initial_lengths : callable, default :func:`initial_r0`
+        ``initial_lengths(initial)``: the initial value of each length; the
+        threshold stops a run at ``threshold`` times it.
+    draw : str, default ``"sam.figures:paper_figure"``
         ``"module:function"`` that draws one trajectory (imported on demand by
         :meth:`drawer`, so that integrating never imports matplotlib).
     """
 
     name: str
-    state_names: tuple
     f: Callable
-    lengths: Callable
     kernel: Callable
     pack: Callable
-    initial_lengths: Callable
     rhs: Callable
     energy: Callable
     trajectory: type
     method: str
-    draw: str
+    lengths: Callable = first_length
+    initial_lengths: Callable = initial_r0
+    draw: str = "sam.figures:paper_figure"
 
-    def __post_init__(self):
-        if tuple(self.trajectory._ARRAYS[1:]) != tuple(self.state_names):
-            raise ValueError(f"{self.trajectory.__name__}'s arrays {self.trajectory._ARRAYS[1:]} are not the "
-                             f"state {self.state_names} of model {self.name!r}")
+    @property
+    def state_names(self) -> tuple:
+        """The state coordinates in order, as the trajectory's array attributes."""
+        return tuple(self.trajectory._ARRAYS[1:])
 
     def stops(self, initial, config: RunConfig) -> tuple:
         """``threshold * L0`` for every length: the run stops before a step when a length is at or below it."""

@@ -55,7 +55,7 @@ import numpy as np
 
 from .integrate import EquilibriumWarning
 from .models import SAM_KEYWORDS, Model, check_tolerance, dop853_on_grid  # noqa: F401  (dop853_on_grid: its former home)
-from .params import InitialState, RunConfig, check_finite
+from .params import InitialState, RunConfig, _positive, check_finite
 from .rk4 import first_length, rk4_loop, rk4_step
 from .trajectory import PolarTrajectory
 
@@ -92,13 +92,6 @@ def _nonnegative(name, value):
     x = check_finite(name, value)
     if x < 0:
         raise ValueError(f"{name} must be >= 0 (got {value!r}); allowed range: [0, inf)")
-    return x
-
-
-def _positive(name, value):
-    x = check_finite(name, value)
-    if x <= 0:
-        raise ValueError(f"{name} must be > 0 (got {value!r}); allowed range: (0, inf)")
     return x
 
 
@@ -388,20 +381,8 @@ def _crossings(r0, rdot0, theta0, thetadot0, R, mu, mu_t, g, dt, n_steps, r_stop
 
 
 #: The massive-pulley SAM as :class:`sam.models.Model`: state ``[r, r', theta, theta']``, ``p = (R, mu, mu_t, g)``.
-PULLEYS = Model(
-    name="pulleys",
-    state_names=("r", "rdot", "theta", "thetadot"),
-    f=_pulley_f,
-    lengths=first_length,
-    kernel=_rk4_pulleys,
-    pack=_pack,
-    initial_lengths=lambda initial: (initial.r0,),
-    rhs=pulley_rhs,
-    energy=pulley_energy,
-    trajectory=PulleyTrajectory,
-    method="rk4-pulleys",
-    draw="sam.figures:paper_figure",
-)
+PULLEYS = Model(name="pulleys", f=_pulley_f, kernel=_rk4_pulleys, pack=_pack, rhs=pulley_rhs, energy=pulley_energy,
+                trajectory=PulleyTrajectory, method="rk4-pulleys")
 
 
 # --- Python API -------------------------------------------------------------

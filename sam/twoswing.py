@@ -38,7 +38,7 @@ import numpy as np
 
 from .csvfile import write_csv
 from .models import GRID_KEYWORDS, REQUIRED, Keywords, Model, dataclass_defaults
-from .params import RunConfig, check_finite
+from .params import RunConfig, _positive, check_finite
 from .rk4 import rk4_loop
 from .trajectory import GridTrajectory
 
@@ -63,13 +63,6 @@ __all__ = [
     "register",
     "TWOSWING",
 ]
-
-
-def _positive(name, value):
-    x = check_finite(name, value)
-    if x <= 0:
-        raise ValueError(f"{name} must be > 0 (got {value!r}); allowed range: (0, inf)")
-    return x
 
 
 @dataclass(frozen=True)
@@ -270,20 +263,9 @@ def _rk4_twoswing(y0, p, dt, n, stops):
 
 
 #: Two swinging masses as :class:`sam.models.Model`: state ``[r1, r1', theta1, theta1', theta2, theta2']``.
-TWOSWING = Model(
-    name="twoswing",
-    state_names=TwoSwingTrajectory._ARRAYS[1:],
-    f=_twoswing_f,
-    lengths=_lengths,
-    kernel=_rk4_twoswing,
-    pack=_pack,
-    initial_lengths=lambda initial: (initial.r1_0, initial.r2_0),
-    rhs=twoswing_rhs,
-    energy=twoswing_energy,
-    trajectory=TwoSwingTrajectory,
-    method="rk4-twoswing",
-    draw="sam.twoswing:main_figure",
-)
+TWOSWING = Model(name="twoswing", f=_twoswing_f, kernel=_rk4_twoswing, pack=_pack, rhs=twoswing_rhs,
+                 energy=twoswing_energy, trajectory=TwoSwingTrajectory, method="rk4-twoswing", lengths=_lengths,
+                 initial_lengths=lambda initial: (initial.r1_0, initial.r2_0), draw="sam.twoswing:main_figure")
 
 
 def _build(m1, m2, r1_0, r2_0, r1dot0, theta1_0, thetadot1_0, theta2_0, thetadot2_0, g, t_max, dt, threshold):

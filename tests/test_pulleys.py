@@ -15,7 +15,6 @@ from sam.cli import main  # noqa: E402
 from sam.pulleys import (  # noqa: E402
     PulleyParams,
     find_fixed_points,
-    pulley_accel,
     pulley_energy,
     reduced_energy,
     return_map,
@@ -167,9 +166,13 @@ def test_symbolic_derivation_agrees_with_the_notes():
 
 
 def test_symbolic_rhs_equals_numeric_rhs_at_random_states():
-    f = se.pulley_accel_numeric()
+    # |numeric - symbolic| <= 1e-10 max(1, |symbolic|) for r'' and theta'' at 200 random states
+    assert se.pulley_rhs_max_error(200, seed=8) <= 1e-10
+
+
+def test_symbolic_energy_equals_numeric_energy_at_random_states():
     rng = np.random.default_rng(8)
-    for _ in range(200):
+    for _ in range(5):
         r = rng.uniform(0.01, 3.0)
         rd, thd = rng.normal(0, 3, 2)
         th = rng.uniform(-20, 20)
@@ -177,17 +180,10 @@ def test_symbolic_rhs_equals_numeric_rhs_at_random_states():
         R = rng.uniform(0.001, 0.2)
         I_p = rng.uniform(0, 1e-3)
         g = rng.uniform(1, 20)
-        p = PulleyParams(m=m, M=M, R=R, I_p=I_p, g=g)
-        num = pulley_accel(r, rd, th, thd, p.R, p.mu, p.mu_t, p.g)
-        rdd, thdd = f(r, rd, th, thd, m, M, R, I_p, g)
-        assert num[1] == pytest.approx(rdd, rel=1e-10, abs=1e-10)
-        assert num[3] == pytest.approx(thdd, rel=1e-10, abs=1e-10)
-        y = np.array([r, rd, th, thd])
-        e_sym = float(se.pulley_energy_function().subs(
-            {se.state_symbols()[k]: v for k, v in dict(r=r, rd=rd, th=th, thd=thd, m=m, M=M, R=R, I_p=I_p, g=g).items()}
-        )) if _ < 5 else None
-        if e_sym is not None:
-            assert float(pulley_energy(y, p)) == pytest.approx(e_sym, rel=1e-10, abs=1e-10)
+        values = dict(r=r, rd=rd, th=th, thd=thd, m=m, M=M, R=R, I_p=I_p, g=g)
+        e_sym = float(se.pulley_energy_function().subs({se.state_symbols()[k]: v for k, v in values.items()}))
+        e_num = float(pulley_energy(np.array([r, rd, th, thd]), PulleyParams(m=m, M=M, R=R, I_p=I_p, g=g)))
+        assert e_num == pytest.approx(e_sym, rel=1e-10, abs=1e-10)
 
 
 # --- Poincare section -------------------------------------------------------

@@ -13,7 +13,6 @@ from sam.twoswing import (
     TwoSwingParams,
     simulate_twoswing,
     simulate_twoswing_reference,
-    twoswing_accel,
     twoswing_energy,
 )
 
@@ -91,19 +90,8 @@ def test_singular_when_either_mass_reaches_its_pulley():
 
 
 def test_symbolic_rhs_equals_numeric_rhs_at_random_states():
-    f = se.twoswing_accel_numeric()
-    rng = np.random.default_rng(2)
-    for _ in range(200):
-        ell = rng.uniform(0.5, 5)
-        r1 = rng.uniform(0.01, ell - 0.01)
-        r1d, th1d, th2d = rng.normal(0, 3, 3)
-        th1, th2 = rng.uniform(-20, 20, 2)
-        m1, m2 = rng.uniform(0.01, 3, 2)
-        g = rng.uniform(1, 20)
-        num = twoswing_accel(r1, r1d, th1, th1d, th2, th2d, m1, m2, ell, g)
-        sym = f(r1, r1d, th1, th1d, th2, th2d, m1, m2, ell, g)
-        for a, b in zip((num[1], num[3], num[5]), sym):
-            assert a == pytest.approx(b, rel=1e-10, abs=1e-10)
+    # |numeric - symbolic| <= 1e-10 max(1, |symbolic|) for r1'', theta1'', theta2'' at 200 random states
+    assert se.twoswing_rhs_max_error(200, seed=2) <= 1e-10
 
 
 def test_symbolic_energy_equals_numeric_energy():
@@ -186,8 +174,11 @@ def test_symbolic_reduction_is_the_seed_papers_equations():
     assert th2dd == 0
 
 
-def test_rhs_max_error_helper():
+def test_rhs_max_error_helper_detects_a_wrong_rhs(monkeypatch):
     assert se.twoswing_rhs_max_error(50) < 1e-10
+    good = se.twoswing_accel_numeric
+    monkeypatch.setattr(se, "twoswing_accel_numeric", lambda: (lambda *a: tuple(1.001 * v for v in good()(*a))))
+    assert se.twoswing_rhs_max_error(50) > 1e-4
 
 
 # --- the two-masses chapter ---------------------------------------------------------
