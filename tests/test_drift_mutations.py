@@ -95,7 +95,8 @@ CODE_MUTATIONS = {
 #: build's bit for bit.
 CONTROL = "pivot-mu6"
 
-_UPDATE = "y{i} + a{i} / _B1 + b{i} / _B2 + c{i} / _B3 + d{i} / _B4,"
+#: The update of the package's one RK4 step (sam.rk4.rk4_update), every coordinate.
+_UPDATE = "v = y[j] + k1[j] / _B1 + k2[j] / _B2 + k3[j] / _B3 + k4[j] / _B4"
 
 #: Round-off builds: name -> (figures, edits), arithmetic changed at round-off
 #: level only, as another libm, compiler or CPU would; each must pass the gate
@@ -118,10 +119,7 @@ ROUNDOFF_BUILDS = {
     # regular orbit whose energy error is itself round-off (pivot-mu2).
     "update-order": (
         ["paper-mu8.9", "pivot-mu2"],
-        [
-            ("integrate.py", _UPDATE.format(i=i), "y{i} + (a{i} / _B1 + b{i} / _B2 + c{i} / _B3 + d{i} / _B4),".format(i=i))
-            for i in range(4)
-        ],
+        [("rk4.py", _UPDATE, "v = y[j] + (k1[j] / _B1 + k2[j] / _B2 + k3[j] / _B3 + k4[j] / _B4)")],
     ),
 }
 
