@@ -1,9 +1,9 @@
 """Where numba's on-disk cache of ``sam``'s compiled kernels lives.
 
 numba invalidates a cached kernel only when the source file *of the kernel
-itself* changes. ``sam``'s kernels inline :func:`sam.model.accel` from
-another file, so an edit of the equations would silently keep running the old
-machine code. To rule that out, the cache directory is keyed by a hash of
+itself* changes. ``sam``'s kernels inline :func:`sam.model.accel` and the
+one RK4 of :mod:`sam.rk4` from other files, so an edit of the equations or of
+the step would silently keep running the old machine code. To rule that out, the cache directory is keyed by a hash of
 every ``sam/*.py`` source: any edit of the package starts a fresh cache.
 
 The directory is ``$NUMBA_CACHE_DIR/sam-<hash>`` when ``NUMBA_CACHE_DIR`` is
