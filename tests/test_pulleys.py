@@ -172,17 +172,16 @@ def test_symbolic_rhs_equals_numeric_rhs_at_random_states():
 
 def test_symbolic_energy_equals_numeric_energy_at_random_states():
     rng = np.random.default_rng(8)
-    for _ in range(5):
-        r = rng.uniform(0.01, 3.0)
-        rd, thd = rng.normal(0, 3, 2)
-        th = rng.uniform(-20, 20)
-        m, M = rng.uniform(0.01, 3.0, 2)
-        R = rng.uniform(0.001, 0.2)
-        I_p = rng.uniform(0, 1e-3)
-        g = rng.uniform(1, 20)
-        values = dict(r=r, rd=rd, th=th, thd=thd, m=m, M=M, R=R, I_p=I_p, g=g)
-        e_sym = float(se.pulley_energy_function().subs({se.state_symbols()[k]: v for k, v in values.items()}))
-        e_num = float(pulley_energy(np.array([r, rd, th, thd]), PulleyParams(m=m, M=M, R=R, I_p=I_p, g=g)))
+    n = 5  # states: r, m, M in (0.01, 3); rates normal (sd 3); theta in (-20, 20); R, I_p, g as the RHS check's
+    draws = dict(r=rng.uniform(0.01, 3.0, n), rd=rng.normal(0, 3, n), th=rng.uniform(-20, 20, n),
+                 thd=rng.normal(0, 3, n), m=rng.uniform(0.01, 3.0, n), M=rng.uniform(0.01, 3.0, n),
+                 R=rng.uniform(0.001, 0.2, n), I_p=rng.uniform(0, 1e-3, n), g=rng.uniform(1, 20, n))
+    e = se.pulley_energy_function()
+    for i in range(n):
+        v = {k: float(a[i]) for k, a in draws.items()}
+        e_sym = float(e.subs({se.state_symbols()[k]: x for k, x in v.items()}))
+        params = PulleyParams(m=v["m"], M=v["M"], R=v["R"], I_p=v["I_p"], g=v["g"])
+        e_num = float(pulley_energy(np.array([v["r"], v["rd"], v["th"], v["thd"]]), params))
         assert e_num == pytest.approx(e_sym, rel=1e-10, abs=1e-10)
 
 
