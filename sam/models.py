@@ -194,6 +194,17 @@ class Model:
     initial_lengths: Callable = initial_r0
     draw: str = "sam.figures:paper_figure"
 
+    def __post_init__(self):
+        from .trajectory import GridTrajectory
+
+        if not (isinstance(self.trajectory, type) and issubclass(self.trajectory, GridTrajectory)):
+            raise ValueError(f"trajectory must be a sam.trajectory.GridTrajectory subclass (got {self.trajectory!r})")
+        if len(self.trajectory._ARRAYS) < 2 or self.trajectory._ARRAYS[0] != "t":
+            raise ValueError(f"{self.trajectory.__name__}._ARRAYS must be 't' then the state names "
+                             f"(got {self.trajectory._ARRAYS!r})")
+        if not (isinstance(self.draw, str) and self.draw.count(":") == 1):
+            raise ValueError(f"draw must be 'module:function' (got {self.draw!r})")
+
     @property
     def state_names(self) -> tuple:
         """The state coordinates in order, as the trajectory's array attributes."""

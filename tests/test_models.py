@@ -176,7 +176,12 @@ def test_keywords_bind_fills_defaults_in_order():
     assert SAM_KEYWORDS.bind("s", {"theta0": 0.5})["r0"] == InitialState().r0
 
 
-def test_model_is_frozen():
+def test_model_is_frozen_and_validated():
     with pytest.raises(Exception):
         SAM.name = "other"
-    assert isinstance(SAM, Model)
+    fields = dict(name="x", f=SAM.f, kernel=SAM.kernel, pack=SAM.pack, rhs=SAM.rhs, energy=SAM.energy, method="m")
+    with pytest.raises(ValueError, match="trajectory must be"):
+        Model(trajectory=dict, **fields)
+    with pytest.raises(ValueError, match="draw must be"):
+        Model(trajectory=sam.Trajectory, draw="sam.figures.paper_figure", **fields)
+    assert Model(trajectory=sam.Trajectory, **fields).state_names == ("r", "rdot", "theta", "thetadot")
