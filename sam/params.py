@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 
-from .runspec import DT, NAMES, G, T_MAX, THRESHOLD, check_finite, parameter
+from .runspec import DT, NAMES, G, T_MAX, THRESHOLD, check_finite, check_positive, parameter
 
 __all__ = [
     "MAX_POINTS",
@@ -20,6 +20,7 @@ __all__ = [
     "RunConfig",
     "RunSpec",
     "check_finite",
+    "check_positive",
 ]
 
 #: Largest time grid (number of points) a single run may allocate. Five float64

@@ -26,7 +26,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
 from sam import pulleys as P
-from sam.params import check_finite
+from sam.params import check_finite, check_positive
 
 #: A fixed point's printed digits (six decimals) count as stable when the
 #: root re-solved with ``dt/4`` moves by less than half a unit in the sixth decimal.
@@ -37,8 +37,6 @@ SYMMETRY_TOLERANCE = 1e-6
 _COLOURS = ("r", "b", "g", "m", "c", "y")
 
 
-def _positive(name, value):
-    return P._positive(name, value)
 
 
 def _nonnegative(name, value):
@@ -111,7 +109,7 @@ class PulleyChapter:
 
     def __post_init__(self):
         for name in ("m", "M", "g", "r0", "t_max", "reference_t_max", "dt", "mirror_window", "section_budget"):
-            object.__setattr__(self, name, _positive(name, getattr(self, name)))
+            object.__setattr__(self, name, check_positive(name, getattr(self, name)))
         for name in ("I_p", "threshold", "ring_step"):
             object.__setattr__(self, name, _nonnegative(name, getattr(self, name)))
         object.__setattr__(self, "theta0_deg", check_finite("theta0_deg", self.theta0_deg))
@@ -212,7 +210,7 @@ def cross_check(chapter: PulleyChapter, runs, refs) -> CrossCheck:
 
 
 def _window_points(run, window) -> int:
-    window = _positive("window", window)
+    window = check_positive("window", window)
     return int(window / run.config.dt) + 1
 
 
@@ -488,7 +486,7 @@ def section_study(params: P.PulleyParams, E, y0, *, dt=0.001, scan_n=30, n_seeds
     """
     if not params.M > params.m:
         raise ValueError(f"section_study needs M > m for a bounded section (got M={params.M!r}, m={params.m!r})")
-    dt = _positive("dt", dt)
+    dt = check_positive("dt", dt)
     scan_n = _count("scan_n", scan_n, 1)
     n_seeds = _count("n_seeds", n_seeds, 1)
     section_orbits = _count("section_orbits", section_orbits, 0)
@@ -978,16 +976,16 @@ def pujol_study(*, dt=1e-3, escape_settings=ESCAPE_SETTINGS, escape_tol=1e-6) ->
     escape_tol : float
         Bisection tolerance in kg m/s.
     """
-    dt = _positive("dt", dt)
+    dt = check_positive("dt", dt)
     try:
         escape_settings = tuple((_count("escape_settings iterates", n, 1),
-                                 _positive("escape_settings step", h)) for n, h in escape_settings)
+                                 check_positive("escape_settings step", h)) for n, h in escape_settings)
     except (TypeError, ValueError) as exc:
         raise ValueError(f"escape_settings must be (iterates >= 1, step > 0) pairs (got {escape_settings!r}): "
                          f"{exc}") from None
     if not escape_settings:
         raise ValueError("escape_settings must hold at least one (iterates, step) pair (got none)")
-    escape_tol = _positive("escape_tol", escape_tol)
+    escape_tol = check_positive("escape_tol", escape_tol)
     rows, fixed, brakes, crossings = [], {}, {}, {}
     sec = "Sec. 6.3, p. 24-25"
     for case in PUJOL_CASES:
@@ -1084,7 +1082,7 @@ def escape_scan(case: PujolCase, r, settings, *, bracket=(0.10, 0.20), tol=1e-7)
 
 def fall_time_for(ip, *, M=0.130, m=0.118, R=0.025, g=9.81, h=1.66) -> float:
     """The fall time in s that :func:`ip_from_fall`'s formula needs to give the inertia ``ip`` (kg m^2)."""
-    ip = _positive("ip", ip)
+    ip = check_positive("ip", ip)
     return math.sqrt((ip / R**2 + (M + m)) * 2 * h / ((M - m) * g))
 
 
