@@ -672,16 +672,14 @@ class FigureCheck:
 PAPER_FIGURE_GROUPS = ("wikipedia-comparison", "paper-own")
 
 
-def check_figures(ids=None, *, groups=PAPER_FIGURE_GROUPS, timeout: float = 600.0) -> tuple:
+def check_figures(entries, *, timeout: float = 600.0) -> tuple:
     """Run the published listing for catalogue figures and compare it with ``sam.simulate``.
 
     Parameters
     ----------
-    ids : sequence of str, optional
-        Catalogue ids; default every entry of ``groups``, in catalogue order.
-    groups : tuple of str
-        Catalogue groups used when ``ids`` is not given (default: the paper's
-        twelve figures).
+    entries : sequence of FigureEntry
+        The catalogue figures (:mod:`sam.catalogue`), e.g. those of
+        :data:`PAPER_FIGURE_GROUPS` (the paper's twelve figures), at least one.
     timeout : float
         Seconds allowed to each run of the listing.
 
@@ -689,11 +687,9 @@ def check_figures(ids=None, *, groups=PAPER_FIGURE_GROUPS, timeout: float = 600.
     -------
     tuple of FigureCheck
     """
-    from .catalogue import get_entry, load_catalogue
-
-    entries = [get_entry(i) for i in ids] if ids is not None else [e for e in load_catalogue() if e.group in groups]
+    entries = list(entries)
     if not entries:
-        raise ValueError(f"no catalogue figures selected (ids={ids!r}, groups={groups!r})")
+        raise ValueError("entries must hold at least one catalogue figure (got none)")
     out = []
     for e in entries:
         run = run_listing(listing_parameters(e), timeout=timeout)

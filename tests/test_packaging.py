@@ -110,7 +110,7 @@ def test_the_command_lines_imports_come_with_the_core_dependencies():
         t, internal = _imports(_module_path(mod), mod)
         third |= t
         todo += sorted(internal)
-    assert "catalogue" in seen and "csvfile" in seen  # the walk follows lazy imports
+    assert "figures" in seen and "csvfile" in seen  # the walk follows lazy imports (cli.report_run imports figures)
     assert {"sweeps", "pulleys", "twoswing", "classify", "periodic"} <= seen  # every sub-command's module
     missing = _distributions(third) - _closure(_core())
     assert not missing, f"imported by python -m sam but not brought by [project] dependencies: {sorted(missing)}"
@@ -160,3 +160,45 @@ def test_import_sam_is_light_and_its_lazy_names_resolve():
     env = {**__import__("os").environ, "PYTHONPATH": str(REPO)}
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True).stdout
     assert out.splitlines() == ["[]", "True", "True True True"], out
+
+
+#: The package's layers (README, "Architecture: the layers"), lowest first. A module may import its
+#: own layer and the ones below; a new module must be placed here.
+LAYERS = {
+    "core": ("__init__", "_jit", "runspec", "params", "model", "rk4", "models", "integrate", "trajectory", "pulleys",
+             "twoswing", "figures", "atomicio", "csvfile", "argparsing"),
+    "analysis": ("diagnostics", "classify", "periodic", "collision", "decidable", "sweeps", "cluster", "symbolic",
+                 "symbolic_extensions", "paper"),
+    "book": ("bookbuild", "catalogue", "drift", "artifacts", "report", "ledger", "ledgerpage", "analysischapter",
+             "atlaschapter", "periodicchapter", "pulleyreport", "diagfigures", "periodicfigures",
+             "orbitbrowser", "explorer", "pdf", "citation"),
+    "cli": ("cli", "__main__"),
+}
+
+
+def _layer_of(mod: str) -> int:
+    """The rank of the layer of ``mod`` (dotted below ``sam``); a subpackage's module may be placed itself."""
+    ranks = {m: i for i, names in enumerate(LAYERS.values()) for m in names}
+    return ranks[mod] if mod in ranks else ranks[mod.split(".")[0]]
+
+
+def test_every_module_is_in_a_layer_and_imports_none_above_it():
+    mods = []
+    for path in sorted((REPO / "sam").rglob("*.py")):
+        if "__pycache__" in path.parts:
+            continue
+        rel = path.relative_to(REPO / "sam").with_suffix("")
+        parts = rel.parts[:-1] if rel.name == "__init__" and len(rel.parts) > 1 else rel.parts
+        mods.append((".".join(parts), path))
+    known = {m for names in LAYERS.values() for m in names}
+    unplaced = [m for m, _ in mods if m not in known and m.split(".")[0] not in known]
+    assert not unplaced, f"modules in no layer of LAYERS: {unplaced}"
+    upward = []
+    for mod, path in mods:
+        _, imported = _imports(path, mod if path.name != "__init__.py" or mod == "__init__" else mod)
+        for other in imported:
+            if other.split(".")[0] == mod.split(".")[0] and "." in mod:
+                continue  # a subpackage's own modules
+            if _layer_of(other) > _layer_of(mod):
+                upward.append(f"{mod} imports {other}")
+    assert not upward, "imports of a higher layer: " + "; ".join(sorted(upward))

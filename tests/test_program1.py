@@ -195,7 +195,9 @@ def test_sam_prints_the_paper_message_verbatim_and_corrects_the_percentage():
 
 
 def test_check_figures_and_the_verdict():
-    checks = paper.check_figures(["paper-mu10", "paper-mu25"])
+    from sam.catalogue import get_entry
+
+    checks = paper.check_figures([get_entry("paper-mu10"), get_entry("paper-mu25")])
     assert [c.figure_id for c in checks] == ["paper-mu10", "paper-mu25"]
     assert [c.status for c in checks] == ["singular", "singular"]
     assert all(c.bit_identical and c.stop_equal and c.max_abs_diff == 0.0 for c in checks)

@@ -95,8 +95,9 @@ This package re-exports the public names of its parts:
 * :mod:`sam.sweeps.kernel`: the compiled summary kernel (:func:`summary_rows`);
 * :mod:`sam.sweeps.execute`: chunks as tasks for an executor, :func:`sweep`;
 * :mod:`sam.sweeps.directory`: the resumable sweep to a directory (:func:`run_to_directory`);
-* :mod:`sam.sweeps.images`: the paper-style images of ``--images``;
-* :mod:`sam.sweeps.atlas`: the book's atlas figures.
+* :mod:`sam.sweeps.images`: the paper-style images of ``--images``.
+
+The book's atlas figures are in :mod:`sam.atlaschapter` (the book layer).
 """
 from __future__ import annotations
 
@@ -108,11 +109,9 @@ from .images import PaperImageWriter, image_title
 from .kernel import SWEEP_LANES, point_energy, summary_rows
 from .execute import _die_with_parent, _init_worker, sweep
 from .directory import SweepReport, run_to_directory
-from .atlas import atlas_figure, catalogue_marks, thumbnail_figure
 
 __all__ = [
     "MAX_SWEEP_VALUES", "DEFAULT_CHUNK_SIZE", "IMAGE_DPI", "SUMMARY_COLUMNS", "DIAGNOSTICS_COLUMNS",
     "MuGrid", "SweepRow", "SweepReport", "SWEEP_LANES", "point_energy", "summary_rows", "sweep",
-    "run_to_directory", "write_summary", "read_summary", "as_columns", "catalogue_marks", "atlas_figure",
-    "thumbnail_figure", "image_title", "PaperImageWriter",
+    "run_to_directory", "write_summary", "read_summary", "as_columns", "image_title", "PaperImageWriter",
 ]
