@@ -477,6 +477,22 @@ def verdict_counts(ledger) -> dict:
     return dict(sorted(counts.items()))
 
 
+def png_image(fig):
+    """``fig`` as a PNG image output (``IPython.display.Image``), drawn once with its own margins.
+
+    The inline backend draws a figure twice to crop it to its tight bounding
+    box; a figure that sets its margins itself (like the thumbnail grids of
+    :mod:`sam.periodicfigures`) needs one draw only.
+    """
+    import io
+
+    from IPython.display import Image
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png")
+    return Image(data=buf.getvalue(), format="png")
+
+
 def say(text) -> None:
     """Display ``text`` as Markdown in a notebook (the chapters' one way to print prose)."""
     from IPython.display import Markdown, display

@@ -240,3 +240,22 @@ def test_group_summary_counts():
 def test_load_reports_names_the_missing_one(tmp_path):
     with pytest.raises(FileNotFoundError, match=load_catalogue()[0].id):
         report.load_reports(tmp_path, load_catalogue())
+
+
+def test_png_image_is_one_draw_of_the_figure_at_its_size():
+    import matplotlib
+
+    matplotlib.use("agg")
+    from matplotlib.figure import Figure
+
+    from sam.report import png_image
+
+    fig = Figure(figsize=(2.0, 1.0), dpi=50)
+    fig.add_subplot(1, 1, 1).plot([0, 1], [0, 1])
+    img = png_image(fig)
+    assert img.format == "png" and img.data[:8] == b"\x89PNG\r\n\x1a\n"
+    import io
+
+    from PIL import Image
+
+    assert Image.open(io.BytesIO(img.data)).size == (100, 50)  # the figure's own size: no cropping
