@@ -21,6 +21,8 @@ from urllib.parse import urlsplit
 
 import pytest
 
+import buildkit
+
 CHROMIUM = Path("/usr/bin/chromium")
 CHROMEDRIVER = Path("/usr/bin/chromedriver")
 CHROME_FLAGS = (
@@ -39,7 +41,7 @@ CHROME_FLAGS = (
 WAIT = 90.0
 #: The viewport widths every page and the explorer must work at (CSS px).
 WIDTHS = (420, 768, 1280, 1920)
-REQUIRED = bool(os.environ.get("CI")) or os.environ.get("SAM_REQUIRE_BUILD") == "1"
+REQUIRED = buildkit.REQUIRED
 
 
 def require_browser():
@@ -56,11 +58,7 @@ def require_browser():
 
 
 def require_file(path: Path, what: str = "make book"):
-    if not path.exists():
-        msg = f"{path} not built ({what})"
-        if REQUIRED:
-            pytest.fail(msg + "; required because SAM_REQUIRE_BUILD=1 or CI is set")
-        pytest.skip(msg)
+    buildkit.require(path.exists(), f"{path} not built ({what})")
 
 
 def poll(fn, timeout=WAIT, interval=0.25, what="condition"):
@@ -184,3 +182,13 @@ def visibility(driver, element) -> dict:
     """Scroll ``element`` into view; ``why`` is ``''`` when it is the top element at its
     own centre inside the viewport, else the reason; plus its box and the viewport."""
     return driver.execute_script(_VISIBILITY, element)
+
+
+@pytest.fixture
+def browser(tmp_path, monkeypatch):
+    """Headless Debian chromium through /usr/bin/chromedriver; Selenium Manager never runs."""
+    driver = start_chromium(tmp_path / "chromium-profile", monkeypatch)
+    try:
+        yield driver
+    finally:
+        driver.quit()

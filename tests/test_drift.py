@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 import yaml
 
+import buildkit
 import sam
 import sam.artifacts
 import sam.model
@@ -38,11 +39,8 @@ LEDGER = {
 
 def require_build():
     """Skip when no build exists (fail under SAM_REQUIRE_BUILD=1 or CI); a partial build is gated."""
-    if not drift.build_present():
-        msg = f"no book build in {drift.GENERATED_DIR}; run `make book` first (make test does)"
-        if os.environ.get("SAM_REQUIRE_BUILD") == "1" or os.environ.get("CI"):
-            pytest.fail(msg + "; required because SAM_REQUIRE_BUILD=1 or CI is set")
-        pytest.skip(msg)
+    buildkit.require(drift.build_present(),
+                     f"no book build in {drift.GENERATED_DIR}; run `make book` first (make test does)")
 
 
 # -- the gate on the real build ------------------------------------------------

@@ -53,6 +53,7 @@ import numpy as np
 import pytest
 import yaml
 
+import buildkit
 from sam import _jit, drift
 from sam.catalogue import CATALOGUE_PATH, REPO_ROOT, load_catalogue
 
@@ -135,11 +136,8 @@ MISSING = "gallery-mu3"
 
 def require_build():
     """Skip when no build exists (fail under SAM_REQUIRE_BUILD=1 or CI); a partial build is gated."""
-    if not drift.build_present():
-        msg = f"no book build in {drift.GENERATED_DIR}; run `make book` first (make test does)"
-        if os.environ.get("SAM_REQUIRE_BUILD") == "1" or os.environ.get("CI"):
-            pytest.fail(msg + "; required because SAM_REQUIRE_BUILD=1 or CI is set")
-        pytest.skip(msg)
+    buildkit.require(drift.build_present(),
+                     f"no book build in {drift.GENERATED_DIR}; run `make book` first (make test does)")
 
 
 def _bookbuild(ids, outdir, *, cwd, env=None, catalogue=None):

@@ -252,13 +252,10 @@ GENERATED = ex.REPO_ROOT / "book" / "generated" / "explorer.ipynb"
 @pytest.mark.build
 def test_book_copy_embeds_the_widget_state_of_the_default_figure():
     import base64
-    import os
 
-    if not GENERATED.exists():
-        msg = f"{GENERATED.relative_to(ex.REPO_ROOT)} not built (make book)"
-        if os.environ.get("SAM_REQUIRE_BUILD") == "1" or os.environ.get("CI"):
-            pytest.fail(msg + "; required because SAM_REQUIRE_BUILD=1 or CI is set")
-        pytest.skip(msg)
+    import buildkit
+
+    buildkit.require(GENERATED.exists(), f"{GENERATED.relative_to(ex.REPO_ROOT)} not built (make book)")
     nb = nbformat.read(GENERATED, as_version=4)
     state = nb.metadata["widgets"]["application/vnd.jupyter.widget-state+json"]["state"]
     images = [m for m in state.values() if m["model_name"] == "ImageModel"]

@@ -54,14 +54,7 @@ def voila_server(tmp_path):
         os.killpg(proc.pid, 0)  # the whole process group (kernel included) is gone
 
 
-@pytest.fixture
-def browser(tmp_path, monkeypatch):
-    """Headless Debian chromium through /usr/bin/chromedriver; Selenium Manager never runs."""
-    driver = bk.start_chromium(tmp_path / "chromium-profile", monkeypatch)
-    try:
-        yield driver
-    finally:
-        driver.quit()
+browser = bk.browser  # the fixture: headless chromium
 
 
 #: Shortest slider track (px) that still lets a reader drag the handle.

@@ -57,13 +57,7 @@ def lab_server(tmp_path):
             ex.stop_process(proc)
 
 
-@pytest.fixture
-def browser(tmp_path, monkeypatch):
-    driver = bk.start_chromium(tmp_path / "chromium-profile", monkeypatch)
-    try:
-        yield driver
-    finally:
-        driver.quit()
+browser = bk.browser  # the fixture: headless chromium
 
 
 def test_explorer_runs_in_jupyterlab_sliders_visible_and_live(lab_server, browser):
