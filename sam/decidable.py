@@ -174,7 +174,7 @@ class OutcomeScan:
             return float(x) if math.isfinite(x) else None
 
         return {
-            "mu": self.mu, "theta0_deg": math.degrees(self.theta0), "r0": self.r0, "t_max": self.t_max,
+            "mu": self.mu, "theta0_deg": math.degrees(self.theta0), "r0": self.r0, "t_max": self.t_max, "dt": self.dt,
             "threshold": self.threshold, "agreement_tol": self.agreement_tol,
             "runs": [{"rtol": r.rtol, "atol": r.atol, "status": r.status, "t_end": r.t_end, "r_min": r.r_min}
                      for r in self.runs],
@@ -401,7 +401,9 @@ def scans_table(scans, paper_rows=None) -> tuple:
     if not scans:
         return [], [], []
     rtols = [r["rtol"] for r in scans[0]["runs"]]
-    headers = ["figure"] + (["paper's RK4 (dt = 0.001 s)"] if paper_rows is not None else []) + [
+    steps = sorted({s["dt"] for s in scans})
+    headers = ["figure"] + ([f"paper's RK4 (dt = {' / '.join(f'{x:g}' for x in steps)} s)"]
+                            if paper_rows is not None else []) + [
         "DOP853 at rtol " + " / ".join(f"{x:g}" for x in rtols), "horizon of the two most accurate runs",
         "outcome decided"]
     rows = []

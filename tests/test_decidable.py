@@ -103,6 +103,8 @@ def test_figure_scans_round_trip_through_the_book_file(tmp_path):
     assert back == [dict(figure_id="paper-mu10", **scans[0][1].as_dict())]
     headers, rows, statements = D.scans_table(back, {"paper-mu10": {"status": "singular", "t_end": 1.234}})
     assert len(headers) == len(rows[0]) == 5
+    assert headers[1] == f"paper's RK4 (dt = {entries[0].dt:g} s)"  # the step comes from the scans, not typed
+    assert D.scans_table([dict(back[0], dt=0.0005)], {})[0][1] == "paper's RK4 (dt = 0.0005 s)"
     assert rows[0][0] == "[paper-mu10](paper-mu10.ipynb)" and rows[0][1] == "singular at 1.23 s"
     assert rows[0][-1] == ("yes: singular" if scans[0][1].decidable else "**no**")
     assert statements == [scans[0][1].statement]
