@@ -14,6 +14,7 @@ import numpy as np
 
 from . import sweeps
 from .classify import RADIUS_SLACK, within_radius
+from .params import check_finite
 from .report import markdown_table
 from .sweeps import SweepRow, as_columns
 from .trajectory import STATUSES
@@ -62,7 +63,7 @@ def run_atlas(mu_start, mu_stop, mu_step, *, theta0_deg, r0, g, t_max, dt, thres
     """Sweep ``mu`` over the exact decimal grid, from rest at ``theta0_deg``, and mark the catalogue figures."""
     from .catalogue import load_catalogue
 
-    run = dict(theta0=math.radians(theta0_deg), r0=r0, rdot0=0.0, thetadot0=0.0, g=g, t_max=t_max, dt=dt,
+    run = dict(theta0=math.radians(check_finite("theta0_deg", theta0_deg)), r0=r0, rdot0=0.0, thetadot0=0.0, g=g, t_max=t_max, dt=dt,
                threshold=threshold)
     grid = sweeps.MuGrid(mu_start, mu_stop, mu_step)
     t0 = time.perf_counter()
@@ -147,7 +148,13 @@ def montage(atlas: Atlas, start: float, count: int) -> tuple:
     from .integrate import simulate
 
     values = atlas.grid.values()
+    start = check_finite("montage_start", start)
+    if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 1:
+        raise ValueError(f"montage_count must be an integer >= 1 (got {count!r})")
     k0 = int(np.searchsorted(values, start))
+    if not values[0] <= start <= values[-1] or k0 + count > len(values):
+        raise ValueError(f"montage_start must leave montage_count = {count} grid values from it, in "
+                         f"[{values[0]:g}, {values[-1]:g}] (got montage_start = {start!r})")
     chosen = values[k0:k0 + count]
     trajs = [simulate(float(mu), **atlas.run) for mu in chosen]
     if [sweeps.SweepRow.from_trajectory(t) for t in trajs] != atlas.rows[k0:k0 + len(chosen)]:

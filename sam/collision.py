@@ -623,6 +623,9 @@ def limit_settings(**kw) -> dict:
     unknown = set(kw) - set(defaults)
     if unknown:
         raise ValueError(f"not a keyword of collision_limit: {sorted(unknown)}")
+    missing = [k for k, v in defaults.items() if v is inspect.Parameter.empty and k not in kw]
+    if missing:
+        raise ValueError(f"{', '.join(missing)} is required (a keyword of collision_limit without a default)")
     return {**defaults, **kw}
 
 
@@ -630,23 +633,30 @@ def write_limits(path, limits: dict, settings: dict) -> None:
     """Store ``{launch angle in degrees: CollisionLimit}`` computed with ``settings`` (whole or not at all)."""
     from .atomicio import write_text
 
-    data = {"settings": limit_settings(**settings),
+    from ._jit import SOURCE_HASH
+
+    data = {"sources": SOURCE_HASH, "settings": limit_settings(**settings),
             "limits": [{"angle_deg": a, **L.as_dict()} for a, L in limits.items()]}
     write_text(path, json.dumps(data, indent=1, sort_keys=True) + "\n")
 
 
 def read_limits(path, settings: dict, angles) -> dict | None:
-    """The limits :func:`write_limits` stored, if they were computed with ``settings`` for every one of
-    ``angles`` (degrees); else None (absent or other settings: the caller computes them)."""
+    """The limits :func:`write_limits` stored, if this package's code (:data:`sam._jit.SOURCE_HASH`)
+    computed them with ``settings`` for every one of ``angles`` (degrees); else None (absent,
+    unreadable, other code or other settings: the caller computes them)."""
     from pathlib import Path
 
-    path = Path(path)
-    if not path.exists():
+    from ._jit import SOURCE_HASH
+
+    want = json.loads(json.dumps(limit_settings(**settings)))
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+        if data.get("sources") != SOURCE_HASH or data.get("settings") != want:
+            return None
+        stored = {row["angle_deg"]: row for row in data["limits"]}
+        if any(a not in stored for a in angles):
+            return None
+        return {a: CollisionLimit.from_dict({k: v for k, v in stored[a].items() if k != "angle_deg"})
+                for a in angles}
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):  # absent, not JSON, or not this format
         return None
-    data = json.loads(path.read_text(encoding="utf-8"))
-    if data.get("settings") != limit_settings(**settings):
-        return None
-    stored = {row["angle_deg"]: row for row in data["limits"]}
-    if any(a not in stored for a in angles):
-        return None
-    return {a: CollisionLimit.from_dict({k: v for k, v in stored[a].items() if k != "angle_deg"}) for a in angles}

@@ -50,7 +50,7 @@ from .params import check_finite
 from .runspec import DT, G, THRESHOLD
 
 __all__ = ["DEFAULT_RTOLS", "AGREEMENT_FRACTION", "SCAN_GROUP", "SCANS_FILE", "ToleranceRun", "OutcomeScan",
-           "outcome_scan", "position_distance", "figure_scans", "write_scans", "read_scans", "scans_table"]
+           "outcome_scan", "position_distance", "figure_scans", "scan_dicts", "write_scans", "read_scans", "scans_table"]
 
 #: Relative tolerances of the scan, loosest first.
 DEFAULT_RTOLS = (1e-10, 1e-11, 1e-12, 1e-13)
@@ -374,26 +374,58 @@ def figure_scans(entries, *, group=SCAN_GROUP, rtols=DEFAULT_RTOLS) -> list:
     return out
 
 
+def _scan_key(entry) -> dict:
+    """What a stored scan of ``entry`` was computed from (its mu and run, radians, SI)."""
+    return {"mu": entry.mu, **entry.simulate_kwargs()}
+
+
+def scan_dicts(scans) -> list:
+    """``[(entry, scan)]`` as the dicts of the book's file and of :func:`scans_table` (JSON-ready)."""
+    return [dict(figure_id=e.id, inputs=_scan_key(e), **s.as_dict()) for e, s in scans]
+
+
 def write_scans(scans, path) -> None:
-    """Write ``[(entry, scan)]`` to ``path`` as JSON (``{"scans": [{"figure_id", ...scan.as_dict()}]}``), whole or not at all."""
+    """Write ``[(entry, scan)]`` to ``path`` as JSON, whole or not at all.
+
+    The file records the package's source hash (:data:`sam._jit.SOURCE_HASH`)
+    and each figure's ``mu`` and run, so that :func:`read_scans` can refuse a
+    file made by other code or for other figures.
+    """
+    from ._jit import SOURCE_HASH
     from .atomicio import write_text
 
-    data = {"scans": [dict(figure_id=e.id, **s.as_dict()) for e, s in scans]}
+    data = {"sources": SOURCE_HASH,
+            "scans": scan_dicts(scans)}
     write_text(path, json.dumps(data, indent=1, sort_keys=True) + "\n")
 
 
-def read_scans(path) -> list | None:
-    """The scans :func:`write_scans` wrote (a list of dicts), or None when ``path`` does not exist."""
+def read_scans(path, entries) -> list | None:
+    """The scans :func:`write_scans` wrote for ``entries`` (a list of dicts), or None.
+
+    None when ``path`` is absent, unreadable, written by other code (another
+    source hash), or not the scans of exactly the figures of ``entries`` that
+    :func:`figure_scans` selects, with their current ``mu`` and run: the
+    caller then computes them.
+    """
     from pathlib import Path
 
+    from ._jit import SOURCE_HASH
+
     path = Path(path)
-    if not path.exists():
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+        scans = data["scans"]
+        stored = {s["figure_id"]: s["inputs"] for s in scans}
+        if data.get("sources") != SOURCE_HASH:
+            return None
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):  # absent, not JSON, or not this format
         return None
-    return json.loads(path.read_text(encoding="utf-8"))["scans"]
+    want = {e.id: json.loads(json.dumps(_scan_key(e))) for e in entries if e.group == SCAN_GROUP and e.mu > 1}
+    return scans if stored == want else None
 
 
 def scans_table(scans, paper_rows=None) -> tuple:
-    """``(headers, rows, statements)`` of a table of scans (dicts, as :func:`read_scans` returns them).
+    """``(headers, rows, statements)`` of a table of scans (dicts: :func:`scan_dicts`, :func:`read_scans`).
 
     ``paper_rows`` maps a figure id to its outcome row (``status``, ``t_end``: the paper's RK4), shown
     beside the DOP853 runs; without it that column is left out.

@@ -688,8 +688,8 @@ def check_figures(entries, *, timeout: float = 600.0) -> tuple:
     tuple of FigureCheck
     """
     entries = list(entries)
-    if not entries:
-        raise ValueError("entries must hold at least one catalogue figure (got none)")
+    if not entries or not all(hasattr(e, "id") and hasattr(e, "simulate_kwargs") for e in entries):
+        raise ValueError(f"entries must be one or more sam.catalogue.FigureEntry objects (got {entries!r})")
     out = []
     for e in entries:
         run = run_listing(listing_parameters(e), timeout=timeout)

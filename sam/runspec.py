@@ -200,6 +200,8 @@ def check_finite(name: str, value) -> float:
     """Return ``value`` as a float, or raise ``ValueError`` naming ``name``."""
     try:
         x = float(value)
+    except OverflowError:
+        raise ValueError(f"{name} must be finite (got {value!r})") from None
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a real number (got {value!r})") from None
     if not math.isfinite(x):

@@ -49,3 +49,16 @@ def test_montage_is_checked_against_the_sweep(atlas):
 def test_marks_table_without_marks_says_so(atlas):
     empty = A.Atlas(**{**atlas.__dict__, "marks": []})
     assert A.marks_table(empty).startswith("No catalogue figure")
+
+
+@pytest.mark.parametrize("start, count, name", [(5.0, 3, "montage_start"), (2.75, 3, "montage_start"),
+                                                (float("nan"), 2, "montage_start"), (2.0, 0, "montage_count"),
+                                                (2.0, -2, "montage_count"), (2.0, 1.5, "montage_count")])
+def test_montage_refuses_what_the_grid_cannot_give(atlas, start, count, name):
+    with pytest.raises(ValueError, match=name):
+        A.montage(atlas, start, count)
+
+
+def test_run_atlas_names_a_bad_angle():
+    with pytest.raises(ValueError, match="theta0_deg"):
+        A.run_atlas(1.5, 2.0, 0.25, theta0_deg="x", r0=1.0, g=9.8, t_max=1.0, dt=0.001, threshold=0.01)

@@ -160,3 +160,21 @@ def test_limits_round_trip_through_the_book_file(tmp_path):
     assert limit_settings(speed=3.0) == limit_settings(speed=3.0, mu=3.0)
     with pytest.raises(ValueError, match="not a keyword"):
         limit_settings(speeed=3.0)
+    with pytest.raises(ValueError, match="speed is required"):
+        limit_settings()
+
+
+def test_stale_or_broken_limit_files_are_refused(tmp_path, monkeypatch):
+    from sam import _jit
+    from sam.collision import collision_limit, read_limits, write_limits
+
+    settings = dict(speed=3.0, eps0=0.01, threshold=0.5, n_halvings=3)
+    path = tmp_path / "limits.json"
+    write_limits(path, {30.0: collision_limit(math.radians(30.0), **settings)}, settings)
+    assert read_limits(path, settings, (30.0,)) is not None
+    monkeypatch.setattr(_jit, "SOURCE_HASH", "other")
+    assert read_limits(path, settings, (30.0,)) is None  # written by other code
+    monkeypatch.undo()
+    for text in ("{not json", '{"settings": 1}', "[]"):
+        path.write_text(text)
+        assert read_limits(path, settings, (30.0,)) is None

@@ -99,8 +99,9 @@ def test_figure_scans_round_trip_through_the_book_file(tmp_path):
     assert [e.id for e, _ in scans] == ["paper-mu10"]
     path = tmp_path / D.SCANS_FILE
     D.write_scans(scans, path)
-    back = D.read_scans(path)
-    assert back == [dict(figure_id="paper-mu10", **scans[0][1].as_dict())]
+    back = D.read_scans(path, entries)
+    assert back == D.scan_dicts(scans) and back[0]["figure_id"] == "paper-mu10"
+    assert {k: v for k, v in back[0].items() if k not in ("figure_id", "inputs")} == scans[0][1].as_dict()
     headers, rows, statements = D.scans_table(back, {"paper-mu10": {"status": "singular", "t_end": 1.234}})
     assert len(headers) == len(rows[0]) == 5
     assert headers[1] == f"paper's RK4 (dt = {entries[0].dt:g} s)"  # the step comes from the scans, not typed
@@ -111,4 +112,26 @@ def test_figure_scans_round_trip_through_the_book_file(tmp_path):
     # without the paper's rows the column is left out; no scans give an empty table; no file gives None
     assert len(D.scans_table(back)[0]) == 4
     assert D.scans_table([]) == ([], [], [])
-    assert D.read_scans(tmp_path / "missing.json") is None
+    assert D.read_scans(tmp_path / "missing.json", entries) is None
+
+
+def test_stale_or_broken_scan_files_are_refused(tmp_path, monkeypatch):
+    """A file for other figures, from other code or unreadable is not used: read_scans gives None."""
+    import dataclasses
+
+    from sam import _jit
+    from sam import decidable as D
+    from sam.catalogue import get_entry
+
+    e = get_entry("paper-mu10")
+    path = tmp_path / D.SCANS_FILE
+    D.write_scans(D.figure_scans([e], rtols=(1e-10, 1e-11)), path)
+    assert D.read_scans(path, [e]) is not None
+    assert D.read_scans(path, [dataclasses.replace(e, mu=12.0)]) is None  # the catalogue changed
+    assert D.read_scans(path, [e, get_entry("paper-mu25")]) is None  # a figure is missing
+    monkeypatch.setattr(_jit, "SOURCE_HASH", "other")
+    assert D.read_scans(path, [e]) is None  # written by other code
+    monkeypatch.undo()
+    for text in ("{not json", '{"a": 1}', '{"sources": "x"}', "[]"):
+        path.write_text(text)
+        assert D.read_scans(path, [e]) is None

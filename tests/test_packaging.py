@@ -163,11 +163,12 @@ def test_import_sam_is_light_and_its_lazy_names_resolve():
 
 
 #: The package's layers (README, "Architecture: the layers"), lowest first. A module may import its
-#: own layer and the ones below; a new module must be placed here.
+#: own layer and the ones below; a new module must be placed here. ``sam/__init__`` is the facade
+#: (``sam.simulate``, ``sam.sweep``): it may reach the analyses, never the book.
 LAYERS = {
-    "core": ("__init__", "_jit", "runspec", "params", "model", "rk4", "models", "integrate", "trajectory", "pulleys",
+    "core": ("_jit", "runspec", "params", "model", "rk4", "models", "integrate", "trajectory", "pulleys",
              "twoswing", "figures", "atomicio", "csvfile", "argparsing"),
-    "analysis": ("diagnostics", "classify", "periodic", "collision", "decidable", "sweeps", "cluster", "symbolic",
+    "analysis": ("__init__", "diagnostics", "classify", "periodic", "collision", "decidable", "sweeps", "cluster", "symbolic",
                  "symbolic_extensions", "paper"),
     "book": ("bookbuild", "catalogue", "drift", "artifacts", "report", "ledger", "ledgerpage", "analysischapter",
              "atlaschapter", "periodicchapter", "pulleyreport", "diagfigures", "periodicfigures",
@@ -195,7 +196,11 @@ def test_every_module_is_in_a_layer_and_imports_none_above_it():
     assert not unplaced, f"modules in no layer of LAYERS: {unplaced}"
     upward = []
     for mod, path in mods:
-        _, imported = _imports(path, mod if path.name != "__init__.py" or mod == "__init__" else mod)
+        _, imported = _imports(path, mod)
+        if mod == "__init__":  # the package's lazy names (PEP 562) are imports too
+            import sam
+
+            imported = set(imported) | set(sam._LAZY.values())
         for other in imported:
             if other.split(".")[0] == mod.split(".")[0] and "." in mod:
                 continue  # a subpackage's own modules

@@ -202,6 +202,10 @@ def test_check_figures_and_the_verdict():
     assert [c.status for c in checks] == ["singular", "singular"]
     assert all(c.bit_identical and c.stop_equal and c.max_abs_diff == 0.0 for c in checks)
     assert paper.reproduces_program1(checks)
+    with pytest.raises(ValueError, match="FigureEntry"):
+        paper.check_figures(["paper-mu10"])  # ids, as before the signature changed
+    with pytest.raises(ValueError, match="FigureEntry"):
+        paper.check_figures([])
     bad = [checks[0], paper.FigureCheck(**{**checks[1].as_dict(), "bit_identical": False})]
     assert not paper.reproduces_program1(bad)
     with pytest.raises(ValueError, match="must not be empty"):
