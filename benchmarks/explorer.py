@@ -1,15 +1,15 @@
 """Time of one explorer update against the paper's approach, in one run.
 
-An update is what a slider move costs in the kernel: ``sam.explorer``
+An update is what a slider move costs in the kernel: ``sam.book.explorer``
 integrates with the compiled RK4, redraws the reused Agg figure with
-``sam.figures.draw_paper_axes``, encodes the PNG and rewrites the readout
+``sam.core.figures.draw_paper_axes``, encodes the PNG and rewrites the readout
 (``Explorer.update``, triggered here by setting ``sliders["mu"].value``,
 exactly as a front end does). The budget is 150 ms at t_max = 80 s,
 dt = 0.001 s (80,000 grid points).
 
 Baseline, measured here, now: the paper's approach to the same redraw, i.e.
-the plain-Python ``sam.paper.program1`` and a fresh pyplot figure
-(``sam.figures.paper_figure``) saved as PNG and closed.
+the plain-Python ``sam.analysis.paper.program1`` and a fresh pyplot figure
+(``sam.core.figures.paper_figure``) saved as PNG and closed.
 
 Compilation (numba, in a fresh cache directory) and the first build of the
 widgets and figure are excluded from the medians and reported separately.
@@ -40,11 +40,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import sam  # noqa: E402
-from sam import explorer as ex  # noqa: E402
-from sam.figures import paper_figure  # noqa: E402
-from sam.integrate import build_run  # noqa: E402
-from sam.paper import program1  # noqa: E402
-from sam.trajectory import Trajectory  # noqa: E402
+from sam.book import explorer as ex  # noqa: E402
+from sam.core.figures import paper_figure  # noqa: E402
+from sam.core.integrate import build_run  # noqa: E402
+from sam.analysis.paper import program1  # noqa: E402
+from sam.core.trajectory import Trajectory  # noqa: E402
 
 BUDGET_S = 0.150
 

@@ -1,6 +1,6 @@
 """Speed of the compiled paper RK4 against the paper's own algorithm, in one run.
 
-Baseline: ``sam.paper.program1``, the seed paper's Program 1 in plain Python
+Baseline: ``sam.analysis.paper.program1``, the seed paper's Program 1 in plain Python
 (numpy scalars, one RK4 step per loop iteration), measured here, now.
 Contender: ``sam.simulate`` (numba, compiled once; the compile time is
 measured in a fresh cache directory and reported separately).
@@ -23,7 +23,7 @@ os.environ["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="sam-bench-numba-")  # t
 import numpy as np  # noqa: E402
 
 import sam  # noqa: E402
-from sam.paper import program1  # noqa: E402
+from sam.analysis.paper import program1  # noqa: E402
 
 
 def main(argv=None):

@@ -1,4 +1,4 @@
-"""The paper's Program 2 (a sweep over mu with one image per mu) against ``sam.sweeps``, in one run.
+"""The paper's Program 2 (a sweep over mu with one image per mu) against ``sam.analysis.sweeps``, in one run.
 
 Case: theta0 = 90 deg from rest, r0 = 1 m, t_max = 80 s, dt = 0.001 s
 (80,000 grid points), the paper's grid mu = 1 to 20 in steps of 0.002
@@ -6,18 +6,18 @@ Case: theta0 = 90 deg from rest, r0 = 1 m, t_max = 80 s, dt = 0.001 s
 
 Baseline, measured here, now, on a small subset (``--baseline-mus``, 3 values
 spread over the range): the paper's approach, i.e. the plain-Python RK4
-``sam.paper.program1`` and a fresh pyplot figure per mu
-(``sam.figures.paper_figure``) saved as PNG and closed.
+``sam.analysis.paper.program1`` and a fresh pyplot figure per mu
+(``sam.core.figures.paper_figure``) saved as PNG and closed.
 
 This package, measured on the same machine in the same run:
 
-* the full sweep without images (``sam.sweeps.run_to_directory``, the code
+* the full sweep without images (``sam.analysis.sweeps.run_to_directory``, the code
   behind ``python -m sam sweep``, streaming summary rows to a temporary
   directory) with ``--workers`` processes; budget 60 s;
 * the summary kernel against the route it replaced, in one process on an
   evenly spaced subset of the grid (``--kernel-step``): ``sam.simulate`` then
   ``SweepRow.from_trajectory`` per mu (store the trajectory, then numpy
-  reductions) against ``sam.sweeps.summary_rows`` (the compiled kernel
+  reductions) against ``sam.analysis.sweeps.summary_rows`` (the compiled kernel
   with 1, 2 and 4 interleaved lanes, summary on the fly); CPU time, ns per
   RK4 step per lane, and the ratio; the rows must be equal;
 * images: the same, with ``--images``, on an evenly spaced subset of the grid
@@ -25,14 +25,14 @@ This package, measured on the same machine in the same run:
   image (wall time with all workers busy); budget 50 ms per image. The render
   time per image in one process (no integration) is printed too;
 * diagnostics: the same sweep routine on an evenly spaced subset
-  (``--diag-step``) with ``diagnostics=True`` (``sam.classify.classify`` of
+  (``--diag-step``) with ``diagnostics=True`` (``sam.analysis.classify.classify`` of
   every trajectory, default Lyapunov horizon) against without, same workers,
   same run, one after the other: wall and CPU time per mu and their ratio; the
   summary columns of the two must be equal. No budget (opt-in mode).
 
 * Dask: the same sweep routine on an evenly spaced subset (``--cluster-step``)
   in this process (``workers=1``) and with ``executor=`` a Dask LocalCluster
-  of 1 and of 2 worker processes (``sam.cluster.dask_executor``), interleaved,
+  of 1 and of 2 worker processes (``sam.analysis.cluster.dask_executor``), interleaved,
   best of 2: wall time, speed-up and efficiency (in-process time / (workers x
   wall time)); the summaries must be byte-identical. No budget.
 
@@ -60,10 +60,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import sam  # noqa: E402
-from sam.figures import paper_figure  # noqa: E402
-from sam.classify import LYAP_HORIZON  # noqa: E402
-from sam.paper import program1  # noqa: E402
-from sam.sweeps import DEFAULT_CHUNK_SIZE, SWEEP_LANES, MuGrid, PaperImageWriter, SweepRow, read_summary, run_to_directory, summary_rows  # noqa: E402,E501
+from sam.core.figures import paper_figure  # noqa: E402
+from sam.analysis.classify import LYAP_HORIZON  # noqa: E402
+from sam.analysis.paper import program1  # noqa: E402
+from sam.analysis.sweeps import DEFAULT_CHUNK_SIZE, SWEEP_LANES, MuGrid, PaperImageWriter, SweepRow, read_summary, run_to_directory, summary_rows  # noqa: E402,E501
 
 SWEEP_BUDGET_S = 60.0
 IMAGE_BUDGET_S = 0.050
@@ -107,13 +107,13 @@ def timed_sweep(grid, workers, images, tmp, diagnostics=False, chunk_size=DEFAUL
 
 def cluster_comparison(grid, tmp, workers=(1, 2), chunk_size=16, repeats=2):
     """Wall time of the same sweep in this process and on Dask LocalClusters of 1 and 2
-    worker processes (``sam.cluster.dask_executor``), interleaved, best of ``repeats``.
+    worker processes (``sam.analysis.cluster.dask_executor``), interleaved, best of ``repeats``.
 
     Each cluster is started, and its workers warmed (kernel loaded, one tiny sweep),
     before its timing; the start is timed separately. Returns ``(in_process_s,
     {n: (wall_s, start_s)}, summaries_equal)``.
     """
-    from sam.cluster import dask_executor
+    from sam.analysis.cluster import dask_executor
 
     def once(name, **kw):
         out = os.path.join(tmp, f"cluster-{name}")
@@ -239,13 +239,13 @@ def main(argv=None):
           f"{os.getloadavg()[0]:.2f} at the end (other jobs on the machine slow every number here)")
     print()
     print(f"baseline, the paper's approach, on {len(args.baseline_mus)} values of mu {args.baseline_mus}:")
-    print(f"  plain-Python RK4 (sam.paper.program1)       {statistics.mean(comp) * 1e3:9.1f} ms per mu")
+    print(f"  plain-Python RK4 (sam.analysis.paper.program1)       {statistics.mean(comp) * 1e3:9.1f} ms per mu")
     print(f"  fresh pyplot figure -> PNG                   {statistics.mean(figs) * 1e3:9.1f} ms per image")
     print(f"  per mu with image                            {base_mu * 1e3:9.1f} ms"
           f"  -> {base_mu * n_full / 3600:.2f} h for the {n_full:,} values (the paper reports ~3 h on an i3)")
     print()
     what = f"every 10th value ({len(grid):,} values, --quick)" if args.quick else f"the full grid ({len(grid):,} values)"
-    print(f"sam.sweeps on {what}, no images:")
+    print(f"sam.analysis.sweeps on {what}, no images:")
     print(f"  wall time                                    {wall:9.2f} s  ({rep.statuses})")
     print(f"  per mu (wall / values)                       {ours_mu * 1e3:9.2f} ms")
     print(f"  CPU time, all processes                      {cpu:9.2f} s  ({cpu / len(grid) * 1e3:.2f} ms per mu; "
@@ -256,7 +256,7 @@ def main(argv=None):
           f"({k_steps:,} steps), CPU time, best of 2:")
     print(f"  sam.simulate + SweepRow.from_trajectory      {k_old:9.2f} s  {k_old / k_steps * 1e9:7.1f} ns per step")
     for k, c in k_ours.items():
-        print(f"  sam.sweeps.summary_rows, {k} lane{'s' if k > 1 else ' '}             {c:9.2f} s  "
+        print(f"  sam.analysis.sweeps.summary_rows, {k} lane{'s' if k > 1 else ' '}             {c:9.2f} s  "
               f"{c / k_steps * 1e9:7.1f} ns per step per lane  ({k_old / c:.2f}x; {k_ours[1] / c:.2f}x vs 1 lane)")
     print(f"  rows equal: {k_equal}")
     print(f"images on mu = 1..20 step {args.image_step:g} ({rep_img.images} images), {args.workers} workers busy:")
@@ -265,7 +265,7 @@ def main(argv=None):
     print(f"  sweep with images {wall_img_sub:.2f} s - without {wall_noimg_sub:.2f} s, per image  {per_image * 1e3:9.2f} ms")
     print(f"  render + PNG in one process (median of {len(render)})     {render_med * 1e3:9.2f} ms")
     n_d = len(diag_grid)
-    print(f"diagnostics (sam.classify per mu, Lyapunov horizon {LYAP_HORIZON:g} s) on mu = 1..20 step "
+    print(f"diagnostics (sam.analysis.classify per mu, Lyapunov horizon {LYAP_HORIZON:g} s) on mu = 1..20 step "
           f"{args.diag_step:g} ({n_d} values), {args.workers} workers, chunks of 4, same run:")
     print(f"  without diagnostics (summary kernel)         {d_wall0 / n_d * 1e3:9.2f} ms per mu wall, "
           f"{d_cpu0 / n_d * 1e3:.2f} ms CPU")
@@ -277,7 +277,7 @@ def main(argv=None):
           f"summary columns equal: {d_equal}")
     if args.cluster_step > 0:
         n_c = len(c_grid)
-        print(f"Dask (sam.cluster, LocalCluster of worker processes, 1 thread each) on mu = 1..20 step "
+        print(f"Dask (sam.analysis.cluster, LocalCluster of worker processes, 1 thread each) on mu = 1..20 step "
               f"{args.cluster_step:g} ({n_c} values, chunks of 16), same run, interleaved, best of 2; "
               f"efficiency = in-process time / (workers x wall time):")
         print(f"  in-process executor (workers=1)              {c_base:9.2f} s wall")

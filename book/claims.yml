@@ -1,5 +1,5 @@
 # The claims the ledger judges: the ONLY place their wording, source, reading and rule live.
-# sam/ledger.py reads this file (sam.ledger.load_claims), runs the check named by each claim's
+# sam/book/ledger.py reads this file (sam.ledger.load_claims), runs the check named by each claim's
 # `check` and writes the verdict into book/generated/ledger.json; the ledger page shows it all.
 #
 # Per claim:
@@ -11,8 +11,8 @@
 #   readings  one or more readings of the text, each with the `reason` the text gives for it; where a
 #             sentence is ambiguous every plausible reading is judged and shown; the first reading
 #             is the one the text supports best, and its verdict is the claim's verdict
-#   check     the name of the check function in sam/ledger.py (CHECKS)
-#   rule      how the verdict follows from the measured numbers (one of RULES in sam/ledger.py):
+#   check     the name of the check function in sam/book/ledger.py (CHECKS)
+#   rule      how the verdict follows from the measured numbers (one of RULES in sam/book/ledger.py):
 #               universal     "every X is P": reproduced if every case passes, refuted by one counterexample
 #               existential   "some X is P": reproduced if an instance is found; a finite search that finds
 #                             none cannot refute it (then: not testable by computation)
@@ -20,7 +20,7 @@
 #                             refuted if all are, otherwise partly (each part's verdict shown)
 #               untestable    not testable by computation (the reason is given)
 #
-# Fixed before the results were looked at: the criteria are the ones in sam/ledger.py, each a named
+# Fixed before the results were looked at: the criteria are the ones in sam/book/ledger.py, each a named
 # constant with its reason; for the paper's own claims "singular" is the paper's own definition
 # (its program stops when r <= threshold * r0, threshold 0.01).
 

@@ -20,19 +20,19 @@ import threading
 import warnings
 from pathlib import Path
 
-from . import runspec
-from .argparsing import Parser
-from .classify import CHAOS_RATIO, CHAOS_THRESHOLD, LYAP_HORIZON, PERIODIC_TOL, classify
-from .cluster import add_cluster_arguments, executor_from_args
-from .csvfile import write_csv
-from .integrate import simulate
-from .periodic import CLI_OPTIONS as PERIODIC_OPTIONS
-from .periodic import check_periodic_inputs, check_scan_inputs, find_periodic_orbit, scan_brake_orbits
-from .pulleys import CLI_OPTIONS as PULLEY_OPTIONS
-from .pulleys import check_pulley_params, simulate_pulleys
-from .sweeps import _IMAGES, DEFAULT_CHUNK_SIZE, IMAGE_DPI, MAX_SWEEP_VALUES, MuGrid, run_to_directory
-from .twoswing import _build as _twoswing_build
-from .twoswing import simulate_twoswing
+from sam.core import runspec
+from sam.core.argparsing import Parser
+from sam.analysis.classify import CHAOS_RATIO, CHAOS_THRESHOLD, LYAP_HORIZON, PERIODIC_TOL, classify
+from sam.analysis.cluster import add_cluster_arguments, executor_from_args
+from sam.core.csvfile import write_csv
+from sam.core.integrate import simulate
+from sam.analysis.periodic import CLI_OPTIONS as PERIODIC_OPTIONS
+from sam.analysis.periodic import check_periodic_inputs, check_scan_inputs, find_periodic_orbit, scan_brake_orbits
+from sam.core.pulleys import CLI_OPTIONS as PULLEY_OPTIONS
+from sam.core.pulleys import check_pulley_params, simulate_pulleys
+from sam.analysis.sweeps import _IMAGES, DEFAULT_CHUNK_SIZE, IMAGE_DPI, MAX_SWEEP_VALUES, MuGrid, run_to_directory
+from sam.core.twoswing import _build as _twoswing_build
+from sam.core.twoswing import simulate_twoswing
 
 __all__ = [
     "main",
@@ -47,13 +47,13 @@ __all__ = [
 
 def add_run_arguments(p: argparse.ArgumentParser, *, mu_required: bool = True) -> None:
     """Options shared by every command that integrates: one per run parameter of
-    :mod:`sam.runspec` (its flag, default and help with units), ``--mu`` only if
+    :mod:`sam.core.runspec` (its flag, default and help with units), ``--mu`` only if
     ``mu_required``."""
     add_run_option(p, *(n for n in runspec.NAMES if mu_required or n != "mu"))
 
 
 def add_run_option(p: argparse.ArgumentParser, *names: str) -> None:
-    """One option per run parameter ``names`` of :mod:`sam.runspec`: its flag, and its
+    """One option per run parameter ``names`` of :mod:`sam.core.runspec`: its flag, and its
     default and help (with units) or ``required``."""
     for param in map(runspec.parameter, names):
         if param.required:
@@ -64,7 +64,7 @@ def add_run_option(p: argparse.ArgumentParser, *names: str) -> None:
 
 def run_kwargs(args) -> dict:
     """Keyword arguments of ``sam.simulate`` from parsed options (degrees -> radians,
-    :func:`sam.runspec.si_kwargs`; the run validates them)."""
+    :func:`sam.core.runspec.si_kwargs`; the run validates them)."""
     return runspec.si_kwargs(args)
 
 
@@ -86,7 +86,7 @@ def figure_format(path) -> str:
 def check_outputs(args) -> None:
     """Check ``-o`` and ``--csv`` before the run: folder exists and is writable,
     not a directory, a known figure format, not the same file twice."""
-    from .atomicio import check_distinct, check_output_file
+    from sam.core.atomicio import check_distinct, check_output_file
 
     output, csv = getattr(args, "output", None), getattr(args, "csv", None)
     if output is not None:
@@ -99,7 +99,7 @@ def check_outputs(args) -> None:
 
 def save_figure(fig, path) -> None:
     """``fig.savefig`` to ``path`` atomically, in the format of its suffix."""
-    from .atomicio import atomic_open
+    from sam.core.atomicio import atomic_open
 
     with atomic_open(path, "wb") as fh:
         fig.savefig(fh, format=figure_format(path))
@@ -110,12 +110,12 @@ def report_run(args, run) -> int:
 
     Shared by every command that integrates one trajectory: prints the
     warnings raised during the run and the paper's message, writes
-    ``--csv`` (always, also for an overflowed run; :mod:`sam.csvfile`) and
+    ``--csv`` (always, also for an overflowed run; :mod:`sam.core.csvfile`) and
     ``-o`` (the paper-style figure, refused for an overflowed run), then the
     one-line summary. The outputs are checked before the run
-    (:func:`check_outputs`) and written atomically (:mod:`sam.atomicio`).
+    (:func:`check_outputs`) and written atomically (:mod:`sam.core.atomicio`).
     """
-    from .figures import paper_figure
+    from sam.core.figures import paper_figure
 
     check_outputs(args)
     with warnings.catch_warnings(record=True) as caught:
@@ -183,7 +183,7 @@ def _register_trajectory(sub) -> None:
 
 
 #: The options of ``python -m sam sweep`` by the parameter names of the
-#: validators' messages (``MuGrid``, :func:`run_to_directory`, :mod:`sam.params`).
+#: validators' messages (``MuGrid``, :func:`run_to_directory`, :mod:`sam.core.params`).
 _OPTIONS = {"mu_start": "--mu-start", "mu_stop": "--mu-stop", "mu_step": "--mu-step", "theta0": "--theta0",
             "r0": "--r0", "rdot0": "--rdot0", "thetadot0": "--thetadot0", "g": "--g", "t_max": "--t-max",
             "dt": "--dt", "threshold": "--threshold", "workers": "--workers", "chunk_size": "--chunk-size",
@@ -209,7 +209,7 @@ def _as_options(message: str) -> str:
 
 def _cmd_sweep(args) -> int:
     if args.lyap_horizon is not None and not args.diagnostics:
-        raise ValueError("--lyap-horizon is used only with --diagnostics (the Lyapunov run of sam.classify); "
+        raise ValueError("--lyap-horizon is used only with --diagnostics (the Lyapunov run of sam.analysis.classify); "
                          "add --diagnostics or drop --lyap-horizon")
     kwargs = run_kwargs(args)
     options = dict(images=args.images, image_dpi=args.image_dpi, resume=args.resume, workers=args.workers,
@@ -285,7 +285,7 @@ def _register_sweep(subparsers) -> None:
             f"at most {MAX_SWEEP_VALUES:,} values) with the paper's RK4 and write DIR/summary.csv "
             "(mu, status, t_end, n_points, r_min, r_max, energy_bound, energy_drift) and, with --images, "
             "one paper-style PNG per mu; with --diagnostics, also the verdicts and numbers of "
-            "sam.classify (size, singular, bounded, unbounded, lyapunov, lyapunov_half, lyapunov_status, "
+            "sam.analysis.classify (size, singular, bounded, unbounded, lyapunov, lyapunov_half, lyapunov_status, "
             "lyapunov_t, chaotic, return_distance, return_time, periodic, motion). Results are saved in chunks as they finish: after an "
             "interruption, rerun with --resume. Angles are in degrees."
         ),
@@ -298,7 +298,7 @@ def _register_sweep(subparsers) -> None:
     p.add_argument("--images", action="store_true", help="also write DIR/images/mu_<mu>.png for every mu")
     p.add_argument("--image-dpi", type=int, default=IMAGE_DPI, help=f"image resolution (default {IMAGE_DPI})")
     p.add_argument("--diagnostics", action="store_true",
-                   help="also classify every trajectory (sam.classify: extra columns in summary.csv; "
+                   help="also classify every trajectory (sam.analysis.classify: extra columns in summary.csv; "
                    "each mu also pays for a Lyapunov run of --lyap-horizon s, see benchmarks/sweep.py)")
     p.add_argument("--lyap-horizon", type=float, default=None,
                    help=f"with --diagnostics: integration time of the Lyapunov exponent in s (default {LYAP_HORIZON:g})")
@@ -439,7 +439,7 @@ def _register_classify(subparsers) -> None:
     p = subparsers.add_parser(
         "classify",
         help="classify one trajectory: singular, bounded, periodic / quasiperiodic / chaotic, with the numbers",
-        description="Integrate one trajectory with the paper's RK4 and print each verdict of sam.classify "
+        description="Integrate one trajectory with the paper's RK4 and print each verdict of sam.analysis.classify "
         "next to the number it was decided from. Angles are in degrees.",
     )
     add_run_arguments(p)

@@ -1,10 +1,10 @@
-"""The atlas chapter's numbers and sentences (sam.atlaschapter) on a small sweep."""
+"""The atlas chapter's numbers and sentences (sam.book.atlaschapter) on a small sweep."""
 import numpy as np
 import pytest
 
-from sam import atlaschapter as A
-from sam import sweeps
-from sam.classify import within_radius
+from sam.book import atlaschapter as A
+from sam.analysis import sweeps
+from sam.analysis.classify import within_radius
 
 
 @pytest.fixture(scope="module")

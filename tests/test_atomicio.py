@@ -1,4 +1,4 @@
-"""sam.atomicio: files written whole or not at all; output paths checked before any work (issue 13, items 2, 5)."""
+"""sam.core.atomicio: files written whole or not at all; output paths checked before any work (issue 13, items 2, 5)."""
 import os
 import signal
 import stat
@@ -7,7 +7,7 @@ import time
 import numpy as np
 import pytest
 
-from sam import atomicio
+from sam.core import atomicio
 
 from doors_helpers import REPO, run, tree
 

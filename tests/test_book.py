@@ -14,8 +14,8 @@ from urllib.parse import unquote, urlsplit
 
 import pytest
 
-from sam.bookbuild import CDN_RE, chapter_names
-from sam.catalogue import REPO_ROOT, load_catalogue
+from sam.book.bookbuild import CDN_RE, chapter_names
+from sam.book.catalogue import REPO_ROOT, load_catalogue
 
 pytestmark = pytest.mark.build
 

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 import browserkit as bk
-from sam.catalogue import REPO_ROOT
+from sam.book.catalogue import REPO_ROOT
 
 pytestmark = [pytest.mark.browser, pytest.mark.build, pytest.mark.slow]
 
@@ -116,7 +116,7 @@ def _panel_figures():
 
     import papermill
 
-    from sam.ledger import SECTION_MUS
+    from sam.book.ledger import SECTION_MUS
 
     def defaults(name):
         nb = REPO_ROOT / "notebooks" / f"{name}.ipynb"
@@ -202,8 +202,8 @@ def test_atlas_orbit_browser_works_offline_without_a_kernel(phone, width):
     from selenium.webdriver.common.keys import Keys
 
     import sam
-    from sam import orbitbrowser as OB
-    from sam.sweeps import SweepRow
+    from sam.book import orbitbrowser as OB
+    from sam.analysis.sweeps import SweepRow
 
     page = HTML / "book" / "generated" / "atlas.html"
     bk.require_file(page)

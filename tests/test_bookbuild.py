@@ -1,4 +1,4 @@
-"""sam.bookbuild: planning, change detection, failures, the generated TOC and gallery."""
+"""sam.book.bookbuild: planning, change detection, failures, the generated TOC and gallery."""
 import json
 import re
 import shutil
@@ -7,8 +7,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from sam import bookbuild as bb
-from sam.catalogue import CATALOGUE_PATH, REPO_ROOT, load_catalogue, load_groups
+from sam.book import bookbuild as bb
+from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT, load_catalogue, load_groups
 
 
 def _catalogue_copy(tmp_path, edit=None, keep=None) -> Path:
@@ -319,7 +319,7 @@ def test_prune_forgets_notebooks_no_longer_planned(tmp_path):
 
 
 def test_the_structure_is_data_and_a_bad_file_names_the_entry(tmp_path):
-    from sam import bookbuild as B
+    from sam.book import bookbuild as B
 
     intro, parts = B.load_structure()
     assert intro[0] and "methods" in intro[1]

@@ -1,4 +1,4 @@
-"""The catalogue is validated against its declared schema (sam/figures.schema.json) before any work (issue 13, items 1, 4).
+"""The catalogue is validated against its declared schema (sam/book/figures.schema.json) before any work (issue 13, items 1, 4).
 
 Every bad catalogue: ``python -m sam.bookbuild`` exits 2 with one line naming the file, the figure id
 (or ``defaults``), the key and the allowed values; no notebook is written anywhere.
@@ -8,8 +8,8 @@ import json
 import pytest
 import yaml
 
-from sam import bookbuild as bb
-from sam.catalogue import CATALOGUE_PATH, SCHEMA_PATH, CatalogueError, load_catalogue
+from sam.book import bookbuild as bb
+from sam.book.catalogue import CATALOGUE_PATH, SCHEMA_PATH, CatalogueError, load_catalogue
 
 from doors_helpers import assert_refused, run, tree
 

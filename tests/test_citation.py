@@ -8,8 +8,8 @@ from datetime import date
 import pytest
 import yaml
 
-from sam import citation
-from sam.catalogue import REPO_ROOT
+from sam.book import citation
+from sam.book.catalogue import REPO_ROOT
 from sam.cli import build_parser
 
 SEED_TITLE = "An Analysis of Wikipedia Accuracy: The Swinging Atwood's Machine"

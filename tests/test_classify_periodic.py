@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import sam
-from sam.classify import MOTIONS, Classification, classify
-from sam.periodic import (EVENT_TOL, MU_RESOLVED, PERIOD_TOL, RETURN_CAP, find_periodic_orbit, minimal_period,
+from sam.analysis.classify import MOTIONS, Classification, classify
+from sam.analysis.periodic import (EVENT_TOL, MU_RESOLVED, PERIOD_TOL, RETURN_CAP, find_periodic_orbit, minimal_period,
                           scan_brake_orbits, state_distance)
 
 
@@ -145,8 +145,8 @@ KNOWN_MINIMAL = [(1.665340, 90.0, 1.8438), (1.554519, -90.0, 3.8914), (2.394327,
 def _dop853_state(mu, theta0, t_end, r0=1.0, g=9.8):
     from scipy.integrate import solve_ivp
 
-    from sam.model import rhs
-    from sam.params import SAMParams
+    from sam.core.model import rhs
+    from sam.core.params import SAMParams
 
     params = SAMParams(mu=mu, g=g)
     sol = solve_ivp(rhs, (0.0, t_end), [r0, 0.0, theta0, 0.0], method="DOP853", rtol=1e-12, atol=1e-12,
@@ -173,7 +173,7 @@ def test_finder_reports_the_minimal_period(mu_printed, theta0_deg, max_period, m
 
 
 def test_smile_at_90_degrees_is_the_smile():
-    # the ledger's rule for the smile (sam.ledger.claim_periodic): 2 angular turning points per period
+    # the ledger's rule for the smile (sam.book.ledger.claim_periodic): 2 angular turning points per period
     p = find_periodic_orbit(1.667, theta0=math.pi / 2, max_period=10.0)
     assert p.turning_points == 2 and p.period == pytest.approx(1.8438, abs=1e-4)
 
@@ -269,7 +269,7 @@ def test_scan_validates(kwargs, name):
 def test_scan_matches_the_printed_figures(small_scan, tmp_path):
     import json
 
-    from sam.periodicchapter import PRINTED_ROUNDING, match_printed, nearest_orbits, printed_figures, write_scan_summary
+    from sam.book.periodicchapter import PRINTED_ROUNDING, match_printed, nearest_orbits, printed_figures, write_scan_summary
 
     figs = printed_figures(small_scan)
     ids = {e.id for e in figs}
@@ -292,7 +292,7 @@ def test_scan_matches_the_printed_figures(small_scan, tmp_path):
 def test_brake_orbits_figure(small_scan):
     import matplotlib.pyplot as plt
 
-    from sam.periodicfigures import brake_orbits_figure
+    from sam.book.periodicfigures import brake_orbits_figure
 
     fig = brake_orbits_figure(small_scan.orbits[:5], ncols=3, labels=["a", "", "c", "", ""])
     assert len(fig.axes) == 5 and all(ax.name == "polar" for ax in fig.axes)

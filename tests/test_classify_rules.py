@@ -4,7 +4,7 @@ import math
 import numpy as np
 
 import sam
-from sam.classify import RADIUS_SLACK, classify, within_radius
+from sam.analysis.classify import RADIUS_SLACK, classify, within_radius
 
 
 def test_singular_is_the_papers_definition_not_a_looser_one():

@@ -12,7 +12,7 @@ import pytest  # noqa: E402
 
 import sam  # noqa: E402
 from sam.cli import main  # noqa: E402
-from sam.figures import OverflowTrajectoryError, paper_figure, paper_title  # noqa: E402
+from sam.core.figures import OverflowTrajectoryError, paper_figure, paper_title  # noqa: E402
 
 
 def test_paper_title_format():

@@ -1,4 +1,4 @@
-"""Sweeps on a Dask cluster (sam.cluster): same rows as in process, resumable, robust to a lost worker.
+"""Sweeps on a Dask cluster (sam.analysis.cluster): same rows as in process, resumable, robust to a lost worker.
 
 The clusters are Dask ``LocalCluster``s of worker *processes* on 127.0.0.1,
 so every task crosses a process boundary as it would on a real cluster.
@@ -17,9 +17,9 @@ from pathlib import Path
 import pytest
 
 import sam
-from sam import cluster as C
+from sam.analysis import cluster as C
 from sam.cli import main as cli_main
-from sam.sweeps import MuGrid, run_to_directory
+from sam.analysis.sweeps import MuGrid, run_to_directory
 
 distributed = pytest.importorskip("distributed")
 
@@ -71,7 +71,7 @@ def test_cli_refuses_bad_cluster_options_with_status_2(tmp_path, capsys):
 
 
 def test_unreachable_scheduler_is_a_clear_error():
-    from sam.explorer import free_port
+    from sam.book.explorer import free_port
 
     port = free_port()
     with pytest.raises(ValueError, match="did not answer"):

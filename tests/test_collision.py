@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from sam.collision import collision_peak, collision_return, invariant_drift
+from sam.analysis.collision import collision_peak, collision_return, invariant_drift
 
 LAUNCH = dict(speed=3.0, eps=0.01, dt=1e-4, threshold=0.5)
 
@@ -47,7 +47,7 @@ def test_bad_speed_is_rejected():
 
 
 def test_instantaneous_rate_at_a_fixed_state_is_proportional_to_mu_minus_3():
-    from sam.collision import invariant_rate_at
+    from sam.analysis.collision import invariant_rate_at
 
     state = (1.0, 0.3, 1.2, 2.0)
     slopes = []
@@ -63,7 +63,7 @@ def test_instantaneous_rate_at_a_fixed_state_is_proportional_to_mu_minus_3():
 
 # --- the collision law as a limit eps -> 0 (issue 11, item 6) ---------------------------------------------------
 
-from sam.collision import collision_limit, richardson  # noqa: E402
+from sam.analysis.collision import collision_limit, richardson  # noqa: E402
 
 
 def test_richardson_recovers_known_orders_and_limits():
@@ -103,7 +103,7 @@ def test_collision_return_time_extrapolates_to_four_v_over_g(angle):
 
 @pytest.mark.parametrize("angle, speed", [(15.0, 2.0), (90.0, 3.0), (150.0, 2.0)])
 def test_catalogue_launches_are_off_the_law_by_the_first_order_term(angle, speed):
-    from sam.collision import first_order_return_time
+    from sam.analysis.collision import first_order_return_time
 
     kw = dict(speed=speed, eps=0.01, threshold=0.5)
     c = collision_return(math.radians(angle), dt=1e-4, **kw)  # full speed at eps, the paper's RK4 on its grid
@@ -143,7 +143,7 @@ def test_collision_limit_rejects_bad_input(kw, name):
 
 def test_limits_round_trip_through_the_book_file(tmp_path):
     """The collisions chapter stores its limits; the ledger reads them only when made with its settings."""
-    from sam.collision import LIMITS_FILE, collision_limit, limit_settings, read_limits, write_limits
+    from sam.analysis.collision import LIMITS_FILE, collision_limit, limit_settings, read_limits, write_limits
 
     settings = dict(speed=3.0, eps0=0.01, threshold=0.5, n_halvings=3)
     lim = {30.0: collision_limit(math.radians(30.0), **settings)}
@@ -165,8 +165,8 @@ def test_limits_round_trip_through_the_book_file(tmp_path):
 
 
 def test_stale_or_broken_limit_files_are_refused(tmp_path, monkeypatch):
-    from sam import _jit
-    from sam.collision import collision_limit, read_limits, write_limits
+    from sam.core import _jit
+    from sam.analysis.collision import collision_limit, read_limits, write_limits
 
     settings = dict(speed=3.0, eps0=0.01, threshold=0.5, n_halvings=3)
     path = tmp_path / "limits.json"

@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from sam.decidable import AGREEMENT_FRACTION, outcome_scan
+from sam.analysis.decidable import AGREEMENT_FRACTION, outcome_scan
 
 PAPER = dict(theta0=math.radians(-90.0), t_max=80.0)  # the paper's own figures: from rest at -90 deg, 80 s
 
@@ -90,8 +90,8 @@ def test_bad_mass_ratio_is_rejected():
 
 def test_figure_scans_round_trip_through_the_book_file(tmp_path):
     """The Lyapunov chapter writes the scans, the conclusions read them: the same table from both."""
-    from sam import decidable as D
-    from sam.catalogue import load_catalogue
+    from sam.analysis import decidable as D
+    from sam.book.catalogue import load_catalogue
 
     entries = [e for e in load_catalogue() if e.id in ("paper-mu10", "paper-mu0.9", "wiki-mu2.394")]
     scans = D.figure_scans(entries, rtols=(1e-10, 1e-11))
@@ -119,9 +119,9 @@ def test_stale_or_broken_scan_files_are_refused(tmp_path, monkeypatch):
     """A file for other figures, from other code or unreadable is not used: read_scans gives None."""
     import dataclasses
 
-    from sam import _jit
-    from sam import decidable as D
-    from sam.catalogue import get_entry
+    from sam.core import _jit
+    from sam.analysis import decidable as D
+    from sam.book.catalogue import get_entry
 
     e = get_entry("paper-mu10")
     path = tmp_path / D.SCANS_FILE

@@ -9,9 +9,9 @@ import pytest
 from matplotlib.figure import Figure
 
 import sam
-from sam import diagfigures as F
-from sam import diagnostics as D
-from sam.collision import collision_peak, collision_return, invariant_drift, invariant_rate_at
+from sam.book import diagfigures as F
+from sam.analysis import diagnostics as D
+from sam.analysis.collision import collision_peak, collision_return, invariant_drift, invariant_rate_at
 
 
 def _section(mu=2.0):

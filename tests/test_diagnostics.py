@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 import sam
-from sam import diagnostics as D
-from sam.classify import CHAOS_THRESHOLD, chaos_verdict
-from sam.ledger import CHAOTIC_EXAMPLE
+from sam.analysis import diagnostics as D
+from sam.analysis.classify import CHAOS_THRESHOLD, chaos_verdict
+from sam.book.ledger import CHAOTIC_EXAMPLE
 
 
 def test_rk4_step_is_bit_identical_to_the_paper_loop():

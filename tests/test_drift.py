@@ -1,10 +1,10 @@
-"""The figure-drift gate (sam.drift).
+"""The figure-drift gate (sam.book.drift).
 
 ``test_real_build_passes_the_gate`` is the gate itself: ``make test`` builds the
 book first, then this checks ``book/generated`` against ``tests/baselines``.
 Without a build it skips, or fails when ``SAM_REQUIRE_BUILD=1`` or ``CI`` is
 set. The other tests exercise the gate on a small stand-in build made with
-:func:`sam.artifacts.write_artifacts` and a fabricated ledger.
+:func:`sam.book.artifacts.write_artifacts` and a fabricated ledger.
 """
 import copy
 import json
@@ -19,12 +19,12 @@ import yaml
 
 import buildkit
 import sam
-import sam.artifacts
-import sam.model
-from sam import drift
-from sam.artifacts import write_artifacts
-from sam.catalogue import CATALOGUE_PATH, load_catalogue
-from sam.trajectory import Trajectory
+import sam.book.artifacts
+import sam.core.model
+from sam.book import drift
+from sam.book.artifacts import write_artifacts
+from sam.book.catalogue import CATALOGUE_PATH, load_catalogue
+from sam.core.trajectory import Trajectory
 
 STANDIN_IDS = ("paper-mu10", "pivot-mu6", "pivot-mu3-heart")
 
@@ -203,12 +203,12 @@ def test_pixels_fail_with_expected_actual_diff_images(build, catalogue, capsys):
     traj = entry.simulate()
     import matplotlib.pyplot as plt
 
-    from sam.artifacts import DRIFT_DPI, DRIFT_FIGSIZE
+    from sam.book.artifacts import DRIFT_DPI, DRIFT_FIGSIZE
 
     # a render of the same arrays with the opposite sign convention
     fig = plt.figure(figsize=DRIFT_FIGSIZE, dpi=DRIFT_DPI)
     ax = fig.add_axes((0.05, 0.05, 0.9, 0.9), projection="polar")
-    sam.figures.draw_paper_axes(ax, traj, sign=+1.0)
+    sam.core.figures.draw_paper_axes(ax, traj, sign=+1.0)
     ax.set_xticklabels([])
     ax.set_yticklabels([])
     fig.savefig(gen / "pivot-mu6.drift.png", dpi=DRIFT_DPI)
@@ -401,7 +401,7 @@ def test_a_non_robust_check_is_compared_only_through_physics(build, catalogue):
     # r beyond the energy bound E0 (1 + 10 x the largest drift) / (g (mu - 1)): no round-off does that
     with np.load(gen / "pivot-mu6.npz") as z:
         r = z["r"].copy()
-    bound = sam.model.energy_bound(np.array([0.01, 3.0, math.radians(45), 0.0]), sam.SAMParams(6.0, 9.8))
+    bound = sam.core.model.energy_bound(np.array([0.01, 3.0, math.radians(45), 0.0]), sam.SAMParams(6.0, 9.8))
     r[-1] = bound * 1.01
     rewrite_npz(gen / "pivot-mu6.npz", r=r)
     res = gate(build, catalogue)
@@ -432,9 +432,9 @@ def test_render_draws_the_predictable_span_only(pristine, catalogue, tmp_path):
         assert int(z["drift_render_index"]) == 1300
     a = tmp_path / "a.png"
     b = tmp_path / "b.png"
-    sam.artifacts.render_drift_png(traj, a, upto=1300)
+    sam.book.artifacts.render_drift_png(traj, a, upto=1300)
     assert a.read_bytes() == (gen / "paper-mu10.drift.png").read_bytes()
-    sam.artifacts.render_drift_png(traj, b)
+    sam.book.artifacts.render_drift_png(traj, b)
     assert a.read_bytes() != b.read_bytes()
 
 
@@ -467,16 +467,16 @@ def test_baselines_in_an_older_format_are_refused(build, catalogue):
 @pytest.mark.parametrize(
     "what, change",
     [
-        ("colour one level darker", lambda: setattr(sam.figures, "PAPER_COLOR", "#fe0000")),
-        ("line 1 % wider", lambda: setattr(sam.figures, "PAPER_LINEWIDTH", 1.01)),
+        ("colour one level darker", lambda: setattr(sam.core.figures, "PAPER_COLOR", "#fe0000")),
+        ("line 1 % wider", lambda: setattr(sam.core.figures, "PAPER_LINEWIDTH", 1.01)),
     ],
 )
 def test_pixels_fail_on_a_style_change_just_above_the_noise_floor(build, catalogue, monkeypatch, what, change):
     """Round-off leaves the render byte-identical, so even these fail (sign and zero: the mutation suite)."""
     gen, _ = build
     entry = next(e for e in load_catalogue(catalogue) if e.id == "paper-mu10")
-    monkeypatch.setattr(sam.figures, "PAPER_COLOR", sam.figures.PAPER_COLOR)
-    monkeypatch.setattr(sam.figures, "PAPER_LINEWIDTH", sam.figures.PAPER_LINEWIDTH)
+    monkeypatch.setattr(sam.core.figures, "PAPER_COLOR", sam.core.figures.PAPER_COLOR)
+    monkeypatch.setattr(sam.core.figures, "PAPER_LINEWIDTH", sam.core.figures.PAPER_LINEWIDTH)
     change()
     write_artifacts(entry.simulate(), entry.id, gen)
     res = gate(build, catalogue)
@@ -495,7 +495,7 @@ def test_an_orbit_change_before_the_horizon_fails_in_arrays_and_pixels(build, ca
 
 
 def test_a_changed_part_verdict_fails_even_when_the_claim_verdict_does_not():
-    from sam.drift import compare_ledger
+    from sam.book.drift import compare_ledger
 
     def ledger(part2):
         return {"claims": [{"id": "c", "verdict": "partly", "measured": {"n": 2},

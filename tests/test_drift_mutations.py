@@ -1,7 +1,7 @@
 """Proof by mutation: the drift gate fails on deliberately altered builds, naming the figure.
 
 Each altered build comes from the real generator path: ``python -m
-sam.bookbuild --only ID --outdir DIR --no-html --no-chapters`` executes
+sam.book.bookbuild --only ID --outdir DIR --no-html --no-chapters`` executes
 ``notebooks/trajectory.ipynb`` with papermill for the affected entry,
 
 * for a catalogue mutation with ``--catalogue`` pointing at an altered copy
@@ -54,8 +54,9 @@ import pytest
 import yaml
 
 import buildkit
-from sam import _jit, drift
-from sam.catalogue import CATALOGUE_PATH, REPO_ROOT, load_catalogue
+from sam.core import _jit
+from sam.book import drift
+from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT, load_catalogue
 
 PY = sys.executable
 pytestmark = pytest.mark.build
@@ -82,19 +83,19 @@ CATALOGUE_MUTATIONS = {
 #: text must occur exactly once in the checkout's source.
 CODE_MUTATIONS = {
     # an asymmetric figure (its mirror image differs by RMS ~46)
-    "sign": ("pivot-mu6", [("figures.py", "PAPER_SIGN = -1.0", "PAPER_SIGN = 1.0")]),
+    "sign": ("pivot-mu6", [("core/figures.py", "PAPER_SIGN = -1.0", "PAPER_SIGN = 1.0")]),
     # the 2 of the Coriolis term of thetaddot, 1e-6 relative; on this figure the
     # drift exceeds 1e-6 at t ~ 0.93 s, before its horizon (the whole 1.23 s run)
     "coefficient": (
         "pivot-mu3-heart",
-        [("model.py", "(2 * ((radiusdot) * (thetadot)) / radius)", "(2.000002 * ((radiusdot) * (thetadot)) / radius)")],
+        [("core/model.py", "(2 * ((radiusdot) * (thetadot)) / radius)", "(2.000002 * ((radiusdot) * (thetadot)) / radius)")],
     ),
     # any figure: the picture turns upside down
-    "zero": ("pivot-mu3-teardrop", [("figures.py", 'PAPER_ZERO_LOCATION = "S"', 'PAPER_ZERO_LOCATION = "N"')]),
+    "zero": ("pivot-mu3-teardrop", [("core/figures.py", 'PAPER_ZERO_LOCATION = "S"', 'PAPER_ZERO_LOCATION = "N"')]),
     # just above the noise floor: a 1 % wider line, on the figure where it
     # changes the render least (RMS 0.081 against the tolerance 0.05; round-off
     # changes no pixel at all)
-    "linewidth": ("paper-mu0.9", [("figures.py", "PAPER_LINEWIDTH = 1.0", "PAPER_LINEWIDTH = 1.01")]),
+    "linewidth": ("paper-mu0.9", [("core/figures.py", "PAPER_LINEWIDTH = 1.0", "PAPER_LINEWIDTH = 1.01")]),
 }
 
 #: The control: a figure the mutated catalogue leaves alone, built in the same
@@ -103,7 +104,7 @@ CODE_MUTATIONS = {
 #: build's bit for bit.
 CONTROL = "pivot-mu6"
 
-#: The update of the package's one RK4 step (sam.rk4.rk4_update), every coordinate.
+#: The update of the package's one RK4 step (sam.core.rk4.rk4_update), every coordinate.
 _UPDATE = "v = y[j] + k1[j] / _B1 + k2[j] / _B2 + k3[j] / _B3 + k4[j] / _B4"
 
 #: Round-off builds: name -> (figures, edits), arithmetic changed at round-off
@@ -117,7 +118,7 @@ ROUNDOFF_BUILDS = {
     # the others stay bit for bit; pivot-mu6 is the cheapest to build.
     "x-times-x": (
         ["pivot-mu6"],
-        [("model.py", "return x ** (mu - mu + 2.0)", "return x * x")],
+        [("core/model.py", "return x ** (mu - mu + 2.0)", "return x * x")],
     ),
     # (b) the final update's sum reordered: the increments summed first, then
     # added to y (the stored ensemble sums them in reverse order instead).
@@ -127,7 +128,7 @@ ROUNDOFF_BUILDS = {
     # regular orbit whose energy error is itself round-off (pivot-mu2).
     "update-order": (
         ["paper-mu8.9", "pivot-mu2"],
-        [("rk4.py", _UPDATE, "v = y[j] + (k1[j] / _B1 + k2[j] / _B2 + k3[j] / _B3 + k4[j] / _B4)")],
+        [("core/rk4.py", _UPDATE, "v = y[j] + (k1[j] / _B1 + k2[j] / _B2 + k3[j] / _B3 + k4[j] / _B4)")],
     ),
 }
 
@@ -170,28 +171,41 @@ def _patched_tree(root: Path, edits) -> Path:
     return root
 
 
-_IMPORT_RE = re.compile(r"^\s*(?:from\s+(?:\.|sam\.)(\w+)\s+import|from\s+(?:\.|sam)\s+import\s+([\w, ()]+)|import\s+sam\.(\w+))",
-                        re.MULTILINE)
+_IMPORT_RE = re.compile(
+    r"^\s*(?:from\s+sam\.([\w.]+)\s+import\s+([\w, ()]+)|from\s+(\.+)([\w.]*)\s+import\s+([\w, ()]+)|import\s+sam\.([\w.]+))",
+    re.MULTILINE)
 
 
 def _imports(pkg: Path) -> dict:
-    """``{module: set of the sam modules it imports}`` (any import statement, also inside functions)."""
+    """``{module: set of the sam modules it imports}`` (any import statement, also inside functions);
+    a module is named by its path below ``pkg`` without ``.py``, e.g. ``core/model``."""
     out = {}
-    for path in pkg.glob("*.py"):
+    files = {p.relative_to(pkg).with_suffix("").as_posix() for p in pkg.rglob("*.py") if "__pycache__" not in p.parts}
+    for mod in files:
         names = set()
-        for module, listed, dotted in _IMPORT_RE.findall(path.read_text()):
-            names |= {module or dotted} if (module or dotted) else set(re.findall(r"\w+", listed))
-        out[path.stem] = names
+        here = mod.split("/")[:-1]
+        for dotted, listed, dots, rel, rel_listed, plain in _IMPORT_RE.findall((pkg / f"{mod}.py").read_text()):
+            if dots:  # a relative import inside a subpackage
+                base = here[: len(here) - (len(dots) - 1)] + ([rel.replace(".", "/")] if rel else [])
+                dotted, listed = "/".join(base), rel_listed
+            else:
+                dotted = (dotted or plain).replace(".", "/")
+            for cand in [f"{dotted}/{n}" for n in re.findall(r"\w+", listed)] + [dotted]:
+                if cand in files:
+                    names.add(cand)
+                elif f"{cand}/__init__" in files:
+                    names.add(f"{cand}/__init__")
+        out[mod] = names
     return out
 
 
-_source_hash = _jit.source_hash  # the key of sam._jit's numba cache folder for a package folder
+_source_hash = _jit.source_hash  # the key of sam.core._jit's numba cache folder for a package folder
 
 
 def _seed_numba_cache(tree: Path, cache_root: Path, edited: set) -> list:
     """Copy the checkout's compiled kernels into a tree's numba cache where the edits cannot reach them.
 
-    ``sam._jit`` keys the cache folder by a hash of *every* ``sam/*.py``, so
+    ``sam.core._jit`` keys the cache folder by a hash of *every* ``sam/*.py``, so
     each tree, patched or not, compiles its kernels again (numba also keys by
     the source folder's path). A kernel of module M is copied only when
     neither M nor any module M imports, directly or not, is edited: its
@@ -209,15 +223,17 @@ def _seed_numba_cache(tree: Path, cache_root: Path, edited: set) -> list:
     def reaches(mod, seen=()):
         return mod in edited or any(reaches(d, seen + (mod,)) for d in deps.get(mod, ()) if d not in seen)
 
-    src = Path(_jit.CACHE_DIR) / Locator.get_suitable_cache_subpath(str(src_pkg / "integrate.py"))
-    dst = cache_root / f"sam-{_source_hash(dst_pkg)}" / Locator.get_suitable_cache_subpath(str(dst_pkg / "integrate.py"))
     copied = set()
-    for f in sorted(src.glob("*.nb[ic]")) if src.is_dir() else ():
-        mod = f.name.split(".")[0]
-        if mod in deps and not reaches(mod):
-            dst.mkdir(parents=True, exist_ok=True)
-            shutil.copy2(f, dst / f.name)
-            copied.add(mod)
+    for folder in sorted({Path(m).parent for m in deps}):  # numba keeps one cache folder per source folder
+        src = Path(_jit.CACHE_DIR) / Locator.get_suitable_cache_subpath(str(src_pkg / folder / "x.py"))
+        dst = (cache_root / f"sam-{_source_hash(dst_pkg)}"
+               / Locator.get_suitable_cache_subpath(str(dst_pkg / folder / "x.py")))
+        for f in sorted(src.glob("*.nb[ic]")) if src.is_dir() else ():
+            mod = (folder / f.name.split(".")[0]).as_posix()
+            if mod in deps and not reaches(mod):
+                dst.mkdir(parents=True, exist_ok=True)
+                shutil.copy2(f, dst / f.name)
+                copied.add(mod)
     return sorted(copied)
 
 
@@ -258,7 +274,7 @@ def altered(request, tmp_path_factory):
         tree = _patched_tree(base / f"tree-{name}", edits)
         cache = base / f"numba-{name}"
         # not the unpatched tree: the control also proves that compiling in a tree gives the real build's bits
-        seeded[name] = _seed_numba_cache(tree, cache, {Path(f).stem for f, _, _ in edits}) if edits else []
+        seeded[name] = _seed_numba_cache(tree, cache, {Path(f).with_suffix('').as_posix() for f, _, _ in edits}) if edits else []
         return tree, {"PYTHONPATH": str(tree), "NUMBA_CACHE_DIR": str(cache)}
 
     if "catalogue" in wanted:

@@ -12,9 +12,9 @@ import nbformat
 import pytest
 
 import sam
-from sam import explorer as ex
-from sam.catalogue import load_catalogue
-from sam.trajectory import paper_message
+from sam.book import explorer as ex
+from sam.book.catalogue import load_catalogue
+from sam.core.trajectory import paper_message
 
 # mu = 6 launched at 30 deg with no threshold overflows at the pivot.
 OVERFLOW = dict(mu=6.0, theta0=30.0, threshold=0.0)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import sam
-from sam.paper import program1
+from sam.analysis.paper import program1
 
 DEG = math.pi / 180
 
@@ -181,6 +181,6 @@ def test_save_npz_and_csv_round_trip(tmp_path):
     d = np.load(tmp_path / "a.npz")
     assert np.array_equal(d["r"], traj.r) and str(d["status"]) == "singular"
     traj.save_csv(tmp_path / "a.csv")
-    import pandas as pd  # the CSV's reader (sam.csvfile): '#' metadata, then a header of named columns
+    import pandas as pd  # the CSV's reader (sam.core.csvfile): '#' metadata, then a header of named columns
 
     assert np.array_equal(pd.read_csv(tmp_path / "a.csv", comment="#")["r [m]"].to_numpy(), traj.r)

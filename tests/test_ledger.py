@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import sam
-from sam import ledger as L
+from sam.book import ledger as L
 
 
 def test_universal_claim_with_one_counterexample_is_refuted_and_names_it():
@@ -102,7 +102,7 @@ def _states():
 
 def _wrong_flow(r, rd, th, thd, mu, g):
     # a typo-sized error: the Coriolis term of theta'' with 1.9 instead of 2
-    a = sam.model.accel(r, rd, th, thd, mu, g)
+    a = sam.core.model.accel(r, rd, th, thd, mu, g)
     return a[0], a[1], a[2], a[3] + 0.1 * rd * thd / r
 
 
@@ -182,7 +182,7 @@ def test_ledger_known_outcomes(ledger):
 
 
 def test_ledger_reads_the_survey_written_by_the_poincare_chapter(tmp_path):
-    from sam.diagnostics import SURVEY
+    from sam.analysis.diagnostics import SURVEY
 
     rows = [{"mu": float(m), "n_orbits": 1, "n_chaotic": 0} for m in L.SECTION_MUS]
     survey = {"survey": dict(SURVEY), "sections": rows}

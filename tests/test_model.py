@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import sam
-from sam.model import accel, energy_bound
+from sam.core.model import accel, energy_bound
 
 
 def test_rhs_at_hand_computed_state():

@@ -1,4 +1,4 @@
-"""The one model interface (sam.models), the one RK4 (sam.rk4) and the shared run keywords.
+"""The one model interface (sam.core.models), the one RK4 (sam.core.rk4) and the shared run keywords.
 
 Each model's compiled run is compared bit for bit with a straightforward
 plain-Python RK4 loop written here (Python floats, the paper's stage order and
@@ -11,13 +11,14 @@ import numpy as np
 import pytest
 
 import sam
-from sam import drift, rk4
-from sam.integrate import SAM
-from sam.models import GRID_KEYWORDS, REQUIRED, SAM_KEYWORDS, Keywords, Model
-from sam.params import InitialState, RunConfig, SAMParams
-from sam.pulleys import PULLEYS, PulleyParams, simulate_pulleys
-from sam.trajectory import GridTrajectory
-from sam.twoswing import TWOSWING, TwoSwingInitial, TwoSwingParams, simulate_twoswing
+from sam.book import drift
+from sam.core import rk4
+from sam.core.integrate import SAM
+from sam.core.models import GRID_KEYWORDS, REQUIRED, SAM_KEYWORDS, Keywords, Model
+from sam.core.params import InitialState, RunConfig, SAMParams
+from sam.core.pulleys import PULLEYS, PulleyParams, simulate_pulleys
+from sam.core.trajectory import GridTrajectory
+from sam.core.twoswing import TWOSWING, TwoSwingInitial, TwoSwingParams, simulate_twoswing
 
 MODELS = (SAM, PULLEYS, TWOSWING)
 
@@ -98,7 +99,7 @@ def _run_args(model):
 
 @pytest.mark.parametrize("model", MODELS, ids=lambda m: m.name)
 def test_the_kernel_steps_the_models_f(model):
-    # Model.f is what the compiled kernel steps: one step of sam.rk4.rk4_step on it gives the kernel's second point
+    # Model.f is what the compiled kernel steps: one step of sam.core.rk4.rk4_step on it gives the kernel's second point
     params, initial, config = _run_args(model)
     traj = model.simulate(params, initial, config)
     step = rk4.rk4_step(model.f, tuple(initial.as_tuple()), model.pack(params), config.dt)
@@ -128,15 +129,15 @@ def test_the_reverse_update_differs_only_in_rounding():
 
 
 def test_the_drawer_is_the_named_function():
-    from sam.figures import paper_figure
-    from sam.twoswing import main_figure
+    from sam.core.figures import paper_figure
+    from sam.core.twoswing import main_figure
 
     assert SAM.drawer() is paper_figure and PULLEYS.drawer() is paper_figure
     assert TWOSWING.drawer() is main_figure
 
 
 def test_statuses_have_one_home():
-    from sam import integrate, trajectory
+    from sam.core import integrate, trajectory
 
     assert trajectory.STATUSES is rk4.STATUSES is integrate.STATUS_CODES is sam.STATUSES
     assert rk4.STATUSES == ("completed", "singular", "overflow")
@@ -183,5 +184,5 @@ def test_model_is_frozen_and_validated():
     with pytest.raises(ValueError, match="trajectory must be"):
         Model(trajectory=dict, **fields)
     with pytest.raises(ValueError, match="draw must be"):
-        Model(trajectory=sam.Trajectory, draw="sam.figures.paper_figure", **fields)
+        Model(trajectory=sam.Trajectory, draw="sam.core.figures.paper_figure", **fields)
     assert Model(trajectory=sam.Trajectory, **fields).state_names == ("r", "rdot", "theta", "thetadot")

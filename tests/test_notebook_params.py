@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sam.report import validate_parameters
+from sam.book.report import validate_parameters
 
 from doors_helpers import REPO, run
 

@@ -105,7 +105,7 @@ def test_a_worker_dies_on_sigterm_and_the_sweep_says_so_in_one_line(tmp_path):
 
 def test_init_worker_restores_sigterm_and_arms_the_parent_death_signal():
     """In a forked child: SIGTERM is default again, SIGINT ignored, prctl armed on Linux."""
-    from sam import sweeps
+    from sam.analysis import sweeps
 
     r, w = os.pipe()
     old = signal.signal(signal.SIGTERM, lambda *a: None)  # a parent handler, as the CLI installs

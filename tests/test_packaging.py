@@ -110,8 +110,8 @@ def test_the_command_lines_imports_come_with_the_core_dependencies():
         t, internal = _imports(_module_path(mod), mod)
         third |= t
         todo += sorted(internal)
-    assert "figures" in seen and "csvfile" in seen  # the walk follows lazy imports (cli.report_run imports figures)
-    assert {"sweeps", "pulleys", "twoswing", "classify", "periodic"} <= seen  # every sub-command's module
+    assert "core.figures" in seen and "core.csvfile" in seen  # the walk follows lazy imports (cli.report_run imports figures)
+    assert {"analysis.sweeps", "core.pulleys", "core.twoswing", "analysis.classify", "analysis.periodic"} <= seen
     missing = _distributions(third) - _closure(_core())
     assert not missing, f"imported by python -m sam but not brought by [project] dependencies: {sorted(missing)}"
 
@@ -126,11 +126,22 @@ def test_the_tests_imports_come_with_the_extras():
 
 
 def test_data_files_next_to_the_modules_are_package_data():
-    globs = PYPROJECT["tool"]["setuptools"].get("package-data", {}).get("sam", [])
-    data = sorted(p.name for p in (REPO / "sam").iterdir() if p.is_file() and p.suffix not in (".py", ".pyc"))
-    assert "figures.schema.json" in data
-    missing = [name for name in data if not any(fnmatch.fnmatch(name, g) for g in globs)]
-    assert not missing, f"not in [tool.setuptools.package-data] sam: {missing}"
+    """Every file of the package that is not Python is package data of its (sub)package, and every
+    package folder is listed in ``[tool.setuptools] packages``."""
+    setup = PYPROJECT["tool"]["setuptools"]
+    folders = sorted(p.parent for p in (REPO / "sam").rglob("__init__.py") if "__pycache__" not in p.parts)
+    packages = [".".join(f.relative_to(REPO).parts) for f in folders]
+    assert sorted(setup["packages"]) == sorted(packages), "[tool.setuptools] packages must list every package folder"
+    data = {}
+    for f in (REPO / "sam").rglob("*"):
+        if f.is_file() and f.suffix not in (".py", ".pyc") and "__pycache__" not in f.parts:
+            pkg = max((d for d in folders if d in f.parents), key=lambda d: len(d.parts))
+            data.setdefault(".".join(pkg.relative_to(REPO).parts), []).append(f.relative_to(pkg).as_posix())
+    assert "figures.schema.json" in data["sam.book"]
+    globs = setup.get("package-data", {})
+    missing = [f"{pkg}: {name}" for pkg, names in data.items() for name in names
+               if not any(fnmatch.fnmatch(name, g) for g in globs.get(pkg, []))]
+    assert not missing, f"not in [tool.setuptools.package-data]: {missing}"
 
 
 def test_every_direct_dependency_is_pinned_exactly():
@@ -150,60 +161,69 @@ def test_import_sam_is_light_and_its_lazy_names_resolve():
     import subprocess
 
     code = ("import sys, sam\n"
-            "heavy = sorted(m for m in ('numba', 'scipy', 'matplotlib', 'sam.integrate', 'sam.sweeps') if m in sys.modules)\n"
+            "heavy = sorted(m for m in ('numba', 'scipy', 'matplotlib', 'sam.core.integrate', 'sam.analysis.sweeps') if m in sys.modules)\n"
             "print(heavy)\n"
-            "import numba, sam._jit\n"
-            "print(numba.config.CACHE_DIR == sam._jit.CACHE_DIR)\n"
-            "from sam.integrate import simulate\n"
-            "from sam.sweeps import sweep\n"
+            "import numba, sam.core._jit\n"
+            "print(numba.config.CACHE_DIR == sam.core._jit.CACHE_DIR)\n"
+            "from sam.core.integrate import simulate\n"
+            "from sam.analysis.sweeps import sweep\n"
             "print(sam.simulate is simulate, sam.sweep is sweep, set(sam.__all__) <= set(dir(sam)))\n")
     env = {**__import__("os").environ, "PYTHONPATH": str(REPO)}
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True).stdout
     assert out.splitlines() == ["[]", "True", "True True True"], out
 
 
-#: The package's layers (README, "Architecture: the layers"), lowest first. A module may import its
-#: own layer and the ones below; a new module must be placed here. ``sam/__init__`` is the facade
-#: (``sam.simulate``, ``sam.sweep``): it may reach the analyses, never the book.
-LAYERS = {
-    "core": ("_jit", "runspec", "params", "model", "rk4", "models", "integrate", "trajectory", "pulleys",
-             "twoswing", "figures", "atomicio", "csvfile", "argparsing"),
-    "analysis": ("__init__", "diagnostics", "classify", "periodic", "collision", "decidable", "sweeps", "cluster", "symbolic",
-                 "symbolic_extensions", "paper"),
-    "book": ("bookbuild", "catalogue", "drift", "artifacts", "report", "ledger", "ledgerpage", "analysischapter",
-             "atlaschapter", "periodicchapter", "pulleyreport", "diagfigures", "periodicfigures",
-             "orbitbrowser", "explorer", "pdf", "citation"),
-    "cli": ("cli", "__main__"),
-}
+#: The ranks of the package's layers (README, "Architecture: the layers"), lowest first: the layer
+#: folders of ``sam.LAYERS``, then the command line on top. A module may import its own layer and the
+#: ones below. ``sam/__init__`` is the facade (``sam.simulate``, ``sam.sweep``): it may reach the
+#: analyses, never the book.
+TOP_LEVEL = {"__init__": "analysis", "cli": "cli", "__main__": "cli"}
 
 
-def _layer_of(mod: str) -> int:
-    """The rank of the layer of ``mod`` (dotted below ``sam``); a subpackage's module may be placed itself."""
-    ranks = {m: i for i, names in enumerate(LAYERS.values()) for m in names}
-    return ranks[mod] if mod in ranks else ranks[mod.split(".")[0]]
+def _rank(mod: str) -> int:
+    import sam
+
+    order = (*sam.LAYERS, "cli")
+    head = mod.split(".")[0]
+    return order.index(head if head in sam.LAYERS else TOP_LEVEL[head])
 
 
-def test_every_module_is_in_a_layer_and_imports_none_above_it():
-    mods = []
+def _package_modules():
+    out = []
     for path in sorted((REPO / "sam").rglob("*.py")):
         if "__pycache__" in path.parts:
             continue
         rel = path.relative_to(REPO / "sam").with_suffix("")
         parts = rel.parts[:-1] if rel.name == "__init__" and len(rel.parts) > 1 else rel.parts
-        mods.append((".".join(parts), path))
-    known = {m for names in LAYERS.values() for m in names}
-    unplaced = [m for m, _ in mods if m not in known and m.split(".")[0] not in known]
-    assert not unplaced, f"modules in no layer of LAYERS: {unplaced}"
-    upward = []
-    for mod, path in mods:
+        out.append((".".join(parts), path))
+    return out
+
+
+def test_the_tree_is_the_layers():
+    """Below ``sam/`` there are the layer folders and, beside them, only the facade and the command line."""
+    import sam
+
+    top = sorted(p.name for p in (REPO / "sam").iterdir() if p.name != "__pycache__")
+    assert top == sorted([*sam.LAYERS, "__init__.py", "__main__.py", "cli.py"]), top
+    assert set(sam._homes()) == {m.split(".")[1] for m, _ in _package_modules() if m.split(".")[0] in sam.LAYERS
+                                 and "." in m}
+
+
+def test_every_module_is_in_a_layer_and_imports_none_above_it():
+    upward, short = [], []
+    import sam
+
+    for mod, path in _package_modules():
         _, imported = _imports(path, mod)
         if mod == "__init__":  # the package's lazy names (PEP 562) are imports too
-            import sam
-
-            imported = set(imported) | set(sam._LAZY.values())
+            imported = set(imported) | {m.removeprefix("sam.") for m in sam._LAZY.values()}
         for other in imported:
-            if other.split(".")[0] == mod.split(".")[0] and "." in mod:
-                continue  # a subpackage's own modules
-            if _layer_of(other) > _layer_of(mod):
+            if _rank(other) > _rank(mod):
                 upward.append(f"{mod} imports {other}")
+        # inside the package, modules are imported by their real names, never by the short aliases
+        src = path.read_text(encoding="utf-8")
+        short += [f"{mod}: sam.{name}" for name in sam._homes()
+                  if re.search(rf"(?:^|\n)\s*(?:from|import) sam\.{name}\b", src)
+                  or re.search(rf"(?:^|\n)\s*from sam import [^\n]*\b{name}\b", src)]
     assert not upward, "imports of a higher layer: " + "; ".join(sorted(upward))
+    assert not short, "imports by a short name inside the package: " + "; ".join(short)

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 import sam
-from sam import paper
-from sam.catalogue import REPO_ROOT
-from sam.paper import (
+from sam.analysis import paper
+from sam.book.catalogue import REPO_ROOT
+from sam.analysis.paper import (
     LISTING_BLOB,
     LISTING_PATCHES,
     LISTING_PATH,
@@ -23,7 +23,7 @@ from sam.paper import (
     patched_listing,
     run_listing,
 )
-from sam.trajectory import paper_message
+from sam.core.trajectory import paper_message
 
 DEG = math.pi / 180
 
@@ -195,7 +195,7 @@ def test_sam_prints_the_paper_message_verbatim_and_corrects_the_percentage():
 
 
 def test_check_figures_and_the_verdict():
-    from sam.catalogue import get_entry
+    from sam.book.catalogue import get_entry
 
     checks = paper.check_figures([get_entry("paper-mu10"), get_entry("paper-mu25")])
     assert [c.figure_id for c in checks] == ["paper-mu10", "paper-mu25"]

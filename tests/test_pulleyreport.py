@@ -1,4 +1,4 @@
-"""The massive-pulleys chapter's computations (sam.pulleyreport)."""
+"""The massive-pulleys chapter's computations (sam.book.pulleyreport)."""
 import math
 
 import matplotlib
@@ -8,8 +8,8 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from sam import pulleyreport as PR  # noqa: E402
-from sam.pulleys import reduced_energy, return_map, section_bounds  # noqa: E402
+from sam.book import pulleyreport as PR  # noqa: E402
+from sam.core.pulleys import reduced_energy, return_map, section_bounds  # noqa: E402
 
 # The chapter's apparatus, with short runs.
 BASE = dict(m=0.118, M=0.35, I_p=6.85e-6, radii=[0.0, 0.05], g=9.81, t_max=2.0, reference_t_max=1.0,

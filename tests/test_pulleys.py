@@ -1,4 +1,4 @@
-"""The SAM with massive pulleys (sam.pulleys) and its SymPy derivation."""
+"""The SAM with massive pulleys (sam.core.pulleys) and its SymPy derivation."""
 import math
 import re
 
@@ -10,9 +10,9 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 import sam  # noqa: E402
-from sam import symbolic_extensions as se  # noqa: E402
+from sam.analysis import symbolic_extensions as se  # noqa: E402
 from sam.cli import main  # noqa: E402
-from sam.pulleys import (  # noqa: E402
+from sam.core.pulleys import (  # noqa: E402
     PulleyParams,
     find_fixed_points,
     pulley_energy,
@@ -334,7 +334,7 @@ def test_return_map_reference_agrees_with_the_rk4_map():
     p = PulleyParams(R=0.025, **APP)
     E = float(pulley_energy(np.array([0.649, 0.0, math.radians(53.5), 0.0]), p))
     a = return_map(p, E, 0.3, 0.5, dt=2.5e-4)
-    from sam.pulleys import return_map_reference
+    from sam.core.pulleys import return_map_reference
 
     b = return_map_reference(p, E, 0.3, 0.5)
     assert a is not None and b is not None

@@ -1,4 +1,4 @@
-"""sam.report: the numbers of a figure page, the template's parameters, provenance helpers."""
+"""sam.book.report: the numbers of a figure page, the template's parameters, provenance helpers."""
 import json
 import math
 
@@ -8,10 +8,10 @@ import pytest
 import yaml
 
 import sam
-from sam import report
-from sam.catalogue import CATALOGUE_PATH, REPO_ROOT, load_catalogue, load_groups
-from sam.params import InitialState, RunConfig, SAMParams
-from sam.trajectory import Trajectory
+from sam.book import report
+from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT, load_catalogue, load_groups
+from sam.core.params import InitialState, RunConfig, SAMParams
+from sam.core.trajectory import Trajectory
 
 TEMPLATE = REPO_ROOT / "notebooks" / "trajectory.ipynb"
 
@@ -161,7 +161,7 @@ def test_template_parameters_match_the_documented_units():
 
 
 def test_template_parameters_are_the_catalogue_parameters():
-    from sam.catalogue import PARAMETERS
+    from sam.book.catalogue import PARAMETERS
 
     inferred = papermill.inspect_notebook(str(TEMPLATE))
     assert set(PARAMETERS) | {"figure_id", "outdir"} == set(inferred)
@@ -248,7 +248,7 @@ def test_png_image_is_one_draw_of_the_figure_at_its_size():
     matplotlib.use("agg")
     from matplotlib.figure import Figure
 
-    from sam.report import png_image
+    from sam.book.report import png_image
 
     fig = Figure(figsize=(2.0, 1.0), dpi=50)
     fig.add_subplot(1, 1, 1).plot([0, 1], [0, 1])

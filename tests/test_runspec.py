@@ -1,4 +1,4 @@
-"""The run-parameter schema sam.runspec: every place that shows or takes the run parameters agrees with it."""
+"""The run-parameter schema sam.core.runspec: every place that shows or takes the run parameters agrees with it."""
 import ast
 import inspect
 import json
@@ -9,10 +9,11 @@ import pytest
 import yaml
 
 import sam
-from sam import catalogue, drift, explorer, report, runspec
-from sam.catalogue import CATALOGUE_PATH, REPO_ROOT, SCHEMA_PATH
+from sam.book import catalogue, drift, explorer, report
+from sam.core import runspec
+from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT, SCHEMA_PATH
 from sam.cli import build_parser
-from sam.params import InitialState, RunConfig, RunSpec, SAMParams
+from sam.core.params import InitialState, RunConfig, RunSpec, SAMParams
 
 TEMPLATE = REPO_ROOT / "notebooks" / "trajectory.ipynb"
 

@@ -1,4 +1,4 @@
-"""The trajectories' own savers: one CSV format (sam.csvfile, the command line's), files written whole or not at all."""
+"""The trajectories' own savers: one CSV format (sam.core.csvfile, the command line's), files written whole or not at all."""
 import math
 
 import numpy as np
@@ -7,8 +7,8 @@ import pytest
 
 import sam
 from sam.cli import main
-from sam.pulleys import simulate_pulleys
-from sam.twoswing import simulate_twoswing
+from sam.core.pulleys import simulate_pulleys
+from sam.core.twoswing import simulate_twoswing
 
 from doors_helpers import tree
 

@@ -10,8 +10,9 @@ import sys
 
 import pytest
 
-from sam import cli, cluster, sweeps
-from sam.catalogue import REPO_ROOT
+from sam import cli
+from sam.analysis import cluster, sweeps
+from sam.book.catalogue import REPO_ROOT
 
 GOOD = {"--mu-start": 2, "--mu-stop": 2.2, "--mu-step": 0.1, "--theta0": 90, "--t-max": 1}
 

@@ -16,7 +16,7 @@ import pytest
 
 import sam
 from sam import cli
-from sam.sweeps import (
+from sam.analysis.sweeps import (
     MAX_SWEEP_VALUES,
     SUMMARY_COLUMNS,
     MuGrid,
@@ -338,11 +338,11 @@ def test_overflow_gets_no_image(tmp_path):
 
 
 def test_reused_figure_is_pixel_identical_to_a_fresh_one():
-    """The blitted image equals a full redraw of a fresh figure by sam.figures."""
+    """The blitted image equals a full redraw of a fresh figure by sam.core.figures."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    from sam.figures import draw_paper_axes
+    from sam.core.figures import draw_paper_axes
 
     writer = PaperImageWriter(dpi=50)
     # a large, a small and a singular orbit, in an order that shrinks and grows the radial axis
@@ -361,7 +361,7 @@ def test_reused_figure_is_pixel_identical_to_a_fresh_one():
 
 
 def test_image_title_matches_paper_title_numbers():
-    from sam.figures import paper_title
+    from sam.core.figures import paper_title
 
     assert image_title(2.394, 1.0, 90.0, 80.0) == "SAM for \u03bc = 2.394, r\u2080 = 1.000, \u03b8\u2080 = 90.000\u00b0, t_max = 80.00"
     # same numbers as the paper's mathtext title
@@ -373,8 +373,8 @@ def test_image_title_matches_paper_title_numbers():
 
 # -- the atlas helpers ----------------------------------------------------------------
 def test_catalogue_marks_select_matching_entries():
-    from sam.catalogue import load_catalogue
-    from sam.atlaschapter import catalogue_marks
+    from sam.book.catalogue import load_catalogue
+    from sam.book.atlaschapter import catalogue_marks
 
     run = dict(theta0=TH90, r0=1.0, rdot0=0.0, thetadot0=0.0, g=9.8, t_max=80.0, dt=0.001, threshold=0.01)
     entries = [e for e in load_catalogue() if e.mu in (1.667, 2.0, 21.0, 1.173)]
@@ -413,10 +413,10 @@ OVERFLOW_INF = dict(theta0=-TH90, threshold=0.0, t_max=20.0)
      (10.0, OVERFLOW_INF)],
 )
 def test_point_energy_equals_model_energy_bit_for_bit(mu, kw):
-    from sam.sweeps import point_energy
+    from sam.analysis.sweeps import point_energy
 
     traj = sam.simulate(mu, **kw)
-    want = sam.model.energy(traj)
+    want = sam.core.model.energy(traj)
     got = np.array([point_energy(*traj.state[:, i], traj.mu, traj.g) for i in range(len(traj))])
     assert np.array_equal(got, want, equal_nan=True)
     assert got.tobytes() == want.tobytes()
@@ -429,7 +429,7 @@ def _run(**kw):
 
 @pytest.mark.parametrize("lanes", [1, 2, 3, 4])
 def test_summary_rows_equal_simulate_for_every_outcome(lanes):
-    from sam.sweeps import summary_rows
+    from sam.analysis.sweeps import summary_rows
 
     # 7 and 3 values: no lane count here divides both, lanes finish at different steps and are refilled
     mus = [1.5, 2.2, 2.5, 4.0, 0.9, 13.7, 1.2]
@@ -443,7 +443,7 @@ def test_summary_rows_equal_simulate_for_every_outcome(lanes):
 
 @pytest.mark.parametrize("lanes", [2, 4])
 def test_summary_rows_mixed_outcomes_in_one_call(lanes):
-    from sam.sweeps import summary_rows
+    from sam.analysis.sweeps import summary_rows
 
     # one run, all three outcomes (from -90 deg with threshold 1e-3: mu = 12.8 and 17.6 singular at
     # 8.4 s and 1.5 s, mu = 10 overflows at 10.6 s, the others complete), 7 values, refilled lanes
@@ -456,15 +456,15 @@ def test_summary_rows_mixed_outcomes_in_one_call(lanes):
 
 
 def test_summary_rows_rejects_bad_lanes():
-    from sam.sweeps import summary_rows
+    from sam.analysis.sweeps import summary_rows
 
     with pytest.raises(ValueError, match="lanes"):
         summary_rows([2.0], dict(theta0=TH90), lanes=0)
 
 
 # -- diagnostics mode ------------------------------------------------------------------
-from sam.classify import Classification, classify  # noqa: E402
-from sam.sweeps import DIAGNOSTICS_COLUMNS, as_columns, write_summary  # noqa: E402
+from sam.analysis.classify import Classification, classify  # noqa: E402
+from sam.analysis.sweeps import DIAGNOSTICS_COLUMNS, as_columns, write_summary  # noqa: E402
 
 # 0.9: escaping (mu <= 1); 1.5, 2.2, 4.0: completed, regular; 2.5, 13.7: singular (stopped at the threshold)
 DIAG_MUS = [0.9, 1.5, 2.2, 2.5, 4.0, 13.7]
@@ -502,7 +502,7 @@ def test_diagnostics_columns_are_the_classification_fields():
 
 def test_diagnostics_rows_equal_classify_of_simulate_default_horizon():
     rows = sam.sweep(DIAG_MUS, **FAST, diagnostics=True, workers=1)
-    _assert_rows_are_classify_of_simulate(rows, DIAG_MUS, sam.classify.LYAP_HORIZON, **FAST)
+    _assert_rows_are_classify_of_simulate(rows, DIAG_MUS, sam.analysis.classify.LYAP_HORIZON, **FAST)
     motions = {r.diagnostics.motion for r in rows}
     assert {"escaping", "undetermined"} <= motions and motions & {"periodic", "quasiperiodic"}
     assert {r.status for r in rows} == {"completed", "singular"}
@@ -554,9 +554,9 @@ def test_diagnostics_csv_rejects_bad_fields(tmp_path):
     fields = rows[0].csv_fields()
     i = len(SUMMARY_COLUMNS) + DIAGNOSTICS_COLUMNS.index("singular")
     with pytest.raises(ValueError, match="singular must be one of"):
-        sam.sweeps.SweepRow.from_csv_fields(fields[:i] + ["yes"] + fields[i + 1:])
+        sam.analysis.sweeps.SweepRow.from_csv_fields(fields[:i] + ["yes"] + fields[i + 1:])
     with pytest.raises(ValueError, match="with diagnostics"):
-        sam.sweeps.SweepRow.from_csv_fields(fields[:-1])
+        sam.analysis.sweeps.SweepRow.from_csv_fields(fields[:-1])
     with pytest.raises(ValueError, match="all have diagnostics or none"):
         write_summary(rows + sam.sweep([2.0], **FAST), tmp_path / "mixed.csv")
     assert not (tmp_path / "mixed.csv").exists()
@@ -581,7 +581,7 @@ def test_run_to_directory_with_diagnostics(tmp_path):
     assert header == ",".join(SUMMARY_COLUMNS + DIAGNOSTICS_COLUMNS)
     rows = read_summary(rep.summary_path)
     _assert_rows_are_classify_of_simulate(rows, grid.values(), SHORT_LYAP, **FAST)
-    assert rep.motions == {m: sum(r.diagnostics.motion == m for r in rows) for m in sam.classify.MOTIONS}
+    assert rep.motions == {m: sum(r.diagnostics.motion == m for r in rows) for m in sam.analysis.classify.MOTIONS}
     manifest = json.loads((tmp_path / "s" / "sweep.json").read_text())
     assert manifest["diagnostics"] is True and manifest["lyap_horizon"] == SHORT_LYAP
     assert manifest["columns"] == list(SUMMARY_COLUMNS + DIAGNOSTICS_COLUMNS)

@@ -1,9 +1,9 @@
-"""sam.symbolic: the derivation appendix's algebra, checked against the paper and the code."""
+"""sam.analysis.symbolic: the derivation appendix's algebra, checked against the paper and the code."""
 import numpy as np
 import pytest
 import sympy as sp
 
-from sam import symbolic as S
+from sam.analysis import symbolic as S
 
 
 @pytest.fixture(scope="module")

@@ -1,14 +1,14 @@
-"""Two swinging masses (sam.twoswing) and their SymPy derivation."""
+"""Two swinging masses (sam.core.twoswing) and their SymPy derivation."""
 import math
 
 import numpy as np
 import pytest
 
 import sam
-from sam import symbolic_extensions as se
-from sam import twoswing as W
+from sam.analysis import symbolic_extensions as se
+from sam.core import twoswing as W
 from sam.cli import main
-from sam.twoswing import (
+from sam.core.twoswing import (
     TwoSwingInitial,
     TwoSwingParams,
     simulate_twoswing,

@@ -1,0 +1,234 @@
+"""Classification of a trajectory by stated numerical criteria.
+
+Every verdict comes with the number it was decided from. The criteria (the
+module constants below are their one home):
+
+* **singular**: the paper's own definition: the run stopped at the
+  singularity threshold (``r <= threshold * r0``, the paper's 0.01 by
+  default) or overflowed. An orbit that comes close to the pivot but not
+  within the threshold (the paper's mu = 8.9 figure reaches
+  ``r_min = 0.0106 r0``) is not singular. ``size = max(r0, r_max)`` for
+  ``mu > 1`` (``r0`` for ``mu <= 1``) is reported beside ``r_min`` as a
+  measure of how close the orbit came, not as a criterion. Orbits launched
+  from next to the pivot are recognised by integrating them backwards
+  (:func:`sam.book.ledger`'s check of Wikipedia's time-reversal claim), not here.
+* **within one radius unit** (the paper's "the radius is equal to or less
+  than one radius unit"): :func:`within_radius`, ``r_max <= r0 (1 +
+  RADIUS_SLACK)``, the one definition used by the ledger and the atlas;
+  ``RADIUS_SLACK`` allows round-off only.
+* **bounded**: for ``mu > 1`` energy bounds ``r`` (:func:`sam.energy_bound`);
+  the verdict is bounded when the measured ``r_max`` does not exceed the bound
+  (relative slack ``BOUND_SLACK`` for round-off). **unbounded**: ``mu <= 1``,
+  ``r_max > UNBOUNDED_FACTOR * r0`` and ``r`` still growing at the end
+  (``rdot > 0`` over the last ``GROWING_TAIL`` of the run). Otherwise, for
+  ``mu <= 1``, undetermined within the run.
+* **chaotic**: the largest Lyapunov exponent (Benettin, over
+  ``LYAP_HORIZON`` s from the same initial state, :func:`sam.analysis.diagnostics.lyapunov`)
+  exceeds ``CHAOS_THRESHOLD`` and is not decaying (``lambda(T) >=
+  CHAOS_RATIO * lambda(T/2)``; a regular orbit's finite-time estimate decays
+  like ``ln(t)/t``), measured over at least ``LYAP_MIN_TIME`` s (a run that
+  reaches the threshold earlier has no usable exponent). The exponent is also
+  computed for singular orbits, up to the threshold, and reported alongside;
+  their motion is ``singular``.
+* **periodic**: not chaotic, the run completed, and the closest return to
+  the initial state (:func:`sam.analysis.diagnostics.return_distance`, dimensionless)
+  is below ``PERIODIC_TOL``. **quasiperiodic**: completed, regular (not
+  chaotic) and not periodic.
+
+The motion (:data:`MOTIONS`) is one of ``chaotic``, ``periodic``,
+``quasiperiodic``; ``escaping`` for an unbounded orbit; ``undetermined`` for
+a run stopped at the threshold, or one whose Lyapunov run reached the
+threshold before ``LYAP_MIN_TIME`` (no usable exponent, so regular and
+chaotic cannot be told apart). Singular and
+bounded are separate verdicts: a chaotic orbit usually also comes close to
+the pivot.
+
+Beyond the threshold the exponent is undefined (the flow is singular at
+``r = 0``).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from sam.analysis.diagnostics import lyapunov, return_distance
+
+__all__ = [
+    "Classification",
+    "classify",
+    "chaos_verdict",
+    "RADIUS_SLACK",
+    "within_radius",
+    "BOUND_SLACK",
+    "UNBOUNDED_FACTOR",
+    "GROWING_TAIL",
+    "CHAOS_THRESHOLD",
+    "CHAOS_RATIO",
+    "LYAP_HORIZON",
+    "LYAP_MIN_TIME",
+    "PERIODIC_TOL",
+    "MOTIONS",
+]
+
+#: Relative slack of :func:`within_radius`: round-off only (an orbit released
+#: from rest at r0 starts at r_max = r0 exactly).
+RADIUS_SLACK = 1e-9
+BOUND_SLACK = 1e-6
+UNBOUNDED_FACTOR = 10.0
+GROWING_TAIL = 0.1
+#: 1/s, for the paper's units (g = 9.8 m/s^2, r0 = 1 m); measured regular
+#: orbits give at most about 0.05 1/s at T = 200 s, chaotic ones 0.1-0.3 1/s.
+CHAOS_THRESHOLD = 0.08
+CHAOS_RATIO = 0.8
+LYAP_HORIZON = 200.0
+LYAP_MIN_TIME = 20.0
+PERIODIC_TOL = 0.01
+MOTIONS = ("chaotic", "periodic", "quasiperiodic", "escaping", "undetermined")
+
+
+@dataclass(frozen=True)
+class Classification:
+    """Verdicts on one trajectory, each beside its measured number.
+
+    Attributes
+    ----------
+    singular : bool
+        See the module docstring; ``r_min`` (m), ``status`` and ``t_end`` (s)
+        are the measured numbers.
+    bounded : bool or None
+        ``None`` when undetermined (``mu <= 1`` without measured escape).
+    r_max, energy_bound : float
+        Measured largest radius and the energy bound (m; ``inf`` for mu <= 1).
+    size : float
+        The orbit's size used by the singular criterion, m.
+    unbounded : bool
+        The escape criterion for ``mu <= 1``.
+    lyapunov, lyapunov_half : float
+        Exponent at ``T`` and ``T/2`` (1/s); ``nan`` when not computed
+        (unbounded runs). When the longer Lyapunov run itself reached the
+        threshold after the figure's ``t_max``, the finite-time estimate up
+        to then (``T = lyapunov_t``).
+    lyapunov_status : str
+        Status of the Lyapunov run (``""`` if not run).
+    lyapunov_t : float
+        Time the Lyapunov run reached, s.
+    return_distance, return_time : float
+        Closest return to the initial state (dimensionless) and its time (s).
+    motion : str
+        One of :data:`MOTIONS`.
+    periodic, chaotic : bool
+        The two criteria (``motion`` combines them).
+    """
+
+    status: str
+    t_end: float
+    r_min: float
+    r_max: float
+    energy_bound: float
+    size: float
+    singular: bool
+    bounded: bool | None
+    unbounded: bool
+    lyapunov: float
+    lyapunov_half: float
+    lyapunov_status: str
+    lyapunov_t: float
+    chaotic: bool
+    return_distance: float
+    return_time: float
+    periodic: bool
+    motion: str
+
+    def as_dict(self) -> dict:
+        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+
+
+def within_radius(r_max, r0):
+    """Whether ``r_max`` is "equal to or less than one radius unit" ``r0``.
+
+    ``r_max <= r0 * (1 + RADIUS_SLACK)``; works element-wise on arrays. The
+    one home of this criterion (the claims ledger and the atlas use it).
+    """
+    return np.asarray(r_max) <= np.asarray(r0) * (1 + RADIUS_SLACK)
+
+
+def chaos_verdict(res):
+    """``(lambda, lambda_half, chaotic)`` from a :class:`sam.analysis.diagnostics.LyapunovResult`.
+
+    The estimate at the last renormalisation is used (up to the threshold
+    when the run reached it: an orbit, often a chaotic one, may wander into
+    the pivot); runs that ended by overflow, or shorter than
+    ``LYAP_MIN_TIME``, are never called chaotic.
+    """
+    if not len(res.estimates):
+        return math.nan, math.nan, False
+    lam = float(res.estimates[-1])
+    j = min(int(np.searchsorted(res.times, res.t_reached / 2)), len(res.times) - 1)
+    lam_half = float(res.estimates[j])
+    chaotic = bool(
+        res.status != "overflow"
+        and res.t_reached >= LYAP_MIN_TIME
+        and lam > CHAOS_THRESHOLD
+        and lam >= CHAOS_RATIO * lam_half
+    )
+    return lam, lam_half, chaotic
+
+
+def _growing(traj) -> bool:
+    n = len(traj.t)
+    tail = traj.rdot[int((1 - GROWING_TAIL) * n):]
+    return bool(len(tail) and np.all(tail > 0))
+
+
+def classify(traj, *, lyap_horizon=LYAP_HORIZON) -> Classification:
+    """Classify a :class:`sam.Trajectory` (see the module docstring).
+
+    The Lyapunov exponent is computed from the trajectory's own initial
+    state, parameters, step and threshold over ``lyap_horizon`` seconds
+    (at least the trajectory's ``t_max``).
+    """
+    r0 = traj.initial.r0
+    r_min = float(np.min(traj.r))
+    r_max = float(np.max(traj.r))
+    bound = float(traj.energy_bound())
+    size = max(r0, r_max) if traj.mu > 1 else r0
+    singular = traj.status != "completed"
+    if traj.mu > 1:
+        bounded = r_max <= bound * (1 + BOUND_SLACK)
+        unbounded = False
+    else:
+        unbounded = r_max > UNBOUNDED_FACTOR * r0 and _growing(traj)
+        bounded = False if unbounded else None
+    lam = lam_half = lam_t = math.nan
+    lam_status = ""
+    chaotic = False
+    d_ret = t_ret = math.nan
+    periodic = False
+    if not unbounded:
+        kw = dict(
+            theta0=traj.initial.theta0, r0=r0, rdot0=traj.initial.rdot0, thetadot0=traj.initial.thetadot0,
+            g=traj.g, dt=traj.config.dt, threshold=traj.config.threshold,
+        )
+        res = lyapunov(traj.mu, t_max=max(float(lyap_horizon), traj.config.t_max), **kw)
+        lam_status, lam_t = res.status, res.t_reached
+        lam, lam_half, chaotic = chaos_verdict(res)
+    if traj.status == "completed" and not unbounded:
+        d_ret, t_ret = return_distance(traj)
+        periodic = bool(not chaotic and math.isfinite(d_ret) and d_ret < PERIODIC_TOL)
+    if unbounded:
+        motion = "escaping"
+    elif chaotic:
+        motion = "chaotic"
+    elif traj.status != "completed" or not (lam_t >= LYAP_MIN_TIME):
+        # stopped at the threshold, or the exponent's run too short to tell regular from chaotic
+        motion = "undetermined"
+    else:
+        motion = "periodic" if periodic else "quasiperiodic"
+    return Classification(
+        status=traj.status, t_end=float(traj.t_end), r_min=r_min, r_max=r_max, energy_bound=bound, size=float(size),
+        singular=bool(singular), bounded=bounded, unbounded=bool(unbounded), lyapunov=lam,
+        lyapunov_half=lam_half, lyapunov_status=lam_status, lyapunov_t=lam_t, chaotic=chaotic,
+        return_distance=d_ret, return_time=t_ret, periodic=periodic, motion=motion,
+    )

@@ -1,0 +1,324 @@
+"""Sweeps streamed to a directory in chunks: resumable, written atomically (the command line).
+
+Part of :mod:`sam.analysis.sweeps` (which re-exports its public names).
+"""
+from __future__ import annotations
+
+import json
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from sam.core.atomicio import atomic_open, check_output_dir
+from sam.analysis.classify import LYAP_HORIZON, MOTIONS
+from sam.core.runspec import DT, G, THRESHOLD, T_MAX
+from sam.core.trajectory import STATUSES
+from .grid import DEFAULT_CHUNK_SIZE, IMAGE_DPI, MuGrid, _CHUNKS, _FORMAT, _IMAGES, _MANIFEST, _SUMMARY, _atomic_write, _columns, _csv_text
+from .execute import _ChunkTask, _check_chunk_size, _check_lyap_horizon, _check_workers, _execute, _max_pending, _validated_run
+
+__all__ = ["SweepReport", "run_to_directory"]
+
+# --------------------------------------------------------------------------
+# sweeps streamed to a directory (the command line)
+# --------------------------------------------------------------------------
+@dataclass(frozen=True)
+class SweepReport:
+    """What :func:`run_to_directory` did.
+
+    Attributes
+    ----------
+    out : Path
+        The output directory.
+    count : int
+        Values of mu in the sweep.
+    computed : int
+        Values computed by this call (the others were finished by an earlier, interrupted run).
+    chunks, chunks_computed : int
+        Chunks in the sweep and computed by this call.
+    images : int
+        Images written by this call.
+    elapsed : float
+        Wall time of this call in s.
+    statuses : dict
+        Number of rows per outcome over the whole sweep.
+    motions : dict or None
+        With diagnostics, the number of rows per ``motion``
+        (:data:`sam.analysis.classify.MOTIONS`) over the whole sweep; else ``None``.
+    """
+
+    out: Path
+    count: int
+    computed: int
+    chunks: int
+    chunks_computed: int
+    images: int
+    elapsed: float
+    statuses: dict
+    motions: dict | None = None
+
+    @property
+    def summary_path(self) -> Path:
+        return self.out / _SUMMARY
+
+
+def _manifest(grid: MuGrid, run: dict, chunk_size: int, image_dpi, lyap_horizon=None) -> dict:
+    return {
+        "format": _FORMAT,
+        "grid": {"mu_start": grid.start, "mu_stop": grid.stop, "mu_step": grid.step, "count": grid.count},
+        "run": run,
+        "chunk_size": chunk_size,
+        "images": bool(image_dpi),
+        "image_dpi": image_dpi,
+        "diagnostics": lyap_horizon is not None,
+        "lyap_horizon": lyap_horizon,
+        "columns": list(_columns(lyap_horizon is not None)),
+    }
+
+
+def _compare_manifest(old: dict, new: dict, out: Path) -> None:
+    """Raise ValueError naming the first parameter that differs from the interrupted run."""
+    if old.get("format") != _FORMAT:
+        raise ValueError(f"{out / _MANIFEST}: unknown format {old.get('format')!r}; start a new --out directory")
+    pairs = [(k, old["grid"].get(k), v) for k, v in new["grid"].items()]
+    pairs += [(k, old["run"].get(k), v) for k, v in new["run"].items()]
+    pairs += [(k, old.get(k), new[k]) for k in ("chunk_size", "images", "image_dpi")]
+    # sweeps from before the diagnostics mode have no such keys: they had none
+    pairs += [(k, old.get(k, default), new[k]) for k, default in (("diagnostics", False), ("lyap_horizon", None))]
+    for name, a, b in pairs:
+        if a != b:
+            raise ValueError(
+                f"--resume: {name} differs from the interrupted run in {out} (was {a!r}, now {b!r}); "
+                f"resume with the same parameters or use a new --out directory"
+            )
+
+
+def _read_manifest(path: Path) -> dict:
+    """``sweep.json`` as a dict; ``ValueError`` naming the file when it is unreadable or corrupt."""
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        raise ValueError(f"--resume: {path} is unreadable or corrupt ({' '.join(str(exc).split())}); "
+                         f"it is not the record of an interrupted sweep: use a new --out directory") from None
+    if not isinstance(data, dict) or not isinstance(data.get("grid"), dict) or not isinstance(data.get("run"), dict):
+        raise ValueError(f"--resume: {path} is corrupt (no 'grid' and 'run' records); use a new --out directory")
+    return data
+
+
+def _chunk_path(out: Path, index: int) -> Path:
+    return out / _CHUNKS / f"chunk-{index:06d}.csv"
+
+
+def _finished_chunks(out: Path, grid: MuGrid, chunk_size: int, n_chunks: int) -> set[int]:
+    done = set()
+    for i in range(n_chunks):
+        p = _chunk_path(out, i)
+        if p.is_file():
+            expected = min(chunk_size, grid.count - i * chunk_size)
+            with open(p, "rb") as fh:
+                if fh.read().count(b"\n") == expected:
+                    done.add(i)
+    return done
+
+
+def _remove_temporaries(out: Path) -> None:
+    for d in (out, out / _CHUNKS, out / _IMAGES):
+        if d.is_dir():
+            for p in d.glob(".*.tmp"):
+                p.unlink(missing_ok=True)
+
+
+def run_to_directory(
+    grid: MuGrid,
+    out,
+    *,
+    theta0,
+    r0=1.0,
+    rdot0=0.0,
+    thetadot0=0.0,
+    g=G,
+    t_max=T_MAX,
+    dt=DT,
+    threshold=THRESHOLD,
+    images=False,
+    image_dpi=IMAGE_DPI,
+    resume=False,
+    executor=None,
+    workers=None,
+    chunk_size=DEFAULT_CHUNK_SIZE,
+    max_pending=None,
+    progress=False,
+    stop=None,
+    diagnostics=False,
+    lyap_horizon=LYAP_HORIZON,
+    dry_run=False,
+) -> SweepReport | None:
+    """Run a sweep over ``grid``, streaming results to ``out`` (what ``python -m sam sweep`` does).
+
+    Files: ``out/sweep.json`` (parameters), ``out/chunks/chunk-NNNNNN.csv``
+    (the rows of chunk N, no header; written atomically when the chunk is
+    complete, after its images), ``out/summary.csv`` (header and all rows in
+    ``mu`` order, written at the end) and, with ``images``,
+    ``out/images/mu_<label>.png`` (:meth:`MuGrid.labels`; none for an
+    ``"overflow"`` run, which the paper does not draw).
+
+    Parameters
+    ----------
+    grid : MuGrid
+    out : path
+        Output directory; created if missing. Must be empty (or absent)
+        unless ``resume``.
+    theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold
+        As in :func:`sam.simulate` (radians).
+    images : bool
+        Also write one paper-style PNG per mu at ``image_dpi``.
+    diagnostics, lyap_horizon
+        As in :func:`sweep`: with ``diagnostics`` the chunk files and
+        ``summary.csv`` also have the columns :data:`DIAGNOSTICS_COLUMNS`.
+    resume : bool
+        Continue an interrupted sweep in ``out``: finished chunks are kept,
+        the others computed; the parameters must equal those in ``out/sweep.json``.
+    executor, workers, chunk_size, max_pending
+        As in :func:`sweep`.
+    progress : bool
+        Show a tqdm progress bar (rate, time left) on stderr.
+    stop : callable, optional
+        Polled between chunks; when it returns true, the run stops with
+        ``KeyboardInterrupt`` after saving every finished chunk (the command
+        line sets it from SIGINT and SIGTERM).
+    dry_run : bool
+        Only check: raise what a run would raise before any work, then
+        return ``None``, having written, created and removed nothing (the
+        command line checks its options so before it starts a cluster).
+
+    Returns
+    -------
+    SweepReport
+        ``None`` with ``dry_run``.
+
+    Raises
+    ------
+    ValueError
+        Before any work: bad parameters, ``out`` not empty without
+        ``resume``, or parameters differing from the run being resumed.
+    """
+    t_start = time.perf_counter()
+    if not isinstance(grid, MuGrid):
+        raise ValueError(f"grid must be a sam.analysis.sweeps.MuGrid (got {type(grid).__name__})")
+    run = _validated_run(grid.start, theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold)
+    workers = _check_workers(workers)
+    chunk_size = _check_chunk_size(chunk_size)
+    horizon = _check_lyap_horizon(diagnostics, lyap_horizon)
+    if images:
+        if isinstance(image_dpi, bool) or not isinstance(image_dpi, (int, np.integer)) or not 10 <= image_dpi <= 600:
+            raise ValueError(f"image_dpi must be an integer in [10, 600] (got {image_dpi!r})")
+        image_dpi = int(image_dpi)
+    else:
+        image_dpi = None
+    out = Path(out)
+    manifest = _manifest(grid, run, chunk_size, image_dpi, horizon)
+    check_output_dir(out, "--out", create=False)  # a file, or under a regular file
+    try:
+        existing = out.is_dir() and any(out.iterdir())
+    except OSError as exc:
+        raise ValueError(f"--out {out}: cannot read the directory ({exc.strerror or exc})") from None
+    if existing and not resume:
+        raise ValueError(
+            f"--out {out} is not empty; use --resume to continue the sweep there, or choose a new directory"
+        )
+    if existing:
+        mpath = out / _MANIFEST
+        if not mpath.is_file():
+            raise ValueError(f"--resume: {out} is not empty and has no {_MANIFEST}; it is not a sweep directory")
+        _compare_manifest(_read_manifest(mpath), manifest, out)
+    if dry_run:
+        return None
+    if existing:
+        _remove_temporaries(out)
+    created = not out.exists()
+    try:
+        if not existing:  # the manifest first: a directory with anything in it has one
+            check_output_dir(out, "--out")  # creates it; refuses /proc/..., read-only, ...
+            _atomic_write(out / _MANIFEST, (json.dumps(manifest, indent=2) + "\n").encode())
+        (out / _CHUNKS).mkdir(exist_ok=True)
+        if image_dpi:
+            (out / _IMAGES).mkdir(exist_ok=True)
+    except OSError as exc:
+        if created and out.is_dir() and not any(out.iterdir()):
+            out.rmdir()
+        raise ValueError(f"--out {out}: cannot write the sweep there ({exc.strerror or exc})") from None
+
+    n_chunks = -(-grid.count // chunk_size)
+    done = _finished_chunks(out, grid, chunk_size, n_chunks)
+    todo = [i for i in range(n_chunks) if i not in done]
+    n_done = sum(min(chunk_size, grid.count - i * chunk_size) for i in done)
+
+    def tasks():
+        for i in todo:
+            k0, k1 = i * chunk_size, min(grid.count, (i + 1) * chunk_size)
+            yield _ChunkTask(
+                index=i, mus=tuple(grid.values(k0, k1)), run=run, image_dpi=image_dpi, lyap_horizon=horizon
+            )
+
+    state = {"computed": 0, "chunks": 0, "images": 0, "bar": None}
+
+    def start_bar():
+        if progress:
+            from tqdm import tqdm
+
+            state["bar"] = tqdm(
+                total=grid.count, initial=n_done, unit="mu", desc="sweep", file=sys.stderr, dynamic_ncols=True
+            )
+
+    def save(index, rows, pngs):
+        k0 = index * chunk_size
+        labels = grid.labels(k0, k0 + len(rows))
+        for label, png in zip(labels, pngs):
+            if png is not None:
+                _atomic_write(out / _IMAGES / f"mu_{label}.png", png)
+                state["images"] += 1
+        _atomic_write(_chunk_path(out, index), _csv_text(rows, header=False).encode())
+        state["computed"] += len(rows)
+        state["chunks"] += 1
+        if state["bar"] is not None:
+            state["bar"].update(len(rows))
+
+    try:
+        _execute(
+            tasks(),
+            executor=executor,
+            workers=workers,
+            max_pending=_max_pending(max_pending, executor, workers),
+            on_result=save,
+            on_submitted=start_bar,
+            stop=stop,
+        )
+    finally:
+        if state["bar"] is not None:
+            state["bar"].close()
+
+    # The summary, from the chunk files in order (streamed: flat memory).
+    counts = dict.fromkeys(STATUSES, 0)
+    motions = dict.fromkeys(MOTIONS, 0) if horizon is not None else None
+    with atomic_open(out / _SUMMARY, "wb") as fh:
+        fh.write(_csv_text([], header=True, diagnostics=horizon is not None).encode())
+        for i in range(n_chunks):
+            data = _chunk_path(out, i).read_bytes()
+            for line in data.decode().splitlines():
+                counts[line.split(",", 2)[1]] += 1
+                if motions is not None:  # motion is the last column
+                    motions[line.rsplit(",", 1)[1]] += 1
+            fh.write(data)
+    return SweepReport(
+        out=out,
+        count=grid.count,
+        computed=state["computed"],
+        chunks=n_chunks,
+        chunks_computed=state["chunks"],
+        images=state["images"],
+        elapsed=time.perf_counter() - t_start,
+        statuses=counts,
+        motions=motions,
+    )

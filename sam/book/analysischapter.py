@@ -1,0 +1,113 @@
+"""The analysis chapter (``notebooks/analysis.ipynb``): every catalogue figure classified by measurement.
+
+The notebook holds the narrative and calls these functions; the criteria's
+constants come from :mod:`sam.analysis.classify` and the periodic-orbit checks from
+:data:`sam.book.ledger.PERIODIC_CHECKS`, so the page and the claims ledger judge
+with the same numbers.
+"""
+from __future__ import annotations
+
+import math
+
+from sam.analysis import classify as C
+from sam.analysis.diagnostics import LYAP_D0, LYAP_RENORM
+from sam.book.ledger import PERIODIC_CHECKS, LedgerContext
+from sam.book.periodicchapter import PRINTED_ROUNDING
+from sam.book.report import fmt
+
+__all__ = ["context", "criteria_markdown", "figures_table", "figures_summary", "periodic_table",
+           "periodic_summary"]
+
+
+def context(lyap_horizon: float = C.LYAP_HORIZON) -> LedgerContext:
+    """Every catalogue figure simulated and classified (:meth:`LedgerContext.build`), the Lyapunov
+    exponents over ``lyap_horizon`` s (the ledger's :data:`sam.analysis.classify.LYAP_HORIZON` by default)."""
+    ctx = LedgerContext.build()
+    if lyap_horizon != C.LYAP_HORIZON:
+        ctx.classes = {e.id: C.classify(ctx.trajs[e.id], lyap_horizon=lyap_horizon) for e in ctx.entries}
+    return ctx
+
+
+def criteria_markdown(ctx: LedgerContext, lyap_horizon: float) -> str:
+    """The criteria, as Markdown, with their constants and the integrable orbit's finite-time exponent."""
+    g3 = ctx.classes["gallery-mu3"]
+    return rf'''
+- **singular**: the paper's own definition: the run stopped at the paper's threshold ($r \le$ threshold
+  $\cdot r_0$, 0.01 for the paper's figures) or overflowed. An orbit that comes close to the pivot without reaching
+  the threshold is not singular (the table gives $r_{{min}}/r_0$); orbits launched from next to the pivot are
+  checked by running them backwards (claim wiki-7 of the [ledger](ledger.ipynb)).
+- **bounded**: for $\mu > 1$ energy confines the orbit to $r \le r_0(\mu - \cos\theta_0)/(\mu - 1)$ (from rest);
+  the verdict compares the measured $r_{{max}}$ with that bound. **unbounded** (escaping): $\mu \le 1$,
+  $r_{{max}} > {C.UNBOUNDED_FACTOR:g}\, r_0$ and $\dot r > 0$ over the last {C.GROWING_TAIL:.0%} of the run.
+- **chaotic**: the largest Lyapunov exponent (Benettin's method, see [](lyapunov.ipynb); initial separation
+  {LYAP_D0:g}, renormalised every {LYAP_RENORM:g} s, over {lyap_horizon:g} s from the figure's initial state with the
+  figure's step and threshold) exceeds {C.CHAOS_THRESHOLD:g} 1/s and is not decaying, $\lambda(T) \ge
+  {C.CHAOS_RATIO:g}\,\lambda(T/2)$, measured over at least {C.LYAP_MIN_TIME:g} s before the orbit reaches the
+  threshold. (A regular orbit's finite-time estimate decays like $\ln t / t$: the integrable
+  [gallery-mu3](gallery-mu3.ipynb) orbit gives {g3.lyapunov:.3f} 1/s at
+  {g3.lyapunov_t:g} s.)
+- **periodic**: not chaotic, the run completed, and the closest return to the initial state after leaving it is
+  below {C.PERIODIC_TOL:g} in the dimensionless distance
+  $d^2 = ((r - r_0)/r_0)^2 + \Delta\theta^2 + (\dot r^2 + (r\dot\theta)^2)/(g r_0)$ (angle wrapped).
+  **quasiperiodic**: completed, regular, not periodic. **undetermined**: the run stopped at the threshold too early
+  for a usable exponent.
+'''
+
+
+def figures_table(ctx: LedgerContext) -> tuple:
+    """``(headers, rows)``: one row per figure with its run, singular, bounded, exponent, return and motion."""
+    headers = ["figure", "$\\mu$", "$\\theta_0$ (deg)", "run", "singular ($r_{min}/r_0$)",
+               "bounded ($r_{max}$ / bound, m)", "$\\lambda$ (1/s)", "closest return", "motion"]
+    rows = []
+    for e in ctx.entries:
+        c = ctx.classes[e.id]
+        bound = "bounded" if c.bounded is True else ("unbounded" if c.bounded is False else "undetermined")
+        rows.append((f"[{e.id}]({e.id}.ipynb)", f"{e.mu:g}", f"{e.theta0:g}", f"{c.status} at {c.t_end:.2f} s",
+                     f"{'yes' if c.singular else 'no'} ({fmt(c.r_min / e.r0, '.3g')})",
+                     f"{bound} ({fmt(c.r_max, '.4g')} / {fmt(c.energy_bound, '.4g')})",
+                     f"{fmt(c.lyapunov, '.3g')} over {fmt(c.lyapunov_t, '.0f')} s", fmt(c.return_distance, '.2g'),
+                     f"**{c.motion}**"))
+    return headers, rows
+
+
+def figures_summary(ctx: LedgerContext) -> str:
+    """One sentence: how many figures are singular, bounded, and of each motion."""
+    counts = {}
+    for c in ctx.classes.values():
+        counts[c.motion] = counts.get(c.motion, 0) + 1
+    n_sing = sum(c.singular for c in ctx.classes.values())
+    n_bnd = sum(c.bounded is True for c in ctx.classes.values())
+    return (f"Of the {len(ctx.entries)} figures, {n_sing} are singular and {n_bnd} bounded; motions: "
+            + ", ".join(f"{v} {k}" for k, v in sorted(counts.items())) + ".")
+
+
+def periodic_table(ctx: LedgerContext) -> tuple:
+    """``(headers, rows)``: for each of :data:`sam.book.ledger.PERIODIC_CHECKS`, the nearest exactly periodic orbit."""
+    headers = ["figure", "$\\mu$", "$\\theta_0$ (deg)", "closest return (80 s)", "$\\mu^*$", "$\\mu^* - \\mu$",
+               "symmetry", "period $T$ (s)", "turning points", "residual"]
+    rows = []
+    for key, spec in PERIODIC_CHECKS:
+        mu, th, d, t_ret, p = ctx.periodic_orbit(key, spec)
+        label = f"[{key}]({key}.ipynb)" if spec is None else f"{key} (Program 1's comment)"
+        rows.append((label, f"{mu:g}", f"{math.degrees(th):g}", f"{fmt(d, '.2g')} at {fmt(t_ret, '.2f')} s",
+                     fmt(p.mu, '.6f'), fmt(p.mu - mu, '+.2e'), f"{p.kind} #{p.event_index}", fmt(p.period, '.4f'),
+                     f"{p.turning_points}", fmt(p.return_residual, '.1e')))
+    return headers, rows
+
+
+def periodic_summary(ctx: LedgerContext) -> str:
+    """Which printed ``mu`` lie within their rounding (:data:`sam.book.periodicchapter.PRINTED_ROUNDING`) of an exactly
+    periodic orbit, and how far the others are."""
+    found = [(key, ctx.periodic_orbit(key, spec)) for key, spec in PERIODIC_CHECKS]
+
+    def near(mu, p):
+        return p.found and abs(p.mu - mu) <= PRINTED_ROUNDING
+
+    inside = [k for k, (mu, _, _, _, p) in found if near(mu, p)]
+    outside = [(k, mu, p) for k, (mu, _, _, _, p) in found if not near(mu, p)]
+    return ("The printed values of $\\mu$ are rounded to three decimals (half a unit: "
+            f"{PRINTED_ROUNDING:g}). Within that rounding of an "
+            "exactly periodic orbit: " + (", ".join(inside) or "none") + ". Outside it: "
+            + ("; ".join(f"{k} (nearest $\\mu^*$ = {p.mu:.5f}, period {p.period:.3f} s, {abs(p.mu - mu):.4f} away)"
+                         for k, mu, p in outside) or "none")
+            + ". The [claims ledger](ledger.ipynb) uses these results.")

@@ -1,0 +1,262 @@
+"""The atlas chapter (``notebooks/atlas.ipynb``): the paper's Program 2 grid as one sweep, what it says, and its figures.
+
+The notebook holds the parameters, the narrative and calls of these
+functions; the sweep is :func:`sam.sweep` (the compiled RK4 of every figure),
+the radius criterion :func:`sam.classify.within_radius` (the claims ledger's).
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from sam.analysis import sweeps
+from sam.analysis.classify import RADIUS_SLACK, within_radius
+from sam.core.params import check_finite
+from sam.book.report import markdown_table
+from sam.analysis.sweeps import SweepRow, as_columns
+from sam.core.trajectory import STATUSES
+
+__all__ = ["PAPER_GRID", "Atlas", "run_atlas", "sweep_values", "outcome_table", "bound_values", "radius_findings",
+           "marks_table", "montage", "catalogue_marks", "atlas_figure", "thumbnail_figure"]
+
+#: The grid the paper's Program 2 names: "from mu = 1 to mu = 20 in steps of 0.002".
+PAPER_GRID = (1.0, 20.0, 0.002)
+
+
+@dataclass(frozen=True)
+class Atlas:
+    """One sweep of the atlas.
+
+    Attributes
+    ----------
+    grid : sam.analysis.sweeps.MuGrid
+    run : dict
+        The keyword arguments of :func:`sam.simulate` of every run (radians, SI).
+    rows : list of sam.analysis.sweeps.SweepRow
+    cols : dict of ndarray
+        ``sam.analysis.sweeps.as_columns(rows)``.
+    marks : list of (FigureEntry, SweepRow)
+        The catalogue figures with the same release, each at its own ``mu``.
+    seconds : float
+        Wall time of the sweep, s.
+    workers : int
+    """
+
+    grid: object
+    run: dict
+    rows: list
+    cols: dict
+    marks: list
+    seconds: float
+    workers: int
+
+    @property
+    def r0(self) -> float:
+        return self.run["r0"]
+
+
+def run_atlas(mu_start, mu_stop, mu_step, *, theta0_deg, r0, g, t_max, dt, threshold, workers=1,
+              catalogue=None) -> Atlas:
+    """Sweep ``mu`` over the exact decimal grid, from rest at ``theta0_deg``, and mark the catalogue figures."""
+    from sam.book.catalogue import load_catalogue
+
+    run = dict(theta0=math.radians(check_finite("theta0_deg", theta0_deg)), r0=r0, rdot0=0.0, thetadot0=0.0, g=g, t_max=t_max, dt=dt,
+               threshold=threshold)
+    grid = sweeps.MuGrid(mu_start, mu_stop, mu_step)
+    t0 = time.perf_counter()
+    rows = sweeps.sweep(grid, **run, workers=workers)
+    seconds = time.perf_counter() - t0
+    entries = load_catalogue() if catalogue is None else catalogue
+    marks = catalogue_marks(entries, mu_min=grid.start, mu_max=grid.stop, **run)
+    return Atlas(grid=grid, run=run, rows=rows, cols=sweeps.as_columns(rows), marks=marks, seconds=seconds,
+                 workers=workers)
+
+
+def sweep_values(atlas: Atlas, theta0_deg: float) -> dict:
+    """The numbers the sweep's paragraph prints (glue keys without the ``atlas/`` prefix)."""
+    paper = sweeps.MuGrid(*PAPER_GRID)
+    n = len(atlas.rows)
+    return dict(n=n, start=atlas.grid.start, stop=atlas.grid.stop, step=atlas.grid.step, theta0=theta0_deg,
+                r0=atlas.r0, t_max=atlas.run["t_max"], dt=atlas.run["dt"], threshold=atlas.run["threshold"],
+                seconds=atlas.seconds, workers=atlas.workers, paper_n=len(paper),
+                paper_estimate=atlas.seconds * atlas.workers / n * len(paper))
+
+
+def outcome_table(atlas: Atlas) -> str:
+    """Markdown table: each outcome, its number of values of ``mu`` and its share."""
+    n = len(atlas.rows)
+    counts = {s: int(np.sum(atlas.cols["status"] == s)) for s in STATUSES}
+    return markdown_table(["outcome", "values of $\\mu$", "share"], [(s, k, f"{k / n:.1%}") for s, k in counts.items()])
+
+
+def bound_values(atlas: Atlas) -> dict:
+    """The energy bound and energy drift over the sweep (glue keys without the ``atlas/`` prefix)."""
+    cols = atlas.cols
+    finite = np.isfinite(cols["energy_bound"])
+    done = cols["status"] == "completed"
+    sing = cols["status"] == "singular"
+    return dict(
+        bound_ok=int(np.sum(cols["r_max"][finite] <= cols["energy_bound"][finite])),
+        bound_n=int(finite.sum()),
+        bound_ratio=float(np.max(cols["r_max"][finite] / cols["energy_bound"][finite])),
+        drift_completed=float(np.max(cols["energy_drift"][done])) if done.any() else math.nan,
+        drift_singular=float(np.max(cols["energy_drift"][sing])) if sing.any() else math.nan,
+    )
+
+
+def radius_findings(atlas: Atlas, theta0_deg: float) -> str:
+    """Markdown list: how many bounded runs reach beyond ``r0`` (the paper's radius sentence), and the verdict."""
+    cols, r0 = atlas.cols, atlas.r0
+    finite = np.isfinite(cols["energy_bound"])
+    bounded = (cols["status"] == "completed") & finite
+    over = bounded & ~within_radius(cols["r_max"], r0)
+    k = int(np.argmax(np.where(bounded, cols["r_max"], -np.inf))) if bounded.any() else None
+    lines = [f"- {int(bounded.sum())} runs are completed and bounded ($\\mu > 1$); "
+             f"**{int(over.sum())}** of them ({over.sum() / max(1, bounded.sum()):.1%}) reach beyond $r_0$ = {r0:g} m "
+             f"(by `sam.classify.within_radius`, $r_{{max}} > r_0 (1 + {RADIUS_SLACK:g})$, the same criterion as the "
+             "[claims ledger](ledger.ipynb)'s paper-radius claim)."]
+    if k is not None:
+        lines.append(f"- The farthest reaches $r$ = {cols['r_max'][k]:.4f} m, at $\\mu$ = {cols['mu'][k]:g} "
+                     f"(energy bound {cols['energy_bound'][k]:.4f} m).")
+    within = [e.id for e, row in atlas.marks if row.status == "completed" and within_radius(row.r_max, r0)]
+    beyond = [e.id for e, row in atlas.marks if row.status == "completed" and not within_radius(row.r_max, r0)]
+    if atlas.marks:
+        lines.append(f"- Of the catalogue figures released this way (table below), {len(within)} stay within $r_0$ "
+                     f"({', '.join(within) or 'none'}) and {len(beyond)} go beyond it ({', '.join(beyond) or 'none'}).")
+    verdict = "holds over the whole sweep" if not over.any() else "does not hold as a statement about bounded orbits"
+    lines.append(f"- Verdict on this sweep: the sentence **{verdict}** from rest at {theta0_deg:g} deg; "
+                 "the bound that holds for every run is the energy bound above.")
+    return "\n".join(lines)
+
+
+def marks_table(atlas: Atlas) -> str:
+    """Markdown table of the catalogue figures on the atlas (or a sentence when there are none)."""
+    if not atlas.marks:
+        return "No catalogue figure has this release and a $\\mu$ in the range."
+    return markdown_table(
+        ["figure", "$\\mu$", "outcome", "$t_{end}$ (s)", "$r_{min}$ (m)", "$r_{max}$ (m)", "energy bound (m)"],
+        [(e.id, f"{row.mu:g}", row.status, f"{row.t_end:.3f}", f"{row.r_min:.4f}", f"{row.r_max:.4f}",
+          f"{row.energy_bound:.4f}") for e, row in atlas.marks])
+
+
+def montage(atlas: Atlas, start: float, count: int) -> tuple:
+    """``(mus, trajectories)``: ``count`` consecutive grid values from ``start``, each re-integrated with
+    :func:`sam.simulate`; raises ``AssertionError`` unless each summarises to its row of the sweep."""
+    from sam.core.integrate import simulate
+
+    values = atlas.grid.values()
+    start = check_finite("montage_start", start)
+    if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 1:
+        raise ValueError(f"montage_count must be an integer >= 1 (got {count!r})")
+    k0 = int(np.searchsorted(values, start))
+    if not values[0] <= start <= values[-1] or k0 + count > len(values):
+        raise ValueError(f"montage_start must leave montage_count = {count} grid values from it, in "
+                         f"[{values[0]:g}, {values[-1]:g}] (got montage_start = {start!r})")
+    chosen = values[k0:k0 + count]
+    trajs = [simulate(float(mu), **atlas.run) for mu in chosen]
+    if [sweeps.SweepRow.from_trajectory(t) for t in trajs] != atlas.rows[k0:k0 + len(chosen)]:
+        raise AssertionError("the montage's trajectories do not summarise to their rows of the sweep")
+    return chosen, trajs
+
+
+# --------------------------------------------------------------------------
+# the atlas figures
+# --------------------------------------------------------------------------
+def catalogue_marks(entries, *, mu_min, mu_max, **run) -> list:
+    """Catalogue figures that belong to a sweep: ``[(entry, SweepRow), ...]``.
+
+    An entry belongs when its run parameters (``FigureEntry.simulate_kwargs()``,
+    radians) equal ``run`` (the sweep's keyword arguments of :func:`sam.simulate`)
+    and ``mu_min <= entry.mu <= mu_max``. Each is integrated
+    (``entry.simulate()``) and summarised, so it can be marked on the atlas even
+    when its ``mu`` is not on the sweep's grid.
+    """
+    out = []
+    for e in entries:
+        kw = e.simulate_kwargs()
+        if mu_min <= e.mu <= mu_max and all(kw.get(k) == v for k, v in run.items()):
+            out.append((e, SweepRow.from_trajectory(e.simulate())))
+    return out
+
+
+_STATUS_COLORS = {"completed": "tab:blue", "singular": "tab:red", "overflow": "k"}
+
+
+def atlas_figure(rows, marks=(), *, r0=None, figsize=(9.0, 9.5)):
+    """Four panels against mu: outcome, ``t_end``, ``r_min`` and ``r_max`` (with the energy bound).
+
+    Parameters
+    ----------
+    rows : sequence of SweepRow
+    marks : sequence of (FigureEntry, SweepRow)
+        Catalogue figures (:func:`catalogue_marks`), drawn as labelled
+        vertical lines and open markers.
+    r0 : float, optional
+        Initial length, drawn as a reference line on the ``r_max`` panel.
+    """
+    import matplotlib.pyplot as plt
+
+    c = as_columns(rows)
+    fig, axes = plt.subplots(4, 1, figsize=figsize, sharex=True, layout="constrained")
+    ax_s, ax_t, ax_rmin, ax_rmax = axes
+    mu = c["mu"]
+    for k, status in enumerate(STATUSES):
+        sel = c["status"] == status
+        color = _STATUS_COLORS[status]
+        ax_s.plot(mu[sel], np.full(sel.sum(), k), "|", ms=12, color=color, label=f"{status} ({sel.sum()})")
+        for ax, col in ((ax_t, "t_end"), (ax_rmin, "r_min"), (ax_rmax, "r_max")):
+            ax.plot(mu[sel], c[col][sel], ".", ms=2.5, color=color, label=status if ax is ax_rmax else None)
+    ax_s.set_yticks(range(len(STATUSES)), STATUSES)
+    ax_s.set_ylim(-0.6, len(STATUSES) - 0.4)
+    ax_s.set_ylabel("outcome")
+    ax_s.legend(loc="upper right", fontsize="small", ncols=3)
+    ax_t.set_ylabel(r"$t_{end}$ (s)")
+    ax_rmin.set_ylabel(r"$r_{min}$ (m)")
+    ax_rmin.set_yscale("log")
+    bound = c["energy_bound"]
+    finite = np.isfinite(bound)
+    ax_rmax.plot(mu[finite], bound[finite], "-", color="tab:green", lw=1.2, label="energy bound")
+    if r0 is not None:
+        ax_rmax.axhline(r0, color="0.5", lw=0.8, ls=":", label=r"$r_0$")
+    ax_rmax.set_ylabel(r"$r_{max}$ (m)")
+    ax_rmax.set_yscale("log")
+    ax_rmax.set_xlabel(r"$\mu = M/m$")
+    for j, (entry, row) in enumerate(marks):
+        for ax in axes:
+            ax.axvline(row.mu, color="tab:purple", lw=0.8, ls="--", alpha=0.7)
+        for ax, col in ((ax_t, "t_end"), (ax_rmin, "r_min"), (ax_rmax, "r_max")):
+            ax.plot(row.mu, getattr(row, col), "o", mfc="none", mec="tab:purple", ms=7)
+        ax_s.annotate(
+            entry.id, (row.mu, STATUSES.index(row.status)), xytext=(2, 6 + 13 * (j % 3)),
+            textcoords="offset points", rotation=60, fontsize="x-small", color="tab:purple",
+        )
+    ax_rmax.legend(loc="upper right", fontsize="small", ncols=2)
+    return fig
+
+
+def thumbnail_figure(trajectories, *, ncols=4, size=2.2):
+    """A montage of small paper-style polar plots, titled by mu and outcome."""
+    import matplotlib.pyplot as plt
+
+    from sam.core.figures import draw_paper_axes
+
+    trajectories = list(trajectories)
+    nrows = max(1, -(-len(trajectories) // ncols))
+    fig, axes = plt.subplots(
+        nrows, ncols, figsize=(ncols * size, nrows * (size + 0.3)), subplot_kw={"projection": "polar"},
+        layout="constrained", squeeze=False,
+    )
+    for ax in axes.flat[len(trajectories):]:
+        ax.set_visible(False)
+    for ax, traj in zip(axes.flat, trajectories):
+        if traj.status == "overflow":
+            ax.set_visible(False)
+            continue
+        draw_paper_axes(ax, traj)
+        ax.set_xticklabels([])
+        ax.set_yticklabels([])
+        ax.set_title(f"\u03bc = {traj.mu:.3f}\n{traj.status}", fontsize="small")
+    return fig

@@ -1,0 +1,958 @@
+"""Build the book: execute the notebooks with papermill, then the HTML.
+
+``python -m sam.bookbuild`` (what ``make book`` runs) does, in order:
+
+1. **Figure notebooks.** Every entry of the catalogue (``book/figures.yml``,
+   :func:`sam.book.catalogue.load_catalogue`) is executed from the template
+   ``notebooks/trajectory.ipynb`` into ``<outdir>/<id>.ipynb`` with the
+   entry's :meth:`~sam.book.catalogue.FigureEntry.parameters` (plus
+   ``outdir="."``), two at a time.
+2. **Chapter notebooks.** Every other ``notebooks/<name>.ipynb`` (not the
+   template, not in :data:`EXCLUDE`) into ``<outdir>/<name>.ipynb``. Figures
+   and first-wave chapters form one wave, executed longest first
+   (:func:`schedule`), so a first-wave chapter must not read figure outputs;
+   the later waves of :data:`CHAPTER_WAVES` start only when every notebook of
+   the earlier waves, figures included, has finished (so they may read what
+   those wrote). ``provenance`` runs last, alone, because it reports the
+   others.
+3. **Pages generated from the catalogue:** ``<outdir>/gallery.md`` and the
+   root ``_toc.yml`` (rewritten only when it changed; a test checks the
+   committed one).
+4. **Offline JavaScript:** MathJax 3, require.js and the ipywidgets HTML
+   manager are copied from ``node_modules`` (``npm ci``, pinned in
+   ``package.json``/``package-lock.json``) into ``book/_static/vendor/``,
+   with the CDN fall-back addresses inside them replaced by local ones.
+5. **HTML:** ``jupyter-book build . -W --keep-going`` from a clean
+   ``_build`` (any Sphinx warning fails the build).
+
+Every notebook runs with the working directory ``<outdir>`` and the
+environment variables ``SAM_BOOK_OUTDIR`` (absolute ``<outdir>``) and
+``SAM_CATALOGUE`` (absolute catalogue path), in the venv's ``python3``
+kernel. The figure template writes ``<id>.json`` (:func:`sam.book.report.write_report`),
+``<id>.npz`` and ``<id>.drift.png`` (:func:`sam.book.artifacts.write_artifacts`)
+next to the executed notebook.
+
+**Incremental.** A notebook is skipped when its output exists and the hash of
+its inputs equals the one stored after its last *successful* execution in
+``<outdir>/.hashes.json``. The inputs are: all ``sam/*.py`` sources and
+``requirements.txt``; for a figure, its parameters and the template; for a
+chapter, its notebook, the catalogue and, for later waves, the notebooks of
+earlier waves; for ``provenance``, also ``provenance.json`` and the git
+commit. The HTML step is skipped when none of its inputs (the executed
+notebooks, ``book/**/*.md``, ``_config.yml``, ``_toc.yml``, the static files,
+``package-lock.json``, ``requirements.txt``, this module) changed since the last successful HTML build
+(hash stored in ``_build/.sam-html-inputs``); otherwise it rebuilds from a
+clean ``_build``.
+
+**Failure.** A failing notebook stops the build (no new notebook starts; the
+running ones finish and are recorded) with the notebook's name, the failing
+cell and its error (``ename: evalue``), and exit status 1. Bad options exit
+with status 2.
+
+**Provenance.** Each successful execution is recorded in
+``<outdir>/provenance.json``: ``{"notebooks": {name: {"kind", "template",
+"seconds", "executed_at", "input_hash"}}}``.
+
+Options::
+
+    --only ID [--only ID ...]  execute only these notebooks (figure ids or
+                               chapter names); implies --no-html
+    --catalogue PATH           another catalogue (default book/figures.yml)
+    --outdir DIR               where executed notebooks go (default
+                               book/generated); other than the default
+                               implies --no-html
+    --no-html                  stop after executing the notebooks
+    --no-chapters              execute the figure notebooks only
+    --jobs N                   notebooks executed in parallel (default 2)
+    --force                    ignore the stored hashes: execute every notebook
+                               and rebuild the HTML
+    --rebuild-html             rebuild the HTML (from a clean _build) even when
+                               none of its inputs changed
+    --write-toc                only write _toc.yml from the catalogue and exit
+
+Example (a mutation test on a copy of the catalogue)::
+
+    python -m sam.bookbuild --catalogue /tmp/cat.yml --outdir /tmp/gen --no-html --no-chapters
+"""
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import dataclass, field
+from datetime import datetime, timezone
+from pathlib import Path
+
+from sam.core.atomicio import atomic_path, temp_name, write_text
+from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT
+
+__all__ = [
+    "TEMPLATE",
+    "EXCLUDE",
+    "CHAPTER_WAVES",
+    "FINAL",
+    "load_structure",
+    "Job",
+    "BuildError",
+    "common_inputs",
+    "figure_jobs",
+    "chapter_jobs",
+    "final_jobs",
+    "plan",
+    "needs_run",
+    "execute_job",
+    "schedule",
+    "run_jobs",
+    "toc_yaml",
+    "gallery_markdown",
+    "vendor_assets",
+    "html_inputs_hash",
+    "build_html",
+    "main",
+]
+
+NOTEBOOKS = REPO_ROOT / "notebooks"
+TEMPLATE = NOTEBOOKS / "trajectory.ipynb"
+DEFAULT_OUTDIR = REPO_ROOT / "book" / "generated"
+TOC_PATH = REPO_ROOT / "_toc.yml"
+BUILD_DIR = REPO_ROOT / "_build"
+VENDOR_DIR = REPO_ROOT / "book" / "_static" / "vendor"
+NODE_MODULES = REPO_ROOT / "node_modules"
+HASHES = ".hashes.json"
+PROVENANCE = "provenance.json"
+KERNEL = "python3"
+
+#: Templates in ``notebooks/`` that are not chapters (never executed as such).
+EXCLUDE = frozenset({"trajectory"})
+#: Chapters that must run after all others (they read what those wrote);
+#: every chapter not listed here is in the first wave.
+CHAPTER_WAVES = (("ledger",), ("conclusions",))
+#: Run last and alone: reports the execution of all the others.
+FINAL = ("provenance",)
+
+#: The book's structure (parts and chapters): data in ``book/chapters.yml``.
+CHAPTERS_PATH = REPO_ROOT / "book" / "chapters.yml"
+#: Caption of the part that collects the chapters ``book/chapters.yml`` does not name.
+UNLISTED = object()
+
+
+def load_structure(path=None):
+    """``(intro, parts)`` from ``book/chapters.yml``.
+
+    ``intro`` is ``(caption, page names)``; ``parts`` a tuple of
+    ``(caption, chapter names)`` in order, where the names are
+    :data:`UNLISTED` for the part marked ``unlisted: true``. Raises
+    ``ValueError`` naming the file and the entry when the file is malformed.
+    """
+    import yaml
+
+    path = Path(path or CHAPTERS_PATH)
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError) as exc:
+        raise ValueError(f"{path}: cannot be read as YAML ({' '.join(str(exc).split())})") from None
+
+    def names(v, where):
+        if not isinstance(v, list) or not all(isinstance(n, str) and n for n in v):
+            raise ValueError(f"{path}: {where} must be a list of names (got {v!r})")
+        return tuple(v)
+
+    if not isinstance(data, dict) or not isinstance(data.get("intro"), dict) or not isinstance(data.get("parts"), list):
+        raise ValueError(f"{path}: needs 'intro:' (caption, pages) and 'parts:' (a list)")
+    intro = (str(data["intro"].get("caption", "")), names(data["intro"].get("pages"), "intro.pages"))
+    parts, unlisted = [], 0
+    for i, p in enumerate(data["parts"]):
+        if not isinstance(p, dict) or not isinstance(p.get("caption"), str) or not p["caption"]:
+            raise ValueError(f"{path}: parts[{i}] needs a 'caption' (got {p!r})")
+        if p.get("unlisted") is True:
+            unlisted += 1
+            parts.append((p["caption"], UNLISTED))
+        else:
+            parts.append((p["caption"], names(p.get("chapters"), f"parts[{i}] ({p['caption']}).chapters")))
+    if unlisted != 1:
+        raise ValueError(f"{path}: exactly one part must have 'unlisted: true' (found {unlisted})")
+    return intro, tuple(parts)
+
+
+class BuildError(RuntimeError):
+    """A build step failed; the message says which and why (exit status 1)."""
+
+
+@dataclass(frozen=True)
+class Job:
+    """One notebook to execute."""
+
+    name: str
+    kind: str  # "figure", "chapter" or "final"
+    template: Path
+    output: Path
+    parameters: dict = field(default_factory=dict)
+    input_hash: str = ""
+    title: str = ""
+    wave: int = 0
+
+
+#: What a notebook name (a figure id or a chapter name) may be: it names the
+#: output files, so no ``/``, no leading ``.`` (the schema of the catalogue,
+#: ``sam/book/figures.schema.json``, declares the same pattern for figure ids).
+NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]{0,99}$")
+
+
+def output_path(outdir: Path, name: str, suffix: str = ".ipynb") -> Path:
+    """``<outdir>/<name><suffix>``, refused (``ValueError``) unless ``name``
+    matches :data:`NAME_RE` and the resolved path lies directly inside ``outdir``."""
+    if not isinstance(name, str) or not NAME_RE.fullmatch(name):
+        raise ValueError(f"notebook name {name!r} is not allowed: use 1 to 100 letters, digits, '.', '_' or '-', "
+                         f"starting with a letter or digit")
+    out = Path(outdir)
+    path = out / f"{name}{suffix}"
+    if path.resolve().parent != out.resolve():
+        raise ValueError(f"output {path} of notebook {name!r} would lie outside the output folder {out}")
+    return path
+
+
+# -- hashing -----------------------------------------------------------------
+def _sha(*chunks) -> str:
+    h = hashlib.sha256()
+    for c in chunks:
+        if isinstance(c, str):
+            c = c.encode("utf-8")
+        h.update(hashlib.sha256(c).digest())
+    return h.hexdigest()
+
+
+#: Bump when this module changes how a notebook is executed or post-processed
+#: (its own source is not part of the hash, so editing the build script does
+#: not re-execute every notebook).
+EXECUTION_VERSION = "1"
+
+
+def common_inputs(repo: Path = REPO_ROOT) -> str:
+    """Hash of what every notebook depends on: the package's sources (``sam/**/*.py``, except this
+    module, see :data:`EXECUTION_VERSION`) and ``requirements.txt``."""
+    from sam.core._jit import package_sources
+
+    parts = ["execution-version", EXECUTION_VERSION]
+    pkg = repo / "sam"
+    for p in package_sources(pkg):
+        if p == pkg / "bookbuild.py":
+            continue
+        parts += [p.relative_to(pkg).as_posix(), p.read_bytes()]
+    req = repo / "requirements.txt"
+    parts += ["requirements.txt", req.read_bytes() if req.exists() else b""]
+    return _sha(*parts)
+
+
+def _nb_source(path: Path) -> bytes:
+    """The notebook's cells' sources and tags (not outputs, not metadata noise)."""
+    data = json.loads(path.read_text(encoding="utf-8"))
+    cells = [(c.get("cell_type"), "".join(c.get("source", "")), c.get("metadata", {}).get("tags", []))
+             for c in data.get("cells", [])]
+    return json.dumps(cells, sort_keys=True).encode("utf-8")
+
+
+# -- planning ----------------------------------------------------------------
+def figure_jobs(catalogue=None, outdir: Path = DEFAULT_OUTDIR, common: str | None = None) -> list[Job]:
+    """One job per catalogue entry, in catalogue order."""
+    from sam.book.catalogue import load_catalogue
+
+    common = common if common is not None else common_inputs()
+    template = _nb_source(TEMPLATE)
+    jobs = []
+    for e in load_catalogue(catalogue):
+        params = {**e.parameters(), "outdir": "."}
+        h = _sha("figure", common, template, json.dumps(params, sort_keys=True))
+        jobs.append(Job(e.id, "figure", TEMPLATE, output_path(outdir, e.id), params, h,
+                        title=f"{e.id}: {e.title}"))
+    return jobs
+
+
+def chapter_names(notebooks: Path = NOTEBOOKS) -> list[str]:
+    """Chapter templates: ``notebooks/*.ipynb`` minus the template, :data:`EXCLUDE`."""
+    return sorted(p.stem for p in notebooks.glob("*.ipynb") if p.stem not in EXCLUDE and p.stem not in FINAL)
+
+
+def _wave(name: str) -> int:
+    for i, wave in enumerate(CHAPTER_WAVES, start=1):
+        if name in wave:
+            return i
+    return 0
+
+
+def chapter_jobs(catalogue=None, outdir: Path = DEFAULT_OUTDIR, common: str | None = None,
+                 notebooks: Path = NOTEBOOKS) -> list[Job]:
+    """One job per chapter template, ordered by wave then name."""
+    common = common if common is not None else common_inputs()
+    cat = Path(catalogue or CATALOGUE_PATH).read_bytes()
+    names = sorted(chapter_names(notebooks), key=lambda n: (_wave(n), n))
+    jobs = []
+    for name in names:
+        w = _wave(name)
+        earlier = [_nb_source(notebooks / f"{n}.ipynb") for n in names if _wave(n) < w]
+        h = _sha("chapter", common, cat, _nb_source(notebooks / f"{name}.ipynb"), *earlier)
+        jobs.append(Job(name, "chapter", notebooks / f"{name}.ipynb", output_path(outdir, name),
+                        {}, h, wave=w))
+    return jobs
+
+
+def _git_commit(repo: Path = REPO_ROOT) -> str:
+    try:
+        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=repo, capture_output=True, text=True, timeout=10)
+        return out.stdout.strip() or "unknown"
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def final_jobs(outdir: Path = DEFAULT_OUTDIR, common: str | None = None, notebooks: Path = NOTEBOOKS) -> list[Job]:
+    """The :data:`FINAL` notebooks that exist; hashed after the others ran."""
+    common = common if common is not None else common_inputs()
+    jobs = []
+    for name in FINAL:
+        src = notebooks / f"{name}.ipynb"
+        if not src.exists():
+            continue
+        # what the others recorded (not the final notebooks' own entries,
+        # which change each time they run)
+        prov = _load_json(Path(outdir) / PROVENANCE)
+        others = {k: v for k, v in prov.get("notebooks", {}).items() if k not in FINAL}
+        prov_bytes = json.dumps(others, sort_keys=True)
+        h = _sha("final", common, _nb_source(src), prov_bytes, _git_commit())
+        jobs.append(Job(name, "final", src, output_path(outdir, name), {}, h, wave=len(CHAPTER_WAVES) + 1))
+    return jobs
+
+
+def plan(catalogue=None, outdir: Path = DEFAULT_OUTDIR, chapters: bool = True) -> list[Job]:
+    """Figure jobs then chapter jobs (the final ones are planned after these ran).
+
+    Every output path is checked (:func:`output_path`) and a figure id may not
+    be a chapter's name, before any notebook runs (``ValueError``).
+    """
+    common = common_inputs()
+    jobs = figure_jobs(catalogue, outdir, common)
+    if chapters:
+        jobs += chapter_jobs(catalogue, outdir, common)
+    reserved = set(chapter_names()) | set(FINAL) | {"gallery"}
+    for j in jobs:
+        if j.kind == "figure" and j.name in reserved:
+            raise ValueError(f"figure id {j.name!r} is the name of a chapter or page of the book; choose another id")
+    return jobs
+
+
+def _load_json(path: Path) -> dict:
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return {}
+
+
+def _write_json(path: Path, data: dict) -> None:
+    write_text(path, json.dumps(data, indent=1, sort_keys=True) + "\n")
+
+
+def needs_run(job: Job, hashes: dict) -> bool:
+    """True unless the output exists and its stored hash equals the job's."""
+    return not (job.output.exists() and hashes.get(job.name) == job.input_hash)
+
+
+# -- execution ---------------------------------------------------------------
+def _postprocess(path: Path, title: str) -> None:
+    """Hide the injected-parameters cell (``remove-cell``) and set the page title."""
+    import nbformat
+
+    nb = nbformat.read(path, as_version=4)
+    for cell in nb.cells:
+        tags = cell.metadata.setdefault("tags", [])
+        if "injected-parameters" in tags and "remove-cell" not in tags:
+            tags.append("remove-cell")
+    if title:
+        for cell in nb.cells:
+            if cell.cell_type == "markdown":
+                lines = cell.source.split("\n")
+                if lines and lines[0].startswith("# "):
+                    lines[0] = "# " + title
+                    cell.source = "\n".join(lines)
+                break
+    nbformat.write(nb, path)
+
+
+def _cell_summary(source: str, limit: int = 12) -> str:
+    lines = source.rstrip().split("\n")
+    if len(lines) > limit:
+        lines = lines[:limit] + [f"... ({len(lines) - limit} more lines)"]
+    return "\n".join("    " + ln for ln in lines)
+
+
+_ANSI = re.compile(r"\x1b\[[0-9;]*m")
+
+
+def _failing_line(traceback) -> str:
+    """The first ``---->`` line of an IPython traceback (the line of the cell
+    that raised), or "" (e.g. with ``%xmode Minimal``)."""
+    for chunk in traceback or []:
+        for line in _ANSI.sub("", chunk).splitlines():
+            if line.lstrip().startswith("---->"):
+                return "raised at:" + line.strip()[5:] + "\n"
+    return ""
+
+
+def execute_job(job: Job, env: dict | None = None) -> dict:
+    """Execute one job with papermill; never raises for a notebook error.
+
+    Returns ``{"name", "ok", "seconds", "error"}`` where ``error`` is ``None``
+    or a short text: the failing cell and ``ename: evalue``.
+    """
+    os.environ.update(env or {})
+    job.output.parent.mkdir(parents=True, exist_ok=True)
+    # The kernel's own chatter (TCP warning, interrupt at shutdown) goes to a
+    # log file next to the outputs instead of the build's terminal.
+    logdir = job.output.parent / ".logs"
+    logdir.mkdir(exist_ok=True)
+    saved_err = os.dup(2)
+    cpu0 = _cpu_seconds()
+    with open(logdir / f"{job.name}.stderr", "w") as log:
+        os.dup2(log.fileno(), 2)
+        try:
+            res = _execute(job)
+        finally:
+            os.dup2(saved_err, 2)
+            os.close(saved_err)
+    res["cpu_seconds"] = _cpu_seconds() - cpu0
+    return res
+
+
+def _cpu_seconds() -> float:
+    """CPU seconds (user + system) of this process and its finished children (the kernels it ran)."""
+    import resource
+
+    return sum(u.ru_utime + u.ru_stime for u in (resource.getrusage(resource.RUSAGE_SELF),
+                                                 resource.getrusage(resource.RUSAGE_CHILDREN)))
+
+
+def _execute(job: Job) -> dict:
+    import papermill
+    from papermill.exceptions import PapermillExecutionError
+
+    import warnings
+
+    t0 = time.perf_counter()
+    # Executed into a temporary file next to the output and renamed when
+    # complete (sam.core.atomicio): an interrupted or failed execution never
+    # leaves a half-done notebook under its final name. A failed one is kept
+    # as .logs/<name>.failed.ipynb for inspection.
+    failed = job.output.parent / ".logs" / f"{job.name}.failed.ipynb"
+    tmp = temp_name(job.output)
+    try:
+        with warnings.catch_warnings():  # the temporary name does not end in .ipynb
+            warnings.filterwarnings("ignore", message="The specified file .* does not end in")
+            papermill.execute_notebook(
+                str(job.template),
+                str(tmp),
+                parameters=job.parameters or None,
+                kernel_name=KERNEL,
+                cwd=str(job.output.parent),
+                progress_bar=False,
+                log_output=False,
+                request_save_on_cell_execute=False,
+                # every output is in hand when the last cell has run (and every file the kernel wrote is
+                # closed): stop the kernel at once instead of its graceful shutdown (0.3 s a notebook)
+                shutdown_kernel="immediate",
+            )
+        _postprocess(tmp, job.title)
+        with atomic_path(job.output) as final_tmp:
+            os.replace(tmp, final_tmp)  # fsync-ed and renamed by atomic_path
+    except PapermillExecutionError as exc:
+        err = (f"cell {exc.cell_index} (In [{exc.exec_count}]):\n{_cell_summary(exc.source)}\n"
+               f"{_failing_line(exc.traceback)}{exc.ename}: {exc.evalue}")
+        return _failed(job, tmp, failed, t0, err)
+    except BaseException as exc:  # kernel died, bad template, interrupted, ...
+        res = _failed(job, tmp, failed, t0, f"{type(exc).__name__}: {exc}")
+        if not isinstance(exc, Exception):
+            raise
+        return res
+    failed.unlink(missing_ok=True)
+    return {"name": job.name, "ok": True, "seconds": time.perf_counter() - t0, "error": None}
+
+
+def _failed(job: Job, tmp: Path, failed: Path, t0: float, error: str) -> dict:
+    """Move papermill's partial output (if any) to ``failed``, never to the final name."""
+    if tmp.exists():
+        failed.parent.mkdir(parents=True, exist_ok=True)
+        os.replace(tmp, failed)
+        error += f"\n(the executed notebook up to the failure: {failed})"
+    return {"name": job.name, "ok": False, "seconds": time.perf_counter() - t0, "error": error}
+
+
+def _record(outdir: Path, job: Job, result: dict) -> None:
+    hashes = _load_json(outdir / HASHES)
+    hashes[job.name] = job.input_hash
+    _write_json(outdir / HASHES, hashes)
+    prov = _load_json(outdir / PROVENANCE)
+    prov.setdefault("notebooks", {})[job.name] = {
+        "kind": job.kind,
+        "template": str(job.template.relative_to(REPO_ROOT)) if job.template.is_relative_to(REPO_ROOT)
+        else str(job.template),
+        "seconds": round(result["seconds"], 3),
+        "executed_at": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+        "input_hash": job.input_hash,
+    }
+    _write_json(outdir / PROVENANCE, prov)
+
+
+#: Execution seconds of the longest chapters on this project's 2-core machine, used only to order a
+#: cold build (no recorded times yet) so that the longest start first.
+COLD_SECONDS = {"atlas": 90.0, "periodic_orbits": 60.0, "paper_code": 25.0, "pulleys": 20.0, "collisions": 13.0}
+#: Guessed seconds of a notebook with no recorded time and no :data:`COLD_SECONDS` entry, per kind.
+COLD_GUESS = {"figure": 5.0, "chapter": 10.0}
+
+
+def schedule(jobs: list[Job], outdir: Path) -> list[Job]:
+    """Start order: by wave, and within a wave longest first (longest-processing-time scheduling).
+
+    A notebook's length is its last recorded execution time; without one
+    (a cold build) :data:`COLD_SECONDS`, else :data:`COLD_GUESS` for its
+    kind. Figures and first-wave chapters are one wave (a first-wave chapter
+    reads no figure output), so the long chapters start at once and the short
+    figures fill the workers at the end. Ties keep plan order.
+    """
+    prov = _load_json(Path(outdir) / PROVENANCE).get("notebooks", {})
+
+    def key(ij):
+        i, j = ij
+        seconds = prov.get(j.name, {}).get("seconds")
+        if seconds is None:
+            seconds = COLD_SECONDS.get(j.name, COLD_GUESS.get(j.kind, COLD_GUESS["chapter"]))
+        return (j.wave, -float(seconds), i)
+
+    return [j for _, j in sorted(enumerate(jobs), key=key)]
+
+
+def _prune(outdir: Path, names: set) -> None:
+    """Forget (hashes, provenance) notebooks that are no longer planned, e.g. a
+    figure removed from the catalogue; their stale outputs are not in the TOC."""
+    for fname, getter in ((HASHES, lambda d: d), (PROVENANCE, lambda d: d.get("notebooks", {}))):
+        path = Path(outdir) / fname
+        data = _load_json(path)
+        table = getter(data)
+        stale = set(table) - names
+        if stale:
+            for n in stale:
+                del table[n]
+            _write_json(path, data)
+
+
+def run_jobs(jobs: list[Job], outdir: Path, *, n_jobs: int = 2, force: bool = False, env: dict | None = None,
+             counter: list | None = None, total: int | None = None, log=print) -> list[str]:
+    """Execute the jobs that need it, ``n_jobs`` at a time, in :func:`schedule` order.
+
+    A job of wave ``w`` starts only when every job of a lower wave that is
+    executed in this run has finished (figures and first-wave chapters are
+    wave 0), so a worker never idles at a phase boundary without need.
+    Returns the names executed. Raises :class:`BuildError` at the first
+    failure (no new job starts; the running ones finish and are recorded).
+    """
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    hashes = _load_json(outdir / HASHES)
+    counter = counter if counter is not None else [0]
+    total = total if total is not None else len(jobs)
+    todo = []
+    for job in jobs:
+        if force or needs_run(job, hashes):
+            todo.append(job)
+        else:
+            counter[0] += 1
+            log(f"[{counter[0]}/{total}] {job.name} skipped (unchanged)")
+    executed, failures = [], []
+    if not todo:
+        return executed
+    queue = schedule(todo, outdir)
+    with ProcessPoolExecutor(max_workers=max(1, min(n_jobs, len(todo)))) as pool:
+        pending = {}
+        while queue or pending:
+            while queue and len(pending) < n_jobs and not failures:
+                unfinished = queue + list(pending.values())
+                ready = [j for j in queue if all(o.wave >= j.wave for o in unfinished)]
+                if not ready:
+                    break
+                job = ready[0]
+                queue.remove(job)
+                pending[pool.submit(execute_job, job, env)] = job
+            if not pending:
+                break
+            done, _ = wait(pending, return_when=FIRST_COMPLETED)
+            for fut in done:
+                job = pending.pop(fut)
+                res = fut.result()
+                counter[0] += 1
+                if res["ok"]:
+                    _record(outdir, job, res)
+                    executed.append(job.name)
+                    cpu = f", CPU {res['cpu_seconds']:.1f} s" if "cpu_seconds" in res else ""
+                    log(f"[{counter[0]}/{total}] {job.name} executed in {res['seconds']:.1f} s{cpu}")
+                else:
+                    failures.append((job, res))
+                    log(f"[{counter[0]}/{total}] {job.name} FAILED after {res['seconds']:.1f} s")
+            if failures:
+                queue.clear()
+    if failures:
+        msgs = [f"notebook {job.name} ({job.template.name} -> {job.output}) failed at {res['error']}"
+                for job, res in failures]
+        raise BuildError("\n".join(msgs))
+    return executed
+
+
+# -- generated pages ---------------------------------------------------------
+def _md_pages(book: Path) -> set[str]:
+    return {p.stem for p in book.glob("*.md")}
+
+
+def toc_yaml(catalogue=None, repo: Path = REPO_ROOT, chapters=None) -> str:
+    """The ``_toc.yml`` of the book, from the catalogue and the chapters.
+
+    ``chapters`` (names) defaults to every chapter template present in
+    ``notebooks/`` plus the :data:`FINAL` ones.
+    """
+    from sam.book.catalogue import load_catalogue, load_groups
+
+    book = repo / "book"
+    md = _md_pages(book)
+    if chapters is None:
+        chapters = set(chapter_names(repo / "notebooks")) | {
+            n for n in FINAL if (repo / "notebooks" / f"{n}.ipynb").exists()}
+    chapters = set(chapters)
+
+    def page(name):
+        if name == "gallery":
+            return "book/generated/gallery"
+        if name in chapters:
+            return f"book/generated/{name}"
+        if name in md:
+            return f"book/{name}"
+        return None
+
+    lines = [
+        "# The book's table of contents. GENERATED by `python -m sam.bookbuild --write-toc`",
+        "# (the build rewrites it when it changes) from book/figures.yml and the chapters",
+        "# present in notebooks/, in the parts of book/chapters.yml; a test checks it.",
+        "# To add a chapter: put notebooks/<name>.ipynb in place (and its name in book/chapters.yml",
+        "# for a part other than 'More chapters'), then run the command above.",
+        "format: jb-book",
+        "root: book/intro",
+        "parts:",
+    ]
+
+    def part(caption, files):
+        files = [f for f in files if f]
+        if not files:
+            return
+        lines.append(f"  - caption: {json.dumps(caption)}")
+        lines.append("    chapters:")
+        lines.extend(f"      - file: {f}" for f in files)
+
+    intro, parts = load_structure(repo / "book" / "chapters.yml")
+    part(intro[0], [page(n) for n in intro[1]])
+    groups = load_groups(catalogue)
+    entries = load_catalogue(catalogue)
+    for gid, g in groups.items():
+        part(f"Figures: {g.title}", [f"book/generated/{e.id}" for e in entries if e.group == gid])
+    named = {n for _, names in parts if names is not UNLISTED for n in names} | set(intro[1])
+    for caption, names in parts:
+        part(caption, [page(n) for n in (sorted(chapters - named) if names is UNLISTED else names)])
+    return "\n".join(lines) + "\n"
+
+
+def _launch_table(members, catalogue=None) -> list[str]:
+    """Markdown lines: each entry's mu, theta0 and the parameters that differ
+    from the catalogue's ``defaults:`` (the paper's), with units."""
+    import yaml
+
+    from sam.book.catalogue import PARAMETERS
+    from sam.book.report import PARAMETER_DOC
+
+    with open(catalogue or CATALOGUE_PATH, encoding="utf-8") as fh:
+        defaults = yaml.safe_load(fh).get("defaults", {})
+    units = {n: u for n, u, _ in PARAMETER_DOC}
+    rows = []
+    for e in members:
+        fmt = {"-": "{v:g}", "fraction of r0": "{v:g} (fraction of r0)"}
+        other = [fmt.get(units[k], "{v:g} " + units[k]).format(v=getattr(e, k)).join([f"{k} = ", ""])
+                 for k in PARAMETERS if k not in ("mu", "theta0") and k in defaults
+                 and getattr(e, k) != float(defaults[k])]
+        rows.append(f"| [{e.id}]({e.id}.ipynb) | {e.mu:g} | {e.theta0:g} | {', '.join(other) or 'none'} |")
+    return ["| figure | mu | theta0 (deg) | other parameters that differ from the paper's defaults |",
+            "|---|---|---|---|", *rows, ""]
+
+
+def gallery_markdown(catalogue=None) -> str:
+    """The gallery page: every catalogue figure, grouped, glued from its page."""
+    from sam.book.catalogue import load_catalogue, load_groups
+    from sam.core.figures import paper_title
+
+    groups = load_groups(catalogue)
+    entries = load_catalogue(catalogue)
+    out = [
+        "# Gallery",
+        "",
+        "Every figure of the catalogue `book/figures.yml`, pasted (myst-nb `glue`) from its executed",
+        "page, grouped as in the catalogue. Under each figure: the caption the paper's program puts",
+        "on it (for the paper's figures, the paper's caption), the outcome and the time up to which",
+        "the paper's RK4 and DOP853 agree, all from this build. Click a title for the full page.",
+        "",
+    ]
+    for gid, g in groups.items():
+        members = [e for e in entries if e.group == gid]
+        if not members:
+            continue
+        out += [f"## {g.title}", "", f"Source: {g.source}.", ""]
+        if "INFERRED" in g.source.upper():
+            out += ["```{note}", "The parameters of this group are inferred, not read from the source;"
+                    " see the source line above.", "```", ""]
+        elif "not read from" in g.source:
+            out += ["```{note}", "The parameters of this group are chosen here, not read from the source;"
+                    " see the source line above and the comments in `book/figures.yml`.", "```", ""]
+        out += _launch_table(members, catalogue)
+        out += ["::::{grid} 1 2 2 3", ":gutter: 2", ""]
+        for e in members:
+            caption = paper_title(e.mu, e.r0, e.theta0, e.t_max).replace("$", "")
+            caption = caption.replace("\\mu", "mu").replace("\\theta_0", "theta0").replace("^\\circ", " deg")
+            caption = caption.replace("t_{max}", "t_max")
+            doc = f"{e.id}.ipynb"
+            out += [
+                f":::{{grid-item-card}} [{e.id}]({doc})",
+                "",
+                f"```{{glue:any}} {e.id}/figure",
+                f":doc: {doc}",
+                "```",
+                "",
+                f"{caption}",
+                "",
+                f"Outcome {{glue:text}}`{doc}::{e.id}/status:s` at t = {{glue:text}}`{doc}::{e.id}/t_end:.2f` s; "
+                f"RK4 and DOP853 agree to {{glue:text}}`{doc}::{e.id}/agreement_tol:.0e` up to "
+                f"t = {{glue:text}}`{doc}::{e.id}/agreement_time:.2f` s.",
+                ":::",
+                "",
+            ]
+        out += ["::::", ""]
+    return "\n".join(out)
+
+
+# -- offline JavaScript ------------------------------------------------------
+#: Files copied into ``book/_static/vendor/``: destination -> source under node_modules.
+VENDOR_FILES = {
+    "require.min.js": "requirejs/require.js",
+}
+VENDOR_TREES = {
+    # MathJax 3: the combined tex-chtml component and what it loads on demand.
+    "mathjax": ("mathjax/es5", ("tex-chtml.js", "input", "output/chtml", "ui", "a11y", "adaptors", "sre")),
+    # The ipywidgets HTML manager (AMD build) and the fonts it references.
+    "html-manager": ("@jupyter-widgets/html-manager/dist", ("embed-amd.js", "*.woff2", "*.woff", "*.ttf", "*.eot", "*.svg")),
+}
+#: CDN hosts that must not appear in what the book serves.
+CDN_RE = re.compile(r"https?://(?:cdn\.jsdelivr\.net|unpkg\.com|cdnjs\.cloudflare\.com|fonts\.googleapis\.com"
+                    r"|fonts\.gstatic\.com|[a-z0-9.-]*\bcdn\b[a-z0-9.-]*)/?", re.I)
+#: Replacement of a CDN address inside a vendored file: a local path that does
+#: not exist, so a fall-back load fails offline instead of reaching the network.
+LOCAL_FALLBACK = "./offline-no-remote/"
+
+
+def _patch_cdn(path: Path) -> int:
+    text = path.read_text(encoding="utf-8", errors="surrogateescape")
+    new, n = CDN_RE.subn(LOCAL_FALLBACK, text)
+    if n:
+        path.write_text(new, encoding="utf-8", errors="surrogateescape")
+    return n
+
+
+def vendor_assets(node_modules: Path = NODE_MODULES, dest: Path = VENDOR_DIR, log=print) -> Path:
+    """Copy the pinned JavaScript into ``dest`` and neutralise CDN addresses in it.
+
+    Raises :class:`BuildError` when ``node_modules`` lacks a package (run ``npm ci``).
+    """
+    stamp_src = node_modules / ".package-lock.json"
+    stamp = dest / ".source"
+    key = _sha(stamp_src.read_bytes() if stamp_src.exists() else b"", CDN_RE.pattern, LOCAL_FALLBACK,
+               json.dumps([VENDOR_FILES, VENDOR_TREES], sort_keys=True))
+    if stamp.exists() and stamp.read_text() == key:
+        return dest
+    for rel in list(VENDOR_FILES.values()) + [src for src, _ in VENDOR_TREES.values()]:
+        if not (node_modules / rel).exists():
+            raise BuildError(f"{node_modules / rel} is missing: run `npm ci` (make node) to install the pinned "
+                             f"JavaScript from package-lock.json")
+    if dest.exists():
+        shutil.rmtree(dest)
+    dest.mkdir(parents=True)
+    for d, s in VENDOR_FILES.items():
+        shutil.copy2(node_modules / s, dest / d)
+    for d, (s, patterns) in VENDOR_TREES.items():
+        src = node_modules / s
+        for pat in patterns:
+            for p in sorted(src.glob(pat)):
+                target = dest / d / p.relative_to(src)
+                target.parent.mkdir(parents=True, exist_ok=True)
+                if p.is_dir():
+                    shutil.copytree(p, target, dirs_exist_ok=True)
+                else:
+                    shutil.copy2(p, target)
+    patched = 0
+    for p in dest.rglob("*"):
+        if p.is_file() and p.suffix in (".js", ".css", ".html", ".json"):
+            patched += _patch_cdn(p)
+    write_text(stamp, key)
+    log(f"vendored MathJax, require.js and the ipywidgets HTML manager into {dest.relative_to(REPO_ROOT)} "
+        f"({patched} CDN fall-back addresses made local)")
+    return dest
+
+
+# -- HTML --------------------------------------------------------------------
+def html_inputs_hash(repo: Path = REPO_ROOT) -> str:
+    """Hash of every file the Sphinx build reads."""
+    files = [repo / "_config.yml", repo / "_toc.yml", repo / "package-lock.json", repo / "requirements.txt",
+             repo / "sam" / "bookbuild.py"]
+    book = repo / "book"
+    files += sorted(book.glob("*.md"))
+    gen = book / "generated"
+    files += sorted(p for p in gen.glob("*") if p.suffix in (".ipynb", ".md", ".png", ".json") and p.is_file())
+    static = book / "_static"
+    files += sorted(p for p in static.rglob("*") if p.is_file())
+    parts = []
+    for p in files:
+        if p.exists():
+            parts += [str(p.relative_to(repo)), p.read_bytes()]
+    return _sha(*parts)
+
+
+def build_html(repo: Path = REPO_ROOT, log=print, force: bool = False) -> bool:
+    """``jupyter-book build . -W --keep-going`` from a clean ``_build``.
+
+    Skipped (returns False) when the inputs did not change since the last
+    successful build. Raises :class:`BuildError` on failure.
+    """
+    build = repo / "_build"
+    stamp = build / ".sam-html-inputs"
+    key = html_inputs_hash(repo)
+    if not force and stamp.exists() and stamp.read_text() == key and (build / "html" / "index.html").exists():
+        log("HTML up to date (no input changed since the last successful build): jupyter-book build skipped")
+        return False
+    if build.exists():
+        shutil.rmtree(build)
+    exe = Path(sys.executable).parent / "jupyter-book"
+    cmd = [str(exe) if exe.exists() else "jupyter-book", "build", ".", "-W", "--keep-going"]
+    log("$ " + " ".join(["jupyter-book", *cmd[1:]]) + "   (clean _build)")
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, cwd=repo, capture_output=True, text=True)
+    dt = time.perf_counter() - t0
+    out = proc.stdout + proc.stderr
+    warnings = [ln for ln in out.splitlines() if "WARNING" in ln or "ERROR" in ln]
+    if proc.returncode != 0 or not (build / "html" / "index.html").exists():
+        tail = "\n".join(warnings[-40:]) or "\n".join(out.splitlines()[-40:])
+        raise BuildError(f"jupyter-book build failed (exit {proc.returncode}) after {dt:.1f} s:\n{tail}")
+    write_text(stamp, key)
+    log(f"HTML built in {dt:.1f} s: {(build / 'html' / 'index.html').relative_to(repo)}")
+    return True
+
+
+# -- command line ------------------------------------------------------------
+def _parser() -> argparse.ArgumentParser:
+    from sam.core.argparsing import Parser  # one-line errors, exit status 2
+
+    p = Parser(prog="python -m sam.bookbuild", description=__doc__.split("\n")[0],
+               formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--only", action="append", metavar="ID", help="execute only this notebook (repeatable)")
+    p.add_argument("--catalogue", type=Path, help="figure catalogue (default book/figures.yml)")
+    p.add_argument("--outdir", type=Path, help="output directory (default book/generated)")
+    p.add_argument("--no-html", action="store_true", help="do not build the HTML")
+    p.add_argument("--no-chapters", action="store_true", help="execute only the figure notebooks")
+    p.add_argument("--jobs", type=int, default=2, help="notebooks executed in parallel (>= 1, default 2)")
+    p.add_argument("--force", action="store_true", help="execute every notebook regardless of hashes")
+    p.add_argument("--rebuild-html", action="store_true",
+                   help="rebuild the HTML from a clean _build even if its inputs did not change")
+    p.add_argument("--write-toc", action="store_true", help="write _toc.yml from the catalogue and exit")
+    return p
+
+
+def _write_if_changed(path: Path, text: str) -> bool:
+    if path.exists() and path.read_text(encoding="utf-8") == text:
+        return False
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_text(path, text)
+    return True
+
+
+def main(argv=None) -> int:
+    args = _parser().parse_args(argv)
+    t_start = time.perf_counter()
+    try:
+        if args.jobs < 1:
+            raise ValueError(f"--jobs must be >= 1 (got {args.jobs})")
+        catalogue = args.catalogue.resolve() if args.catalogue else None
+        if catalogue is not None and not catalogue.exists():
+            raise ValueError(f"--catalogue {args.catalogue} does not exist")
+        outdir = (args.outdir or DEFAULT_OUTDIR).resolve()
+        if args.outdir is not None:
+            from sam.core.atomicio import check_output_dir
+
+            check_output_dir(args.outdir, "--outdir", create=False)  # a file, or under a file
+        if args.write_toc:
+            changed = _write_if_changed(TOC_PATH, toc_yaml(catalogue))
+            print(f"{TOC_PATH.name} {'written' if changed else 'unchanged'}")
+            return 0
+        jobs = plan(catalogue, outdir, chapters=not args.no_chapters)
+        if args.only:
+            known = {j.name for j in jobs} | set(FINAL)
+            unknown = sorted(set(args.only) - known)
+            if unknown:
+                raise ValueError(f"--only: unknown notebook(s) {unknown}; known: {sorted(known)}")
+            jobs = [j for j in jobs if j.name in args.only]
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    try:
+        from sam.core.atomicio import check_output_dir
+
+        check_output_dir(outdir, "--outdir")  # creates it; refuses /proc/..., read-only, ...
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    if not args.only and not args.no_chapters:
+        _prune(outdir, {j.name for j in jobs} | set(FINAL))
+    html = not (args.no_html or args.only or outdir != DEFAULT_OUTDIR.resolve())
+    with_final = not args.no_chapters and (not args.only or any(n in FINAL for n in args.only))
+    n_final = sum((NOTEBOOKS / f"{n}.ipynb").exists() for n in FINAL) if with_final else 0
+    env = {"SAM_BOOK_OUTDIR": str(outdir), "SAM_CATALOGUE": str(catalogue or CATALOGUE_PATH)}
+    total = len(jobs) + n_final
+    counter = [0]
+    executed = []
+    try:
+        executed += run_jobs(jobs, outdir, n_jobs=args.jobs, force=args.force, env=env, counter=counter,
+                             total=total)
+        if with_final:
+            executed += run_jobs(final_jobs(outdir), outdir, n_jobs=1, force=args.force, env=env,
+                                 counter=counter, total=total)
+        print(f"notebooks: {len(executed)} executed, {total - len(executed)} skipped (unchanged)")
+        if html:
+            _write_if_changed(outdir / "gallery.md", gallery_markdown(catalogue))
+            # the chapters this build executed (or found up to date): a
+            # template that appeared while it ran waits for the next build
+            present = {j.name for j in jobs if j.kind == "chapter" and j.output.exists()}
+            present |= {n for n in FINAL if (outdir / f"{n}.ipynb").exists() and (NOTEBOOKS / f"{n}.ipynb").exists()}
+            if _write_if_changed(TOC_PATH, toc_yaml(catalogue, chapters=present)):
+                print(f"note: {TOC_PATH.name} was out of date and has been regenerated: commit it")
+            vendor_assets()
+            build_html(force=args.force or args.rebuild_html)
+    except BuildError as exc:
+        print(f"\nBUILD FAILED: {exc}", file=sys.stderr)
+        print(f"total time {time.perf_counter() - t_start:.1f} s", file=sys.stderr)
+        return 1
+    print(f"total time {time.perf_counter() - t_start:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

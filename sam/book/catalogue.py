@@ -1,0 +1,273 @@
+"""The figure catalogue ``book/figures.yml``: the one home of figure parameters.
+
+>>> from sam.book.catalogue import load_catalogue
+>>> entry = load_catalogue()[0]
+>>> traj = entry.simulate()
+"""
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import yaml
+
+from sam.core import runspec
+from sam.core.params import RunSpec
+
+__all__ = [
+    "CATALOGUE_PATH",
+    "SCHEMA_PATH",
+    "REPO_ROOT",
+    "CatalogueError",
+    "FigureEntry",
+    "Group",
+    "validate_catalogue",
+    "load_catalogue",
+    "load_groups",
+    "get_entry",
+]
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+CATALOGUE_PATH = REPO_ROOT / "book" / "figures.yml"
+
+#: Parameters of an entry, in the notebook template's units and order (:data:`sam.core.runspec.TEMPLATE_ORDER`).
+PARAMETERS = runspec.TEMPLATE_ORDER
+
+
+@dataclass(frozen=True)
+class Group:
+    id: str
+    title: str
+    source: str
+
+
+@dataclass(frozen=True)
+class FigureEntry:
+    """One catalogue figure. Angles in degrees (thetadot0 in degrees/s)."""
+
+    id: str
+    group: str
+    title: str
+    source: str
+    mu: float
+    theta0: float
+    r0: float
+    rdot0: float
+    thetadot0: float
+    t_max: float
+    dt: float
+    threshold: float
+    g: float
+
+    def parameters(self) -> dict:
+        """The papermill parameters of this entry (template units) plus ``figure_id``."""
+        d = {k: getattr(self, k) for k in PARAMETERS}
+        d["figure_id"] = self.id
+        return d
+
+    def simulate_kwargs(self) -> dict:
+        """Keyword arguments of ``sam.simulate`` (SI units, radians; :func:`sam.core.runspec.si_kwargs`)."""
+        return runspec.si_kwargs(self)
+
+    def run_spec(self) -> RunSpec:
+        """The validated run of this entry (:class:`sam.core.params.RunSpec`)."""
+        return RunSpec(mu=self.mu, **self.simulate_kwargs())
+
+    def simulate(self):
+        from sam.core.integrate import simulate
+
+        return simulate(self.mu, **self.simulate_kwargs())
+
+    def simulate_reference(self, **kw):
+        from sam.core.integrate import simulate_reference
+
+        return simulate_reference(self.mu, **self.simulate_kwargs(), **kw)
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+class CatalogueError(ValueError):
+    """The catalogue is not valid; the message is one line naming the file, the
+    figure id (or ``defaults``), the key and the allowed values."""
+
+
+#: The declared schema of the catalogue (JSON Schema 2020-12), used by
+#: :func:`validate_catalogue`; it documents every key and its allowed values.
+#: It lives in the package, next to the code that applies it (a copy of
+#: ``sam/`` with any catalogue validates it the same way).
+SCHEMA_PATH = Path(__file__).resolve().parent / "figures.schema.json"
+
+
+def _display(path) -> str:
+    p = Path(path)
+    try:
+        return str(p.resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(p)
+
+
+def _kind(value) -> str:
+    names = {bool: "a boolean", str: "a string", list: "a list", dict: "a mapping", type(None): "empty (null)",
+             int: "an integer", float: "a number"}
+    return names.get(type(value), type(value).__name__)
+
+
+def _where(data, path) -> str:
+    """``defaults``, ``figure 'id'`` (``figures[i]`` without a usable id), ``group 'g'`` or the key."""
+    path = list(path)
+    if not path:
+        return "top level"
+    head = path[0]
+    if head == "figures" and len(path) > 1 and isinstance(path[1], int):
+        raw = data["figures"][path[1]]
+        fid = raw.get("id") if isinstance(raw, dict) else None
+        return f"figure {fid!r} (figures[{path[1]}])" if isinstance(fid, str) else f"figures[{path[1]}]"
+    if head == "groups" and len(path) > 1:
+        return f"group {path[1]!r}"
+    return str(head)
+
+
+def _error_message(data, err) -> str:
+    """One line for a ``jsonschema.ValidationError``: where, the key, what was given, what is allowed."""
+    path = list(err.absolute_path)
+    where = _where(data, path)
+    depth = 2 if path and path[0] in ("figures", "groups") else 1
+    key = path[depth] if len(path) > depth else None
+    schema = err.schema if isinstance(err.schema, dict) else {}
+    allowed = schema.get("description", "")
+    if err.validator == "required":
+        missing = [k for k in err.validator_value if k not in err.instance]
+        props = schema.get("properties", {})
+        sub = props.get(missing[0], {})
+        desc = sub.get("description") or _ref_description(sub.get("$ref", "").rsplit("/", 1)[-1] or missing[0])
+        return f"{where}: missing key {missing[0]!r}" + (f"; allowed: {desc}" if desc else "")
+    if err.validator == "additionalProperties":
+        extra = sorted(set(err.instance) - set(schema.get("properties", {})))
+        known = ", ".join(schema.get("properties", {}))
+        return f"{where}: unknown key {extra[0]!r}; allowed keys: {known}"
+    if err.validator == "propertyNames":
+        return f"{where}: the name is not allowed; allowed: {err.validator_value.get('description', '')}"
+    if key is None:
+        if err.validator == "type":
+            return f"{where}: got {_kind(err.instance)}; allowed: {allowed or err.validator_value}"
+        if err.validator == "minItems":
+            return f"{where}: empty; allowed: at least one figure"
+        if err.validator == "minProperties":
+            return f"{where}: empty; allowed: at least one entry"
+        return f"{where}: {err.message}"
+    return f"{where}: {key}: got {err.instance!r} ({_kind(err.instance)}); allowed: {allowed or err.message}"
+
+
+def _ref_description(name: str) -> str:
+    return _schema().get("$defs", {}).get(name, {}).get("description", "")
+
+
+def _schema() -> dict:
+    import json
+
+    return json.loads(SCHEMA_PATH.read_text(encoding="utf-8"))
+
+
+def _read(path=None) -> dict:
+    """The catalogue as data, checked against :data:`SCHEMA_PATH` (``CatalogueError`` otherwise)."""
+    path = Path(path or CATALOGUE_PATH)
+    shown = _display(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise CatalogueError(f"{shown}: no such catalogue file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise CatalogueError(f"{shown}: cannot read the catalogue ({exc})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        where = f"{shown}:{mark.line + 1}:{mark.column + 1}" if mark else shown
+        what = " ".join(str(exc.problem or exc.context or "").split())
+        raise CatalogueError(f"{where}: YAML syntax error: {what}") from None
+    except yaml.YAMLError as exc:
+        raise CatalogueError(f"{shown}: YAML error: {' '.join(str(exc).split())}") from None
+    if data is None:
+        raise CatalogueError(f"{shown}: the catalogue is empty; it needs 'groups:' and 'figures:' "
+                             f"(see {_display(SCHEMA_PATH)})")
+    validate_catalogue(data, shown)
+    return data
+
+
+def validate_catalogue(data, name: str = "catalogue") -> None:
+    """Check catalogue data against the declared schema, then what a schema cannot
+    say (unique ids, declared groups, every parameter given). Raises
+    :class:`CatalogueError` with the first problem in document order."""
+    import jsonschema
+
+    if not isinstance(data, dict):
+        raise CatalogueError(f"{name}: got {_kind(data)}; allowed: a mapping with 'groups:' and 'figures:' "
+                             f"(see {_display(SCHEMA_PATH)})")
+    validator = jsonschema.Draft202012Validator(_schema())
+    order = {k: i for i, k in enumerate(data)}
+
+    def key(err):
+        p = list(err.absolute_path)
+        return ([order.get(p[0], -1)] if p else [-1]) + [(0, x) if isinstance(x, int) else (1, str(x)) for x in p[1:]]
+
+    errors = sorted(validator.iter_errors(data), key=key)
+    if errors:
+        raise CatalogueError(f"{name}: {_error_message(data, errors[0])}")
+    defaults = data.get("defaults") or {}
+    seen = set()
+    for i, raw in enumerate(data["figures"]):
+        where = f"figure {raw['id']!r} (figures[{i}])"
+        if raw["id"] in seen:
+            raise CatalogueError(f"{name}: {where}: id: duplicate id {raw['id']!r}; allowed: an id used once")
+        seen.add(raw["id"])
+        if raw["group"] not in data["groups"]:
+            raise CatalogueError(f"{name}: {where}: group: got {raw['group']!r}; allowed: one of the groups "
+                                 f"declared under 'groups:' ({', '.join(data['groups'])})")
+        for k in PARAMETERS:
+            if k not in raw and k not in defaults:
+                raise CatalogueError(f"{name}: {where}: missing key {k!r} (and no {k!r} in defaults); "
+                                     f"allowed: {_ref_description(k)}")
+
+
+def load_groups(path=None) -> dict[str, Group]:
+    data = _read(path)
+    return {gid: Group(id=gid, title=g["title"], source=g["source"]) for gid, g in data["groups"].items()}
+
+
+def load_catalogue(path=None) -> list[FigureEntry]:
+    """All entries, in catalogue order, defaults filled in, validated before any work.
+
+    Raises :class:`CatalogueError` (a ``ValueError``) with a one-line message
+    naming the file, the figure id (or ``defaults``), the key and the allowed
+    values: a YAML syntax error (with line and column), a key or value the
+    schema :data:`SCHEMA_PATH` does not allow, a duplicate id, an undeclared
+    group, or a value outside the physics ranges of :mod:`sam.core.params`.
+    """
+    data = _read(path)
+    shown = _display(path or CATALOGUE_PATH)
+    defaults = data.get("defaults") or {}
+    groups = {gid: Group(id=gid, title=g["title"], source=g["source"]) for gid, g in data["groups"].items()}
+    entries = []
+    for i, raw in enumerate(data["figures"]):
+        merged = {**defaults, **raw}
+        entry = FigureEntry(
+            id=raw["id"],
+            group=raw["group"],
+            title=raw["title"],
+            source=groups[raw["group"]].source,
+            **{k: float(merged[k]) for k in PARAMETERS},
+        )
+        try:  # the physics ranges, so a bad catalogue fails before any notebook runs
+            entry.run_spec()
+        except ValueError as exc:
+            raise CatalogueError(f"{shown}: figure {entry.id!r} (figures[{i}]): {exc}") from None
+        entries.append(entry)
+    return entries
+
+
+def get_entry(figure_id: str, path=None) -> FigureEntry:
+    for e in load_catalogue(path):
+        if e.id == figure_id:
+            return e
+    raise KeyError(f"no figure {figure_id!r} in {path or CATALOGUE_PATH}")

@@ -1,0 +1,1244 @@
+"""The claims ledger: every claim, quoted, read, checked, and judged by a fixed rule.
+
+The claims are data: ``book/claims.yml`` holds each claim's source, the
+sentence (quoted, or the project's summary where no quotation is possible),
+its readings with their reasons, the name of its check and its rule
+(:data:`RULES`). This module holds the checks (:data:`CHECKS`), each of which
+*computes* the cases of every reading, and the rules that turn cases into
+verdicts (:func:`universal`, :func:`existential`, :func:`untestable`,
+:func:`combine`): no verdict is typed in.
+
+The verdicts (:data:`VERDICTS`), in the spirit of ReScience's [Re] / [not Re]:
+
+* **reproduced**: what the claim says is what the computation finds;
+* **refuted**: a counterexample (named, with its numbers and its page)
+  contradicts a universal statement, or a theorem that the book checks
+  excludes what an existential one asserts;
+* **partly**: only for a conjunction of separable parts, some reproduced and
+  some not; each part's own verdict is shown;
+* **not testable by computation**: with the reason (no data to compare with,
+  a statement over a continuum that no finite computation decides, a word
+  that names no property, an existence claim whose finite search found none).
+
+A claim's verdict is that of its first reading (the one its text supports
+best); every other plausible reading is judged and shown too.
+
+:func:`build_ledger` runs them all; :func:`write_ledger` writes
+``book/generated/ledger.json``::
+
+    {"sources": {key: citation}, "claims": [{"id", "source", "cite", "where", "wording", "claim",
+      "rule", "check", "readings": [{"reading", "reason", "verdict",
+      "parts": [{"statement", "rule", "criterion", "verdict", "counterexample", "reason",
+                 "cases": [{"name", "ok", "detail", "evidence"}]}]}],
+      "measured": {name: number}, "verdict", "evidence"}]}
+
+``evidence`` names a book page (``book/generated/<evidence>``); undefined
+numbers are written as ``null``. ``measured`` holds only numbers that round-off
+cannot change (the drift gate compares them with its baseline to 1e-6, on any
+machine): quantities at round-off level (residuals, reversal distances,
+extrapolated zeros) or measured on a chaotic orbit past its predictability
+horizon (its Lyapunov exponent, its r range) appear in the cases' text only.
+"""
+from __future__ import annotations
+
+import json
+import math
+import warnings
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+from types import SimpleNamespace
+
+import numpy as np
+import yaml
+
+from sam.core import atomicio, model
+from sam.book.catalogue import REPO_ROOT, load_catalogue
+from sam.analysis.classify import CHAOS_THRESHOLD, LYAP_MIN_TIME, PERIODIC_TOL, chaos_verdict, classify, within_radius
+from sam.analysis.collision import collision_peak, invariant_drift
+from sam.analysis.diagnostics import SURVEY, integrate_to, lyapunov, section_survey
+from sam.core.integrate import EquilibriumWarning, simulate
+from sam.analysis.periodic import find_periodic_orbit, state_distance
+from sam.book.periodicchapter import PRINTED_ROUNDING, SCAN_FILE
+from sam.book.report import fmt
+
+__all__ = [
+    "VERDICTS",
+    "REPRODUCED",
+    "REFUTED",
+    "PARTLY",
+    "UNTESTABLE",
+    "RULES",
+    "Case",
+    "Part",
+    "Reading",
+    "Claim",
+    "LedgerContext",
+    "universal",
+    "existential",
+    "untestable",
+    "combine",
+    "load_claims",
+    "build_ledger",
+    "write_ledger",
+    "ledger_dict",
+    "lagrangian",
+    "euler_lagrange_residual",
+    "claimed_hamiltonian",
+    "hamilton_residual",
+    "CHAOTIC_EXAMPLE",
+    "PERIODIC_CHECKS",
+    "LEDGER_PATH",
+    "CLAIMS_PATH",
+    "CHECKS",
+    "SECTION_MUS",
+    "SURVEY_FILE",
+    "BRAKE_SCAN",
+    "brake_rows",
+    "load_brake_orbits",
+    "survey_summary",
+    "write_survey",
+    "load_survey",
+    "MU_ROUNDING",
+    "PERIOD_CAP",
+]
+
+REPRODUCED, REFUTED, PARTLY, UNTESTABLE = VERDICTS = (
+    "reproduced", "refuted", "partly", "not testable by computation")
+RULES = ("universal", "existential", "conjunction", "untestable")
+LEDGER_PATH = REPO_ROOT / "book" / "generated" / "ledger.json"
+CLAIMS_PATH = REPO_ROOT / "book" / "claims.yml"
+
+#: A chaotic orbit from rest found by a scan of the Lyapunov exponent
+#: (mu, theta0 in degrees, integration time in s): used as the chaotic
+#: example by the ledger and the Lyapunov chapter.
+CHAOTIC_EXAMPLE = {"mu": 8.0, "theta0_deg": 170.0, "t_max": 200.0}
+
+#: The analysis chapter's table of exactly periodic orbits near figures that
+#: look periodic (catalogue id or (mu, theta0 in degrees)).
+PERIODIC_CHECKS = (
+    ("wiki-mu1.173", None),
+    ("wiki-mu1.555", None),
+    ("wiki-mu1.667", None),
+    ("wiki-mu2.394", None),
+    ("code-mu4.177", (4.177, -90.0)),
+)
+
+#: The mass ratios of the Poincare-section chaos survey (claim wiki-10).
+SECTION_MUS = (1.5, 2.0, 3.0, 6.0, 15.0)
+
+#: Launch angles (degrees) of the collision-orbit checks (claims wiki-8, collision-return-time).
+COLLISION_ANGLES = (15.0, 30.0, 60.0, 90.0, 120.0, 150.0)
+
+#: The captions print mu with three decimals: a printed value stands for any
+#: mu within half a unit of its last digit.
+MU_ROUNDING = PRINTED_ROUNDING
+#: Longest period (s) of an exactly periodic orbit that makes an 80-s figure
+#: "periodic": it must repeat at least five times in the figure (and it is
+#: the period range of the brake-orbit scan).
+PERIOD_CAP = 15.0
+#: Tolerances fixed before the results were looked at, with their reasons.
+TOL_RESIDUAL = 1e-6          # relative residual of an exact identity evaluated by 4th-order differences
+TOL_RETURN = 1e-6            # dimensionless distance of a re-integrated orbit from its start
+TOL_SYMMETRY = 1e-3          # rad: return angle + launch angle, extrapolated to a launch from r = 0
+TOL_LAW = 5e-4               # T g / v against 4: four significant digits
+TOL_PUJOL = 5e-6
+#: The reversal check integrates at the figure's step divided by this, so that
+#: the RK4 truncation error (amplified by the orbit's instability) stays far
+#: below TOL_RETURN and the check measures reversibility, not the step.
+REVERSAL_REFINE = 100             # the published launch radius has five decimals (m), which sets the energy
+
+
+# ----------------------------------------------------------------------------
+# the rules: from computed cases to a verdict
+# ----------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Case:
+    """One computed case of a statement: a figure, a launch angle, a state set.
+
+    ``detail`` gives the case's numbers in words; ``evidence`` is the book
+    page that shows it.
+    """
+
+    name: str
+    ok: bool
+    detail: str
+    evidence: str = "ledger"
+
+    def __post_init__(self):
+        if not isinstance(self.ok, (bool, np.bool_)):
+            raise ValueError(f"case {self.name!r}: ok must be a bool (got {self.ok!r})")
+        object.__setattr__(self, "ok", bool(self.ok))
+
+
+@dataclass(frozen=True)
+class Part:
+    """One separable statement of a reading, its criterion, cases and verdict."""
+
+    statement: str
+    rule: str
+    criterion: str
+    verdict: str
+    cases: tuple = ()
+    counterexample: str = ""
+    reason: str = ""
+
+    def __post_init__(self):
+        if self.verdict not in VERDICTS:
+            raise ValueError(f"verdict must be one of {VERDICTS} (got {self.verdict!r})")
+        if self.rule not in RULES:
+            raise ValueError(f"rule must be one of {RULES} (got {self.rule!r})")
+
+
+def _describe(case: Case) -> str:
+    return f"{case.name}: {case.detail} (page: {case.evidence})"
+
+
+def universal(statement: str, criterion: str, cases) -> Part:
+    """"Every case satisfies the criterion": reproduced if all do, refuted by the first that does not.
+
+    Raises ``ValueError`` for an empty list (a universal statement over no
+    case is not a check).
+    """
+    cases = tuple(cases)
+    if not cases:
+        raise ValueError(f"universal statement {statement!r} has no case to check")
+    bad = [c for c in cases if not c.ok]
+    if bad:
+        head = f"{len(bad)} of {len(cases)} cases fail: " if len(bad) > 1 else ""
+        return Part(statement, "universal", criterion, REFUTED, cases, head + "; ".join(_describe(c) for c in bad))
+    return Part(statement, "universal", criterion, REPRODUCED, cases)
+
+
+def existential(statement: str, criterion: str, cases, *, excluded_by: str = "") -> Part:
+    """"Some case satisfies the criterion".
+
+    Reproduced if a case does. If none does: refuted when ``excluded_by``
+    names a result the book checks that rules every instance out (e.g. the
+    energy bound); otherwise not testable by computation, because a finite
+    search that finds no instance does not show that none exists.
+    """
+    cases = tuple(cases)
+    if any(c.ok for c in cases):
+        return Part(statement, "existential", criterion, REPRODUCED, cases)
+    if excluded_by:
+        return Part(statement, "existential", criterion, REFUTED, cases, excluded_by)
+    return Part(statement, "existential", criterion, UNTESTABLE, cases,
+                reason=f"none of the {len(cases)} cases searched is an instance; a finite search cannot show that "
+                       "none exists")
+
+
+def untestable(statement: str, reason: str, cases=()) -> Part:
+    """A statement no computation of this book can decide (``reason`` says why; ``cases`` are context)."""
+    if not reason:
+        raise ValueError("an untestable statement needs its reason")
+    return Part(statement, "untestable", "", UNTESTABLE, tuple(cases), reason=reason)
+
+
+def combine(verdicts) -> str:
+    """The verdict of a conjunction from its parts' verdicts.
+
+    All reproduced: reproduced; all refuted: refuted; all not testable: not
+    testable by computation; any other mixture: partly.
+    """
+    verdicts = tuple(verdicts)
+    if not verdicts:
+        raise ValueError("a conjunction needs at least one part")
+    for v in verdicts:
+        if v not in VERDICTS:
+            raise ValueError(f"verdict must be one of {VERDICTS} (got {v!r})")
+    for v in (REPRODUCED, REFUTED, UNTESTABLE):
+        if all(x == v for x in verdicts):
+            return v
+    return PARTLY
+
+
+@dataclass(frozen=True)
+class Reading:
+    """One reading of a claim, the reason the text gives for it, its parts and verdict."""
+
+    reading: str
+    reason: str
+    parts: tuple
+    verdict: str = ""
+
+    def __post_init__(self):
+        if not self.parts:
+            raise ValueError(f"reading {self.reading!r} has no part")
+        object.__setattr__(self, "verdict", combine(p.verdict for p in self.parts))
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One ledger row (see the module docstring)."""
+
+    id: str
+    source: str
+    cite: str
+    where: str
+    wording: str
+    claim: str
+    rule: str
+    check: str
+    readings: tuple
+    measured: dict
+    evidence: str
+    verdict: str = ""
+
+    def __post_init__(self):
+        if self.rule not in RULES:
+            raise ValueError(f"claim {self.id}: rule must be one of {RULES} (got {self.rule!r})")
+        if self.wording not in ("quotation", "summary"):
+            raise ValueError(f"claim {self.id}: wording must be 'quotation' or 'summary' (got {self.wording!r})")
+        if not self.readings:
+            raise ValueError(f"claim {self.id}: no reading")
+        for r in self.readings:
+            kinds = {p.rule for p in r.parts}
+            if self.rule == "conjunction":
+                if len(r.parts) < 2:
+                    raise ValueError(f"claim {self.id}: a conjunction needs at least two parts")
+            elif len(r.parts) != 1 or kinds != {self.rule}:
+                raise ValueError(f"claim {self.id}: rule {self.rule!r} needs exactly one {self.rule} part per reading")
+        for k, v in self.measured.items():
+            if isinstance(v, bool) or not isinstance(v, (int, float)):
+                raise ValueError(f"claim {self.id}: measured {k!r} must be a number (got {v!r})")
+        object.__setattr__(self, "verdict", self.readings[0].verdict)
+
+    @property
+    def counterexamples(self) -> list:
+        """``(statement, counterexample)`` of every refuted part of the first reading."""
+        return [(p.statement, p.counterexample) for p in self.readings[0].parts if p.verdict == REFUTED]
+
+
+def load_claims(path=None) -> dict:
+    """``book/claims.yml`` as ``{"sources": {...}, "claims": [...]}``, checked for the keys every claim needs."""
+    path = Path(path or CLAIMS_PATH)
+    data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    if not isinstance(data, dict) or not isinstance(data.get("claims"), list) or not isinstance(data.get("sources"), dict):
+        raise ValueError(f"{path}: needs 'sources:' (a mapping) and 'claims:' (a list)")
+    need = ("id", "source", "where", "wording", "text", "readings", "check", "rule")
+    seen = set()
+    for i, c in enumerate(data["claims"]):
+        missing = [k for k in need if k not in (c or {})]
+        if missing:
+            raise ValueError(f"{path}: claim {i} ({(c or {}).get('id', '?')}) lacks {', '.join(missing)}")
+        if c["id"] in seen:
+            raise ValueError(f"{path}: claim id {c['id']!r} appears twice")
+        seen.add(c["id"])
+        if c["source"] not in data["sources"]:
+            raise ValueError(f"{path}: claim {c['id']}: source {c['source']!r} is not in 'sources:'")
+        if c["check"] not in CHECKS:
+            raise ValueError(f"{path}: claim {c['id']}: check {c['check']!r} is not one of {sorted(CHECKS)}")
+        if c["rule"] not in RULES:
+            raise ValueError(f"{path}: claim {c['id']}: rule {c['rule']!r} is not one of {RULES}")
+        if not isinstance(c["readings"], list) or not all(isinstance(r, dict) and r.get("reading") and r.get("reason")
+                                                          for r in c["readings"]):
+            raise ValueError(f"{path}: claim {c['id']}: every reading needs 'reading' and 'reason'")
+    return data
+
+# ----------------------------------------------------------------------------
+# numeric mechanics checks (independent of sam.core.model's formulas)
+# ----------------------------------------------------------------------------
+def lagrangian(y, mu, g):
+    """The Lagrangian per unit swinging mass, as Wikipedia and the notes state it:
+    ``L = 1/2 (1+mu) r'^2 + 1/2 r^2 theta'^2 - g r (mu - cos theta)``."""
+    r, rd, th, thd = y
+    return 0.5 * (1 + mu) * rd**2 + 0.5 * r**2 * thd**2 - g * r * (mu - math.cos(th))
+
+
+def claimed_hamiltonian(q, p, mu, g):
+    """The Hamiltonian per unit swinging mass as claimed,
+    ``H = p_r^2/(2(1+mu)) + p_theta^2/(2 r^2) + g r (mu - cos theta)``, in ``(r, theta), (p_r, p_theta)``."""
+    r, th = q
+    pr, pt = p
+    return pr**2 / (2 * (1 + mu)) + pt**2 / (2 * r**2) + g * r * (mu - math.cos(th))
+
+
+def _shift(x, i, d):
+    z = list(x)
+    z[i] += d
+    return z
+
+
+def _partial(fun, x, i, h):
+    """Fourth-order central difference of ``fun`` in argument ``i``."""
+    return (8 * (fun(_shift(x, i, h)) - fun(_shift(x, i, -h))) - (fun(_shift(x, i, 2 * h)) - fun(_shift(x, i, -2 * h)))) / (12 * h)
+
+
+def _along(fun, y, f, h):
+    """Fourth-order derivative of ``fun`` along the velocity field ``f`` at ``y``."""
+    return (8 * (fun(y + h * f) - fun(y - h * f)) - (fun(y + 2 * h * f) - fun(y - 2 * h * f))) / (12 * h)
+
+
+def euler_lagrange_residual(states, mu, g, *, h=1e-3, flow=None):
+    """Largest relative Euler-Lagrange residual of :func:`lagrangian` on the flow of ``sam``.
+
+    At each state ``y`` with ``sam``'s velocity field ``f(y)`` (:func:`sam.core.model.accel`),
+    ``d/dt dL/dq' - dL/dq`` is evaluated by fourth-order central differences:
+    ``dL/dq'`` and ``dL/dq`` with step ``h`` in the argument, ``d/dt`` as the
+    derivative along ``f`` (step ``h`` in time). ``flow`` (default
+    :func:`sam.core.model.accel`) is the velocity field under test. Relative to
+    ``|d/dt dL/dq'| + |dL/dq|``. Returns ``(residual_r, residual_theta)``.
+    """
+    flow = flow or model.accel
+    L = lambda y: lagrangian(y, mu, g)
+    worst = [0.0, 0.0]
+    for y in np.asarray(states, dtype=float).T:
+        f = np.array(flow(y[0], y[1], y[2], y[3], mu, g))
+        for k, (iq, iv) in enumerate(((0, 1), (2, 3))):
+            P = lambda z: _partial(L, z, iv, h)
+            dP = _along(P, y, f, h)
+            dq = _partial(L, y, iq, h)
+            worst[k] = max(worst[k], abs(dP - dq) / (abs(dP) + abs(dq)))
+    return tuple(worst)
+
+
+def hamilton_residual(states, mu, g, *, h=1e-3, flow=None):
+    """Check the claimed momenta and Hamiltonian against :func:`lagrangian` and ``sam``'s flow.
+
+    Returns a dict of largest relative errors over the states:
+    ``momenta`` (``dL/dq'`` by central differences against ``(1+mu) r'``,
+    ``r^2 theta'``), ``legendre`` (``p q' - L`` against the claimed ``H``),
+    ``hamilton`` (the four Hamilton equations of the claimed ``H``, by
+    central differences, against ``sam``'s flow, ``p'`` as the derivative of
+    the momenta along the flow). ``flow``: as in :func:`euler_lagrange_residual`.
+    """
+    flow = flow or model.accel
+    L = lambda y: lagrangian(y, mu, g)
+    mom = lambda y: ((1 + mu) * y[1], y[0] ** 2 * y[3])
+    e_mom = e_leg = e_ham = 0.0
+    for y in np.asarray(states, dtype=float).T:
+        f = np.array(flow(y[0], y[1], y[2], y[3], mu, g))
+        pr, pt = mom(y)
+        p_num = (_partial(L, y, 1, h), _partial(L, y, 3, h))
+        e_mom = max(e_mom, abs(p_num[0] - pr) / abs(pr or 1), abs(p_num[1] - pt) / abs(pt or 1))
+        Hc = claimed_hamiltonian((y[0], y[2]), (pr, pt), mu, g)
+        H_leg = pr * y[1] + pt * y[3] - L(y)
+        e_leg = max(e_leg, abs(H_leg - Hc) / abs(Hc))
+        z = [y[0], y[2], pr, pt]
+        Hz = lambda v: claimed_hamiltonian((v[0], v[1]), (v[2], v[3]), mu, g)
+        qdot = (_partial(Hz, z, 2, h), _partial(Hz, z, 3, h))
+        pdot = (-_partial(Hz, z, 0, h), -_partial(Hz, z, 1, h))
+        pdot_flow = (_along(lambda z: mom(z)[0], y, f, h), _along(lambda z: mom(z)[1], y, f, h))
+        for a, b in ((qdot[0], f[0]), (qdot[1], f[2]), (pdot[0], pdot_flow[0]), (pdot[1], pdot_flow[1])):
+            e_ham = max(e_ham, abs(a - b) / max(abs(a) + abs(b), 1e-300))
+    return {"momenta": e_mom, "legendre": e_leg, "hamilton": e_ham}
+
+
+# ----------------------------------------------------------------------------
+# context: the computations several claims share
+# ----------------------------------------------------------------------------
+@dataclass
+class LedgerContext:
+    """Catalogue trajectories and their classifications, and the shared scans, computed once."""
+
+    entries: list = field(default_factory=list)
+    trajs: dict = field(default_factory=dict)
+    classes: dict = field(default_factory=dict)
+    periodic: dict = field(default_factory=dict)
+    outdir: object = None
+    done: dict = field(default_factory=dict)
+    _survey: dict | None = None
+    _brake: object = None
+    _collisions: dict | None = None
+    _pujol: object = None
+
+    @classmethod
+    def build(cls, catalogue=None, outdir=None):
+        """Simulate and classify every catalogue entry.
+
+        ``outdir``: where the Poincare chapter wrote :data:`SURVEY_FILE`
+        (read if present and made with the current :data:`sam.analysis.diagnostics.SURVEY`
+        settings; otherwise the survey is computed here).
+        """
+        ctx = cls(entries=list(catalogue if catalogue is not None else load_catalogue()), outdir=outdir)
+        for e in ctx.entries:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", EquilibriumWarning)
+                t = e.simulate()
+            ctx.trajs[e.id] = t
+            ctx.classes[e.id] = classify(t)
+        return ctx
+
+    def entry(self, eid):
+        return next(e for e in self.entries if e.id == eid)
+
+    def survey(self) -> dict:
+        """The Poincare-section survey summary (:func:`survey_summary`)."""
+        if self._survey is None:
+            self._survey = load_survey(self.outdir) if self.outdir is not None else None
+            if self._survey is None:
+                self._survey = survey_summary([section_survey(mu) for mu in SECTION_MUS])
+        return self._survey
+
+    def group(self, gid):
+        return [e for e in self.entries if e.group == gid]
+
+    def periodic_orbit(self, key, spec):
+        """Finder result for one of :data:`PERIODIC_CHECKS` (cached)."""
+        if key not in self.periodic:
+            if spec is None:
+                e = self.entry(key)
+                mu, th = e.mu, math.radians(e.theta0)
+                traj = self.trajs[key]
+            else:
+                mu, th = spec[0], math.radians(spec[1])
+                traj = simulate(mu, theta0=th, t_max=80.0)
+            d, t_ret = _closest_return(traj)
+            max_period = min(1.1 * t_ret, 40.0) if math.isfinite(t_ret) else 40.0
+            self.periodic[key] = (mu, th, d, t_ret, find_periodic_orbit(mu, theta0=th, max_period=max_period))
+        return self.periodic[key]
+
+    def brake_orbits(self):
+        """The exactly periodic orbits of :data:`BRAKE_SCAN` (read from the periodic-orbits chapter's
+        scan file when it holds this scan, else computed), as :func:`brake_rows`."""
+        if self._brake is None:
+            self._brake = load_brake_orbits(self.outdir) if self.outdir is not None else None
+            if self._brake is None:
+                from sam.analysis.periodic import scan_brake_orbits
+
+                self._brake = brake_rows(scan_brake_orbits(**BRAKE_SCAN))
+        return self._brake
+
+    def collision_limits(self) -> dict:
+        """``{launch angle in degrees: sam.analysis.collision.collision_limit(...)}`` for :data:`COLLISION_ANGLES`."""
+        if self._collisions is None:
+            from sam.analysis.collision import LIMITS_FILE, collision_limit, read_limits
+
+            e = self.entry("pivot-mu3-teardrop")
+            settings = dict(speed=e.rdot0, g=e.g, eps0=e.r0, threshold=e.threshold)
+            # the collisions chapter's limits when it computed these (same settings), else computed here
+            if self.outdir is not None:
+                self._collisions = read_limits(Path(self.outdir) / LIMITS_FILE, settings, COLLISION_ANGLES)
+            if self._collisions is None:
+                self._collisions = {a: collision_limit(math.radians(a), **settings) for a in COLLISION_ANGLES}
+        return self._collisions
+
+    def pujol(self):
+        """The comparison with Pujol et al. (2010) (:func:`sam.book.pulleyreport.pujol_comparison`)."""
+        if self._pujol is None:
+            from sam.book.pulleyreport import pujol_comparison
+
+            # the fixed points and the inertia need no long escape scan: one light setting
+            self._pujol = pujol_comparison(escape_settings=((50, 1e-3),))
+        return self._pujol
+
+
+def _closest_return(traj):
+    from sam.analysis.diagnostics import return_distance
+
+    return return_distance(traj)
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What a check returns: its description, the parts of each reading, the numbers, the evidence page."""
+
+    check: str
+    readings: tuple
+    measured: dict
+    evidence: str
+
+
+#: The brake-orbit scan the claims use (:func:`sam.analysis.periodic.scan_brake_orbits` keywords, the rest at
+#: their defaults): from rest at 90 deg, 1 < mu <= 25, periods up to PERIOD_CAP. The periodic-orbits
+#: chapter runs it with the same settings and writes sam.book.periodicchapter.SCAN_FILE, which the ledger reads
+#: instead of scanning again.
+BRAKE_SCAN = {"mu_min": 1.0, "mu_max": 25.0, "theta0": math.pi / 2, "max_period": PERIOD_CAP}
+_ORBIT_FIELDS = ("mu", "period", "turning_points", "return_residual", "turns", "encircles")
+
+
+def brake_rows(scan) -> list:
+    """The fields of each orbit of a :class:`sam.analysis.periodic.BrakeOrbitScan` that the claims use."""
+    return [{"mu": float(o.mu), "period": float(o.period), "turning_points": int(o.orbit.turning_points),
+             "return_residual": float(o.orbit.return_residual), "turns": float(o.turns),
+             "encircles": bool(o.encircles)} for o in scan.orbits]
+
+
+def _brake_settings() -> dict:
+    import inspect
+
+    from sam.analysis.periodic import scan_brake_orbits
+
+    sig = inspect.signature(scan_brake_orbits)
+    out = {k: v.default for k, v in sig.parameters.items() if v.default is not inspect.Parameter.empty}
+    out.update(BRAKE_SCAN)
+    return out
+
+
+def load_brake_orbits(outdir):
+    """The orbits of the periodic-orbits chapter's scan file (:data:`sam.book.periodicchapter.SCAN_FILE` in ``outdir``),
+    or ``None`` if it is absent or was made with settings other than :data:`BRAKE_SCAN`."""
+    path = Path(outdir) / SCAN_FILE
+    if not path.exists():
+        return None
+    data = json.loads(path.read_text(encoding="utf-8"))
+    want = _brake_settings()
+    if any(k in data and data[k] != v for k, v in want.items()) or any(
+            k not in data for k in ("mu_min", "mu_max", "theta0", "max_period", "mu_step", "dt")):
+        return None
+    return [{k: row[k] for k in _ORBIT_FIELDS} for row in data["orbits"]]
+
+
+SURVEY_FILE = "poincare.json"
+
+
+def survey_summary(sections) -> dict:
+    """Per section: ``mu``, orbits, chaotic orbits (:func:`sam.analysis.classify.chaos_verdict`),
+    crossings, largest energy error and the largest exponent among regular orbits."""
+    rows = []
+    for sec in sections:
+        verdicts = [chaos_verdict(res) for res in sec.lyapunov]
+        regular = [v[0] for v, st in zip(verdicts, sec.status) if not v[2] and st == "completed" and math.isfinite(v[0])]
+        rows.append({
+            "mu": float(sec.mu),
+            "energy": float(sec.energy),
+            "n_orbits": len(sec.lyapunov),
+            "n_chaotic": int(sum(v[2] for v in verdicts)),
+            "n_points": int(sec.n_points),
+            "energy_error": float(sec.energy_error),
+            "largest_regular_exponent": float(max(regular)) if regular else None,
+            "largest_exponent": float(max((v[0] for v in verdicts if math.isfinite(v[0])), default=math.nan)),
+        })
+    return {"survey": dict(SURVEY), "sections": rows}
+
+
+def write_survey(sections, outdir=".") -> Path:
+    """Write :func:`survey_summary` to ``<outdir>/poincare.json`` (the Poincare chapter does)."""
+    path = Path(outdir) / SURVEY_FILE
+    return atomicio.write_text(path, json.dumps(survey_summary(sections), indent=1) + "\n")
+
+
+def load_survey(outdir):
+    """The survey summary written by the Poincare chapter, or ``None`` if absent or stale."""
+    path = Path(outdir) / SURVEY_FILE
+    if not path.exists():
+        return None
+    data = json.loads(path.read_text(encoding="utf-8"))
+    mus = tuple(row["mu"] for row in data.get("sections", []))
+    if data.get("survey") != dict(SURVEY) or mus != tuple(float(m) for m in SECTION_MUS):
+        return None
+    return data
+
+
+
+
+# ----------------------------------------------------------------------------
+# the checks (one per `check:` name of book/claims.yml)
+# ----------------------------------------------------------------------------
+def _g(x, spec=".4g"):
+    return fmt(x, spec)
+
+
+def _label(e):
+    return f"mu = {e.mu:g} at {e.theta0:+g} deg"
+
+
+def _mech_states(ctx):
+    """States along a computed orbit (gallery mu = 2, every 400th point)."""
+    e = ctx.entry("gallery-mu2")
+    return ctx.trajs[e.id].state[:, ::400], e.mu, e.g
+
+
+def _derivation_page():
+    return "derivation" if (REPO_ROOT / "notebooks" / "derivation.ipynb").exists() else "ledger"
+
+
+#: Mass ratios at which the identities of wiki-1, wiki-2 and paper-equations are evaluated (a
+#: formula whose mu-dependence is wrong can agree at one mu by accident).
+IDENTITY_MUS = (0.9, 2.0, 21.0)
+
+
+def check_equations(ctx, spec):
+    states, _, g = _mech_states(ctx)
+    page = _derivation_page()
+    crit = f"largest relative Euler-Lagrange residual below {TOL_RESIDUAL:g} (fourth-order central differences)"
+    n = states.shape[1]
+    res = {mu: euler_lagrange_residual(states, mu, g) for mu in IDENTITY_MUS}
+    parts = [
+        universal(stmt, crit, [Case(f"{n} states of the mu = 2 orbit, evaluated at mu = {mu:g}", r[k] < TOL_RESIDUAL,
+                                    f"residual {r[k]:.2e}", page) for mu, r in res.items()])
+        for k, stmt in enumerate(("the radial equation (1 + mu) r'' = r theta'^2 + g cos(theta) - mu g",
+                                  "the angular equation r theta'' = -g sin(theta) - 2 r' theta'"))]
+    if spec["id"].startswith("wiki-"):  # the article's claim names the Hamiltonian derivation too
+        ham = {mu: hamilton_residual(states, mu, g)["hamilton"] for mu in IDENTITY_MUS}
+        parts.append(universal("the Hamiltonian derivation gives the same motion (Hamilton's equations of H are "
+                               "the flow of the two equations)", f"largest relative error below {TOL_RESIDUAL:g}",
+                               [Case(f"{n} states, mu = {mu:g}", e < TOL_RESIDUAL, f"error {e:.2e}", page)
+                                for mu, e in ham.items()]))
+    return Outcome(
+        f"Euler-Lagrange residual of the stated Lagrangian on sam's equations of motion at {n} states along the "
+        f"mu = 2 gallery orbit, evaluated at mu = {', '.join(f'{m:g}' for m in IDENTITY_MUS)}; the symbolic "
+        "derivation is in the derivation appendix.",
+        (tuple(parts),), {"tolerance": TOL_RESIDUAL, "n_states": n, "n_mass_ratios": len(IDENTITY_MUS)}, page)
+
+
+def check_hamiltonian(ctx, spec):
+    states, _, g = _mech_states(ctx)
+    errs = {mu: hamilton_residual(states, mu, g) for mu in IDENTITY_MUS}
+    page = _derivation_page()
+    crit = f"largest relative error below {TOL_RESIDUAL:g}"
+    n = states.shape[1]
+    what = {"momenta": "the momenta are dL/dq'", "legendre": "H is the Legendre transform p q' - L",
+            "hamilton": "Hamilton's four equations of H are the flow of the equations of motion"}
+    parts = tuple(universal(what[k], crit, [Case(f"{n} states, mu = {mu:g}", err[k] < TOL_RESIDUAL,
+                                                 f"error {err[k]:.2e}", page) for mu, err in errs.items()])
+                  for k in ("momenta", "legendre", "hamilton"))
+    return Outcome(
+        "Momenta dL/dq' by fourth-order central differences against the stated ones; p q' - L against the stated H; "
+        "the four Hamilton equations of the stated H against sam's flow.",
+        (parts,), {"tolerance": TOL_RESIDUAL, "n_states": n}, page)
+
+
+def check_atwood(ctx, spec):
+    g, r0, t_max = 9.8, 1.0, 0.2
+    measured, cases = {}, []
+    for mu in (0.5, 1.0, 2.0):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", EquilibriumWarning)
+            tr = simulate(mu, theta0=0.0, r0=r0, t_max=t_max, threshold=0.0)
+        a_closed = -g * (mu - 1) / (mu + 1)
+        a_meas = 2 * (tr.r[-1] - r0) / tr.t[-1] ** 2
+        err = abs(a_meas - a_closed) if mu == 1.0 else abs(a_meas - a_closed) / abs(a_closed)
+        theta_max = float(np.max(np.abs(tr.theta)))
+        key = f"mu{mu:g}"
+        measured.update({f"accel_{key}": float(a_meas), f"accel_closed_{key}": float(a_closed)})
+        cases.append(Case(f"mu = {mu:g}", err < 1e-9 and theta_max == 0.0,
+                          f"r'' = {a_meas:.10g} m/s^2 against {a_closed:.10g} (error {err:.1e}); theta stays {theta_max:g}"))
+    part = universal("from theta = theta' = 0 at rest, r accelerates at -g (mu - 1)/(mu + 1) and theta stays 0",
+                     "agreement below 1e-9 (relative for mu != 1), theta exactly 0", cases)
+    return Outcome("The measured constant acceleration 2 (r(t) - r0)/t^2 over 0.2 s from rest on the vertical for "
+                   "mu = 0.5, 1, 2: zero only at mu = 1, so the machine runs away unless M = m.",
+                   ((part,),), measured, "ledger")
+
+
+def _chaotic_example():
+    ex = CHAOTIC_EXAMPLE
+    return lyapunov(ex["mu"], theta0=math.radians(ex["theta0_deg"]), t_max=ex["t_max"])
+
+
+def _orbits(ctx):
+    return tuple(SimpleNamespace(**o) for o in ctx.brake_orbits())
+
+
+def _kind_cases(ctx, entries, kind):
+    """Cases of one kind of motion among catalogue entries (paper's definitions)."""
+    out = []
+    for e in entries:
+        c = ctx.classes[e.id]
+        if kind == "singular":
+            ok = c.status == "singular"
+            d = f"{c.status} at t = {c.t_end:.3f} s (threshold {e.threshold:g} r0; r_min = {c.r_min / e.r0:.4f} r0)"
+        elif kind == "nonsingular":
+            ok = c.status == "completed"
+            d = f"{c.status} at t = {c.t_end:.3f} s (threshold {e.threshold:g} r0), r_min = {c.r_min / e.r0:.4f} r0"
+        elif kind == "bounded":
+            ok = c.bounded is True
+            d = f"r_max = {c.r_max / e.r0:.4f} r0, energy bound {c.energy_bound / e.r0:.4g} r0"
+        elif kind == "unbounded":
+            ok, d = bool(c.unbounded), f"r_max = {c.r_max / e.r0:.4g} r0 at t = {c.t_end:.3f} s, still growing: {c.unbounded}"
+        elif kind == "chaotic":
+            ok = bool(c.chaotic)
+            d = f"Lyapunov exponent {_g(c.lyapunov, '.3f')} 1/s over {_g(c.lyapunov_t, '.0f')} s ({c.motion})"
+        elif kind == "quasiperiodic":
+            ok = c.motion == "quasiperiodic"
+            d = (f"{c.motion}: exponent {_g(c.lyapunov, '.3f')} 1/s over {_g(c.lyapunov_t, '.0f')} s, closest return "
+                 f"{_g(c.return_distance, '.3f')}")
+        elif kind == "periodic":
+            ok, d = _figure_periodic(ctx, e)
+        else:
+            raise ValueError(kind)
+        out.append(Case(_label(e), ok, d, e.id))
+    return out
+
+
+def _figure_periodic(ctx, e):
+    """The criterion for "this figure exhibits periodic motion" (fixed before the results were looked at).
+
+    The figure closes on itself (closest return to its start below
+    ``PERIODIC_TOL``) **and** an exactly periodic orbit from rest at the same
+    ``|theta0|`` with period at most :data:`PERIOD_CAP` lies within the
+    rounding of the printed mu (:data:`MU_ROUNDING`).
+    """
+    c = ctx.classes[e.id]
+    closes = c.status == "completed" and math.isfinite(c.return_distance) and c.return_distance < PERIODIC_TOL
+    if abs(abs(e.theta0) - 90.0) > 1e-12 or e.r0 != 1.0 or e.rdot0 != 0.0 or e.thetadot0 != 0.0:
+        near = []
+    else:
+        near = sorted(_orbits(ctx), key=lambda o: abs(o.mu - e.mu))
+    best = near[0] if near else None
+    exact = best is not None and abs(best.mu - e.mu) <= MU_ROUNDING
+    d = (f"closest return {_g(c.return_distance, '.2g')}; nearest exactly periodic mu* = "
+         + (f"{best.mu:.6f} (T = {best.period:.4f} s), {abs(best.mu - e.mu):.2g} away" if best else "none scanned"))
+    return bool(closes and exact), d
+
+
+def _types_parts(ctx, entries, kinds, *, unbounded_excluded=False):
+    crit = {
+        "singular": "the run stops at r <= threshold r0 (the paper's definition, with each figure's threshold)",
+        "nonsingular": "the run reaches t_max without r <= threshold r0 (the paper's definition, each figure's threshold)",
+        "bounded": "mu > 1 and r_max within the energy bound r0 (mu - cos theta0)/(mu - 1)",
+        "unbounded": "r_max above 10 r0 and r still growing over the last tenth of the run",
+        "periodic": f"closest return below {PERIODIC_TOL:g} and an exactly periodic orbit (period <= {PERIOD_CAP:g} s) "
+                    f"within {MU_ROUNDING:g} of the printed mu",
+        "quasiperiodic": f"completed, not chaotic by an exponent measured over at least {LYAP_MIN_TIME:g} s, closest "
+                         "return above the periodic tolerance",
+        "chaotic": f"Lyapunov exponent above {CHAOS_THRESHOLD:g} 1/s, not decaying, over at least {LYAP_MIN_TIME:g} s",
+    }
+    parts = []
+    for k in kinds:
+        excl = ""
+        if k == "unbounded" and unbounded_excluded:
+            excl = ("energy bounds every orbit with M > m: E >= g r (mu - 1) gives r <= E / (g (mu - 1)), and every "
+                    "computed orbit with mu > 1 stays inside its bound (analysis and atlas chapters)")
+        parts.append(existential(f"{k} motion occurs", crit[k], _kind_cases(ctx, entries, k), excluded_by=excl))
+    return parts
+
+
+def check_motion_types(ctx, spec):
+    above = [e for e in ctx.entries if e.mu > 1]
+    lam, _, chaotic = chaos_verdict(_chaotic_example())
+    ex = CHAOTIC_EXAMPLE
+    ex_case = Case(f"mu = {ex['mu']:g} from rest at {ex['theta0_deg']:g} deg", chaotic,
+                   f"Lyapunov exponent {lam:.3f} 1/s over {ex['t_max']:g} s", "lyapunov")
+    orbits = _orbits(ctx)
+
+    def parts_for(unbounded_entries, excluded):
+        ps = []
+        for p in _types_parts(ctx, above, ("singular", "nonsingular", "quasiperiodic", "bounded")):
+            ps.append(p)
+        ps.append(existential("periodic motion occurs", "an exactly periodic orbit from rest (brake-orbit scan at 90 deg, "
+                              f"1 < mu <= 25, periods up to {PERIOD_CAP:g} s) that returns to its start",
+                              [Case(f"mu* = {o.mu:.6f}", o.return_residual < TOL_RETURN,
+                                    f"period {o.period:.4f} s, residual {o.return_residual:.1e}", "periodic_orbits")
+                               for o in orbits]))
+        chaos = _types_parts(ctx, above, ("chaotic",))[0]
+        ps.append(existential(chaos.statement, chaos.criterion, (*chaos.cases, ex_case)))
+        ub = _types_parts(ctx, unbounded_entries, ("unbounded",), unbounded_excluded=excluded)[0]
+        ps.append(ub)
+        return tuple(ps)
+
+    r1 = parts_for(above, True)
+    r2 = parts_for([e for e in ctx.entries if e.mu <= 1], False)
+    measured = {f"n_{p.statement.split()[0]}": sum(c.ok for c in p.cases) for p in r1}
+    measured["n_unbounded_mu_le_1"] = sum(c.ok for c in r2[-1].cases)
+    return Outcome("Classify every catalogue orbit by the analysis criteria (terminating = singular: stopped at the "
+                   "threshold; non-terminating = completed), plus the chaotic example and the brake-orbit scan; each "
+                   "kind is a separate part.", (r1, r2), measured, "analysis")
+
+
+def check_nonsingular(ctx, spec):
+    above = [e for e in ctx.entries if e.mu > 1]
+    part = _types_parts(ctx, above, ("nonsingular",))[0]
+    ok = [ctx.classes[e.id] for e in above if ctx.classes[e.id].status == "completed"]
+    return Outcome("Among the catalogue orbits with mu > 1, those that run their whole t_max without coming within the "
+                   "paper's threshold of the pivot.", ((part,),),
+                   {"n_nonsingular": len(ok),
+                    "largest_rmin_over_r0": max((ctx.classes[e.id].r_min / e.r0 for e in above
+                                                 if ctx.classes[e.id].status == "completed"), default=math.nan)},
+                   "analysis")
+
+
+def check_periodic_kinds(ctx, spec):
+    th = math.radians(20.0)
+    smile = find_periodic_orbit(1 + th**2 / 4, theta0=th, max_period=3.0, half_width=0.005)
+    orbits = _orbits(ctx)
+    smile_cases = [Case(f"from rest at 20 deg: mu* = {smile.mu:.6f}",
+                        smile.found and smile.turning_points == 2 and smile.return_residual < TOL_RETURN,
+                        f"period {smile.period:.4f} s, {smile.turning_points} turning points, residual "
+                        f"{smile.return_residual:.1e}", "analysis")]
+    smile_cases += [Case(f"from rest at 90 deg: mu* = {o.mu:.6f}", o.turning_points == 2 and o.return_residual < TOL_RETURN,
+                         f"period {o.period:.4f} s, {o.turning_points} turning points", "periodic_orbits") for o in orbits]
+    loops = [Case(f"from rest at 90 deg: mu* = {o.mu:.6f}", o.turning_points > 2 and o.return_residual < TOL_RETURN,
+                  f"period {o.period:.4f} s, {o.turning_points} turning points", "periodic_orbits") for o in orbits]
+    parts = (
+        existential("a smile: an exactly periodic pendulum-like orbit", "two angular turning points per minimal period, "
+                    f"back at its start within {TOL_RETURN:g} after one period", smile_cases),
+        existential("exactly periodic orbits with loops (read as: more than two angular turning points per period)",
+                    "more than two angular turning points per minimal period, "
+                    f"back at its start within {TOL_RETURN:g}", loops),
+    )
+    return Outcome("Periodic-orbit finder (root finding on mu, minimal period) near the small-angle smile, and the "
+                   "brake-orbit scan from rest at 90 deg.", (parts,),
+                   {"smile_mu": smile.mu, "smile_period": smile.period, "smile_turning_points": smile.turning_points,
+                    "n_scanned_orbits": len(orbits), "n_loop_orbits": sum(c.ok for c in loops),
+                    "n_smiles_at_90deg": sum(c.ok for c in smile_cases[1:])}, "periodic_orbits")
+
+
+def check_singular_reversal(ctx, spec):
+    rev = []
+    measured = {}
+    for eid in ("paper-mu10", "paper-mu25"):
+        e = ctx.entry(eid)
+        t = ctx.trajs[eid]
+        dt = e.dt / REVERSAL_REFINE
+        y = integrate_to(e.r0, e.rdot0, math.radians(e.theta0), math.radians(e.thetadot0), e.mu, e.g, dt, t.t_end)
+        back = integrate_to(y[0], -y[1], y[2], -y[3], e.mu, e.g, dt, t.t_end)
+        d = state_distance((back[0], -back[1], back[2], -back[3]), t.initial.as_tuple(), e.r0, e.g)
+        rev.append(Case(_label(e), d < TOL_RETURN, f"to the threshold at {t.t_end:.3f} s and back (RK4, dt = {dt:g} s): "
+                        f"{d:.1e} from the start", eid))
+    piv = []
+    for e in ctx.group("pivot"):
+        horizon = 2 * e.r0 / abs(e.rdot0)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", EquilibriumWarning)
+            b = simulate(e.mu, theta0=math.radians(e.theta0), r0=e.r0, rdot0=-e.rdot0,
+                         thetadot0=-math.radians(e.thetadot0), g=e.g, t_max=horizon, dt=horizon / 20000, threshold=0.01)
+        piv.append(Case(e.id, b.status == "singular",
+                        f"run backwards from r0 = {e.r0:g} m it reaches r <= 0.01 r0 after {b.t_end * 1e3:.3f} ms "
+                        f"({b.status})", e.id))
+        measured[f"backward_time_ms_{e.id}"] = float(b.t_end * 1e3)
+    parts = (
+        universal("time reversal: a singular orbit run backwards from the threshold retraces itself to its start "
+                  "(a numerical check of the equations' reversibility along the orbit)",
+                  f"back at the start within {TOL_RETURN:g} (dimensionless state distance)", rev),
+        universal("an orbit launched outward from next to the pivot continues backwards into the pivot (so it is "
+                  "the time reverse of an orbit that reaches r = 0)",
+                  f"the time-reversed run reaches r <= 0.01 r0 within 2 r0 / |rdot0|", piv),
+    )
+    return Outcome("Reverse the velocities of the paper's two shortest singular orbits at the threshold and integrate "
+                   "back; run every catalogue orbit launched from the pivot backwards.", (parts,), measured, "paper-mu10")
+
+
+def check_collision_symmetric(ctx, spec):
+    lims = ctx.collision_limits()
+    cases = [Case(f"launch at {a:g} deg", all(L.returned) and abs(L.asymmetry_limit) + L.asymmetry_error <= TOL_SYMMETRY,
+                  f"return angle + launch angle extrapolated to eps -> 0: {L.asymmetry_limit:+.2e} rad "
+                  f"(error estimate {L.asymmetry_error:.1e}; at eps = {L.eps[0]:g} m: {L.asymmetry[0]:+.2e} rad)",
+                  "collisions") for a, L in lims.items()]
+    part = universal("the orbit returns to the pivot at minus its launch angle",
+                     f"every launch of the halving sequence returns, and |extrapolated return angle + launch angle| "
+                     f"+ its error estimate <= {TOL_SYMMETRY:g} rad", cases)
+    return Outcome("Launch at mu = 3 from r = eps with the energy of a launch from the pivot, halve eps repeatedly and "
+                   "extrapolate the return angle to eps -> 0 (Richardson).", ((part,),),
+                   {"n_launches": len(lims), "n_returned_all": sum(all(L.returned) for L in lims.values())}, "collisions")
+
+
+def check_collision_time(ctx, spec):
+    lims = ctx.collision_limits()
+    cases = [Case(f"launch at {a:g} deg", all(L.returned) and abs(L.tg_over_v_limit - 4.0) + L.tg_over_v_error <= TOL_LAW,
+                  f"T g / v extrapolated to eps -> 0: {L.tg_over_v_limit:.7f} (error estimate {L.tg_over_v_error:.1e}, "
+                  f"observed order {L.order_time:.3f}; at eps = {L.eps[0]:g} m: {L.tg_over_v[0]:.6f})", "collisions")
+             for a, L in lims.items()]
+    part = universal("T g / v = 4 in the limit of a launch from the pivot",
+                     f"|extrapolated T g / v - 4| + its error estimate <= {TOL_LAW:g}", cases)
+    return Outcome("The same launches as wiki-8: return time over v / g, extrapolated to eps -> 0.", ((part,),),
+                   {f"tg_over_v_limit_{a:g}deg": L.tg_over_v_limit for a, L in lims.items()}, "collisions")
+
+
+def check_tension(ctx, spec):
+    e = ctx.entry("pivot-mu3-teardrop")
+    eps = [e.r0 * f for f in (4.0, 2.0, 1.0, 0.5)]
+    peaks = [collision_peak(math.radians(30.0), speed=e.rdot0, eps=x, g=e.g).tension_peak for x in eps]
+    slope = float(np.polyfit(np.log(eps), np.log(peaks), 1)[0])
+    monotone = all(b > a for a, b in zip(peaks, peaks[1:]))
+    part = universal("the peak tension grows without bound as the closest approach shrinks",
+                     "grows monotonically as eps halves, faster than 1/eps (log-log slope below -1)",
+                     [Case("mu = 3 launches at 30 deg, eps = 4, 2, 1, 0.5 x 0.01 m", monotone and slope < -1.0,
+                           f"peak tension {peaks[0]:.4g} -> {peaks[-1]:.4g} (per unit mass, m/s^2), slope {slope:.2f}",
+                           "collisions")])
+    return Outcome("Follow mu = 3 launches from r = eps through the near-collision on return (DOP853, closest approach by "
+                   "an event).", ((part,),),
+                   {"tension_peak_largest_eps": peaks[0], "tension_peak_smallest_eps": peaks[-1], "loglog_slope": slope},
+                   "collisions")
+
+
+def check_integrable(ctx, spec):
+    d3 = invariant_drift(3.0, theta0=math.pi / 2)
+    others = {mu: invariant_drift(mu, theta0=math.pi / 2) for mu in (2.0, 4.0)}
+    survey = ctx.survey()
+    rows = {row["mu"]: row for row in survey["sections"]}
+    s3 = rows[3.0]
+    cases = [Case("mu = 3 from rest at 90 deg", d3.max_relative_change < 1e-6,
+                  f"Tufillaro's quantity changes by {d3.max_relative_change:.1e} (relative)", "collisions")]
+    cases += [Case(f"mu = {mu:g}: its change follows the closed-form rate", abs(d.measured_rate - d.closed_form_rate)
+                   <= 1e-4 * abs(d.closed_form_rate),
+                   f"measured {d.measured_rate:.6g}, closed form {d.closed_form_rate:.6g}", "collisions")
+              for mu, d in others.items()]
+    cases.append(Case(f"mu = 3 Poincare survey ({s3['n_orbits']} orbits)", s3["n_chaotic"] == 0,
+                      f"{s3['n_chaotic']} chaotic", "poincare"))
+    context = [Case(f"mu = {mu:g} Poincare survey ({row['n_orbits']} orbits)", row["n_chaotic"] > 0,
+                    f"{row['n_chaotic']} chaotic", "poincare") for mu, row in rows.items() if mu != 3.0]
+    parts = (
+        universal("at mu = 3 Tufillaro's second integral is conserved (the motion is integrable)",
+                  "relative change below 1e-6 at mu = 3, the closed-form rate elsewhere to 1e-4, no chaotic orbit at mu = 3",
+                  cases),
+        untestable("for every other mu the SAM is non-integrable",
+                   "a statement over a continuum of mu proved by Casasayas, Nunes and Tufillaro (1990) and Pujol et al. "
+                   "(2010, Theorem 7.6); chaotic orbits at some mu are consistent with it, regular orbits in a finite "
+                   "survey do not contradict it, and no finite computation proves it", context),
+    )
+    measured = {}
+    measured.update({f"n_chaotic_mu{mu:g}": int(row["n_chaotic"]) for mu, row in rows.items()})
+    return Outcome("Tufillaro's invariant along orbits at mu = 2, 3, 4 and the Poincare-section survey at "
+                   f"mu = {', '.join(f'{m:g}' for m in SECTION_MUS)}.", (parts,), measured, "poincare")
+
+
+# --- the paper's statements ---------------------------------------------------
+def _comparisons(ctx, sign=None):
+    es = ctx.group("wikipedia-comparison")
+    return [e for e in es if sign is None or (e.theta0 > 0) == (sign > 0)]
+
+
+def check_paper_types(ctx, spec):
+    es = [e for e in ctx.entries if e.group in ("wikipedia-comparison", "paper-own")]
+    parts = tuple(_types_parts(ctx, es, ("nonsingular", "singular", "bounded", "unbounded", "periodic", "chaotic")))
+    measured = {f"n_{p.statement.split()[0]}": sum(c.ok for c in p.cases) for p in parts}
+    return Outcome("Each of the paper's twelve figures judged for each kind by the analysis criteria.", (parts,),
+                   measured, "analysis")
+
+
+def check_first_set(ctx, spec):
+    es = _comparisons(ctx, +1)
+    parts = tuple(universal(f"each is {k.replace('nonsingular', 'non-singular')}", p.criterion, p.cases)
+                  for k, p in zip(("nonsingular", "bounded", "periodic"),
+                                  _types_parts(ctx, es, ("nonsingular", "bounded", "periodic"))))
+    measured = {f"n_{k}": sum(c.ok for c in p.cases) for k, p in zip(("nonsingular", "bounded", "periodic"), parts)}
+    measured["largest_return_distance"] = max(ctx.classes[e.id].return_distance for e in es)
+    repeats = universal("each repeats itself within the figure", f"the run completes and comes back within "
+                        f"{PERIODIC_TOL:g} of its start (dimensionless state distance) during its {es[0].t_max:g} s",
+                        [Case(_label(e), ctx.classes[e.id].status == "completed"
+                              and ctx.classes[e.id].return_distance < PERIODIC_TOL,
+                              f"closest return {_g(ctx.classes[e.id].return_distance, '.2g')} at "
+                              f"{_g(ctx.classes[e.id].return_time, '.2f')} s", e.id) for e in es])
+    return Outcome("The four comparison figures at +90 deg, each judged non-singular, bounded and periodic; the second "
+                   "reading takes 'periodic' as what the figure shows, a motion that repeats itself.",
+                   (parts, (parts[0], parts[1], repeats)), measured, "analysis")
+
+
+def check_first_few(ctx, spec):
+    es = _comparisons(ctx, +1)
+    p = _types_parts(ctx, es, ("nonsingular",))[0]
+    part = universal("each is non-singular", p.criterion, p.cases)
+    return Outcome("The four comparison figures at +90 deg.", ((part,),),
+                   {"smallest_rmin_over_r0": min(ctx.classes[e.id].r_min / e.r0 for e in es)}, "analysis")
+
+
+def _radius_part(ctx, es):
+    cases = [Case(_label(e), bool(within_radius(ctx.classes[e.id].r_max, e.r0)),
+                  f"r_max = {ctx.classes[e.id].r_max / e.r0:.4f} r0 (energy bound {ctx.classes[e.id].energy_bound / e.r0:.4f} r0)",
+                  e.id) for e in es]
+    return universal("r_max <= r0", "r_max <= r0 (1 + 1e-9): sam.classify.within_radius, round-off only", cases)
+
+
+def check_radius(ctx, spec):
+    first = _comparisons(ctx, +1)
+    bounded = [e for e in ctx.entries if e.group in ("wikipedia-comparison", "paper-own")
+               and ctx.classes[e.id].bounded is True]
+    pa, pb = _radius_part(ctx, first), _radius_part(ctx, bounded)
+    worst = max(bounded, key=lambda e: ctx.classes[e.id].r_max / e.r0)
+    measured = {"n_first_set_within": sum(c.ok for c in pa.cases), "n_first_set": len(pa.cases),
+                "n_bounded_within": sum(c.ok for c in pb.cases), "n_bounded_figures": len(pb.cases),
+                "largest_rmax_over_r0": ctx.classes[worst.id].r_max / worst.r0,
+                "energy_bound_of_largest": ctx.classes[worst.id].energy_bound / worst.r0}
+    return Outcome("r_max / r0 of each figure in the set the reading names (every figure with mu > 1 is bounded by "
+                   "energy).", ((pa,), (pb,)), measured, worst.id)
+
+
+def check_latter_singular(ctx, spec):
+    es = _comparisons(ctx, -1)
+    p = _types_parts(ctx, es, ("singular",))[0]
+    part = universal("each is singular", p.criterion, p.cases)
+    cs = [ctx.classes[e.id] for e in es]
+    nxt = [ctx.entry("paper-mu10"), ctx.entry("paper-mu25")]
+    p2 = _types_parts(ctx, nxt, ("singular",))[0]
+    return Outcome("The figures the reading names, by the paper's own test (its program exits before t_max).",
+                   ((part,), (universal("each is singular", p2.criterion, p2.cases),)),
+                   {"n_figures": len(es), "n_stopped_at_threshold": sum(c.status == "singular" for c in cs),
+                    "smallest_rmin_over_r0": min(c.r_min / e.r0 for c, e in zip(cs, es))}, es[0].id)
+
+
+def check_chaotic(ctx, spec):
+    es = ctx.group("paper-own")
+    part = _types_parts(ctx, es, ("chaotic",))[0]
+    cs = [ctx.classes[e.id] for e in es]
+    lams = [c.lyapunov for c in cs if math.isfinite(c.lyapunov) and c.lyapunov_t >= LYAP_MIN_TIME]
+    return Outcome("The paper's own six figures, Lyapunov exponent from each figure's initial state.", ((part,),),
+                   {"n_chaotic": sum(c.ok for c in part.cases), "n_usable_exponent": len(lams)},
+                   "lyapunov")
+
+
+def check_last_unbounded(ctx, spec):
+    e = ctx.entry("paper-mu0.9")
+    p = _types_parts(ctx, [e], ("unbounded",))[0]
+    part = universal("it escapes", p.criterion, p.cases)
+    return Outcome("The last figure, mu = 0.9 < 1, over its 20 s.", ((part,),),
+                   {"rmax_over_r0": ctx.classes[e.id].r_max / e.r0}, e.id)
+
+
+def check_images(ctx, spec):
+    es = ctx.group("wikipedia-comparison")
+    cases = []
+    for e in es:
+        t = ctx.trajs[e.id]
+        fine = simulate(e.mu, **{**e.simulate_kwargs(), "dt": e.dt / 10})
+        n = min(len(t.t), (len(fine.t) + 9) // 10)
+        err = max(float(np.max(np.abs(t.r[:n] - fine.r[::10][:n])) / e.r0),
+                  float(np.max(np.abs(t.theta[:n] - fine.theta[::10][:n]))))
+        cases.append(Case(_label(e), err < 0.01, f"the paper's RK4 at dt and dt/10 differ by up to {err:.2g} over "
+                          f"{e.t_max:g} s", e.id))
+    part = untestable("the paper's comparison images match Wikipedia's",
+                      "Wikipedia's images are not available to this build (it runs offline and the article's revision "
+                      "is not recorded), so no pixel or curve comparison with them is possible; shown for context: how "
+                      "much each of the paper's curves changes when its step is divided by 10 (a change of step size "
+                      "cannot explain a difference where the curve is converged)", cases)
+    return Outcome("Not computable; context: convergence of each comparison curve in the step size.", ((part,),),
+                   {"n_figures": len(es)}, "analysis")
+
+
+def _claims_as_parts(claims):
+    parts = []
+    for c in claims:
+        case = Case(c.id, c.verdict == REPRODUCED, f"verdict: {c.verdict}", "ledger")
+        if c.verdict in (REPRODUCED, REFUTED):
+            parts.append(universal(f"{c.id}: {c.claim}", "the claim's own verdict", [case]))
+        elif c.verdict == UNTESTABLE:
+            parts.append(untestable(f"{c.id}: {c.claim}", "the claim is not testable by computation", [case]))
+        else:  # partly: a conjunction with parts of different verdicts; say which parts fail
+            off = [f"{p.statement} ({p.verdict}{': ' + (p.counterexample or p.reason) if p.counterexample or p.reason else ''})"
+                   for p in c.readings[0].parts if p.verdict != REPRODUCED]
+            parts.append(Part(f"{c.id}: {c.claim}", "conjunction", "the claim's own verdict", PARTLY, (case,),
+                              "partly; not reproduced: " + "; ".join(off)))
+    return tuple(parts)
+
+
+def check_wikipedia_accurate(ctx, spec):
+    wiki = [c for cid, c in ctx.done.items() if cid.startswith("wiki-")]
+    own = [ctx.done.get(cid) for cid in ("paper-equations", "paper-types", "paper-images")]
+    if not wiki or not all(own):
+        raise ValueError("paper-wikipedia-accurate needs the wiki-* claims and paper-equations, paper-types, "
+                         "paper-images first (claims.yml order)")
+    measured = {f"n_{v.replace(' ', '_')}": sum(c.verdict == v for c in wiki) for v in VERDICTS}
+    return Outcome("The verdicts of the claims the reading names (judged above).",
+                   (_claims_as_parts(own), _claims_as_parts(wiki)), measured, "ledger")
+
+
+def check_complex_periodicity(ctx, spec):
+    es = _comparisons(ctx, +1)
+    orbits = _orbits(ctx)
+    near = [(e, min(orbits, key=lambda o: abs(o.mu - e.mu))) for e in es]
+    crit = "the exactly periodic orbit nearest the figure's mu (brake-orbit scan): angular turning points per period"
+    cases = lambda want: [Case(_label(e), want(o.turning_points), f"nearest mu* = {o.mu:.6f} ({abs(o.mu - e.mu):.2g} away),"
+                               f" {o.turning_points} turning points, period {o.period:.4f} s", "periodic_orbits")
+                          for e, o in near]
+    parts = (existential("in some cases the periodicity is complex", crit + ": more than two", cases(lambda k: k > 2)),
+             existential("in others it is a pendulum-like swing", crit + ": two (the smile)", cases(lambda k: k == 2)))
+    return Outcome("For each figure of the first set, the nearest exactly periodic orbit from rest at the same angle.",
+                   (parts,), {"n_complex": sum(c.ok for c in parts[0].cases), "n_pendulum": sum(c.ok for c in parts[1].cases)},
+                   "periodic_orbits")
+
+
+def check_nice(ctx, spec):
+    mu, th, d, t_ret, p = ctx.periodic_orbit("code-mu4.177", (4.177, -90.0))
+    part = untestable("mu = 4.177 is a nice one", "'nice' names no property of the orbit; shown for context: the "
+                      "nearest exactly periodic orbit",
+                      [Case("mu = 4.177 at -90 deg", bool(p.found), f"nearest mu* = {_g(p.mu, '.6f')}, period "
+                            f"{_g(p.period, '.4f')} s; closest return of the 80-s run {_g(d, '.2g')}", "analysis")])
+    return Outcome("Not computable.", ((part,),), {"mu_star": p.mu, "period": p.period}, "analysis")
+
+
+def check_pujol(ctx, spec):
+    rows = [r for r in ctx.pujol() if r.quantity.startswith("fixed point")]
+    cases = [Case(f"{r.case}: {r.quantity}", abs(r.ours - r.published) <= TOL_PUJOL,
+                  f"published {r.published:.6f}, ours {r.ours:.6f} ({r.digits} digits agree)", "pulleys") for r in rows]
+    part = universal("the fixed point agrees with the published value", f"|ours - published| <= {TOL_PUJOL:g} in the "
+                     "published unit", cases)
+    measured = {}
+    for i, r in enumerate(rows):
+        measured[f"ours_{i}"] = r.ours
+        measured[f"published_{i}"] = r.published
+    return Outcome("Their apparatus and release, the Poincare map's fixed point by root finding.", ((part,),), measured,
+                   "pulleys")
+
+
+def check_pujol_inertia(ctx, spec):
+    row = next(r for r in ctx.pujol() if r.quantity.startswith("relative uncertainty of I_p"))
+    ip = next(r for r in ctx.pujol() if r.quantity.startswith("I_p from their"))
+    part = universal("the propagated uncertainty is about the stated 1 %", "computed relative uncertainty at most twice "
+                     "the stated one", [Case(row.quantity, row.ours <= 2 * row.published,
+                                             f"stated {row.published:g}, computed {row.ours:.3f}; I_p from their formula "
+                                             f"and data {ip.ours:.4g} kg m^2 against the stated {ip.published:g}",
+                                             "pulleys")])
+    return Outcome("Their fall-time formula with their data and its stated timing error, propagated.", ((part,),),
+                   {"relative_uncertainty": row.ours, "stated": row.published, "inertia": ip.ours}, "pulleys")
+
+
+CHECKS = {
+    "equations": check_equations,
+    "hamiltonian": check_hamiltonian,
+    "atwood": check_atwood,
+    "motion_types": check_motion_types,
+    "nonsingular": check_nonsingular,
+    "periodic_kinds": check_periodic_kinds,
+    "singular_reversal": check_singular_reversal,
+    "collision_symmetric": check_collision_symmetric,
+    "collision_time": check_collision_time,
+    "tension": check_tension,
+    "integrable": check_integrable,
+    "paper_types": check_paper_types,
+    "first_set": check_first_set,
+    "first_few": check_first_few,
+    "radius": check_radius,
+    "latter_singular": check_latter_singular,
+    "chaotic": check_chaotic,
+    "last_unbounded": check_last_unbounded,
+    "images": check_images,
+    "wikipedia_accurate": check_wikipedia_accurate,
+    "complex_periodicity": check_complex_periodicity,
+    "nice": check_nice,
+    "pujol": check_pujol,
+    "pujol_inertia": check_pujol_inertia,
+}
+
+
+def _make_claim(spec, sources, outcome: Outcome) -> Claim:
+    texts = spec["readings"]
+    if len(texts) != len(outcome.readings):
+        raise ValueError(f"claim {spec['id']}: claims.yml has {len(texts)} readings, check "
+                         f"{spec['check']!r} judged {len(outcome.readings)}")
+    readings = tuple(Reading(t["reading"], t["reason"], tuple(parts)) for t, parts in zip(texts, outcome.readings))
+    return Claim(
+        id=spec["id"], source=spec["source"], cite=sources[spec["source"]].get("short", spec["source"]),
+        where=spec["where"], wording=spec["wording"], claim=" ".join(str(spec["text"]).split()), rule=spec["rule"],
+        check=outcome.check, readings=readings, measured=dict(outcome.measured), evidence=outcome.evidence,
+    )
+
+
+def build_ledger(ctx: LedgerContext | None = None, outdir=None, claims_path=None) -> list[Claim]:
+    """Run every claim's check (in the order of ``book/claims.yml``); returns the claims."""
+    data = load_claims(claims_path)
+    ctx = ctx or LedgerContext.build(outdir=outdir)
+    out = []
+    for spec in data["claims"]:
+        claim = _make_claim(spec, data["sources"], CHECKS[spec["check"]](ctx, spec))
+        ctx.done[claim.id] = claim
+        out.append(claim)
+    return out
+
+
+def _clean(v):
+    if isinstance(v, (int, np.integer)) and not isinstance(v, bool):
+        return int(v)
+    v = float(v)
+    return v if math.isfinite(v) else None
+
+
+def ledger_dict(claims, claims_path=None) -> dict:
+    """The JSON-ready form (``nan``/``inf`` as ``null``), with the sources' citations."""
+    sources = load_claims(claims_path)["sources"]
+    out = []
+    for c in claims:
+        d = asdict(c)
+        d["measured"] = {k: _clean(v) for k, v in c.measured.items()}
+        for r in d["readings"]:
+            for p in r["parts"]:
+                p["cases"] = [dict(cs) for cs in p["cases"]]
+        out.append(d)
+    return {"sources": {k: " ".join(v["cite"].split()) for k, v in sources.items()}, "claims": out}
+
+
+def write_ledger(claims, path=None) -> Path:
+    """Write :func:`ledger_dict` to ``path`` (default ``book/generated/ledger.json``), whole or not at all."""
+    path = Path(path or LEDGER_PATH)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return atomicio.write_text(path, json.dumps(ledger_dict(claims), indent=1, allow_nan=False) + "\n")

@@ -1,0 +1,77 @@
+"""Figures of the brake-orbit scan (:func:`sam.analysis.periodic.scan_brake_orbits`).
+
+Each orbit is drawn over one minimal period the way the paper draws its
+figures (:func:`sam.core.figures.draw_paper_axes`: polar axes, zero at the bottom,
+the paper's sign flip of the angle), re-integrated with the paper's RK4 at the
+scan's step. The panels are small, so the line is thinner than the paper's
+(:data:`THUMB_LINEWIDTH`) and there are no tick labels.
+"""
+from __future__ import annotations
+
+import math
+
+import matplotlib.pyplot as plt
+from matplotlib.figure import Figure
+
+from sam.core.figures import draw_paper_axes
+from sam.core.integrate import simulate
+
+__all__ = ["brake_orbit_trajectory", "brake_orbits_figure", "THUMB_LINEWIDTH"]
+
+#: Line width of the small panels (the paper's figures use 1.0 at full size).
+THUMB_LINEWIDTH = 0.6
+
+
+def brake_orbit_trajectory(b, threshold: float = 0.01):
+    """One minimal period of a scanned orbit (:class:`sam.analysis.periodic.BrakeOrbit`), RK4 at its step."""
+    p = b.orbit
+    return simulate(p.mu, theta0=p.theta0, r0=p.r0, g=p.g, t_max=p.period + p.dt, dt=p.dt, threshold=threshold)
+
+
+def brake_orbits_figure(orbits, *, ncols: int = 8, size: float = 1.45, labels=None, threshold: float = 0.01,
+                        dpi: int = 72) -> Figure:
+    """A grid of small polar plots, one per orbit, titled with ``mu*`` and the minimal period.
+
+    Parameters
+    ----------
+    orbits : sequence of BrakeOrbit
+        At least one.
+    ncols : int
+        Panels per row (>= 1).
+    size : float
+        Width and height of one panel, inches (> 0).
+    labels : sequence of str, optional
+        An extra title line per orbit (e.g. the printed figure it matches).
+    threshold : float
+        Singularity threshold of the re-integration, fraction of ``r0``.
+    dpi : int
+        Resolution of the figure (the panels are small; 72 keeps a page of 200 orbits light).
+    """
+    orbits = list(orbits)
+    if not orbits:
+        raise ValueError("orbits must not be empty")
+    if int(ncols) < 1:
+        raise ValueError(f"ncols must be >= 1 (got {ncols!r})")
+    if not (math.isfinite(size) and size > 0):
+        raise ValueError(f"size must be > 0 (got {size!r})")
+    if labels is not None and len(labels) != len(orbits):
+        raise ValueError(f"labels must have one entry per orbit ({len(orbits)}, got {len(labels)})")
+    ncols = min(int(ncols), len(orbits))
+    nrows = -(-len(orbits) // ncols)
+    th = 0.38 if labels is not None else 0.27  # inches of title above each panel (three or two lines)
+    height = nrows * (size + th)
+    fig = plt.figure(figsize=(ncols * size, height), dpi=dpi)
+    for i, b in enumerate(orbits):
+        ax = fig.add_subplot(nrows, ncols, i + 1, projection="polar")
+        draw_paper_axes(ax, brake_orbit_trajectory(b, threshold))
+        ax.lines[-1].set_linewidth(THUMB_LINEWIDTH)
+        # no tick labels (the grid stays): matplotlib then lays out no tick text, the cost of 200 panels
+        ax.tick_params(labelbottom=False, labelleft=False, pad=0)
+        title = f"$\\mu^*$={b.mu:.5f}\nT={b.period:.3f} s"
+        if labels is not None and labels[i]:
+            title += "\n" + labels[i]
+        ax.set_title(title, fontsize=6.5, pad=2, y=1.0)  # a fixed y: no search for overlapping tick labels
+    # fixed margins (tight_layout would draw the figure twice): panels fill the width, titles above each
+    fig.subplots_adjust(left=0.01, right=0.99, bottom=0.02 / nrows, top=1 - th / height, wspace=0.08,
+                        hspace=th / size)
+    return fig

@@ -1,0 +1,1102 @@
+"""The computations behind the massive-pulleys chapter (``notebooks/pulleys.ipynb``).
+
+The chapter notebook holds narrative, a papermill ``parameters`` cell and
+short calls to this module: :class:`PulleyChapter` (the chapter's settings,
+validated), :func:`cross_check` (RK4 against DOP853), :func:`mirror_gap`
+(how far the run from ``-theta0`` is from the mirror image of the run from
+``+theta0``), :func:`section_study` (Poincare section, fixed points of the
+return map, their stability under ``dt/4`` and the mirror symmetry of the
+set), the text of the chapter's tables and verdicts, and one function per
+figure, each returning a :class:`matplotlib.figure.Figure` (no pyplot state),
+with a ``*_panels`` form returning the same panels as one figure each (for
+the book's pages, which lay them out by the width of the screen).
+
+The physics (equations, integrators, section, return map, root finder)
+lives in :mod:`sam.core.pulleys`; this module only composes it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle
+
+from sam.core import pulleys as P
+from sam.core.params import check_finite, check_positive
+
+#: A fixed point's printed digits (six decimals) count as stable when the
+#: root re-solved with ``dt/4`` moves by less than half a unit in the sixth decimal.
+DIGIT_TOLERANCE = 5e-7
+#: A fixed-point set is called mirror symmetric when every point's partner
+#: ``(r, -p_r)`` is in the set to within this distance (m + kg m/s).
+SYMMETRY_TOLERANCE = 1e-6
+_COLOURS = ("r", "b", "g", "m", "c", "y")
+
+
+
+
+def _nonnegative(name, value):
+    return P._nonnegative(name, value)
+
+
+def _count(name, value, low):
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
+        raise ValueError(f"{name} must be an integer >= {low} (got {value!r}); allowed range: [{low}, inf)")
+    return int(value)
+
+
+@dataclass(frozen=True)
+class PulleyChapter:
+    """Settings of the massive-pulleys chapter (the notebook's parameters cell).
+
+    Parameters
+    ----------
+    m, M : float
+        Swinging mass and counterweight in kg, ``> 0``.
+    I_p : float
+        Moment of inertia of each pulley in kg m^2 (``>= 0``), used for every ``R > 0``.
+    radii : sequence of float
+        Pulley radii in m (``>= 0``, at least one); radius 0 runs with ``I_p = 0``.
+    g : float
+        Gravity in m/s^2, ``> 0``.
+    theta0_deg : float
+        Release angle from rest in degrees.
+    r0 : float
+        Initial free string length in m, ``> 0``.
+    t_max, reference_t_max : float
+        Length in s of the RK4 runs and of the DOP853 cross-check runs, ``> 0``.
+    dt : float
+        RK4 step in s, ``> 0``.
+    threshold : float
+        Singularity threshold as a fraction of ``r0``, ``>= 0``.
+    mirror_window : float
+        Time window in s of the mirror comparison, ``> 0``.
+    section_orbits, ring_orbits : int
+        Orbits launched on the section at ``p_r = 0`` and next to each fixed point, ``>= 0``.
+    ring_step : float
+        Spacing of the ring launches as a fraction of the section's largest ``r``, ``>= 0``.
+    section_points : int
+        Section crossings kept per orbit, ``>= 1``.
+    section_budget : float
+        Time budget per section orbit in s, ``> 0``.
+    scan_n, n_seeds : int
+        Grid points per axis of the fixed-point scan and root-finder seeds, ``>= 1``.
+    """
+
+    m: float
+    M: float
+    I_p: float
+    radii: tuple
+    g: float = 9.81
+    theta0_deg: float = 90.0
+    r0: float = 1.0
+    t_max: float = 20.0
+    reference_t_max: float = 5.0
+    dt: float = 0.001
+    threshold: float = 0.01
+    mirror_window: float = 3.0
+    section_orbits: int = 6
+    ring_orbits: int = 4
+    ring_step: float = 0.04
+    section_points: int = 120
+    section_budget: float = 600.0
+    scan_n: int = 30
+    n_seeds: int = 24
+
+    def __post_init__(self):
+        for name in ("m", "M", "g", "r0", "t_max", "reference_t_max", "dt", "mirror_window", "section_budget"):
+            object.__setattr__(self, name, check_positive(name, getattr(self, name)))
+        for name in ("I_p", "threshold", "ring_step"):
+            object.__setattr__(self, name, _nonnegative(name, getattr(self, name)))
+        object.__setattr__(self, "theta0_deg", check_finite("theta0_deg", self.theta0_deg))
+        for name, low in (("section_orbits", 0), ("ring_orbits", 0), ("section_points", 1), ("scan_n", 1),
+                          ("n_seeds", 1)):
+            object.__setattr__(self, name, _count(name, getattr(self, name), low))
+        try:
+            radii = tuple(self.radii)
+        except TypeError:
+            raise ValueError(f"radii must be a sequence of radii in m, each >= 0 (got {self.radii!r})") from None
+        if not radii:
+            raise ValueError("radii must hold at least one radius (got an empty sequence); allowed range: [0, inf)")
+        object.__setattr__(self, "radii", tuple(_nonnegative("radii", R) for R in radii))
+
+    @property
+    def theta0(self) -> float:
+        """Release angle in rad."""
+        return math.radians(self.theta0_deg)
+
+    @property
+    def reference_t(self) -> float:
+        """Length in s of the DOP853 cross-check: ``min(t_max, reference_t_max)``."""
+        return min(self.t_max, self.reference_t_max)
+
+    @property
+    def section_bounded(self) -> bool:
+        """Whether the Poincare section is bounded (``M > m``), so it can be scanned."""
+        return self.M > self.m
+
+    def params_for(self, R) -> P.PulleyParams:
+        """:class:`sam.core.pulleys.PulleyParams` for radius ``R`` (``I_p = 0`` when ``R = 0``)."""
+        return P.PulleyParams(m=self.m, M=self.M, R=R, I_p=self.I_p if R > 0 else 0.0, g=self.g)
+
+    def run(self, R, sign=1.0, reference=False) -> P.PulleyTrajectory:
+        """Run released from rest at ``sign * theta0`` with radius ``R`` (RK4, or DOP853 if ``reference``)."""
+        f = P.simulate_pulleys_reference if reference else P.simulate_pulleys
+        p = self.params_for(R)
+        T = self.reference_t if reference else self.t_max
+        return f(self.m, self.M, R=p.R, I_p=p.I_p, theta0=sign * self.theta0, r0=self.r0, g=self.g, t_max=T,
+                 dt=self.dt, threshold=self.threshold)
+
+    def initial_state(self) -> np.ndarray:
+        """``[r0, 0, theta0, 0]``: the state released from rest."""
+        return np.array([self.r0, 0.0, self.theta0, 0.0])
+
+    def section_study(self, R) -> "SectionStudy":
+        """:func:`section_study` for radius ``R`` at the energy of the orbit released from rest."""
+        p = self.params_for(R)
+        y0 = self.initial_state()
+        return section_study(
+            p, float(P.pulley_energy(y0, p)), y0, dt=self.dt, scan_n=self.scan_n, n_seeds=self.n_seeds,
+            section_orbits=self.section_orbits, ring_orbits=self.ring_orbits, ring_step=self.ring_step,
+            section_points=self.section_points, section_budget=self.section_budget,
+            r_stop=self.threshold * self.r0,
+        )
+
+
+# --- RK4 against DOP853 -------------------------------------------------------
+
+
+def max_r_gap(a, b) -> float:
+    """``max |r_a - r_b|`` in m over the points both runs have (same grid assumed)."""
+    n = min(len(a), len(b))
+    return float(np.max(np.abs(a.r[:n] - b.r[:n])))
+
+
+@dataclass(frozen=True)
+class CrossCheck:
+    """RK4 runs against their DOP853 cross-checks: the table and its extremes."""
+
+    table: str
+    worst_drift: float
+    worst_ref_drift: float
+    worst_gap: float
+
+
+def cross_check(chapter: PulleyChapter, runs, refs) -> CrossCheck:
+    """Markdown table (one row per radius) and worst energy drifts and ``r`` gap.
+
+    ``runs`` and ``refs`` map each radius of ``chapter.radii`` to its RK4 run
+    and its DOP853 run (:meth:`PulleyChapter.run`).
+    """
+    rows = ["| R (cm) | $\\mu_t$ | RK4 outcome | RK4 energy drift | DOP853 energy drift | max $\\lvert r_{RK4} - r_{DOP853}\\rvert$ (m) |",
+            "|---|---|---|---|---|---|"]
+    for R in chapter.radii:
+        a, b = runs[R], refs[R]
+        rows.append(f"| {100 * R:g} | {chapter.params_for(R).mu_t:.4f} | {a.status} (t = {a.t_end:.2f} s) | "
+                    f"{a.energy_drift():.2e} | {b.energy_drift():.2e} | {max_r_gap(a, b):.1e} |")
+    return CrossCheck(
+        table="\n".join(rows),
+        worst_drift=max(runs[R].energy_drift() for R in chapter.radii),
+        worst_ref_drift=max(refs[R].energy_drift() for R in chapter.radii),
+        worst_gap=max(max_r_gap(runs[R], refs[R]) for R in chapter.radii),
+    )
+
+
+# --- mirror symmetry of the runs ------------------------------------------------
+
+
+def _window_points(run, window) -> int:
+    window = check_positive("window", window)
+    return int(window / run.config.dt) + 1
+
+
+def mirror_gap(run_plus, run_minus, window) -> float:
+    """Largest distance in m between the path from ``+theta0`` and the mirror image of the path from ``-theta0``.
+
+    Compares ``(x, y)`` of ``run_plus`` with ``(-x, y)`` of ``run_minus`` at
+    the same times over the first ``window`` s (both runs on the same RK4 grid).
+    Zero exactly when the runs are mirror images (``R = 0``).
+    """
+    if run_plus.config.dt != run_minus.config.dt:
+        raise ValueError(f"run_plus and run_minus must share dt (got {run_plus.config.dt!r} and "
+                         f"{run_minus.config.dt!r})")
+    k = _window_points(run_plus, window)
+    n = min(k, len(run_plus), len(run_minus))
+    xa, ya = run_plus.position()
+    xb, yb = run_minus.position()
+    return float(np.max(np.hypot(xa[:n] + xb[:n], ya[:n] - yb[:n])))
+
+
+def mirror_verdicts(gaps) -> str:
+    """Markdown list: for each radius (m) in ``gaps`` its mirror gap (m) and whether it is exactly 0."""
+    return "\n".join(
+        f"- R = {100 * R:g} cm: the two paths differ by at most **{gap:.3g} m** "
+        + ("(exactly mirror images, as the symmetry requires)." if gap == 0 else "(no mirror symmetry).")
+        for R, gap in gaps.items())
+
+
+def _draw_pulley(ax, R):
+    ax.add_patch(Circle((0, 0), max(R, 0.004), color="k", fill=R > 0))
+
+
+#: Size in inches of one panel of a ``*_panels`` figure (about 410 px wide as
+#: the notebooks render it, 100 dpi, cropped; ``book/_static/sam.css`` shows a
+#: panel 240 to 400 px wide).
+PANEL_SIZE = (4.2, 4.2)
+
+
+def _one_panel_figures(drawers, figsize=PANEL_SIZE, share=""):
+    """One ``Figure`` per drawer (``drawer(ax)``), each with one axes.
+
+    ``share`` ("x", "y" or "xy"): the panels get the same limits on those
+    axes, the union of what each drew, as the subplots of one figure sharing
+    them have (so that panels compare at a glance).
+    """
+    figs, axes = [], []
+    for draw in drawers:
+        fig = Figure(figsize=figsize)
+        ax = fig.add_subplot(1, 1, 1)
+        draw(ax)
+        figs.append(fig)
+        axes.append(ax)
+    for which in share:
+        lims = [getattr(ax, f"get_{which}lim")() for ax in axes]
+        lo, hi = min(min(v) for v in lims), max(max(v) for v in lims)
+        for ax in axes:
+            getattr(ax, f"set_{which}lim")(lo, hi)
+    for fig in figs:
+        fig.tight_layout()
+    return figs
+
+
+def _draw_mirror(ax, a, b, R, window, legend) -> None:
+    k = _window_points(a, window)
+    xa, ya = a.position()
+    xb, yb = b.position()
+    ax.plot(xa[:k], ya[:k], color="r", lw=1.0, label=r"from $+\theta_0$")
+    ax.plot(-xb[:k], yb[:k], color="b", lw=1.0, ls="--", label=r"mirror of the run from $-\theta_0$")
+    _draw_pulley(ax, R)
+    ax.set_title(f"R = {100 * R:g} cm: largest gap {mirror_gap(a, b, window):.3g} m")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    if legend:
+        ax.legend(loc="lower left", fontsize=8)
+
+
+def mirror_figure(runs, mirror, window) -> Figure:
+    """Paths from ``+theta0`` (red) and mirror images of paths from ``-theta0`` (blue), one panel per radius.
+
+    ``runs`` and ``mirror`` map each radius (m) to its run; ``window`` in s.
+    """
+    radii = list(runs)
+    fig = Figure(figsize=(4.2 * len(radii), 4.4))
+    axes = np.atleast_1d(fig.subplots(1, len(radii), sharex=True, sharey=True))
+    for i, (ax, R) in enumerate(zip(axes, radii)):
+        _draw_mirror(ax, runs[R], mirror[R], R, window, legend=i == 0)
+    axes[0].set_ylabel("y (m)")
+    fig.tight_layout()
+    return fig
+
+
+def mirror_panels(runs, mirror, window) -> list:
+    """The panels of :func:`mirror_figure`, one ``Figure`` per radius.
+
+    Parameters
+    ----------
+    runs, mirror : dict
+        Radius (m) -> the run from ``+theta0``, and from ``-theta0``.
+    window : float
+        Time drawn from the start, s.
+
+    Returns
+    -------
+    list of matplotlib.figure.Figure
+        One figure of one axes per radius, in the order of ``runs``, all with
+        the same x and y limits (the row's shared axes); the legend in the
+        first, ``y (m)`` on each.
+    """
+    def drawer(i, R):
+        def draw(ax):
+            _draw_mirror(ax, runs[R], mirror[R], R, window, legend=i == 0)
+            ax.set_ylabel("y (m)")
+        return draw
+
+    return _one_panel_figures([drawer(i, R) for i, R in enumerate(runs)], figsize=(4.2, 4.4), share="xy")
+
+
+def _draw_r(ax, a, b, R, legend, xlabel) -> None:
+    ax.plot(a.t, a.r, color="r", lw=0.8, label=r"$+\theta_0$")
+    ax.plot(b.t, b.r, color="b", lw=0.8, ls="--", label=r"$-\theta_0$")
+    ax.set_ylabel("r (m)")
+    ax.set_title(f"R = {100 * R:g} cm", fontsize=9, loc="left")
+    if legend:
+        ax.legend(loc="upper right", fontsize=8, ncol=2)
+    if xlabel:
+        ax.set_xlabel("t (s)")
+
+
+def r_figure(runs, mirror) -> Figure:
+    """``r(t)`` from ``+theta0`` (red) and ``-theta0`` (blue, dashed), one row per radius (m)."""
+    radii = list(runs)
+    fig = Figure(figsize=(8, 1.9 * len(radii)))
+    axes = np.atleast_1d(fig.subplots(len(radii), 1, sharex=True))
+    for i, (ax, R) in enumerate(zip(axes, radii)):
+        _draw_r(ax, runs[R], mirror[R], R, legend=i == 0, xlabel=i == len(radii) - 1)
+    fig.tight_layout()
+    return fig
+
+
+def r_panels(runs, mirror) -> list:
+    """The panels of :func:`r_figure`, one ``Figure`` per radius.
+
+    Parameters
+    ----------
+    runs, mirror : dict
+        Radius (m) -> the run from ``+theta0``, and from ``-theta0``.
+
+    Returns
+    -------
+    list of matplotlib.figure.Figure
+        One figure of one axes per radius, in the order of ``runs``, all with
+        the same time limits (the column's shared axis), each with its own
+        ``t (s)`` label; the legend in the first.
+    """
+    def drawer(i, R):
+        return lambda ax: _draw_r(ax, runs[R], mirror[R], R, legend=i == 0, xlabel=True)
+
+    return _one_panel_figures([drawer(i, R) for i, R in enumerate(runs)], figsize=(4.2, 2.8), share="x")
+
+
+# --- Poincare section and fixed points -------------------------------------------
+
+
+def digit_change(f, fine_points) -> float:
+    """How far fixed point ``f`` moved when re-solved: max of ``|dr|``, ``|dp_r|`` to the nearest of ``fine_points``.
+
+    ``nan`` if ``fine_points`` is empty (the re-solve lost the point).
+    """
+    fine = min(fine_points, key=lambda h: abs(h["r"] - f["r"]) + abs(h["p_r"] - f["p_r"]), default=None)
+    return max(abs(fine["r"] - f["r"]), abs(fine["p_r"] - f["p_r"])) if fine is not None else math.nan
+
+
+def symmetry_mismatch(points) -> float:
+    """Largest distance from a fixed point ``(r, p_r)`` to the nearest ``(r, -p_r)`` of the set.
+
+    The mirror partner is the one reversibility gives for ``R = 0``; ``nan`` for an empty set.
+    """
+    d = [min((abs(f["r"] - h["r"]) + abs(f["p_r"] + h["p_r"]) for h in points), default=math.inf)
+         for f in points]
+    return max(d) if d else math.nan
+
+
+@dataclass(frozen=True)
+class SectionStudy:
+    """Result of :func:`section_study` for one radius.
+
+    Attributes
+    ----------
+    params : PulleyParams
+    energy : float
+        Energy of the section in J.
+    fixed : tuple of dict
+        Fixed points of the return map (:func:`sam.core.pulleys.find_fixed_points`) at step ``dt``.
+    fixed_fine : tuple of dict
+        The same roots re-solved with step ``dt / 4``.
+    changes : tuple of float
+        :func:`digit_change` of each fixed point (``nan`` if lost at ``dt / 4``).
+    orbits : tuple of dict
+        Section crossings (:func:`sam.core.pulleys.section_crossings`): first the
+        orbit released from rest, then the launched orbits on the energy surface.
+    symmetry_mismatch : float
+        :func:`symmetry_mismatch` of ``fixed``.
+    dt : float
+        RK4 step used, in s.
+    """
+
+    params: P.PulleyParams
+    energy: float
+    fixed: tuple
+    fixed_fine: tuple
+    changes: tuple
+    orbits: tuple = field(repr=False)
+    symmetry_mismatch: float
+    dt: float
+
+    @property
+    def stable(self) -> bool:
+        """Every fixed point moved by less than :data:`DIGIT_TOLERANCE` at ``dt / 4`` (``False`` if one was lost)."""
+        return all(c < DIGIT_TOLERANCE for c in self.changes)
+
+    @property
+    def symmetric(self) -> bool:
+        """The fixed-point set is mirror symmetric to within :data:`SYMMETRY_TOLERANCE`."""
+        return self.symmetry_mismatch < SYMMETRY_TOLERANCE
+
+
+def section_launches(r_max, fixed, section_orbits, ring_orbits, ring_step):
+    """Launch points ``(r, p_r)`` of the section orbits.
+
+    ``section_orbits`` points at ``p_r = 0`` evenly inside ``0 < r < r_max`` (m),
+    then for each fixed point ``f`` the ``ring_orbits`` points
+    ``(f["r"] + k * ring_step * r_max, f["p_r"])``, ``k = 1 .. ring_orbits``.
+    Points may lie off the energy surface; :func:`section_study` skips those.
+    """
+    launches = [(frac * r_max, 0.0) for frac in np.linspace(0, 1, section_orbits + 2)[1:-1]]
+    launches += [(f["r"] + k * ring_step * r_max, f["p_r"]) for f in fixed for k in range(1, ring_orbits + 1)]
+    return launches
+
+
+def section_study(params: P.PulleyParams, E, y0, *, dt=0.001, scan_n=30, n_seeds=24, section_orbits=6,
+                  ring_orbits=4, ring_step=0.04, section_points=120, section_budget=600.0,
+                  r_stop=0.0) -> SectionStudy:
+    """Poincare section at energy ``E``, fixed points of its return map, their digits and symmetry.
+
+    Scans ``|P(x) - x|`` on a ``scan_n x scan_n`` grid, root-finds from the
+    ``n_seeds`` best grid points, re-solves each root with ``dt / 4``, and
+    collects section crossings of the orbit from ``y0`` and of orbits launched
+    on the section: ``section_orbits`` at ``p_r = 0`` spread over ``0 < r < r_max``
+    and ``ring_orbits`` next to each fixed point (same ``p_r``, ``r`` larger by
+    ``k * ring_step * r_max``); launches off the energy surface are skipped.
+
+    Parameters
+    ----------
+    params : PulleyParams
+        Needs ``M > m`` (bounded section).
+    E : float
+        Energy in J.
+    y0 : sequence of 4 floats
+        ``[r, r', theta, theta']`` of the reference orbit (m, m/s, rad, rad/s).
+    dt : float
+        RK4 step in s.
+    scan_n, n_seeds, section_orbits, ring_orbits, section_points : int
+    ring_step : float
+        Fraction of ``r_max``.
+    section_budget : float
+        Time budget per orbit in s.
+    r_stop : float
+        Orbits reaching ``r <= r_stop`` (m) are stopped there.
+
+    Returns
+    -------
+    SectionStudy
+    """
+    if not params.M > params.m:
+        raise ValueError(f"section_study needs M > m for a bounded section (got M={params.M!r}, m={params.m!r})")
+    dt = check_positive("dt", dt)
+    scan_n = _count("scan_n", scan_n, 1)
+    n_seeds = _count("n_seeds", n_seeds, 1)
+    section_orbits = _count("section_orbits", section_orbits, 0)
+    ring_orbits = _count("ring_orbits", ring_orbits, 0)
+    ring_step = _nonnegative("ring_step", ring_step)
+    E = check_finite("E", E)
+    r_max, _ = P.section_bounds(params, E)
+    rs, ps, D = P.scan_return_map(params, E, n=scan_n, dt=dt)
+    fixed = P.find_fixed_points(params, E, P.seeds_from_scan(rs, ps, D, n_seeds), dt=dt)
+    orbits = [P.section_crossings(params, y0, n_cross=section_points, dt=dt, t_max=section_budget, r_stop=r_stop)]
+    for r_l, p_l in section_launches(r_max, fixed, section_orbits, ring_orbits, ring_step):
+        try:
+            y = P.section_state(params, E, r_l, p_l)
+        except ValueError:  # outside the energy surface
+            continue
+        orbits.append(P.section_crossings(params, y, n_cross=section_points, dt=dt, t_max=section_budget,
+                                          r_stop=r_stop))
+    fixed_fine = P.find_fixed_points(params, E, [(f["r"], f["p_r"]) for f in fixed], dt=dt / 4)
+    return SectionStudy(
+        params=params, energy=E, fixed=tuple(fixed), fixed_fine=tuple(fixed_fine),
+        changes=tuple(digit_change(f, fixed_fine) for f in fixed), orbits=tuple(orbits),
+        symmetry_mismatch=symmetry_mismatch(fixed), dt=dt,
+    )
+
+
+def fixed_point_table(studies) -> str:
+    """Markdown table of the fixed points of each radius (m) in ``studies`` (radius -> :class:`SectionStudy`)."""
+    lines = ["| R (cm) | r* (m) | p_r* (kg m/s) | $\\dot\\theta$* (rad/s) | period (s) | residual | change with dt/4 |",
+             "|---|---|---|---|---|---|---|"]
+    for R, s in studies.items():
+        if not s.fixed:
+            lines.append(f"| {100 * R:g} | none found | | | | | |")
+        for f, change in zip(s.fixed, s.changes):
+            lines.append(f"| {100 * R:g} | {f['r']:.6f} | {f['p_r']:.6f} | {f['thetadot']:.6f} | {f['period']:.6f} | "
+                         f"{f['residual']:.1e} | {change:.1e} |")
+    return "\n".join(lines)
+
+
+def digit_verdict(studies) -> str:
+    """One sentence: are all printed digits of every fixed point stable under ``dt / 4``?"""
+    if all(s.stable for s in studies.values()):
+        return "Every printed digit is unchanged (to within half a unit in the sixth decimal) when the step is divided by four."
+    return "**Some printed sixth decimals change when the step is divided by four**: they are not all significant."
+
+
+def fixed_point_lines(studies) -> str:
+    """Plain-text lines ``R = .. cm  fixed point i: r = .. m, p_r = .. kg m/s``."""
+    return "\n".join(f"R = {100 * R:g} cm  fixed point {i + 1}: r = {f['r']:.6f} m, p_r = {f['p_r']:.6f} kg m/s"
+                     for R, s in studies.items() for i, f in enumerate(s.fixed))
+
+
+def symmetry_verdicts(studies) -> str:
+    """Markdown list: for each radius, how many fixed points and whether the set is symmetric under ``p_r -> -p_r``."""
+    return "\n".join(
+        f"- R = {100 * R:g} cm: {len(s.fixed)} fixed point{'s' if len(s.fixed) != 1 else ''}; "
+        + ("the set is symmetric under $p_r \\to -p_r$ (largest mismatch "
+           f"{s.symmetry_mismatch:.1e})." if s.symmetric else
+           f"the set is **not** symmetric under $p_r \\to -p_r$ (mismatch {s.symmetry_mismatch:.3g}).")
+        for R, s in studies.items())
+
+
+def _draw_section(ax, st, R, ylabel) -> None:
+    cmap = matplotlib.colormaps["viridis"]
+    for i, s in enumerate(st.orbits):
+        ax.plot(s["r"], s["p_r"], ".", ms=1.5, color="k" if i == 0 else cmap(i / len(st.orbits)))
+    for f in st.fixed:
+        ax.plot(f["r"], f["p_r"], "x", color="r", ms=9, mew=2)
+    ax.set_title(f"R = {100 * R:g} cm, E = {st.energy:.4f} J", fontsize=10)
+    ax.set_xlabel("r (m)")
+    if ylabel:
+        ax.set_ylabel(r"$p_r$ (kg m/s)")
+
+
+def section_figure(studies) -> Figure:
+    """Section crossings (black: from rest; colours: launched) and fixed points (red x), one panel per radius."""
+    radii = list(studies)
+    fig = Figure(figsize=(4.2 * len(radii), 4.2))
+    axes = np.atleast_1d(fig.subplots(1, len(radii), sharey=True))
+    for i, (ax, R) in enumerate(zip(axes, radii)):
+        _draw_section(ax, studies[R], R, ylabel=i == 0)
+    fig.tight_layout()
+    return fig
+
+
+def section_panels(studies) -> list:
+    """The panels of :func:`section_figure`, one ``Figure`` per radius.
+
+    Parameters
+    ----------
+    studies : dict
+        Radius (m) -> its :class:`SectionStudy`.
+
+    Returns
+    -------
+    list of matplotlib.figure.Figure
+        One figure of one axes per radius, in the order of ``studies``, all
+        with the same ``p_r`` limits (the row's shared axis), each labelled.
+    """
+    def drawer(R):
+        return lambda ax: _draw_section(ax, studies[R], R, ylabel=True)
+
+    return _one_panel_figures([drawer(R) for R in studies], share="y")
+
+
+def periodic_orbit(study: SectionStudy, f) -> P.PulleyTrajectory:
+    """One period of the periodic orbit through fixed point ``f`` of ``study`` (RK4, step ``dt / 4``, no threshold)."""
+    p = study.params
+    y = P.section_state(p, study.energy, f["r"], f["p_r"])
+    return P.simulate_pulleys(p.m, p.M, R=p.R, I_p=p.I_p, g=p.g, r0=y[0], rdot0=y[1], theta0=y[2], thetadot0=y[3],
+                              t_max=f["period"], dt=study.dt / 4, threshold=0.0)
+
+
+def _draw_periodic(ax, st, R, ylabel) -> None:
+    for f, c in zip(st.fixed, _COLOURS * 4):
+        x, yy = periodic_orbit(st, f).position()
+        ax.plot(x, yy, color=c, lw=1.0, label=f"r* = {f['r']:.3f} m, p_r* = {f['p_r']:+.3f}")
+    _draw_pulley(ax, R)
+    ax.set_aspect("equal")
+    ax.set_title(f"R = {100 * R:g} cm", fontsize=10)
+    ax.set_xlabel("x (m)")
+    ax.legend(fontsize=7, loc="lower left")
+    if ylabel:
+        ax.set_ylabel("y (m)")
+
+
+def periodic_figure(studies) -> Figure:
+    """The periodic orbits through the fixed points, in the plane over one period, one panel per radius."""
+    radii = list(studies)
+    fig = Figure(figsize=(4.2 * len(radii), 4.2))
+    axes = np.atleast_1d(fig.subplots(1, len(radii), sharex=True, sharey=True))
+    for i, (ax, R) in enumerate(zip(axes, radii)):
+        _draw_periodic(ax, studies[R], R, ylabel=i == 0)
+    fig.tight_layout()
+    return fig
+
+
+def periodic_panels(studies) -> list:
+    """The panels of :func:`periodic_figure`, one ``Figure`` per radius.
+
+    Parameters
+    ----------
+    studies : dict
+        Radius (m) -> its :class:`SectionStudy`.
+
+    Returns
+    -------
+    list of matplotlib.figure.Figure
+        One figure of one axes per radius, in the order of ``studies``, all
+        with the same x and y limits (the row's shared axes), each labelled.
+    """
+    def drawer(R):
+        return lambda ax: _draw_periodic(ax, studies[R], R, ylabel=True)
+
+    return _one_panel_figures([drawer(R) for R in studies], share="xy")
+
+
+# --- Pujol et al. (2010): their published numbers, recomputed ---------------------------------
+
+#: Where the published numbers were read: the arXiv preprint of the Physica D article (the
+#: journal's typeset pages were not available offline; page numbers are the preprint's).
+PUJOL_SOURCE = ("O. Pujol, J. P. Pérez, J. P. Ramis, C. Simó, S. Simon, J. A. Weil, \"Swinging Atwood "
+                "Machine: experimental and numerical results, and a theoretical study\", Physica D 239 "
+                "(2010) 1067-1081; numbers read from the preprint arXiv:0912.5168v1")
+
+
+@dataclass(frozen=True)
+class PujolCase:
+    """One of Pujol et al.'s numerical cases: masses, energy level and the published numbers.
+
+    Parameters
+    ----------
+    name : str
+        Label of the case in the tables.
+    M : float
+        Counterweight in kg.
+    energy_from : tuple of (str, str)
+        ``(r0 in m, theta0 in deg)`` as printed: the release from rest whose energy is the level
+        of the section (the paper's experiment, Sec. 6.3).
+    rest : tuple of (str, str) or None
+        ``(r0, theta0)`` as printed: the release from rest that the paper says lies on the periodic orbit.
+    fixed : tuple of (str, str, str)
+        Published fixed points ``(r*, p_r*, where printed)``.
+    mu_printed : tuple of (str, str) or None
+        The printed mass ratio and where it is printed.
+    m, R, I_p, g : float
+        The apparatus (Sec. 4, 5.1); ``R = 0, I_p = 0`` is the pulley-less machine.
+    """
+
+    name: str
+    M: float
+    energy_from: tuple
+    rest: tuple | None
+    fixed: tuple
+    mu_printed: tuple | None = None
+    m: float = 0.118
+    R: float = 0.025
+    I_p: float = 6.85e-6
+    g: float = 9.81
+
+    @property
+    def params(self) -> P.PulleyParams:
+        return P.PulleyParams(m=self.m, M=self.M, R=self.R, I_p=self.I_p, g=self.g)
+
+    @property
+    def energy(self) -> float:
+        """Energy of the level in J: release from rest at :attr:`energy_from`."""
+        return rest_energy(self.params, float(self.energy_from[0]), float(self.energy_from[1]))
+
+
+#: The cases of Sec. 6.3 (p. 24-26 of the preprint). The pulley-less mu = 3 case does not state the
+#: masses; we read it as m = 118 g, M = 3 m (the apparatus' pendulum), which the p_r* printed there
+#: (mass units) would not match under another m.
+PUJOL_CASES = (
+    PujolCase("M = 350 g", 0.35, ("0.649", "53.5"), ("0.61316", "64.032"),
+              (("0.332814", "0.554330", "Sec. 6.3, p. 24 (fixed point with p_r > 0)"),
+               ("0.383367", "-0.620020", "Sec. 6.3, p. 24 (fixed point with p_r < 0)")),
+              mu_printed=("2.966", "Sec. 5.2.1, p. 13")),
+    PujolCase("M = 180 g", 0.18, ("0.484", "87.0"), ("0.53313", "78.596"),
+              (("0.356386", "0.008848", "Sec. 6.3, p. 25"),), mu_printed=("1.525", "Sec. 5.2.2, p. 16")),
+    PujolCase("no pulleys, mu = 3", 0.354, ("0.25", "0.0"), None,
+              (("0.125", "0.369587", "Sec. 6.3, p. 26"),), R=0.0, I_p=0.0),
+)
+
+
+def rest_energy(params: P.PulleyParams, r0, theta0_deg) -> float:
+    """Energy in J of the release from rest at ``(r0 m, theta0_deg deg)``."""
+    return float(P.pulley_energy(np.array([r0, 0.0, math.radians(theta0_deg), 0.0]), params))
+
+
+def significant_digits(printed: str) -> int:
+    """Significant digits of a number as printed (``"0.554330"`` -> 6, ``"-0.62"`` -> 2, ``"6.85e-6"`` -> 3)."""
+    text = printed.strip().lstrip("+-").lower().split("e")[0]
+    float(text)  # raises ValueError for a non-number
+    digits = text.replace(".", "").lstrip("0")
+    return len(digits)
+
+
+def matching_digits(printed: str, ours) -> int:
+    """Significant digits of ``printed`` that ``ours`` reproduces.
+
+    The largest ``k <= significant_digits(printed)`` for which both numbers rounded to ``k``
+    significant digits are equal (0 if none). A fixed rule: it is not tuned to any row.
+    """
+    n = significant_digits(printed)
+    pub = float(printed)
+    ours = float(ours)
+    for k in range(n, 0, -1):
+        if f"{pub:.{k - 1}e}" == f"{ours:.{k - 1}e}":
+            return k
+    return 0
+
+
+@dataclass(frozen=True)
+class PujolRow:
+    """One published number of Pujol et al. against ours.
+
+    Attributes
+    ----------
+    case : str
+    quantity : str
+        What the number is, with its unit.
+    published : float
+        The value as printed, as a float (:attr:`printed` keeps its digits).
+    printed : str
+        The value exactly as printed.
+    ours : float
+        Our computed value.
+    digits : int
+        :func:`matching_digits` of ``ours`` against ``printed``.
+    source : str
+        Where it is printed (section and page of the preprint).
+    kind : str
+        ``"numerical"`` (a computation in the paper), ``"derived"`` (a number the paper computes from
+        its measurements) or ``"measured"`` (a fit to measured data, not expected to match an ideal model).
+    """
+
+    case: str
+    quantity: str
+    published: float
+    printed: str
+    ours: float
+    digits: int
+    source: str
+    kind: str = "numerical"
+
+    @property
+    def significant(self) -> int:
+        """Significant digits printed."""
+        return significant_digits(self.printed)
+
+    @property
+    def reproduced(self) -> bool:
+        """All printed digits reproduced."""
+        return self.digits == self.significant
+
+
+def pujol_row(case, quantity, printed, ours, source, kind="numerical") -> PujolRow:
+    """A :class:`PujolRow` with its digits computed."""
+    return PujolRow(case=case, quantity=quantity, published=float(printed), printed=printed, ours=float(ours),
+                    digits=matching_digits(printed, ours), source=source, kind=kind)
+
+
+@dataclass(frozen=True)
+class PujolFixedPoint:
+    """A fixed point of the return map near a published one.
+
+    ``r``, ``p_r`` (m, kg m/s) from the RK4 map with step ``dt / 4``; ``change`` = how far it moved
+    from the step-``dt`` root (max of ``|dr|``, ``|dp_r|``); ``reference_residual`` = max
+    ``|P(x) - x|`` of the DOP853 map (:func:`sam.core.pulleys.return_map_reference`, rtol 1e-12) at
+    that point; ``period`` in s; ``found`` False if the root finder did not converge from the seed.
+    """
+
+    r: float
+    p_r: float
+    period: float
+    thetadot: float
+    change: float
+    reference_residual: float
+    found: bool = True
+
+
+def pujol_fixed_point(params: P.PulleyParams, energy, seed, *, dt=1e-3) -> PujolFixedPoint:
+    """Root of ``P(x) = x`` at ``energy`` (J) from ``seed = (r, p_r)``, checked at ``dt / 4`` and with DOP853."""
+    coarse = P.find_fixed_points(params, energy, [seed], dt=dt)
+    if not coarse:
+        return PujolFixedPoint(math.nan, math.nan, math.nan, math.nan, math.nan, math.nan, found=False)
+    fine = P.find_fixed_points(params, energy, [(coarse[0]["r"], coarse[0]["p_r"])], dt=dt / 4)
+    if not fine:
+        return PujolFixedPoint(math.nan, math.nan, math.nan, math.nan, math.nan, math.nan, found=False)
+    f = fine[0]
+    ref = P.return_map_reference(params, energy, f["r"], f["p_r"])
+    resid = math.inf if ref is None else max(abs(ref[0] - f["r"]), abs(ref[1] - f["p_r"]))
+    return PujolFixedPoint(r=f["r"], p_r=f["p_r"], period=f["period"], thetadot=f["thetadot"],
+                           change=digit_change(coarse[0], fine), reference_residual=resid)
+
+
+def brake_points(params: P.PulleyParams, energy, fixed: PujolFixedPoint, *, rtol=1e-12, atol=1e-12):
+    """Points of the periodic orbit through ``fixed`` where both velocities vanish (DOP853, one period).
+
+    Finds every ``theta' = 0`` over one period and keeps those where ``|r'|`` is below ``1e-6`` m/s
+    (a brake orbit has two per period, where it retraces itself). Returns a list of
+    ``(t, r, theta_deg, rdot)`` sorted by time.
+    """
+    from scipy.integrate import solve_ivp
+
+    y = P.section_state(params, energy, fixed.r, fixed.p_r)
+
+    def turn(t, z):
+        return z[3]
+
+    sol = solve_ivp(lambda t, z: P.pulley_rhs(t, z, params), (0.0, fixed.period), y, method="DOP853",
+                    rtol=rtol, atol=atol, events=turn)
+    return [(float(t), float(z[0]), math.degrees(z[2]), float(z[1]))
+            for t, z in zip(sol.t_events[0], sol.y_events[0]) if abs(z[1]) < 1e-6]
+
+
+def rest_orbit_crossing(params: P.PulleyParams, r0, theta0_deg, *, dt=2.5e-4, t_max=20.0):
+    """First crossing ``(r, p_r, t)`` of the section (``theta = 0``, ``theta' > 0``) of the orbit from rest."""
+    s = P.section_crossings(params, [r0, 0.0, math.radians(theta0_deg), 0.0], n_cross=1, dt=dt, t_max=t_max)
+    if len(s["r"]) == 0:
+        return math.nan, math.nan, math.nan
+    return float(s["r"][0]), float(s["p_r"][0]), float(s["t"][0])
+
+
+def survives(params: P.PulleyParams, energy, r, p_r, n_iterates, dt) -> bool:
+    """Whether the orbit from ``(r, p_r)`` on the section makes ``n_iterates`` crossings of ``theta = 0 mod 2 pi``.
+
+    Every sheet counts (the paper's map P_m, whose iterates alternate between ``theta = 0`` and
+    ``-2 pi``); an orbit that reaches ``r = 0`` (singular or overflowing) has escaped.
+    """
+    try:
+        y = P.section_state(params, energy, r, p_r)
+    except ValueError:
+        return False
+    s = P.section_crossings(params, y, n_cross=n_iterates, dt=dt, t_max=10.0 * n_iterates, r_stop=0.0,
+                            winding="any")
+    return s["code"] == "done"
+
+
+def escape_threshold(params: P.PulleyParams, energy, r, bracket, *, n_iterates=200, dt=2.5e-4, tol=1e-7):
+    """A ``p_r`` at ``r`` where the orbit changes from escaping to surviving ``n_iterates`` crossings.
+
+    Bisection of ``bracket = (p_escape, p_survive)``, which must hold an escaping and a surviving
+    start (``ValueError`` otherwise). Near the boundary the surviving starts need not form an
+    interval, so this is *a* point of the boundary, not necessarily the first escape met going
+    down from the fixed point (the paper's procedure, Sec. 6.3, with a step it does not give). The
+    paper's escape rule and iterate count are not stated either: the result depends on both, and
+    on the step (shown in the chapter).
+    """
+    lo, hi = (float(b) for b in bracket)
+    if survives(params, energy, r, lo, n_iterates, dt) or not survives(params, energy, r, hi, n_iterates, dt):
+        raise ValueError(f"bracket must be (escaping p_r, surviving p_r) (got {bracket!r})")
+    while hi - lo > tol:
+        mid = 0.5 * (lo + hi)
+        if survives(params, energy, r, mid, n_iterates, dt):
+            hi = mid
+        else:
+            lo = mid
+    return 0.5 * (lo + hi)
+
+
+def mass_yz(R, r, theta_deg):
+    """Pujol et al.'s Cartesian position ``(y, z)`` of the mass in m (Sec. 3.1: y towards the
+    counterweight's pulley, z downwards): ``y = -R cos theta - r sin theta``, ``z = -R sin theta + r cos theta``."""
+    th = math.radians(theta_deg)
+    return -R * math.cos(th) - r * math.sin(th), -R * math.sin(th) + r * math.cos(th)
+
+
+def ip_from_fall(*, M=0.130, m=0.118, R=0.025, g=9.81, h=1.66, fall_time=2.70, fall_time_error=0.01):
+    """The pulley inertia from the paper's Atwood fall (Sec. 5.1) and its propagated uncertainty.
+
+    ``I_p = R^2 ((M - m) g dt^2 / (2 h) - (M + m))``; the relative error from ``dt`` alone is
+    ``2 (d dt / dt) A / (A - (M + m))`` with ``A = (M - m) g dt^2 / (2 h)`` (kg). Returns
+    ``(I_p, rel_error, A)``.
+    """
+    a = (M - m) * g * fall_time**2 / (2 * h)
+    return R**2 * (a - (M + m)), 2 * (fall_time_error / fall_time) * a / (a - (M + m)), a
+
+
+@dataclass(frozen=True)
+class ConventionReading:
+    """The published fixed point tried under one reading of the sign conventions.
+
+    ``residual`` = max ``|P(x) - x|`` (m or kg m/s) of the return map at the published point read
+    this way (``inf`` if the point is off the energy surface or does not return).
+    """
+
+    reading: str
+    theta_sign: float
+    p_sign: float
+    energy: float
+    residual: float
+
+
+def convention_readings(case: PujolCase = PUJOL_CASES[0], *, dt=2.5e-4):
+    """The first published fixed point of ``case`` under four readings of the signs of theta and p_r.
+
+    Ours: theta positive away from the counterweight's pulley and ``p_r = dL/dr' = M_t (r' - R theta')``;
+    the others negate ``theta`` (release at ``-theta0``), ``p_r``, or both.
+    """
+    p = case.params
+    r_pub, p_pub = (float(v) for v in case.fixed[0][:2])
+    out = []
+    for name, ts, ps in (("theta away from the counterweight, p_r = M_t (r' - R theta')", 1.0, 1.0),
+                         ("theta away from the counterweight, p_r = M_t (R theta' - r')", 1.0, -1.0),
+                         ("theta towards the counterweight, p_r = M_t (r' - R theta')", -1.0, 1.0),
+                         ("theta towards the counterweight, p_r = M_t (R theta' - r')", -1.0, -1.0)):
+        E = rest_energy(p, float(case.energy_from[0]), ts * float(case.energy_from[1]))
+        try:
+            ret = P.return_map(p, E, r_pub, ps * p_pub, dt=dt)
+        except ValueError:
+            ret = None
+        res = math.inf if ret is None else max(abs(ret[0] - r_pub), abs(ret[1] - ps * p_pub))
+        out.append(ConventionReading(name, ts, ps, E, res))
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class PujolStudy:
+    """Everything computed for :func:`pujol_comparison`: the rows and the intermediate results."""
+
+    rows: tuple
+    fixed: dict = field(repr=False)
+    brakes: dict = field(repr=False)
+    crossings: dict = field(repr=False)
+    escape: float
+    escape_scan: tuple
+
+
+#: Settings ``(iterates, RK4 step in s)`` of the escape boundary: the row reports the last one and
+#: the digits that all of them agree with the published value on.
+ESCAPE_SETTINGS = ((200, 1e-3), (2000, 1e-3), (200, 2.5e-4), (2000, 2.5e-4))
+
+
+def pujol_study(*, dt=1e-3, escape_settings=ESCAPE_SETTINGS, escape_tol=1e-6) -> PujolStudy:
+    """Recompute every published number of Pujol et al. that this project can (see :data:`PUJOL_CASES`).
+
+    Parameters
+    ----------
+    dt : float
+        RK4 step of the return map's root (re-solved at ``dt / 4``, which is what is reported).
+    escape_settings : sequence of (int, float)
+        ``(iterates, step)`` pairs of :func:`escape_threshold`, at least one. The boundary moves in
+        its fourth digit with them, so its row reports the value at the last pair and, as digits
+        that agree, the smallest :func:`matching_digits` over all pairs (the digits every setting
+        supports). The defaults take about 14 s.
+    escape_tol : float
+        Bisection tolerance in kg m/s.
+    """
+    dt = check_positive("dt", dt)
+    try:
+        escape_settings = tuple((_count("escape_settings iterates", n, 1),
+                                 check_positive("escape_settings step", h)) for n, h in escape_settings)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"escape_settings must be (iterates >= 1, step > 0) pairs (got {escape_settings!r}): "
+                         f"{exc}") from None
+    if not escape_settings:
+        raise ValueError("escape_settings must hold at least one (iterates, step) pair (got none)")
+    escape_tol = check_positive("escape_tol", escape_tol)
+    rows, fixed, brakes, crossings = [], {}, {}, {}
+    sec = "Sec. 6.3, p. 24-25"
+    for case in PUJOL_CASES:
+        p, E = case.params, case.energy
+        if case.mu_printed is not None:
+            rows.append(pujol_row(case.name, "mu = M/m", case.mu_printed[0], case.M / case.m, case.mu_printed[1],
+                                  kind="derived"))
+        for i, (r_txt, p_txt, where) in enumerate(case.fixed):
+            f = pujol_fixed_point(p, E, (float(r_txt), float(p_txt)), dt=dt)
+            fixed[(case.name, i)] = f
+            label = "" if len(case.fixed) == 1 else (" (p_r > 0)" if float(p_txt) > 0 else " (p_r < 0)")
+            rows.append(pujol_row(case.name, f"fixed point r*{label} (m)", r_txt, f.r, where))
+            rows.append(pujol_row(case.name, f"fixed point p_r*{label} (kg m/s)", p_txt, f.p_r, where))
+        if case.rest is not None:
+            f = fixed[(case.name, 0)]
+            b = brake_points(p, E, f)
+            brakes[case.name] = b
+            r_txt, th_txt = case.rest
+            best = min(b, key=lambda x: abs(x[1] - float(r_txt)) + abs(x[2] - float(th_txt)), default=None)
+            rows.append(pujol_row(case.name, "rest point of that periodic orbit: r0 (m)", r_txt,
+                                  best[1] if best else math.nan, sec))
+            rows.append(pujol_row(case.name, "rest point of that periodic orbit: theta0 (deg)", th_txt,
+                                  best[2] if best else math.nan, sec))
+            c = rest_orbit_crossing(p, float(r_txt), float(th_txt))
+            crossings[case.name] = c
+            rows.append(pujol_row(case.name, "orbit from rest at their (r0, theta0): r on the section (m)",
+                                  case.fixed[0][0], c[0], sec))
+            rows.append(pujol_row(case.name, "orbit from rest at their (r0, theta0): p_r on the section (kg m/s)",
+                                  case.fixed[0][1], c[1], sec))
+    # the escape of the iterates started at (r*, p_r) below p_r* (M = 350 g, Sec. 6.3, p. 26)
+    case = PUJOL_CASES[0]
+    f = fixed[(case.name, 0)]
+    scan = tuple(escape_scan(case, f.r, escape_settings, tol=escape_tol))
+    esc = scan[-1][2]
+    n_last, dt_last = escape_settings[-1]
+    row = pujol_row(case.name, f"p_r below which iterates from (r*, p_r) escape (kg m/s; {n_last} iterates, "
+                    f"step {dt_last:g} s; digits: those all {len(scan)} settings agree on)", "0.143982", esc,
+                    "Sec. 6.3, p. 26")
+    rows.append(replace(row, digits=min(matching_digits("0.143982", x[2]) for x in scan)))
+    # the energies that the measured decays start from (Figs. 8, 10) and the inertia measurement (Sec. 5.1)
+    for case, printed, fig in ((PUJOL_CASES[0], "1.723", "Fig. 8, p. 16"), (PUJOL_CASES[1], "0.751", "Fig. 10, p. 18")):
+        rows.append(pujol_row(case.name, "energy at release (J): their fit E_m(0) to measured energies; ours from rest",
+                              printed, case.energy, fig, kind="measured"))
+    ip, ip_rel, _ = ip_from_fall()
+    rows.append(pujol_row("pulley inertia", "I_p from their fall formula and data (kg m^2)", "6.85e-6", ip,
+                          "Sec. 5.1, p. 11-12", kind="derived"))
+    rows.append(pujol_row("pulley inertia", "relative uncertainty of I_p from the 0.01 s timing error", "0.01",
+                          ip_rel, "Sec. 5.1, p. 12", kind="derived"))
+    # the initial positions printed in the captions (a check of the sign convention of theta)
+    for (r0, th0), (y_txt, z_txt), fig in ((("0.649", "53.5"), ("-0.54", "0.37"), "Fig. 7, p. 15"),
+                                           (("0.484", "87.0"), ("-0.485", None), "Fig. 9, p. 17"),
+                                           (("0.120", "77.9"), ("-0.122", None), "Fig. 11, p. 19")):
+        y, z = mass_yz(0.025, float(r0), float(th0))
+        name = f"release at ({r0} m, {th0} deg)"
+        rows.append(pujol_row(name, "initial y (m)", y_txt, y, fig, kind="derived"))
+        if z_txt is not None:
+            rows.append(pujol_row(name, "initial z (m)", z_txt, z, fig, kind="derived"))
+    return PujolStudy(rows=tuple(rows), fixed=fixed, brakes=brakes, crossings=crossings, escape=esc, escape_scan=scan)
+
+
+def pujol_comparison(**kwargs) -> tuple:
+    """The rows of :func:`pujol_study`: tuple of :class:`PujolRow` (case, quantity, published, ours, digits, ...)."""
+    return pujol_study(**kwargs).rows
+
+
+def _fmt(x) -> str:
+    return "n/a" if not math.isfinite(x) else f"{x:.10g}"
+
+
+def pujol_table(rows) -> str:
+    """Markdown table of :class:`PujolRow` rows: published, ours and the digits that agree."""
+    lines = ["| case | quantity | published | ours | digits that agree | kind | where |",
+             "|---|---|---|---|---|---|---|"]
+    for w in rows:
+        lines.append(f"| {w.case} | {w.quantity} | {w.printed} | {_fmt(w.ours)} | {w.digits} of {w.significant} | "
+                     f"{w.kind} | {w.source} |")
+    return "\n".join(lines)
+
+
+def convention_table(readings) -> str:
+    """Markdown table of :func:`convention_readings`: reading, energy, residual at the published point."""
+    lines = ["| reading of the signs | energy of the level (J) | residual of the return map at the published point |",
+             "|---|---|---|"]
+    for c in readings:
+        lines.append(f"| {c.reading} | {c.energy:.6f} | {c.residual:.1e} |")
+    return "\n".join(lines)
+
+
+def escape_scan(case: PujolCase, r, settings, *, bracket=(0.10, 0.20), tol=1e-7):
+    """:func:`escape_threshold` at ``r`` for each ``(n_iterates, dt)`` in ``settings``: list of ``(n, dt, p_r)``."""
+    return [(n, dt, escape_threshold(case.params, case.energy, r, bracket, n_iterates=n, dt=dt, tol=tol))
+            for n, dt in settings]
+
+
+def fall_time_for(ip, *, M=0.130, m=0.118, R=0.025, g=9.81, h=1.66) -> float:
+    """The fall time in s that :func:`ip_from_fall`'s formula needs to give the inertia ``ip`` (kg m^2)."""
+    ip = check_positive("ip", ip)
+    return math.sqrt((ip / R**2 + (M + m)) * 2 * h / ((M - m) * g))
+
+
+def escape_table(scan) -> str:
+    """Markdown table of ``(n_iterates, dt, p_r)`` triples (:func:`escape_scan`)."""
+    lines = ["| iterates of the map | RK4 step (s) | boundary p_r (kg m/s) |", "|---|---|---|"]
+    lines += [f"| {n} | {dt:g} | {p:.6f} |" for n, dt, p in scan]
+    return "\n".join(lines)
+
+
+def pujol_shortfalls(rows) -> str:
+    """Markdown list of the rows whose printed digits are not all reproduced (or "none")."""
+    bad = [w for w in rows if not w.reproduced]
+    if not bad:
+        return "- none: every printed digit is reproduced."
+    return "\n".join(f"- {w.case}, {w.quantity}: published {w.printed}, ours {_fmt(w.ours)} "
+                     f"({w.digits} of {w.significant} digits; {w.kind}, {w.source})." for w in bad)

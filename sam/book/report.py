@@ -1,0 +1,500 @@
+"""Numbers shown on a figure page of the book, computed from two integrations.
+
+A figure notebook (``notebooks/trajectory.ipynb``) integrates one catalogue
+entry twice, with the paper's RK4 (:func:`sam.simulate`) and with DOP853
+(:func:`sam.simulate_reference`), and calls :func:`trajectory_report` for the
+numbers it prints, glues and writes to ``<figure_id>.json``.
+
+>>> import sam
+>>> from sam.book.report import trajectory_report
+>>> kw = dict(theta0=1.0, t_max=2.0)
+>>> rep = trajectory_report(sam.simulate(2.0, **kw), sam.simulate_reference(2.0, **kw))
+>>> rep["status"]
+'completed'
+
+The agreement time is the first grid time at which the two integrations
+differ by more than a stated tolerance, in ``r`` (m) or in ``theta`` (rad);
+:data:`AGREEMENT_TOL` is the default.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from sam.core import runspec
+from sam.core.params import RunSpec, check_finite
+
+__all__ = [
+    "AGREEMENT_TOL",
+    "BOUND_RTOL",
+    "PARAMETER_DOC",
+    "Agreement",
+    "agreement_time",
+    "trajectory_agreement",
+    "trajectory_report",
+    "parameter_rows",
+    "validate_parameters",
+    "markdown_table",
+    "page_figure",
+    "write_report",
+    "report_path",
+    "say",
+]
+
+#: Default tolerance of the RK4 / DOP853 agreement (m for r, rad for theta).
+AGREEMENT_TOL = 1e-6
+#: Relative slack when comparing the largest radius with the energy bound:
+#: the RK4 does not conserve energy exactly, so r_max may exceed the bound by
+#: about the relative energy drift.
+BOUND_RTOL = 1e-6
+
+#: The notebook template's parameters: (name, unit, meaning): ``figure_id``, then
+#: the run parameters of :mod:`sam.core.runspec` in the template's order, with their
+#: display units. The template's ``parameters`` cell carries the same units as
+#: comments (a test checks it).
+PARAMETER_DOC = (("figure_id", "-", "catalogue id; names the output files"),) + tuple(
+    (p.name, p.display_unit, p.meaning) for p in map(runspec.parameter, runspec.TEMPLATE_ORDER)
+)
+
+
+@dataclass(frozen=True)
+class Agreement:
+    """Where two sampled curves stop agreeing.
+
+    Attributes
+    ----------
+    time : float
+        Last common grid time up to which ``|a - b| <= tol`` holds at every
+        grid point (the whole common span when ``diverged`` is False).
+    diverged : bool
+        True when some common grid point has ``|a - b| > tol`` (or a NaN).
+    first_exceed : float
+        Grid time of the first point with ``|a - b| > tol`` (NaN if none).
+    max_diff : float
+        Largest ``|a - b|`` over the points up to ``time``.
+    tol : float
+        The tolerance.
+    span : float
+        Last common grid time (both curves exist up to it).
+    """
+
+    time: float
+    diverged: bool
+    first_exceed: float
+    max_diff: float
+    tol: float
+    span: float
+
+
+def agreement_time(t, a, b, tol: float = AGREEMENT_TOL) -> Agreement:
+    """First divergence of two curves sampled on the same grid ``t``.
+
+    Parameters
+    ----------
+    t : array_like
+        Common grid times (increasing); may be longer than ``a`` or ``b``.
+    a, b : array_like
+        Samples ``a[i]``, ``b[i]`` at ``t[i]``; compared over their common
+        length ``n = min(len(a), len(b))``.
+    tol : float
+        Tolerance, ``> 0``.
+
+    Returns
+    -------
+    Agreement
+
+    Raises
+    ------
+    ValueError
+        If ``tol`` is not a positive finite number or there is no common point.
+    """
+    tol_f = check_finite("tol", tol) if not isinstance(tol, float) else tol
+    if not (math.isfinite(tol_f) and tol_f > 0):
+        raise ValueError(f"tol must be > 0 and finite (got {tol!r}); allowed range: (0, inf)")
+    t = np.asarray(t, dtype=float)
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    n = min(len(a), len(b), len(t))
+    if n == 0:
+        raise ValueError("agreement_time needs at least one common grid point (got an empty curve)")
+    diff = np.abs(a[:n] - b[:n])
+    bad = ~(diff <= tol_f)  # NaN counts as a disagreement
+    if not bad.any():
+        return Agreement(float(t[n - 1]), False, math.nan, float(diff.max()), tol_f, float(t[n - 1]))
+    k = int(np.argmax(bad))
+    if k == 0:
+        return Agreement(float(t[0]), True, float(t[0]), math.nan, tol_f, float(t[n - 1]))
+    return Agreement(float(t[k - 1]), True, float(t[k]), float(diff[:k].max()), tol_f, float(t[n - 1]))
+
+
+def trajectory_agreement(traj, ref, tol: float = AGREEMENT_TOL) -> dict:
+    """Agreement of two trajectories on the same grid, in ``r`` and in ``theta``.
+
+    Returns ``{"r": Agreement, "theta": Agreement}``.
+
+    Raises
+    ------
+    ValueError
+        If the two trajectories are not on the same time grid.
+    """
+    n = min(len(traj.t), len(ref.t))
+    if n and not np.array_equal(traj.t[:n], ref.t[:n]):
+        raise ValueError("traj and ref must share the time grid (same dt); got different grids")
+    return {
+        "r": agreement_time(traj.t, traj.r, ref.r, tol),
+        "theta": agreement_time(traj.t, traj.theta, ref.theta, tol),
+    }
+
+
+def _num(x: float):
+    """A JSON-friendly float: ``None`` for inf/NaN."""
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def trajectory_report(traj, ref, tol: float = AGREEMENT_TOL) -> dict:
+    """The numbers of a figure page, as plain JSON-ready data.
+
+    Parameters
+    ----------
+    traj : sam.Trajectory
+        The paper's RK4 run (``sam.simulate``).
+    ref : sam.Trajectory
+        The DOP853 run of the same problem on the same grid
+        (``sam.simulate_reference``).
+    tol : float
+        Agreement tolerance in m (r) and rad (theta).
+
+    Returns
+    -------
+    dict
+        ``status``, ``t_end`` (s), ``message`` (the paper's), ``n_points``,
+        ``r_min``, ``r_max`` (m), ``energy_bound`` (m; ``None`` when energy
+        does not bound r, i.e. mu <= 1), ``energy_bounded`` (bool),
+        ``within_bound`` (``r_max <= bound (1 + max(BOUND_RTOL, drift))``;
+        ``None`` when unbounded), ``energy_drift`` (relative),
+        ``ref_status``, ``ref_t_end``, ``ref_energy_drift``,
+        ``agreement_tol``, ``agreement_time`` (s, the smaller of the r and
+        theta agreement times), ``agreement_time_r``, ``agreement_time_theta``,
+        ``agreement_diverged`` (bool), ``agreement_span`` (s, last common time).
+    """
+    bound = traj.energy_bound()
+    drift = traj.energy_drift()
+    r_max = float(traj.r.max())
+    bounded = math.isfinite(bound)
+    slack = max(BOUND_RTOL, drift if math.isfinite(drift) else 0.0)
+    within = bool(r_max <= bound * (1 + slack)) if bounded else None
+    agr = trajectory_agreement(traj, ref, tol)
+    a_r, a_th = agr["r"], agr["theta"]
+    return {
+        "status": traj.status,
+        "t_end": float(traj.t_end),
+        "message": traj.message,
+        "n_points": int(len(traj)),
+        "r_min": float(traj.r.min()),
+        "r_max": r_max,
+        "energy_bound": _num(bound),
+        "energy_bounded": bounded,
+        "within_bound": within,
+        "energy_drift": _num(drift),
+        "ref_status": ref.status,
+        "ref_t_end": float(ref.t_end),
+        "ref_energy_drift": _num(ref.energy_drift()),
+        "agreement_tol": float(tol),
+        "agreement_time": min(a_r.time, a_th.time),
+        "agreement_time_r": a_r.time,
+        "agreement_time_theta": a_th.time,
+        "agreement_diverged": bool(a_r.diverged or a_th.diverged),
+        "agreement_span": min(a_r.span, a_th.span),
+    }
+
+
+def parameter_rows(params: dict) -> list[tuple]:
+    """Rows ``(name, value, unit, meaning)`` of the parameter table of a page.
+
+    ``params`` maps the template's parameter names to values; names not in
+    :data:`PARAMETER_DOC` raise ``ValueError``, missing ones are skipped.
+    """
+    known = {name for name, _, _ in PARAMETER_DOC}
+    unknown = sorted(set(params) - known)
+    if unknown:
+        raise ValueError(f"unknown parameters {unknown}; allowed: {[n for n, _, _ in PARAMETER_DOC]}")
+    return [(name, params[name], unit, meaning) for name, unit, meaning in PARAMETER_DOC if name in params]
+
+
+def validate_parameters(figure_id, mu, theta0, r0, rdot0, thetadot0, t_max, dt, threshold, g) -> dict:
+    """Check the template's parameters; return ``sam.simulate`` keyword arguments.
+
+    Angles in degrees (as in the template) are converted to radians. Raises
+    ``ValueError`` naming the first bad parameter and its allowed range. A
+    number parameter must be an ``int`` or ``float`` (numpy's too): a boolean
+    (``papermill -p mu True`` would otherwise run mu = 1) or a string
+    (``-r mu 2.5``) is refused, as is a ``figure_id`` that is not a string.
+    """
+    from sam.book.artifacts import artifact_paths
+
+    if not isinstance(figure_id, str):
+        raise ValueError(f"figure_id must be a string (got {figure_id!r}, {type(figure_id).__name__})")
+    artifact_paths(figure_id, ".")  # validates figure_id (it names files)
+    values = dict(mu=mu, theta0=theta0, r0=r0, rdot0=rdot0, thetadot0=thetadot0, t_max=t_max, dt=dt,
+                  threshold=threshold, g=g)
+    for name, value in values.items():
+        _number(name, value)
+    for name in ("theta0", "thetadot0"):  # finite before the conversion to radians
+        check_finite(name, values[name])
+    kwargs = runspec.si_kwargs(values)
+    RunSpec(mu=mu, **kwargs)
+    return kwargs
+
+
+def _number(name: str, value) -> None:
+    """Refuse anything but a real number (``bool`` and ``str`` included), naming the parameter."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        unit = {n: u for n, u, _ in PARAMETER_DOC}.get(name, "")
+        raise ValueError(
+            f"{name} must be a number{f' in {unit}' if unit not in ('', '-') else ''} "
+            f"(got {value!r}, a {type(value).__name__}); e.g. papermill ... -p {name} 2.5"
+        )
+
+
+def fmt(x, spec: str = ".4g") -> str:
+    """``format(x, spec)``, or ``"n/a"`` for ``None`` and a non-finite float: the chapters' one number formatter."""
+    return "n/a" if x is None or (isinstance(x, float) and not math.isfinite(x)) else format(x, spec)
+
+
+def markdown_table(headers, rows) -> str:
+    """A Markdown (GFM) table; cells are formatted with ``str`` and ``|`` escaped."""
+    def cell(x):
+        return str(x).replace("|", "\\|").replace("\n", " ")
+
+    lines = ["| " + " | ".join(cell(h) for h in headers) + " |", "|" + "---|" * len(headers)]
+    lines += ["| " + " | ".join(cell(c) for c in row) + " |" for row in rows]
+    return "\n".join(lines)
+
+
+def page_figure(traj):
+    """The figure of a page: the paper's polar figure, or for an ``"overflow"``
+    run (which the paper refuses to draw) an empty polar axes with the paper's
+    message, so a page always has an image."""
+    from sam.core.figures import paper_figure
+
+    if traj.status != "overflow":
+        return paper_figure(traj)
+    import textwrap
+
+    import matplotlib.pyplot as plt
+
+    fig = plt.figure(figsize=(6.4, 4.8), dpi=100)
+    ax = fig.add_subplot(111, projection="polar")
+    ax.set_theta_zero_location("S")
+    ax.set_yticklabels([])
+    ax.set_title("\n".join(textwrap.wrap("No figure: " + traj.message, 60)), fontsize=9)
+    return fig
+
+
+def report_path(figure_id: str, outdir):
+    """``<outdir>/<figure_id>.json``, the path :func:`write_report` writes."""
+    from pathlib import Path
+
+    from sam.book.artifacts import artifact_paths
+
+    artifact_paths(figure_id, outdir)  # validates the id
+    return Path(outdir) / f"{figure_id}.json"
+
+
+def write_report(report: dict, figure_id: str, outdir, parameters: dict | None = None):
+    """Write ``report`` (from :func:`trajectory_report`) to ``<outdir>/<figure_id>.json``.
+
+    The file holds ``{"figure_id", "parameters", "report"}``, with keys sorted,
+    so the same run gives the same bytes. Returns the path.
+    """
+    import json
+    from pathlib import Path
+
+    path = report_path(figure_id, outdir)
+    Path(outdir).mkdir(parents=True, exist_ok=True)
+    data = {"figure_id": figure_id, "parameters": parameters or {}, "report": report}
+    from sam.core.atomicio import write_text
+
+    write_text(path, json.dumps(data, indent=1, sort_keys=True, allow_nan=False) + "\n")
+    return path
+
+
+# -- provenance ----------------------------------------------------------------
+#: Python distributions listed first on the provenance page.
+KEY_PACKAGES = (
+    "numpy", "scipy", "numba", "llvmlite", "matplotlib", "sympy", "PyYAML", "papermill", "nbclient",
+    "ipykernel", "ipywidgets", "jupyter-book", "myst-nb", "Sphinx", "sphinx-book-theme",
+)
+#: npm packages whose files the book serves (package.json).
+KEY_NPM = ("mathjax", "requirejs", "@jupyter-widgets/html-manager")
+
+
+def package_versions(names=KEY_PACKAGES) -> list[tuple[str, str]]:
+    """``(name, installed version)`` for each distribution (``"not installed"`` if absent)."""
+    from importlib import metadata
+
+    rows = []
+    for n in names:
+        try:
+            rows.append((n, metadata.version(n)))
+        except metadata.PackageNotFoundError:
+            rows.append((n, "not installed"))
+    return rows
+
+
+def all_package_versions() -> list[tuple[str, str]]:
+    """Every installed distribution, sorted by lower-case name."""
+    from importlib import metadata
+
+    seen = {}
+    for d in metadata.distributions():
+        name = d.metadata["Name"]
+        if name:
+            seen.setdefault(name.lower(), (name, d.version))
+    return [seen[k] for k in sorted(seen)]
+
+
+def npm_versions(lock_path, names=KEY_NPM) -> list[tuple[str, str]]:
+    """Versions of npm packages recorded in ``package-lock.json`` (lockfile v2/v3)."""
+    import json
+    from pathlib import Path
+
+    data = json.loads(Path(lock_path).read_text(encoding="utf-8"))
+    pkgs = data.get("packages", {})
+    return [(n, pkgs.get(f"node_modules/{n}", {}).get("version", "not in lock file")) for n in names]
+
+
+def git_state(repo) -> dict:
+    """``{"commit", "dirty"}`` of the checkout at ``repo`` (``"unknown"`` without git).
+
+    ``dirty`` lists tracked files with uncommitted changes (build outputs are
+    git-ignored, so they do not count).
+    """
+    import subprocess
+
+    def run(*cmd):
+        try:
+            out = subprocess.run(["git", *cmd], cwd=repo, capture_output=True, text=True, timeout=10)
+        except (OSError, subprocess.SubprocessError):
+            return None
+        return out.stdout if out.returncode == 0 else None
+
+    commit = (run("rev-parse", "HEAD") or "unknown").strip()
+    status = run("status", "--porcelain", "--untracked-files=no") or ""
+    dirty = sorted(line[3:] for line in status.splitlines() if line.strip())
+    return {"commit": commit, "dirty": dirty}
+
+
+def execution_rows(provenance: dict) -> list[tuple]:
+    """Rows ``(notebook, kind, seconds, executed_at)`` from ``provenance.json``,
+    figures first then chapters, in the order they were recorded."""
+    nbs = provenance.get("notebooks", {})
+    order = {"figure": 0, "chapter": 1, "final": 2}
+    items = sorted(nbs.items(), key=lambda kv: (order.get(kv[1].get("kind"), 3), kv[1].get("executed_at", ""), kv[0]))
+    return [(name, v.get("kind", "?"), float(v.get("seconds", math.nan)), v.get("executed_at", "?")) for name, v in items]
+
+
+# -- conclusions ---------------------------------------------------------------
+def load_reports(outdir, entries) -> dict:
+    """``{figure_id: report dict}`` read from ``<outdir>/<id>.json`` for each entry.
+
+    Raises ``FileNotFoundError`` naming the first missing report (the figure
+    notebooks must run before the chapters that summarise them).
+    """
+    import json
+
+    out = {}
+    for e in entries:
+        path = report_path(e.id, outdir)
+        if not path.exists():
+            raise FileNotFoundError(f"{path} is missing: execute the figure notebook {e.id!r} first")
+        out[e.id] = json.loads(path.read_text(encoding="utf-8"))["report"]
+    return out
+
+
+def outcome_rows(entries, reports: dict) -> list[dict]:
+    """Per figure: id, group, RK4 and DOP853 outcome, whether they match, the
+    agreement time as a fraction of the time reached, bound respected."""
+    rows = []
+    for e in entries:
+        rep = reports[e.id]
+        span = rep["agreement_span"]
+        rows.append({
+            "id": e.id,
+            "group": e.group,
+            "status": rep["status"],
+            "ref_status": rep["ref_status"],
+            "same_outcome": rep["status"] == rep["ref_status"],
+            "t_end": rep["t_end"],
+            "ref_t_end": rep["ref_t_end"],
+            "agreement_time": rep["agreement_time"],
+            "agrees_throughout": not rep["agreement_diverged"],
+            "agreement_fraction": rep["agreement_time"] / span if span > 0 else 1.0,
+            "within_bound": rep["within_bound"],
+        })
+    return rows
+
+
+def group_summary(rows: list[dict], groups: dict) -> list[tuple]:
+    """Rows ``(group title, n, completed, singular, overflow, same outcome under
+    DOP853, agree within tolerance throughout, within energy bound / bounded)``."""
+    out = []
+    for gid, g in groups.items():
+        rs = [r for r in rows if r["group"] == gid]
+        if not rs:
+            continue
+        bounded = [r for r in rs if r["within_bound"] is not None]
+        out.append((
+            g.title,
+            len(rs),
+            sum(r["status"] == "completed" for r in rs),
+            sum(r["status"] == "singular" for r in rs),
+            sum(r["status"] == "overflow" for r in rs),
+            sum(r["same_outcome"] for r in rs),
+            sum(r["agrees_throughout"] for r in rs),
+            f"{sum(bool(r['within_bound']) for r in bounded)}/{len(bounded)}",
+        ))
+    return out
+
+
+def verdict_counts(ledger) -> dict:
+    """Count the ``verdict`` values of a claims ledger.
+
+    Accepts a list of claim dicts, or a dict holding such a list under
+    ``"claims"``; each claim needs a ``"verdict"`` (``ValueError`` otherwise).
+    """
+    claims = ledger.get("claims", ledger) if isinstance(ledger, dict) else ledger
+    if isinstance(claims, dict):
+        claims = list(claims.values())
+    counts: dict = {}
+    for i, c in enumerate(claims):
+        if not isinstance(c, dict) or "verdict" not in c:
+            raise ValueError(f"ledger claim {i} has no 'verdict': {c!r}")
+        counts[c["verdict"]] = counts.get(c["verdict"], 0) + 1
+    return dict(sorted(counts.items()))
+
+
+def png_image(fig):
+    """``fig`` as a PNG image output (``IPython.display.Image``), drawn once with its own margins.
+
+    The inline backend draws a figure twice to crop it to its tight bounding
+    box; a figure that sets its margins itself (like the thumbnail grids of
+    :mod:`sam.book.periodicfigures`) needs one draw only.
+    """
+    import io
+
+    from IPython.display import Image
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png")
+    return Image(data=buf.getvalue(), format="png")
+
+
+def say(text) -> None:
+    """Display ``text`` as Markdown in a notebook (the chapters' one way to print prose)."""
+    from IPython.display import Markdown, display
+
+    display(Markdown(text))

@@ -1,0 +1,250 @@
+"""One interface for the package's models: what the integrators, the CSV writer and the book need of each.
+
+A :class:`Model` names a model's state, its parameters' packing for the
+compiled code, its pure right-hand side ``fun(t, y)`` for ``scipy``, its
+compiled right-hand side and threshold lengths for :mod:`sam.core.rk4`, its
+compiled RK4 kernel, its energy, its trajectory class and how to draw a run.
+:meth:`Model.simulate` (the paper's RK4) and :meth:`Model.reference` (DOP853
+on the same grid, :func:`dop853_on_grid`) are then the same code for every
+model. The package's models: ``sam.core.integrate.SAM`` (the paper's machine),
+``sam.core.pulleys.PULLEYS`` (massive pulleys) and ``sam.core.twoswing.TWOSWING`` (two
+swinging masses).
+
+A new model needs, in its own module: a parameters dataclass (with its
+validation), an initial-state dataclass with ``as_tuple()`` (or
+:class:`sam.core.params.InitialState`), the compiled right-hand side on tuples
+``f(y, p)``, its threshold lengths ``lengths(y, p)`` (or
+:func:`sam.core.rk4.first_length`), a one-line kernel
+``@numba.njit(cache=True, error_model="numpy") def kernel(y0, p, dt, n, stops):
+return rk4_loop(f, lengths, y0, p, dt, n, stops)``, a
+:class:`sam.core.trajectory.GridTrajectory` subclass naming its arrays, and a
+:class:`Model` that ties them together.
+"""
+from __future__ import annotations
+
+import importlib
+import inspect
+import math
+from dataclasses import dataclass, fields
+from typing import Callable
+
+import numpy as np
+
+from sam.core.params import InitialState, RunConfig, SAMParams
+from sam.core.rk4 import STATUSES, first_length
+
+__all__ = ["Model", "initial_r0", "Keywords", "REQUIRED", "dataclass_defaults", "GRID_KEYWORDS", "SAM_KEYWORDS", "dop853_on_grid", "check_tolerance"]
+
+#: The default of a :class:`Keywords` parameter that must be given.
+REQUIRED = inspect.Parameter.empty
+
+
+def dataclass_defaults(cls, *names) -> tuple:
+    """``(name, default)`` of the named fields of dataclass ``cls`` (the defaults' one home)."""
+    given = {f.name: f.default for f in fields(cls)}
+    return tuple((name, given[name]) for name in names)
+
+
+@dataclass(frozen=True)
+class Keywords:
+    """Keyword parameters that several entry points share, with their defaults, in one place.
+
+    ``items`` are ``(name, default)`` pairs (``REQUIRED``: no default). As a
+    decorator it shows the keywords in a function's signature in place of its
+    ``**run`` (``inspect.signature``, ``help``); the function's body calls
+    :meth:`bind` on ``run``. Used by :func:`sam.simulate`,
+    :func:`sam.simulate_reference`, :func:`sam.core.pulleys.simulate_pulleys` and
+    their siblings, so the paper's defaults (``r0 = 1`` m, ``g = 9.8``,
+    ``t_max = 20`` s, ``dt = 1`` ms, ``threshold = 0.01``) are not typed in
+    every signature.
+    """
+
+    items: tuple
+
+    def __add__(self, other: "Keywords") -> "Keywords":
+        return Keywords(self.items + other.items)
+
+    def bind(self, where: str, given: dict) -> dict:
+        """``given`` completed with the defaults, in :attr:`items` order.
+
+        Raises ``TypeError`` as Python does for an unexpected or a missing
+        keyword argument of ``where()``.
+        """
+        names = [name for name, _ in self.items]
+        for name in given:
+            if name not in names:
+                raise TypeError(f"{where}() got an unexpected keyword argument {name!r}")
+        missing = [name for name, default in self.items if default is REQUIRED and name not in given]
+        if missing:
+            listed = " and ".join(repr(m) for m in missing)
+            plural = "s" if len(missing) > 1 else ""
+            raise TypeError(f"{where}() missing {len(missing)} required keyword-only argument{plural}: {listed}")
+        return {name: given.get(name, default) for name, default in self.items}
+
+    def __call__(self, fn):
+        sig = inspect.signature(fn)
+        kinds = inspect.Parameter
+        own = [p for p in sig.parameters.values() if p.kind is not kinds.VAR_KEYWORD]
+        extra = [kinds(name, kinds.KEYWORD_ONLY, default=default) for name, default in self.items]
+        first = [p for p in own if p.kind is not kinds.KEYWORD_ONLY]
+        fn.__signature__ = sig.replace(parameters=first + extra + [p for p in own if p.kind is kinds.KEYWORD_ONLY])
+        return fn
+
+
+#: Gravity and the grid: ``g`` (m/s^2), ``t_max`` (s), ``dt`` (s), ``threshold`` (fraction), every model's.
+GRID_KEYWORDS = Keywords(dataclass_defaults(SAMParams, "g")
+                         + dataclass_defaults(RunConfig, "t_max", "dt", "threshold"))
+
+#: A run of one swinging mass (the SAM, massive pulleys): ``theta0`` (rad, required), ``r0`` (m),
+#: ``rdot0`` (m/s), ``thetadot0`` (rad/s), then :data:`GRID_KEYWORDS`.
+SAM_KEYWORDS = Keywords((("theta0", REQUIRED),)
+                        + dataclass_defaults(InitialState, "r0", "rdot0", "thetadot0")) + GRID_KEYWORDS
+
+
+def check_tolerance(name, tol) -> float:
+    """``rtol`` / ``atol`` of a DOP853 reference: a number in ``(0, 1)``, else ``ValueError`` naming it."""
+    if not (isinstance(tol, (int, float)) and math.isfinite(tol) and 0 < tol < 1):
+        raise ValueError(f"{name} must be in (0, 1) (got {tol!r})")
+    return tol
+
+
+def dop853_on_grid(fun, y0, config: RunConfig, r_stop_event, rtol, atol):
+    """Shared DOP853 driver: dense output on the RK4 grid, a terminal event.
+
+    Returns ``(t, y[k, n], status, t_end)`` with the semantics of
+    :func:`sam.simulate_reference`: a ``"singular"`` run keeps the grid
+    points before the event and ``t_end`` is the event time (``"singular"``
+    at ``t = 0`` when the event is already ``<= 0`` there, as the paper
+    stops before the first step); ``"overflow"`` on solver failure.
+    ``r_stop_event(t, y)`` is negative past the threshold.
+    """
+    from scipy.integrate import solve_ivp
+
+    check_tolerance("rtol", rtol)
+    check_tolerance("atol", atol)
+    grid = np.arange(config.n_points) * config.dt
+    y0 = np.asarray(y0, dtype=float)
+    if r_stop_event(0.0, y0) <= 0:
+        return grid[:1], y0[:, None], "singular", 0.0
+    r_stop_event.terminal = True
+    r_stop_event.direction = -1
+    with np.errstate(all="ignore"):
+        sol = solve_ivp(fun, (0.0, grid[-1]), y0, method="DOP853", t_eval=grid, rtol=rtol, atol=atol,
+                        events=r_stop_event)
+    if sol.status == 1:
+        return sol.t, sol.y, "singular", float(sol.t_events[0][0])
+    if sol.status == 0:
+        return sol.t, sol.y, "completed", float(grid[-1])
+    return sol.t, sol.y, "overflow", float(sol.t[-1]) if len(sol.t) else 0.0
+
+
+def initial_r0(initial) -> tuple:
+    """``(r0,)``: the initial length of a model with one swinging mass (:class:`sam.core.params.InitialState`)."""
+    return (initial.r0,)
+
+
+@dataclass(frozen=True)
+class Model:
+    """What the integrators need to know about one model.
+
+    The last three fields default to a model with one swinging mass whose
+    threshold applies to ``r`` (the SAM, massive pulleys).
+
+    Attributes
+    ----------
+    name : str
+        Short name (``"sam"``, ``"pulleys"``, ``"twoswing"``).
+    f : numba function
+        Compiled right-hand side ``f(y, p)`` on the state tuple ``y`` and the
+        parameter tuple ``p`` (:mod:`sam.core.rk4`).
+    kernel : numba function
+        ``kernel(y0, p, dt, n, stops) -> (states[k, n], m, code)``: the
+        model's cached call of :func:`sam.core.rk4.rk4_loop` on ``f`` and ``lengths``.
+    pack : callable
+        ``pack(params)``: the parameter tuple ``p`` of ``f`` and ``lengths``.
+    rhs : callable
+        The pure right-hand side ``rhs(t, y, params)`` (``scipy``'s convention
+        once ``params`` is bound).
+    energy : callable
+        ``energy(y, params)`` for a state (k,) or states (k, n).
+    trajectory : type
+        The :class:`sam.core.trajectory.GridTrajectory` subclass of a run; its
+        ``_ARRAYS`` name the state (:attr:`state_names`).
+    method : str
+        The trajectory's ``method`` for an RK4 run.
+    lengths : numba function, default :func:`sam.core.rk4.first_length`
+        ``lengths(y, p)``: the lengths the singularity threshold applies to.
+    initial_lengths : callable, default :func:`initial_r0`
+        ``initial_lengths(initial)``: the initial value of each length; the
+        threshold stops a run at ``threshold`` times it.
+    draw : str, default ``"sam.core.figures:paper_figure"``
+        ``"module:function"`` that draws one trajectory (imported on demand by
+        :meth:`drawer`, so that integrating never imports matplotlib).
+    """
+
+    name: str
+    f: Callable
+    kernel: Callable
+    pack: Callable
+    rhs: Callable
+    energy: Callable
+    trajectory: type
+    method: str
+    lengths: Callable = first_length
+    initial_lengths: Callable = initial_r0
+    draw: str = "sam.core.figures:paper_figure"
+
+    def __post_init__(self):
+        from sam.core.trajectory import GridTrajectory
+
+        if not (isinstance(self.trajectory, type) and issubclass(self.trajectory, GridTrajectory)):
+            raise ValueError(f"trajectory must be a sam.core.trajectory.GridTrajectory subclass (got {self.trajectory!r})")
+        if len(self.trajectory._ARRAYS) < 2 or self.trajectory._ARRAYS[0] != "t":
+            raise ValueError(f"{self.trajectory.__name__}._ARRAYS must be 't' then the state names "
+                             f"(got {self.trajectory._ARRAYS!r})")
+        if not (isinstance(self.draw, str) and self.draw.count(":") == 1):
+            raise ValueError(f"draw must be 'module:function' (got {self.draw!r})")
+
+    @property
+    def state_names(self) -> tuple:
+        """The state coordinates in order, as the trajectory's array attributes."""
+        return tuple(self.trajectory._ARRAYS[1:])
+
+    def stops(self, initial, config: RunConfig) -> tuple:
+        """``threshold * L0`` for every length: the run stops before a step when a length is at or below it."""
+        return tuple(config.threshold * x for x in self.initial_lengths(initial))
+
+    def simulate(self, params, initial, config: RunConfig):
+        """The paper's RK4 on validated parameters (:func:`sam.core.rk4.rk4_loop`); a :attr:`trajectory`."""
+        n = config.n_points
+        out, m, code = self.kernel(tuple(initial.as_tuple()), self.pack(params), config.dt, n,
+                                   self.stops(initial, config))
+        if m < n:
+            out = out[:, :m].copy()
+        return self.trajectory(np.arange(m) * config.dt, *out, status=STATUSES[code], t_end=(m - 1) * config.dt,
+                               params=params, initial=initial, config=config, method=self.method)
+
+    def reference(self, params, initial, config: RunConfig, rtol, atol):
+        """The same problem with scipy's DOP853 on the same grid (:func:`dop853_on_grid`).
+
+        The threshold is a terminal event on the smallest ``length - stop``
+        (evaluated by the plain-Python body of :attr:`lengths`).
+        """
+        stops = self.stops(initial, config)
+        p = self.pack(params)
+        lengths = self.lengths.py_func
+
+        def fun(t, y):
+            return self.rhs(t, y, params)
+
+        def hit(t, y):
+            return min(ell - s for ell, s in zip(lengths(y, p), stops))
+
+        t, y, status, t_end = dop853_on_grid(fun, initial.as_tuple(), config, hit, rtol, atol)
+        return self.trajectory(t, *y, status=status, t_end=t_end, params=params, initial=initial,
+                               config=config, method="dop853")
+
+    def drawer(self) -> Callable:
+        """The function named by :attr:`draw` (imports its module)."""
+        module, name = self.draw.split(":")
+        return getattr(importlib.import_module(module), name)

@@ -1,0 +1,579 @@
+"""Two swinging masses: both ends of the SAM's string swing (the seed's "further work").
+
+Model
+-----
+Two point pulleys (their distance ``d`` apart does not enter the dynamics),
+one massless inextensible string of length ``ell = r1 + r2``, no friction.
+Mass ``m1`` hangs a distance ``r1`` below pulley 1 at angle ``theta1`` from
+the downward vertical, mass ``m2`` a distance ``r2 = ell - r1`` below pulley
+2 at angle ``theta2``. Lagrangian (derived in
+:func:`sam.analysis.symbolic_extensions.twoswing_lagrangian`)::
+
+    L = 1/2 (m1 + m2) r1'^2 + 1/2 m1 r1^2 theta1'^2 + 1/2 m2 r2^2 theta2'^2
+        + g (m1 r1 cos theta1 + m2 r2 cos theta2)
+
+Equations of motion (:func:`twoswing_accel`, their one home)::
+
+    (m1 + m2) r1'' = m1 r1 theta1'^2 - m2 r2 theta2'^2 + g (m1 cos theta1 - m2 cos theta2)
+    r1 theta1''    = -2 r1' theta1' - g sin theta1
+    r2 theta2''    = +2 r1' theta2' - g sin theta2          (r2' = -r1')
+
+With ``theta2 = theta2' = 0`` this is the SAM with ``mu = m2/m1``.
+
+State ``y = [r1, r1', theta1, theta1', theta2, theta2']``. :func:`simulate_twoswing`
+integrates it with the package's one RK4 (:func:`sam.core.rk4.rk4_loop`: same grid,
+stage arithmetic, overflow rule as :func:`sam.simulate`; :data:`TWOSWING`, a
+:class:`sam.core.models.Model`); the threshold test stops before a step when
+``r1 <= threshold * r1_0`` or ``r2 <= threshold * r2_0`` (either mass at its
+pulley). :func:`simulate_twoswing_reference` is the DOP853 cross-check.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import KW_ONLY, dataclass, field
+
+import numba
+import numpy as np
+
+from sam.core.csvfile import write_csv
+from sam.core.models import GRID_KEYWORDS, REQUIRED, Keywords, Model, dataclass_defaults
+from sam.core.params import RunConfig, check_finite, check_positive
+from sam.core.rk4 import rk4_loop
+from sam.core.trajectory import GridTrajectory
+
+__all__ = [
+    "TwoSwingParams",
+    "TwoSwingInitial",
+    "TwoSwingTrajectory",
+    "twoswing_accel",
+    "twoswing_rhs",
+    "twoswing_energy",
+    "simulate_twoswing",
+    "simulate_twoswing_reference",
+    "TwoSwingChapter",
+    "Reduction",
+    "reduction",
+    "reduction_text",
+    "state_gap",
+    "gallery_table",
+    "draw_twoswing",
+    "main_figure",
+    "main_panels",
+    "gallery_figure",
+    "gallery_panels",
+    "TWOSWING",
+]
+
+
+@dataclass(frozen=True)
+class TwoSwingParams:
+    """Physical parameters of the two-swinging-masses machine.
+
+    Parameters
+    ----------
+    m1, m2 : float
+        The two masses in kg, ``> 0``.
+    ell : float
+        String length ``r1 + r2`` in m, ``> 0``.
+    g : float, default 9.8
+        Gravity in m/s^2, ``> 0``.
+    """
+
+    m1: float
+    m2: float
+    ell: float
+    g: float = 9.8
+
+    def __post_init__(self):
+        for name in ("m1", "m2", "ell", "g"):
+            object.__setattr__(self, name, check_positive(name, getattr(self, name)))
+
+    @property
+    def mu(self) -> float:
+        """``m2 / m1`` (the SAM's mass ratio when mass 2 does not swing)."""
+        return self.m2 / self.m1
+
+
+@dataclass(frozen=True)
+class TwoSwingInitial:
+    """Initial state; lengths in m, angles in rad, rates in m/s and rad/s.
+
+    ``r1_0, r2_0 > 0`` (the string length is their sum); the rest finite.
+    ``r2' = -r1'``, so only ``r1dot0`` is given.
+    """
+
+    r1_0: float = 1.0
+    r2_0: float = 1.0
+    r1dot0: float = 0.0
+    theta1_0: float = 0.0
+    thetadot1_0: float = 0.0
+    theta2_0: float = 0.0
+    thetadot2_0: float = 0.0
+
+    def __post_init__(self):
+        for name in ("r1_0", "r2_0"):
+            object.__setattr__(self, name, check_positive(name, getattr(self, name)))
+        for name in ("r1dot0", "theta1_0", "thetadot1_0", "theta2_0", "thetadot2_0"):
+            object.__setattr__(self, name, check_finite(name, getattr(self, name)))
+
+    def as_tuple(self):
+        """``(r1, r1', theta1, theta1', theta2, theta2')``."""
+        return (self.r1_0, self.r1dot0, self.theta1_0, self.thetadot1_0, self.theta2_0, self.thetadot2_0)
+
+
+@numba.njit(cache=True, inline="always")
+def twoswing_accel(r1, r1d, th1, th1d, th2, th2d, m1, m2, ell, g):
+    """Time derivative of ``[r1, r1', theta1, theta1', theta2, theta2']``."""
+    r2 = ell - r1
+    r1dd = (m1 * r1 * th1d * th1d - m2 * r2 * th2d * th2d + g * (m1 * math.cos(th1) - m2 * math.cos(th2))) / (
+        m1 + m2
+    )
+    th1dd = -(g * math.sin(th1) + 2.0 * r1d * th1d) / r1
+    th2dd = (2.0 * r1d * th2d - g * math.sin(th2)) / r2
+    return r1d, r1dd, th1d, th1dd, th2d, th2dd
+
+
+@numba.njit(cache=True, inline="always")
+def _twoswing_f(y, p):
+    """:func:`twoswing_accel` on the state tuple ``y`` and ``p = (m1, m2, ell, g)`` (:mod:`sam.core.rk4`)."""
+    return twoswing_accel(y[0], y[1], y[2], y[3], y[4], y[5], p[0], p[1], p[2], p[3])
+
+
+@numba.njit(cache=True, inline="always")
+def _lengths(y, p):
+    """``(r1, r2 = ell - r1)``: the threshold applies to each mass's distance from its pulley."""
+    return (y[0], p[2] - y[0])
+
+
+def _pack(params: TwoSwingParams) -> tuple:
+    return (params.m1, params.m2, params.ell, params.g)
+
+
+def twoswing_rhs(t, y, params: TwoSwingParams):
+    """``dy/dt`` for ``scipy.integrate`` (autonomous; ``t`` unused)."""
+    a = [float(v) for v in y]
+    return np.array(twoswing_accel(*a, params.m1, params.m2, params.ell, params.g))
+
+
+def twoswing_energy(y, params: TwoSwingParams):
+    """Total energy in J; ``y`` of shape (6,) or (6, n).
+
+    ``E = 1/2 (m1+m2) r1'^2 + 1/2 m1 r1^2 theta1'^2 + 1/2 m2 r2^2 theta2'^2
+    - g (m1 r1 cos theta1 + m2 r2 cos theta2)``.
+    """
+    y = np.asarray(y, dtype=float)
+    if y.shape[0] != 6:
+        raise ValueError(f"state must have 6 rows [r1, r1', theta1, theta1', theta2, theta2'] (got {y.shape})")
+    r1, r1d, th1, th1d, th2, th2d = y
+    p = params
+    r2 = p.ell - r1
+    return (
+        0.5 * (p.m1 + p.m2) * r1d**2
+        + 0.5 * p.m1 * r1**2 * th1d**2
+        + 0.5 * p.m2 * r2**2 * th2d**2
+        - p.g * (p.m1 * r1 * np.cos(th1) + p.m2 * r2 * np.cos(th2))
+    )
+
+
+def _message(status, t_end, config):
+    if status == "singular":
+        return (
+            f"A mass came within the threshold ({config.threshold:g} of its initial length) of its pulley; "
+            f"the run stopped at {t_end:.2f} s to avoid infinities."
+        )
+    if status == "overflow":
+        return "A floating-point overflow ended the run (a mass reached its pulley); increase the threshold."
+    return "Calculation was successful."
+
+
+@dataclass(frozen=True, eq=False)
+class TwoSwingTrajectory(GridTrajectory):
+    """A trajectory of the two-swinging-masses machine on the RK4 grid.
+
+    A :class:`sam.core.trajectory.GridTrajectory` (validation, read-only arrays,
+    ``state``, ``len``).
+
+    Attributes
+    ----------
+    t, r1, r1dot, theta1, thetadot1, theta2, thetadot2 : ndarray
+        Read-only float64 arrays, one entry per computed grid point.
+    status, t_end, params, initial, config, method, message
+        As in :class:`sam.Trajectory`; ``method`` is ``"rk4-twoswing"`` or ``"dop853"``.
+    """
+
+    r1: np.ndarray
+    r1dot: np.ndarray
+    theta1: np.ndarray
+    thetadot1: np.ndarray
+    theta2: np.ndarray
+    thetadot2: np.ndarray
+    _: KW_ONLY
+    params: TwoSwingParams
+    initial: TwoSwingInitial
+    method: str = "rk4-twoswing"
+
+    _ARRAYS = ("t", "r1", "r1dot", "theta1", "thetadot1", "theta2", "thetadot2")
+
+    def _default_message(self) -> str:
+        return _message(self.status, self.t_end, self.config)
+
+    @property
+    def r2(self) -> np.ndarray:
+        """``ell - r1`` (m)."""
+        return self.params.ell - self.r1
+
+    def energy(self) -> np.ndarray:
+        """Total energy in J at every point."""
+        return twoswing_energy(self.state, self.params)
+
+    def energy_scale(self) -> float:
+        """``max(|E0|, g (m1 + m2) ell)`` in J: the scale of :meth:`energy_drift`.
+
+        ``E0`` can vanish (both masses released horizontally), so the drift is
+        measured against the larger of ``|E0|`` and the potential-energy scale.
+        """
+        p = self.params
+        return max(abs(float(self.energy()[0])), p.g * (p.m1 + p.m2) * p.ell)
+
+    def energy_drift(self) -> float:
+        """``max |E - E0| / energy_scale()`` over the run."""
+        e = self.energy()
+        return float(np.max(np.abs(e - e[0])) / self.energy_scale())
+
+    def positions(self, d=1.0):
+        """``(x1, y1, x2, y2)`` in m, pulley 1 at the origin and pulley 2 at ``(d, 0)`` (display only)."""
+        d = check_finite("d", d)
+        return (
+            self.r1 * np.sin(self.theta1),
+            -self.r1 * np.cos(self.theta1),
+            d + self.r2 * np.sin(self.theta2),
+            -self.r2 * np.cos(self.theta2),
+        )
+
+    def _describe_params(self) -> str:
+        p = self.params
+        return f"m1={p.m1:g} kg m2={p.m2:g} kg ell={p.ell:g} m"
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _rk4_twoswing(y0, p, dt, n, stops):
+    """The paper's RK4 loop (:func:`sam.core.rk4.rk4_loop`) on :func:`twoswing_accel`, ``p = (m1, m2, ell, g)``,
+    ``stops = (threshold * r1_0, threshold * r2_0)``. Returns ``(states[6, n], m, code)``."""
+    return rk4_loop(_twoswing_f, _lengths, y0, p, dt, n, stops)
+
+
+#: Two swinging masses as :class:`sam.core.models.Model`: state ``[r1, r1', theta1, theta1', theta2, theta2']``.
+TWOSWING = Model(name="twoswing", f=_twoswing_f, kernel=_rk4_twoswing, pack=_pack, rhs=twoswing_rhs,
+                 energy=twoswing_energy, trajectory=TwoSwingTrajectory, method="rk4-twoswing", lengths=_lengths,
+                 initial_lengths=lambda initial: (initial.r1_0, initial.r2_0), draw="sam.core.twoswing:main_figure")
+
+
+def _build(m1, m2, r1_0, r2_0, r1dot0, theta1_0, thetadot1_0, theta2_0, thetadot2_0, g, t_max, dt, threshold):
+    initial = TwoSwingInitial(r1_0=r1_0, r2_0=r2_0, r1dot0=r1dot0, theta1_0=theta1_0,
+                              thetadot1_0=thetadot1_0, theta2_0=theta2_0, thetadot2_0=thetadot2_0)
+    params = TwoSwingParams(m1=m1, m2=m2, ell=initial.r1_0 + initial.r2_0, g=g)
+    config = RunConfig(t_max=t_max, dt=dt, threshold=threshold)
+    return params, initial, config
+
+
+#: The keyword parameters of a two-mass run (:func:`simulate_twoswing`), defaults from :class:`TwoSwingInitial`.
+RUN_KEYWORDS = Keywords((("theta1_0", REQUIRED), ("theta2_0", REQUIRED)) + dataclass_defaults(
+    TwoSwingInitial, "r1_0", "r2_0", "r1dot0", "thetadot1_0", "thetadot2_0")) + GRID_KEYWORDS
+
+
+@RUN_KEYWORDS
+def simulate_twoswing(m1, m2, **run) -> TwoSwingTrajectory:
+    """Integrate two swinging masses with the paper's fixed-step RK4 (compiled).
+
+    Parameters
+    ----------
+    m1, m2 : float
+        Masses in kg, ``> 0``.
+    theta1_0, theta2_0 : float
+        Initial angles from the downward vertical, radians.
+    r1_0, r2_0 : float, default 1.0
+        Initial lengths below each pulley in m, ``> 0``; ``ell = r1_0 + r2_0``.
+    r1dot0 : float, default 0
+        Initial ``r1'`` in m/s (``r2' = -r1'``).
+    thetadot1_0, thetadot2_0 : float, default 0
+        Initial angular velocities in rad/s.
+    g, t_max, dt, threshold
+        As in :func:`sam.simulate`; the threshold applies to each length as a
+        fraction of its initial value.
+
+    Returns
+    -------
+    TwoSwingTrajectory
+
+    Raises
+    ------
+    ValueError
+        Naming the first bad parameter and its allowed range.
+    """
+    params, initial, config = _build(m1, m2, **RUN_KEYWORDS.bind("simulate_twoswing", run))
+    return TWOSWING.simulate(params, initial, config)
+
+
+@RUN_KEYWORDS
+def simulate_twoswing_reference(m1, m2, *, rtol=1e-12, atol=1e-12, **run) -> TwoSwingTrajectory:
+    """The same problem with scipy's DOP853 on the same grid (see :func:`sam.simulate_reference`)."""
+    params, initial, config = _build(m1, m2, **RUN_KEYWORDS.bind("simulate_twoswing_reference", run))
+    return TWOSWING.reference(params, initial, config, rtol, atol)
+
+
+# --- the two-masses chapter (notebooks/two_masses.ipynb) ------------------------
+
+
+@dataclass(frozen=True)
+class TwoSwingChapter:
+    """Settings of the two-masses chapter (the notebook's parameters cell), validated.
+
+    Angles are in degrees (and deg/s) as in the parameters cell; every other
+    field is in the units of :func:`simulate_twoswing`. ``d`` (m, ``> 0``)
+    only places pulley 2 in the drawings; ``reference_t_max`` (s, ``> 0``) is
+    the length of the DOP853 cross-check; ``gallery_theta2_deg`` the initial
+    ``theta2`` of the gallery runs (at least one).
+    """
+
+    m1: float
+    m2: float
+    theta1_deg: float
+    theta2_deg: float
+    thetadot1_deg: float = 0.0
+    thetadot2_deg: float = 0.0
+    r1_0: float = 1.0
+    r2_0: float = 1.0
+    r1dot0: float = 0.0
+    g: float = 9.8
+    t_max: float = 20.0
+    dt: float = 0.001
+    threshold: float = 0.01
+    d: float = 3.0
+    reference_t_max: float = 5.0
+    gallery_theta2_deg: tuple = (0.0,)
+
+    def __post_init__(self):
+        for name in ("theta1_deg", "theta2_deg", "thetadot1_deg", "thetadot2_deg", "r1dot0"):
+            object.__setattr__(self, name, check_finite(name, getattr(self, name)))
+        for name in ("d", "reference_t_max"):
+            object.__setattr__(self, name, check_positive(name, getattr(self, name)))
+        try:
+            angles = tuple(self.gallery_theta2_deg)
+        except TypeError:
+            raise ValueError(f"gallery_theta2_deg must be a sequence of angles in deg "
+                             f"(got {self.gallery_theta2_deg!r})") from None
+        if not angles:
+            raise ValueError("gallery_theta2_deg must hold at least one angle (got an empty sequence)")
+        object.__setattr__(self, "gallery_theta2_deg",
+                           tuple(check_finite("gallery_theta2_deg", a) for a in angles))
+        _build(self.m1, self.m2, self.r1_0, self.r2_0, self.r1dot0, 0.0, 0.0, 0.0, 0.0, self.g, self.t_max,
+               self.dt, self.threshold)  # validates the physical and run parameters, naming the bad one
+
+    def simulate_kwargs(self, **overrides) -> dict:
+        """Keyword arguments of :func:`simulate_twoswing` (angles in rad), updated with ``overrides``."""
+        kw = dict(theta1_0=math.radians(self.theta1_deg), theta2_0=math.radians(self.theta2_deg), r1_0=self.r1_0,
+                  r2_0=self.r2_0, r1dot0=self.r1dot0, thetadot1_0=math.radians(self.thetadot1_deg),
+                  thetadot2_0=math.radians(self.thetadot2_deg), g=self.g, t_max=self.t_max, dt=self.dt,
+                  threshold=self.threshold)
+        kw.update(overrides)
+        return kw
+
+    def run(self, **overrides) -> TwoSwingTrajectory:
+        """The RK4 run of the settings (with ``overrides`` of :meth:`simulate_kwargs`)."""
+        return simulate_twoswing(self.m1, self.m2, **self.simulate_kwargs(**overrides))
+
+    def reference(self) -> TwoSwingTrajectory:
+        """The DOP853 cross-check over ``min(t_max, reference_t_max)`` s."""
+        return simulate_twoswing_reference(self.m1, self.m2,
+                                           **self.simulate_kwargs(t_max=min(self.t_max, self.reference_t_max)))
+
+    def gallery(self) -> list:
+        """One run per angle of ``gallery_theta2_deg`` (all else as the settings)."""
+        return [self.run(theta2_0=math.radians(a)) for a in self.gallery_theta2_deg]
+
+
+def state_gap(a, b) -> float:
+    """Largest absolute difference of the states of two runs on the same grid, over their common points."""
+    n = min(len(a), len(b))
+    return float(np.max(np.abs(a.state[:, :n] - b.state[:, :n])))
+
+
+@dataclass(frozen=True)
+class Reduction:
+    """The two-mass run with mass 2 hanging still against :func:`sam.simulate` with ``mu = m2/m1``.
+
+    ``still``: ``theta2`` stayed exactly 0; ``gap_early`` / ``gap``: largest
+    ``|r1 - r|`` in m over the first ``early`` s / over the common run.
+    """
+
+    two: TwoSwingTrajectory = field(repr=False)
+    sam_run: object = field(repr=False)
+    still: bool
+    early: float
+    gap_early: float
+    gap: float
+
+
+def reduction(chapter: TwoSwingChapter, early=5.0) -> Reduction:
+    """Run ``chapter`` with ``theta2 = theta2' = 0`` and the SAM with ``mu = m2/m1``; compare ``r1`` with ``r``."""
+    from sam.core.integrate import simulate
+
+    early = check_positive("early", early)
+    kw = chapter.simulate_kwargs(theta2_0=0.0, thetadot2_0=0.0)
+    red = simulate_twoswing(chapter.m1, chapter.m2, **kw)
+    one = simulate(chapter.m2 / chapter.m1, theta0=kw["theta1_0"], r0=chapter.r1_0, rdot0=chapter.r1dot0,
+                   thetadot0=kw["thetadot1_0"], g=chapter.g, t_max=chapter.t_max, dt=chapter.dt,
+                   threshold=chapter.threshold)
+    n = min(len(red), len(one))
+    k = min(n, int(early / chapter.dt))
+    return Reduction(two=red, sam_run=one, still=bool(np.all(red.theta2 == 0)), early=early,
+                     gap_early=float(np.max(np.abs(red.r1[:k] - one.r[:k]))),
+                     gap=float(np.max(np.abs(red.r1[:n] - one.r[:n]))))
+
+
+def reduction_text(red: Reduction) -> str:
+    """Markdown list of the :class:`Reduction` verdicts."""
+    a, b = red.two, red.sam_run
+    return (
+        f"- mass 2 stays exactly vertical: **{red.still}**\n"
+        f"- outcomes: two-mass model **{a.status}** at t = {a.t_end:.3f} s, SAM **{b.status}** at t = {b.t_end:.3f} s\n"
+        f"- largest $|r_1 - r|$: **{red.gap_early:.1e} m** over the first {red.early:g} s, **{red.gap:.1e} m** over "
+        "the common run (the two codes order the arithmetic differently, so they agree to rounding, not bit for bit)"
+        + ("\n- the runs end differently because the two-mass run also stops when $r_2$ (the counterweight's "
+           "length, unlimited in the SAM) reaches its threshold" if a.status != b.status or a.t_end != b.t_end else ""))
+
+
+def gallery_table(angles, runs) -> str:
+    """Markdown table of the gallery: one row per initial ``theta2`` (deg) and its run."""
+    lines = ["| $\\theta_2(0)$ (deg) | outcome | t reached (s) | $r_1$ range (m) | energy drift |",
+             "|---|---|---|---|---|"]
+    for a, tr in zip(angles, runs):
+        lines.append(f"| {a:g} | {tr.status} | {tr.t_end:.2f} | {tr.r1.min():.3f} - {tr.r1.max():.3f} | "
+                     f"{tr.energy_drift():.1e} |")
+    return "\n".join(lines)
+
+
+def draw_twoswing(ax, traj, d, title=None) -> None:
+    """Paths of mass 1 (red) and mass 2 (blue), start points (dots) and pulleys (triangles) on ``ax``."""
+    x1, y1, x2, y2 = traj.positions(d=d)
+    ax.plot(x1, y1, color="r", lw=0.7, label="mass 1")
+    ax.plot(x2, y2, color="b", lw=0.7, label="mass 2")
+    ax.plot([x1[0], x2[0]], [y1[0], y2[0]], "ko", ms=4)
+    ax.plot([0, d], [0, 0], "k^", ms=7)
+    ax.set_aspect("equal")
+    if title:
+        ax.set_title(title, fontsize=9)
+
+
+def _draw_main_paths(ax, traj, d) -> None:
+    draw_twoswing(ax, traj, d, f"{traj.status}, t = {traj.t_end:.2f} s")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.legend(fontsize=8, loc="lower right")
+
+
+#: The state against time of :func:`main_figure`: (name, the run's attributes, unit).
+_MAIN_SERIES = (("r", ("r1", "r2"), "m"), ("theta", ("theta1", "theta2"), "rad"))
+
+
+def _draw_main_series(ax, traj, i, xlabel) -> None:
+    name, attrs, unit = _MAIN_SERIES[i]
+    ax.plot(traj.t, getattr(traj, attrs[0]), color="r", lw=0.7)
+    ax.plot(traj.t, getattr(traj, attrs[1]), color="b", lw=0.7)
+    ax.set_ylabel(f"{name}1, {name}2 ({unit})")
+    if xlabel:
+        ax.set_xlabel("t (s)")
+
+
+def main_figure(traj, d):
+    """Paths (left) and ``r1, r2`` and ``theta1, theta2`` against time (right) of one run; a ``Figure``."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(11, 4.6))
+    _draw_main_paths(fig.add_subplot(1, 2, 1), traj, d)
+    for i in range(len(_MAIN_SERIES)):
+        _draw_main_series(fig.add_subplot(2, 2, 2 * (i + 1)), traj, i, xlabel=i == len(_MAIN_SERIES) - 1)
+    fig.tight_layout()
+    return fig
+
+
+def main_panels(traj, d):
+    """The panels of :func:`main_figure`, one ``Figure`` each.
+
+    Parameters
+    ----------
+    traj : TwoSwingTrajectory
+        The run.
+    d : float
+        Pulley separation of the drawing, m.
+
+    Returns
+    -------
+    list of matplotlib.figure.Figure
+        Three figures of one axes each (not managed by pyplot): the paths of
+        both masses, then ``r1, r2`` and ``theta1, theta2`` against time, each
+        with its own time axis label.
+    """
+    from matplotlib.figure import Figure
+
+    figs = []
+    fig = Figure(figsize=(4.2, 4.2))
+    _draw_main_paths(fig.add_subplot(1, 1, 1), traj, d)
+    figs.append(fig)
+    for i in range(len(_MAIN_SERIES)):
+        fig = Figure(figsize=(4.2, 2.8))
+        _draw_main_series(fig.add_subplot(1, 1, 1), traj, i, xlabel=True)
+        figs.append(fig)
+    for fig in figs:
+        fig.tight_layout()
+    return figs
+
+
+def _gallery_title(a, tr) -> str:
+    return f"theta2(0) = {a:g} deg: {tr.status}, t = {tr.t_end:.1f} s"
+
+
+def gallery_figure(angles, runs, d):
+    """One panel per gallery run (initial ``theta2`` in deg), two columns; a ``Figure``."""
+    from matplotlib.figure import Figure
+
+    runs = list(runs)
+    cols = min(2, len(runs))
+    rows = math.ceil(len(runs) / cols)
+    fig = Figure(figsize=(5.5 * cols, 3.4 * rows))
+    axes = fig.subplots(rows, cols, squeeze=False)
+    for ax, a, tr in zip(axes.flat, angles, runs):
+        draw_twoswing(ax, tr, d, _gallery_title(a, tr))
+    for ax in list(axes.flat)[len(runs):]:
+        ax.axis("off")
+    fig.tight_layout()
+    return fig
+
+
+def gallery_panels(angles, runs, d):
+    """The panels of :func:`gallery_figure`, one ``Figure`` per gallery run.
+
+    Parameters
+    ----------
+    angles : sequence of float
+        Initial ``theta2`` of each run, deg (the panel titles).
+    runs : sequence of TwoSwingTrajectory
+        The gallery runs, in the order of ``angles``.
+    d : float
+        Pulley separation of the drawing, m.
+
+    Returns
+    -------
+    list of matplotlib.figure.Figure
+        One figure of one axes per run (not managed by pyplot), no empty
+        panel.
+    """
+    from matplotlib.figure import Figure
+
+    figs = []
+    for a, tr in zip(angles, runs):
+        fig = Figure(figsize=(4.2, 3.0))
+        draw_twoswing(fig.add_subplot(1, 1, 1), tr, d, _gallery_title(a, tr))
+        fig.tight_layout()
+        figs.append(fig)
+    return figs
