@@ -69,11 +69,19 @@ def test_explorer_runs_in_jupyterlab_sliders_visible_and_live(lab_server, browse
     log = bk.NetworkLog(driver)
     bk.set_viewport(driver, 1280)
     driver.get(f"{url}lab/tree/explorer.ipynb?token={token}")
+    # The notebook's panel, found among the main area's widgets: the shell's currentWidget follows
+    # the keyboard focus, which a headless window may never get (it stays null in chromium 14x).
+    notebook_js = ("const a = window.jupyterapp; if (!a || !a.shell) return null;"
+                   " return a.shell.currentWidget || Array.from(a.shell.widgets('main'))"
+                   ".find(w => w.sessionContext && w.title && w.title.label === 'explorer.ipynb') || null;")
     bk.poll(lambda: driver.execute_script(
-        "const a = window.jupyterapp; return !!(a && a.shell && a.shell.currentWidget"
-        " && a.shell.currentWidget.sessionContext && a.shell.currentWidget.sessionContext.session"
-        " && a.shell.currentWidget.sessionContext.session.kernel)"), what="the notebook and its kernel")
-    driver.execute_script("window.jupyterapp.commands.execute('notebook:run-all-cells')")
+        "const w = (function () {" + notebook_js + "})();"
+        " return !!(w && w.sessionContext && w.sessionContext.session && w.sessionContext.session.kernel)"),
+        what="the notebook and its kernel")
+    # activate it (the command acts on the active notebook), then run all cells
+    driver.execute_script("const w = (function () {" + notebook_js + "})();"
+                          " window.jupyterapp.shell.activateById(w.id);"
+                          " return window.jupyterapp.commands.execute('notebook:run-all-cells')")
     bk.poll(lambda: driver.find_elements(By.CSS_SELECTOR, "table.sam-readout"), what="the explorer widgets")
     before_img = bk.poll(lambda: _image(driver), what="the figure")
     before_readout = _readout(driver)
