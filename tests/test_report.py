@@ -91,6 +91,33 @@ def test_report_of_an_unbounded_run_has_no_bound():
     json.dumps(rep, allow_nan=False)
 
 
+def test_page_sections_glue_the_gallery_values_and_print_the_tables():
+    traj, ref = sam.simulate(3.0, **KW), sam.simulate_reference(3.0, **KW)
+    rep = report.trajectory_report(traj, ref, tol=1e-15)  # diverged: the verdict names the time
+    glued, table = report.page_section("outcome", rep, 0.001)
+    assert list(glued) == ["status", "t_end", "message"] and glued["status"] == "completed"
+    assert glued["message"].data == traj.message  # Markdown, as the gallery pastes it
+    assert f"| grid points computed | {len(traj):,} |" in table and f"{traj.t_end:.3f} s" in table
+    glued, table = report.page_section("radius", rep, 0.001)
+    assert glued["r_max"] == traj.r.max() and glued["energy_bound"].data == f"{traj.energy_bound():.6g} m"
+    assert "| largest r within the bound | yes |" in table
+    glued, table = report.page_section("energy", rep, 0.0025)
+    assert glued == {"energy_drift": rep["energy_drift"]} and "dt = 0.0025 s" in table
+    glued, table = report.page_section("agreement", rep, 0.001)
+    assert glued == {"agreement_time": rep["agreement_time"], "agreement_tol": 1e-15}
+    assert f"from t = {rep['agreement_time']:.3f} s on" in table
+    assert [line.count("|") for line in table.splitlines()] == [3] * 8  # header, rule, 6 rows
+
+
+def test_page_sections_of_an_unbounded_run_and_a_bad_name():
+    traj, ref = sam.simulate(0.9, **KW), sam.simulate_reference(0.9, **KW)
+    glued, table = report.page_section("radius", report.trajectory_report(traj, ref), 0.001)
+    assert glued["energy_bound"].data.startswith("none (mu <= 1")
+    assert "| largest r within the bound | not applicable |" in table
+    with pytest.raises(ValueError, match="section must be one of outcome, radius, energy, agreement"):
+        report.page_section("summary", {}, 0.001)
+
+
 def test_a_tight_tolerance_gives_an_earlier_agreement_time():
     traj, ref = sam.simulate(3.0, **KW), sam.simulate_reference(3.0, **KW)
     loose = report.trajectory_report(traj, ref, tol=1e-6)

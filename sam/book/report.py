@@ -41,6 +41,10 @@ __all__ = [
     "write_report",
     "report_path",
     "say",
+    "show_table",
+    "PAGE_SECTIONS",
+    "page_section",
+    "show_page_section",
 ]
 
 #: Default tolerance of the RK4 / DOP853 agreement (m for r, rad for theta).
@@ -209,6 +213,76 @@ def trajectory_report(traj, ref, tol: float = AGREEMENT_TOL) -> dict:
         "agreement_diverged": bool(a_r.diverged or a_th.diverged),
         "agreement_span": min(a_r.span, a_th.span),
     }
+
+
+#: The result sections of a figure page (``notebooks/trajectory.ipynb``), in page order.
+PAGE_SECTIONS = ("outcome", "radius", "energy", "agreement")
+
+
+def page_section(section: str, rep: dict, dt: float) -> tuple[dict, str]:
+    """The glued values and the Markdown table of one result section of a figure page.
+
+    Parameters
+    ----------
+    section : {"outcome", "radius", "energy", "agreement"}
+        Which section (:data:`PAGE_SECTIONS`).
+    rep : dict
+        The page's numbers, :func:`trajectory_report`.
+    dt : float
+        The RK4 step of the run, s (named in the energy table).
+
+    Returns
+    -------
+    glued : dict
+        ``{name: value}`` in the order the page glues them under ``<figure_id>/<name>``
+        (read by the gallery); a value that is Markdown text is an ``IPython.display.Markdown``.
+    table : str
+        The section's Markdown table.
+    """
+    from IPython.display import Markdown
+
+    if section == "outcome":
+        return ({"status": rep["status"], "t_end": rep["t_end"], "message": Markdown(rep["message"])},
+                markdown_table(["quantity", "value"],
+                               [("status", f"`{rep['status']}`"), ("time reached t_end", f"{rep['t_end']:.3f} s"),
+                                ("grid points computed", f"{rep['n_points']:,}"),
+                                ("the paper's message", rep["message"])]))
+    if section == "radius":
+        bound_txt = (f"{rep['energy_bound']:.6g} m" if rep["energy_bounded"]
+                     else "none (mu <= 1: energy does not bound r)")
+        within_txt = {True: "yes", False: "**no**", None: "not applicable"}[rep["within_bound"]]
+        return ({"r_min": rep["r_min"], "r_max": rep["r_max"], "energy_bound": Markdown(bound_txt)},
+                markdown_table(["quantity", "value"],
+                               [("smallest r", f"{rep['r_min']:.6g} m"), ("largest r", f"{rep['r_max']:.6g} m"),
+                                ("energy bound on r", bound_txt), ("largest r within the bound", within_txt)]))
+    if section == "energy":
+        return ({"energy_drift": rep["energy_drift"]},
+                markdown_table(["integrator", "relative energy drift"],
+                               [("paper's RK4, dt = %g s" % dt, f"{rep['energy_drift']:.3e}"),
+                                ("DOP853 (rtol = atol = 1e-12)", f"{rep['ref_energy_drift']:.3e}")]))
+    if section == "agreement":
+        verdict = ("the runs differ by more than the tolerance from t = %.3f s on" % rep["agreement_time"]
+                   if rep["agreement_diverged"] else "the runs agree within the tolerance over the whole common span")
+        return ({"agreement_time": rep["agreement_time"], "agreement_tol": rep["agreement_tol"]},
+                markdown_table(["quantity", "value"],
+                               [("tolerance", f"{rep['agreement_tol']:g} (m for r, rad for theta)"),
+                                ("DOP853 outcome", f"`{rep['ref_status']}`, t_end = {rep['ref_t_end']:.3f} s"),
+                                ("agreement time in r", f"{rep['agreement_time_r']:.3f} s"),
+                                ("agreement time in theta", f"{rep['agreement_time_theta']:.3f} s"),
+                                ("common span of both runs", f"{rep['agreement_span']:.3f} s"),
+                                ("verdict", verdict)]))
+    raise ValueError(f"section must be one of {', '.join(PAGE_SECTIONS)} (got {section!r})")
+
+
+def show_page_section(figure_id: str, section: str, rep: dict, dt: float) -> None:
+    """In the figure page's notebook: glue the values of ``section`` under ``<figure_id>/<name>``
+    and display its table (:func:`page_section`)."""
+    from myst_nb import glue
+
+    glued, table = page_section(section, rep, dt)
+    for name, value in glued.items():
+        glue(f"{figure_id}/{name}", value, display=False)
+    say(table)
 
 
 def parameter_rows(params: dict) -> list[tuple]:
@@ -498,3 +572,8 @@ def say(text) -> None:
     from IPython.display import Markdown, display
 
     display(Markdown(text))
+
+
+def show_table(headers, rows) -> None:
+    """Display a Markdown table in a notebook (:func:`markdown_table` shown by :func:`say`)."""
+    say(markdown_table(headers, rows))
