@@ -1,0 +1,135 @@
+"""The Lyapunov chapter (``notebooks/lyapunov.ipynb``): Benettin exponents of five orbits and the outcome scans.
+
+The notebook holds the parameters, the narrative and calls of these
+functions; the exponents are :func:`sam.analysis.diagnostics.lyapunov`, the
+verdict :func:`sam.analysis.classify.chaos_verdict` (the analysis chapter's and
+the claims ledger's), and the tolerance scans of the paper's figures
+:func:`sam.analysis.decidable.figure_scans`.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from sam.analysis import classify as C
+from sam.analysis import decidable as D
+from sam.analysis.diagnostics import LyapunovResult, lyapunov
+from sam.book.catalogue import get_entry
+from sam.book.ledger import CHAOTIC_EXAMPLE
+from sam.book.report import markdown_table
+
+__all__ = ["LyapunovRuns", "lyapunov_runs", "parameters_markdown", "runs_table", "convergence_summary",
+           "long_run_note", "decidable_markdown"]
+
+
+@dataclass(frozen=True)
+class LyapunovRuns:
+    """The exponents of the chapter, all with the notebook's ``dt``, ``d0`` and ``renorm``.
+
+    Attributes
+    ----------
+    t_max, dt, d0, renorm : float
+        The notebook's parameters: integration time (s), RK4 step (s), initial
+        separation (SI Euclidean norm) and renormalisation interval (s).
+    runs : tuple of (str, LyapunovResult)
+        The five orbits of the table and the figure, labelled: the integrable
+        ``mu = 3`` and the periodic figure ``mu = 1.667`` from rest at 90 deg,
+        :data:`sam.book.ledger.CHAOTIC_EXAMPLE` (over its own ``t_max``), and the
+        figures ``paper-mu8.9`` and ``paper-mu10``.
+    short : LyapunovResult
+        ``mu = 3`` from rest at 90 deg over ``t_max / 4``.
+    long_chaotic : LyapunovResult
+        The chaotic example over ``t_max``.
+    """
+
+    t_max: float
+    dt: float
+    d0: float
+    renorm: float
+    runs: tuple
+    short: LyapunovResult
+    long_chaotic: LyapunovResult
+
+    @property
+    def regular(self) -> LyapunovResult:
+        """The integrable orbit (``mu = 3``) over ``t_max``."""
+        return self.runs[0][1]
+
+    @property
+    def chaotic(self) -> LyapunovResult:
+        """The chaotic example over its own ``t_max``."""
+        return self.runs[2][1]
+
+
+def lyapunov_runs(t_max: float, dt: float, d0: float, renorm: float) -> LyapunovRuns:
+    """Every exponent of the chapter from the notebook's parameters (see :class:`LyapunovRuns`)."""
+    def run(mu, theta0_deg, horizon=t_max):
+        return lyapunov(mu, theta0=math.radians(theta0_deg), t_max=horizon, dt=dt, d0=d0, renorm=renorm)
+
+    ex = CHAOTIC_EXAMPLE
+    e89 = get_entry("paper-mu8.9")
+    e10 = get_entry("paper-mu10")
+    runs = (
+        ("mu = 3 from rest at 90 deg (integrable)", run(3.0, 90.0)),
+        ("mu = 1.667 from rest at 90 deg (periodic figure)", run(1.667, 90.0)),
+        (f"mu = {ex['mu']:g} from rest at {ex['theta0_deg']:g} deg", run(ex["mu"], ex["theta0_deg"], ex["t_max"])),
+        (f"paper-mu8.9 (mu = {e89.mu:g} at {e89.theta0:g} deg)", run(e89.mu, e89.theta0)),
+        (f"paper-mu10 (mu = {e10.mu:g} at {e10.theta0:g} deg)", run(e10.mu, e10.theta0)),
+    )
+    return LyapunovRuns(t_max=t_max, dt=dt, d0=d0, renorm=renorm, runs=runs, short=run(3.0, 90.0, t_max / 4),
+                        long_chaotic=run(ex["mu"], ex["theta0_deg"]))
+
+
+def parameters_markdown(lr: LyapunovRuns) -> str:
+    """The method's parameters and the convergence criterion (the constants of :mod:`sam.analysis.classify`)."""
+    return (f"Initial separation $d_0$ = {lr.d0:g} along $(1,1,1,1)/2$; renormalisation every $\\tau$ = "
+            f"{lr.renorm:g} s ({round(lr.renorm / lr.dt)} RK4 steps of {lr.dt:g} s); integration time {lr.t_max:g} s. "
+            "The estimate is taken as converged when $\\lambda(T)$ and $\\lambda(T/2)$ agree: an orbit is called "
+            "chaotic (`sam.analysis.classify.chaos_verdict`) when "
+            f"$\\lambda(T) > {C.CHAOS_THRESHOLD:g}$ 1/s and $\\lambda(T) \\ge {C.CHAOS_RATIO:g}\\,\\lambda(T/2)$, "
+            f"over at least {C.LYAP_MIN_TIME:g} s. For a regular orbit the separation grows only linearly, so "
+            "$\\lambda(t) \\approx \\ln(t/\\tau)/t$ keeps shrinking and $\\lambda(T)/\\lambda(T/2)$ stays near one "
+            "half. Near $r = 0$ the equations are singular and the exponent is undefined: a run that reaches the "
+            "paper's threshold stops there, and only the estimate up to that moment exists.")
+
+
+def runs_table(lr: LyapunovRuns) -> tuple:
+    """``(headers, rows)``: per orbit its run, the time reached, ``lambda(T/2)``, ``lambda(T)``, their ratio and
+    the verdict (chaotic, regular, or undefined when the run stopped before
+    :data:`sam.analysis.classify.LYAP_MIN_TIME`)."""
+    headers = ["orbit", "run", "T reached (s)", "$\\lambda(T/2)$ (1/s)", "$\\lambda(T)$ (1/s)", "ratio", "verdict"]
+    rows = []
+    for label, res in lr.runs:
+        lam, half, chaotic = C.chaos_verdict(res)
+        verdict = "chaotic" if chaotic else ("regular" if res.t_reached >= C.LYAP_MIN_TIME else "undefined (singular)")
+        rows.append((label, res.status, f"{res.t_reached:.1f}", f"{half:.4f}", f"{lam:.4f}", f"{lam / half:.2f}",
+                     f"**{verdict}**"))
+    return headers, rows
+
+
+def convergence_summary(lr: LyapunovRuns) -> str:
+    """How the integrable orbit's estimate shrinks with the time and where the chaotic example levels off."""
+    lam_c, half_c, _ = C.chaos_verdict(lr.chaotic)
+    return (f"At the integrable $\\mu$ = 3 the estimate shrinks with the integration time: {lr.short.exponent:.4f} "
+            f"1/s after {lr.t_max / 4:g} s, {lr.regular.exponent:.4f} 1/s after {lr.t_max:g} s ($\\ln(T/\\tau)/T$ = "
+            f"{math.log(lr.t_max / lr.renorm) / lr.t_max:.4f}). The chaotic example (integrated for "
+            f"{CHAOTIC_EXAMPLE['t_max']:g} s) levels off at {lam_c:.3f} 1/s (relative change between $T/2$ and $T$: "
+            f"{abs(lam_c - half_c) / lam_c:.1%}), {lam_c / C.CHAOS_THRESHOLD:.1f} times the threshold.")
+
+
+def long_run_note(lr: LyapunovRuns) -> str | None:
+    """The sentence on the chaotic example over ``t_max`` when it reaches the pivot; ``None`` when it completes."""
+    if lr.long_chaotic.status == "completed":
+        return None
+    return (f"Integrated for {lr.t_max:g} s instead, the same orbit reaches the paper's threshold at "
+            f"{lr.long_chaotic.t_reached:.1f} s: chaotic orbits of the SAM wander into the neighbourhood of the "
+            "pivot, where the exponent is undefined.")
+
+
+def decidable_markdown(scans) -> list:
+    """The paragraphs on the tolerance scans ``[(entry, OutcomeScan)]`` (:func:`sam.analysis.decidable.figure_scans`):
+    their table and one statement per figure, or one sentence when the catalogue has no figure to scan."""
+    headers, table, statements = D.scans_table(D.scan_dicts(scans))
+    if not table:
+        return ["The catalogue of this build has no figure of the paper's own with $\\mu > 1$: nothing to scan."]
+    return [markdown_table(headers, table), "\n".join(f"- {s}" for s in statements)]

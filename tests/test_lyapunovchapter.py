@@ -1,0 +1,74 @@
+"""The Lyapunov chapter's tables and sentences (sam.book.lyapunovchapter): the numbers of sam.analysis."""
+import dataclasses
+import math
+
+import pytest
+
+from sam.analysis import classify as C
+from sam.analysis import decidable as D
+from sam.analysis.diagnostics import lyapunov
+from sam.book import lyapunovchapter as L
+from sam.book.catalogue import load_catalogue
+from sam.book.ledger import CHAOTIC_EXAMPLE
+from sam.book.report import markdown_table
+
+T_MAX, DT, D0, RENORM = 40.0, 0.001, 1e-8, 0.1
+
+
+@pytest.fixture(scope="module")
+def lyap():
+    return L.lyapunov_runs(T_MAX, DT, D0, RENORM)
+
+
+def test_runs_are_the_five_orbits_with_the_notebooks_parameters(lyap):
+    assert len(lyap.runs) == 5 and lyap.regular is lyap.runs[0][1] and lyap.chaotic is lyap.runs[2][1]
+    assert lyap.runs[2][0] == f"mu = {CHAOTIC_EXAMPLE['mu']:g} from rest at {CHAOTIC_EXAMPLE['theta0_deg']:g} deg"
+    # the same exponent as a direct call of sam.analysis.diagnostics.lyapunov
+    direct = lyapunov(3.0, theta0=math.pi / 2, t_max=T_MAX, dt=DT, d0=D0, renorm=RENORM)
+    assert lyap.regular.exponent == direct.exponent
+    assert lyap.short.t_reached == pytest.approx(T_MAX / 4)
+    assert lyap.chaotic.t_reached <= CHAOTIC_EXAMPLE["t_max"] and lyap.long_chaotic.t_reached <= T_MAX
+
+
+def test_runs_table_has_one_row_per_orbit_with_its_verdict(lyap):
+    headers, rows = L.runs_table(lyap)
+    assert len(headers) == 7 and len(rows) == 5 and all(len(r) == 7 for r in rows)
+    for (label, res), row in zip(lyap.runs, rows):
+        lam, half, chaotic = C.chaos_verdict(res)
+        assert row[:5] == (label, res.status, f"{res.t_reached:.1f}", f"{half:.4f}", f"{lam:.4f}")
+        assert row[6] == ("**chaotic**" if chaotic else
+                          "**regular**" if res.t_reached >= C.LYAP_MIN_TIME else "**undefined (singular)**")
+    assert rows[0][6] == "**regular**"  # mu = 3 is integrable
+    assert markdown_table(headers, rows).count("\n") == len(rows) + 1
+
+
+def test_parameters_and_summary_print_the_numbers(lyap):
+    text = L.parameters_markdown(lyap)
+    assert f"$d_0$ = {D0:g}" in text and f"({round(RENORM / DT)} RK4 steps of {DT:g} s)" in text
+    for value in (C.CHAOS_THRESHOLD, C.CHAOS_RATIO, C.LYAP_MIN_TIME):
+        assert f"{value:g}" in text
+    s = L.convergence_summary(lyap)
+    assert f"{lyap.short.exponent:.4f} 1/s after {T_MAX / 4:g} s, {lyap.regular.exponent:.4f} 1/s after {T_MAX:g} s" in s
+    lam_c = C.chaos_verdict(lyap.chaotic)[0]
+    assert f"levels off at {lam_c:.3f} 1/s" in s and f"{lam_c / C.CHAOS_THRESHOLD:.1f} times the threshold" in s
+
+
+def test_long_run_note_only_when_the_orbit_reaches_the_pivot(lyap):
+    singular = lyapunov(10.0, theta0=math.pi / 2, t_max=50.0)
+    assert singular.status == "singular"
+    note = L.long_run_note(dataclasses.replace(lyap, long_chaotic=singular))
+    assert note.startswith(f"Integrated for {T_MAX:g} s instead") and f"at {singular.t_reached:.1f} s" in note
+    assert L.long_run_note(dataclasses.replace(lyap, long_chaotic=lyap.regular)) is None
+
+
+def test_decidable_markdown_is_the_scans_table():
+    assert L.decidable_markdown([]) == [
+        "The catalogue of this build has no figure of the paper's own with $\\mu > 1$: nothing to scan."]
+    entry = next(e for e in load_catalogue() if e.group == D.SCAN_GROUP and e.mu > 1)
+    entry = dataclasses.replace(entry, t_max=5.0)
+    scans = D.figure_scans([entry], rtols=(1e-9, 1e-10))
+    table, statements = L.decidable_markdown(scans)
+    headers, rows, stated = D.scans_table(D.scan_dicts(scans))
+    assert table == markdown_table(headers, rows) and table.count("\n") == 2
+    assert f"[{entry.id}]({entry.id}.ipynb)" in table
+    assert statements == f"- {stated[0]}"
