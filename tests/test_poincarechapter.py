@@ -1,0 +1,82 @@
+"""The Poincaré chapter's table and sentences (sam.book.poincarechapter): the numbers of the sections' summary."""
+import dataclasses
+
+import pytest
+
+from sam.analysis import classify as C
+from sam.analysis import diagnostics as D
+from sam.book import poincarechapter as P
+from sam.book.ledger import SECTION_MUS, survey_summary
+from sam.book.report import markdown_table
+
+
+@pytest.fixture(scope="module")
+def survey():
+    # a small survey: two orbits per mu over 20 s (the chapter's is D.SURVEY, 18 orbits over 200 s)
+    sections = []
+    for mu in SECTION_MUS:
+        p = D.SAMParams(mu, 9.8)
+        e = p.g * p.mu
+        sections.append(D.poincare_section(mu, e, D.section_grid(e, p, n_r=2, n_p=1), t_max=20.0))
+    return P.Survey.from_sections(sections)
+
+
+def _with_chaotic(survey, counts):
+    """The survey with its summary's chaotic counts replaced (``{mu: n}``)."""
+    summary = {mu: {**row, "n_chaotic": counts.get(mu, row["n_chaotic"])} for mu, row in survey.summary.items()}
+    return dataclasses.replace(survey, summary=summary)
+
+
+def test_survey_summary_is_the_ledgers(survey):
+    assert list(survey.summary) == [float(m) for m in SECTION_MUS]
+    assert list(survey.summary.values()) == survey_summary(survey.sections)["sections"]
+    assert survey.section(3.0) is survey.sections[SECTION_MUS.index(3.0)]
+    assert P.SLOW_FRACTION == 0.1
+
+
+def test_survey_table_has_one_row_per_mu(survey):
+    headers, rows = P.survey_table(survey)
+    assert len(headers) == 7 and len(rows) == len(SECTION_MUS)
+    for mu, sec, row in zip(SECTION_MUS, survey.sections, rows):
+        # cross-check: the chaotic orbits counted directly with sam.analysis.classify.chaos_verdict
+        n_chaotic = sum(C.chaos_verdict(res)[2] for res in sec.lyapunov)
+        assert row[:5] == (f"{mu:g}", "2", f"{sec.n_points}", f"{sec.energy_error:.1e}", f"{n_chaotic}")
+        regular = survey.summary[float(mu)]["largest_regular_exponent"]
+        assert row[6] == ("n/a" if regular is None else f"{regular:.3f}")
+    assert any(r[6] == "n/a" for r in rows)  # this small survey has a mu without a regular orbit's exponent
+    assert markdown_table(headers, rows).count("\n") == len(rows) + 1
+
+
+def test_method_and_chaos_note_print_the_settings(survey):
+    text = P.method_markdown()
+    n = D.SURVEY["n_r"] * D.SURVEY["n_p"]
+    assert f"start {n} orbits per $\\mu$" in text and f"below {P.SLOW_FRACTION:g} of the energy bound" in text
+    note = P.chaos_note(survey)
+    assert note.startswith(f"(Chaotic: $\\lambda$ over {D.SURVEY['t_max']:g} s above {C.CHAOS_THRESHOLD:g} 1/s")
+    sec3 = survey.section(3.0)
+    lam = [C.chaos_verdict(r)[0] for r in sec3.lyapunov]
+    top = max(range(len(lam)), key=lambda i: lam[i] if lam[i] == lam[i] else -1)
+    collision = sec3.states[top][1] == 0.0 and sec3.status[top] == "singular"
+    assert ("belongs to an orbit started with $p_r = 0$" in note) == collision
+    assert note.endswith(")")
+
+
+def test_sections_name_the_mu_with_chaotic_orbits(survey):
+    s3 = survey.summary[3.0]
+    none = P.sections_markdown(_with_chaotic(survey, {mu: 0 for mu in SECTION_MUS}))
+    assert f"none of the survey is chaotic (0 of {s3['n_orbits']})" in none
+    assert "survey at none of them, and none at $\\mu$ = 1.5, 2, 6, 15 (chaotic layers" in none
+    some = P.sections_markdown(_with_chaotic(survey, {mu: 0 for mu in SECTION_MUS} | {1.5: 1, 6.0: 2}))
+    assert "at $\\mu$ = 1.5 (1 of 2), $\\mu$ = 6 (2 of 2), and none at $\\mu$ = 2, 15 (chaotic" in some
+    every = P.sections_markdown(_with_chaotic(survey, {1.5: 1, 2.0: 1, 6.0: 1, 15.0: 1}))
+    assert "none at" not in every
+
+
+def test_conjecture_paragraph_follows_the_survey_at_15(survey):
+    s15 = survey.summary[15.0]
+    quiet = P.conjecture_markdown(_with_chaotic(survey, {15.0: 0}))
+    assert "the survey finds 0 chaotic orbit(s) of 2" in quiet and "does not contradict the conjecture" in quiet
+    loud = P.conjecture_markdown(_with_chaotic(survey, {15.0: 1}))
+    assert "the survey finds 1 chaotic orbit(s)" in loud and "contradicts the conjecture directly" in loud
+    assert f"(largest exponent {s15['largest_exponent']:.3f} 1/s)" in loud
+    assert loud.endswith("(claim wiki-10).")
