@@ -1,22 +1,28 @@
-"""The periodic-orbits chapter's book side: the scanned brake orbits against the printed figures.
+"""The periodic-orbits chapter (``notebooks/periodic_orbits.ipynb``): the scanned brake orbits against the printed figures.
 
 :func:`sam.analysis.periodic.scan_brake_orbits` finds the orbits; this module matches
 them with the catalogue's figures that the paper or Wikipedia print
 (:data:`PRINTED_GROUPS`), within the rounding of the printed ``mu``
 (:data:`PRINTED_ROUNDING`), and writes the chapter's summary
-(:data:`SCAN_FILE`) that the claims ledger reads.
+(:data:`SCAN_FILE`) that the claims ledger reads. The notebook holds the
+parameters, the narrative and calls of :func:`run_scan` and of the functions
+returning its paragraphs and tables; its figures are
+:func:`sam.book.periodicfigures.scan_figures`.
 """
 from __future__ import annotations
 
 import math
+import statistics
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from sam.book.catalogue import load_catalogue
-from sam.analysis.periodic import BrakeOrbit, BrakeOrbitScan
+from sam.analysis.periodic import MU_RESOLVED, PERIOD_TOL, BrakeOrbit, BrakeOrbitScan, scan_brake_orbits
+from sam.book.catalogue import load_catalogue, load_groups
 
 __all__ = ["PRINTED_GROUPS", "PRINTED_ROUNDING", "printed_figures", "PrintedMatch", "match_printed",
-           "nearest_orbits", "SCAN_FILE", "scan_summary", "write_scan_summary"]
+           "nearest_orbits", "SCAN_FILE", "scan_summary", "write_scan_summary", "ScanPage", "run_scan",
+           "glue_values", "scan_markdown", "unresolved_note", "printed_table", "orbits_table", "shown_markdown"]
 
 
 #: Catalogue groups whose figures the paper or Wikipedia print (book/figures.yml).
@@ -137,3 +143,135 @@ def write_scan_summary(scan: BrakeOrbitScan, path, figures=None) -> Path:
     from sam.core.atomicio import write_text
 
     return write_text(path, json.dumps(scan_summary(scan, figures), indent=1, sort_keys=True, allow_nan=True) + "\n")
+
+
+# --------------------------------------------------------------------------
+# the chapter's page
+# --------------------------------------------------------------------------
+@dataclass(frozen=True)
+class ScanPage:
+    """The scan of the chapter and what its page prints.
+
+    Attributes
+    ----------
+    scan : BrakeOrbitScan
+    theta0_deg : float
+        The release angle, deg (the notebook's parameter).
+    seconds : float
+        Wall time of the scan, s.
+    matches : tuple of PrintedMatch
+        :func:`match_printed`, one per orbit of the scan.
+    printed : tuple of (FigureEntry, BrakeOrbit or None, float)
+        :func:`nearest_orbits`, one per printed figure.
+    groups : dict
+        The catalogue's groups (:func:`sam.book.catalogue.load_groups`), by id.
+    """
+
+    scan: BrakeOrbitScan
+    theta0_deg: float
+    seconds: float
+    matches: tuple
+    printed: tuple
+    groups: dict
+
+    @property
+    def resolved(self) -> list:
+        """The orbits resolved by the step (``BrakeOrbit.resolved``)."""
+        return [b for b in self.scan.orbits if b.resolved]
+
+    @property
+    def shown(self) -> list:
+        """The matches within rounding of a printed figure (``PrintedMatch.shown``)."""
+        return [m for m in self.matches if m.shown]
+
+
+def run_scan(mu_min, mu_max, *, theta0_deg, r0, g, max_period, mu_step, dt, threshold) -> ScanPage:
+    """:func:`sam.analysis.periodic.scan_brake_orbits` from rest at ``theta0_deg`` (deg; the other arguments as
+    there), timed, with its orbits matched to the printed figures both ways."""
+    t0 = time.perf_counter()
+    scan = scan_brake_orbits(mu_min, mu_max, theta0=math.radians(theta0_deg), r0=r0, g=g, max_period=max_period,
+                             mu_step=mu_step, dt=dt, threshold=threshold)
+    seconds = time.perf_counter() - t0
+    return ScanPage(scan=scan, theta0_deg=theta0_deg, seconds=seconds, matches=match_printed(scan),
+                    printed=nearest_orbits(scan), groups=load_groups())
+
+
+def glue_values(page: ScanPage) -> dict:
+    """The numbers the scan's paragraph glues (keys without the ``periodic/`` prefix)."""
+    scan = page.scan
+    return dict(n_grid=scan.n_grid, mu_min=scan.mu_min, mu_max=scan.mu_max, mu_step=scan.mu_step,
+                theta0=page.theta0_deg, r0=scan.r0, dt=scan.dt, t_search=scan.t_search, max_period=scan.max_period,
+                threshold=scan.threshold, seconds=page.seconds, n_orbits=len(scan.orbits),
+                n_resolved=len(page.resolved), n_shown=len(page.shown), n_brackets=scan.n_brackets,
+                n_jumps=scan.n_jumps, n_roots=scan.n_roots, n_seen_coarse=scan.n_seen_coarse)
+
+
+def scan_markdown(page: ScanPage) -> str:
+    """Markdown list: the scan's bookkeeping, from sign changes to orbits resolved by the step."""
+    scan, n, n_resolved = page.scan, len(page.scan.orbits), len(page.resolved)
+    return (f"- cells of the grid where a shooting function changes sign: **{scan.n_brackets}**;\n"
+            f"- of these, jumps rather than roots (rejected after `brentq`): **{scan.n_jumps}**;\n"
+            f"- roots with a minimal period up to {scan.max_period:g} s: **{scan.n_roots}**, which are "
+            f"**{n} distinct orbits** (the rest are the same orbits reached through another event or a "
+            "multiple of the period);\n"
+            f"- orbits whose sign change is also seen on the grid of twice the step ({2 * scan.mu_step:g}): "
+            f"**{scan.n_seen_coarse}** of {n};\n"
+            f"- orbits *resolved* by the step: **{n_resolved}** of {n} ($\\mu^*$ refined again with the "
+            f"RK4 at {scan.dt / 2:g} s moves by at most {MU_RESOLVED:g}, and one minimal period returns to the start "
+            f"within {PERIOD_TOL:g}).")
+
+
+def unresolved_note(page: ScanPage) -> str | None:
+    """The smallest radius of the orbits not resolved by the step against the resolved ones; ``None`` when all are
+    resolved."""
+    scan = page.scan
+    unres = [b for b in scan.orbits if not b.resolved]
+    if not unres:
+        return None
+    return (f"The smallest radius of the {len(unres)} orbits not resolved by the step: median "
+            f"{statistics.median(b.r_min for b in unres) / scan.r0:.3f} $r_0$, against "
+            f"{statistics.median(b.r_min for b in page.resolved) / scan.r0:.3f} $r_0$ for the resolved ones: close "
+            "passes by the pivot are where the RK4 at a fixed step is least accurate.")
+
+
+def printed_table(page: ScanPage) -> tuple:
+    """``(headers, rows)``: per printed figure, the nearest orbit of the scan and whether it is within rounding."""
+    headers = ["figure", "group", "printed $\\mu$", "$\\theta_0$ (deg)", "nearest $\\mu^*$",
+               "$\\mid\\mu^* - \\mu\\mid$", "minimal period (s)", "within rounding"]
+    rows = [(f"[{e.id}]({e.id}.ipynb)", page.groups[e.group].title, f"{e.mu:g}", f"{e.theta0:+g}", f"{b.mu:.6f}",
+             f"{d:.5f}", f"{b.period:.4f}", "yes" if d <= PRINTED_ROUNDING else "no") for e, b, d in page.printed]
+    return headers, rows
+
+
+def orbits_table(page: ScanPage) -> tuple:
+    """``(headers, rows)``: one row per orbit of the scan, numbered as the figures' panels, with its nearest
+    printed figure."""
+    headers = ["#", "$\\mu^*$", "$T$ (s)", "event", "turning points", "turns", "span", "$r_{min}/r_0$",
+               "shift at $dt/2$", "nearest printed", "distance", "shown"]
+    rows = []
+    for i, m in enumerate(page.matches, 1):
+        b, p = m.orbit, m.orbit.orbit
+        rows.append((f"{i}", f"{b.mu:.6f}", f"{b.period:.4f}", f"{p.kind} {p.event_index}", f"{p.turning_points}",
+                     f"{b.turns:+.3f}", f"{b.theta_span:.2f}", f"{b.r_min / page.scan.r0:.3f}",
+                     f"{b.mu_shift:+.1e}{'' if b.resolved else ' (not resolved)'}",
+                     f"{m.figure_id} ({m.figure_mu:g})", f"{m.distance:.5f}", "**yes**" if m.shown else "no"))
+    return headers, rows
+
+
+def shown_markdown(page: ScanPage) -> str:
+    """Which orbits a printed figure shows within rounding, and how near the other printed figures come."""
+    n, shown = len(page.scan.orbits), page.shown
+    lines = [f"- $\\mu^*$ = {m.orbit.mu:.6f} (period {m.orbit.period:.4f} s) is the figure "
+             f"[{m.figure_id}]({m.figure_id}.ipynb) (printed $\\mu$ = {m.figure_mu:g}, {m.distance:.5f} away; "
+             f"group: {page.groups[m.group].title})." for m in shown]
+    near = [(e, b, d) for e, b, d in page.printed if d > PRINTED_ROUNDING]
+    return (f"Of the {n} orbits, **{len(shown)}** are shown by a printed figure within rounding:\n\n"
+            + "\n".join(lines)
+            + f"\n\nThe other {n - len(shown)} orbits are shown by **neither** the paper nor Wikipedia. "
+            + "The printed figures that are not within rounding of any orbit of the scan are at best near one: "
+            + "; ".join(f"{e.id} (nearest $\\mu^*$ = {b.mu:.6f}, {d:.5f} away, period {b.period:.3f} s)"
+                        for e, b, d in near)
+            + ". A printed $\\mu$ that is not within rounding of an orbit of this list does not draw one of these "
+              f"periodic orbits; it may be within rounding of a brake orbit with a period longer than "
+              f"{page.scan.max_period:g} s, or of a periodic orbit without this symmetry, neither of which this scan "
+              "looks for.")

@@ -16,7 +16,7 @@ from matplotlib.figure import Figure
 from sam.core.figures import draw_paper_axes
 from sam.core.integrate import simulate
 
-__all__ = ["brake_orbit_trajectory", "brake_orbits_figure", "THUMB_LINEWIDTH"]
+__all__ = ["brake_orbit_trajectory", "brake_orbits_figure", "scan_figures", "THUMB_LINEWIDTH"]
 
 #: Line width of the small panels (the paper's figures use 1.0 at full size).
 THUMB_LINEWIDTH = 0.6
@@ -75,3 +75,17 @@ def brake_orbits_figure(orbits, *, ncols: int = 8, size: float = 1.45, labels=No
     fig.subplots_adjust(left=0.01, right=0.99, bottom=0.02 / nrows, top=1 - th / height, wspace=0.08,
                         hspace=th / size)
     return fig
+
+
+def scan_figures(matches, *, per_figure: int, ncols: int, threshold: float = 0.01):
+    """The figures of the chapter (``notebooks/periodic_orbits.ipynb``): :func:`brake_orbits_figure` of
+    ``per_figure`` orbits at a time, yielded one by one (the caller closes each).
+
+    ``matches`` are :class:`sam.book.periodicchapter.PrintedMatch`, one per orbit in the scan's order;
+    each panel is labelled with its number (from 1, as in the chapter's table) and, for an orbit within rounding
+    of a printed figure, that figure's id.
+    """
+    for start in range(0, len(matches), per_figure):
+        chunk = matches[start:start + per_figure]
+        labels = [f"#{start + i + 1}" + (f" = {m.figure_id}" if m.shown else "") for i, m in enumerate(chunk)]
+        yield brake_orbits_figure([m.orbit for m in chunk], ncols=ncols, labels=labels, threshold=threshold)

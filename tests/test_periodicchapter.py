@@ -1,0 +1,102 @@
+"""The periodic-orbits chapter's page (sam.book.periodicchapter, sam.book.periodicfigures): its paragraphs and
+tables print the numbers of sam.analysis.periodic.scan_brake_orbits."""
+import dataclasses
+import math
+
+import pytest
+
+from sam.analysis.periodic import MU_RESOLVED, PERIOD_TOL, scan_brake_orbits
+from sam.book import periodicchapter as P
+from sam.book.periodicfigures import scan_figures
+from sam.book.report import markdown_table
+
+# the notebook's parameters, over a small range: the smile (1.66534) and the printed 1.555 and 1.667
+RUN = dict(theta0_deg=90.0, r0=1.0, g=9.8, max_period=13.0, mu_step=0.001, dt=0.001, threshold=0.01)
+
+
+@pytest.fixture(scope="module")
+def page():
+    return P.run_scan(1.5, 1.7, **RUN)
+
+
+def test_the_page_holds_the_scan_of_sam_analysis(page):
+    direct = scan_brake_orbits(1.5, 1.7, theta0=math.pi / 2, r0=1.0, g=9.8, max_period=13.0, mu_step=0.001,
+                               dt=0.001, threshold=0.01)
+    assert page.scan == direct and page.seconds > 0
+    assert page.matches == P.match_printed(direct) and page.printed == P.nearest_orbits(direct)
+    assert page.resolved == [b for b in direct.orbits if b.resolved]
+    assert {m.figure_id for m in page.shown} == {"wiki-mu1.555"}
+
+
+def test_glue_values_are_the_scans_bookkeeping(page):
+    v = P.glue_values(page)
+    assert set(v) == {"n_grid", "mu_min", "mu_max", "mu_step", "theta0", "r0", "dt", "t_search", "max_period",
+                      "threshold", "seconds", "n_orbits", "n_resolved", "n_shown", "n_brackets", "n_jumps",
+                      "n_roots", "n_seen_coarse"}
+    assert v["n_grid"] == 201 and v["theta0"] == 90.0 and v["n_orbits"] == len(page.scan.orbits)
+    assert v["n_shown"] == 1 and v["n_resolved"] == len(page.resolved)
+
+
+def test_scan_paragraph_prints_the_counts(page):
+    s, n = page.scan, len(page.scan.orbits)
+    text = P.scan_markdown(page)
+    assert text.count("\n- ") == 4
+    assert f"changes sign: **{s.n_brackets}**;" in text and f"(rejected after `brentq`): **{s.n_jumps}**;" in text
+    assert f"**{s.n_roots}**, which are **{n} distinct orbits**" in text
+    assert f"**{len(page.resolved)}** of {n}" in text and f"at most {MU_RESOLVED:g}" in text
+    assert f"within {PERIOD_TOL:g})." in text
+
+
+def test_unresolved_note_only_when_an_orbit_is_not_resolved(page):
+    assert all(b.resolved for b in page.scan.orbits) and P.unresolved_note(page) is None
+    # one orbit whose mu* moves when the step is halved
+    b = page.scan.orbits[0]
+    off = dataclasses.replace(b, mu_fine=b.mu + 10 * MU_RESOLVED)
+    scan = dataclasses.replace(page.scan, orbits=(off,) + page.scan.orbits[1:])
+    note = P.unresolved_note(dataclasses.replace(page, scan=scan))
+    assert note.startswith("The smallest radius of the 1 orbits not resolved by the step: median "
+                           f"{off.r_min:.3f} $r_0$")
+
+
+def test_printed_table_has_one_row_per_printed_figure(page):
+    headers, rows = P.printed_table(page)
+    assert len(headers) == 8 and [r[0] for r in rows] == [f"[{e.id}]({e.id}.ipynb)" for e, _, _ in page.printed]
+    by_id = {e.id: row for (e, _, _), row in zip(page.printed, rows)}
+    assert set(by_id) == {"wiki-mu1.667", "wiki-mu1.555"}
+    assert by_id["wiki-mu1.667"][4] == "1.665340" and by_id["wiki-mu1.667"][-1] == "no"
+    assert by_id["wiki-mu1.555"][3] == "-90" and by_id["wiki-mu1.555"][-1] == "yes"
+    assert markdown_table(headers, rows).count("\n") == len(rows) + 1
+
+
+def test_orbits_table_numbers_every_orbit(page):
+    headers, rows = P.orbits_table(page)
+    assert len(headers) == 12 and len(rows) == len(page.scan.orbits) and all(len(r) == 12 for r in rows)
+    for i, (m, row) in enumerate(zip(page.matches, rows), 1):
+        assert row[:3] == (f"{i}", f"{m.orbit.mu:.6f}", f"{m.orbit.period:.4f}")
+        assert row[-1] == ("**yes**" if m.shown else "no")
+        assert row[9] == f"{m.figure_id} ({m.figure_mu:g})"
+    smile = next(r for r in rows if r[1] == "1.665340")
+    assert smile[4] == "2" and smile[5] == "-0.500"  # two turning points, half a turn
+
+
+def test_shown_paragraph_lists_the_orbits_and_the_near_misses(page):
+    text = P.shown_markdown(page)
+    n = len(page.scan.orbits)
+    assert text.startswith(f"Of the {n} orbits, **1** are shown by a printed figure within rounding:\n\n- $\\mu^*$ = ")
+    assert "[wiki-mu1.555](wiki-mu1.555.ipynb)" in text and f"The other {n - 1} orbits" in text
+    b = next(b for e, b, d in page.printed if e.id == "wiki-mu1.667")
+    assert f"wiki-mu1.667 (nearest $\\mu^*$ = {b.mu:.6f}" in text
+    assert f"a period longer than {RUN['max_period']:g} s" in text
+
+
+def test_scan_figures_number_the_panels_as_the_table(page):
+    import matplotlib.pyplot as plt
+
+    figs = list(scan_figures(page.matches, per_figure=3, ncols=2, threshold=page.scan.threshold))
+    assert len(figs) == -(-len(page.matches) // 3)
+    titles = [ax.get_title() for fig in figs for ax in fig.axes]
+    assert len(titles) == len(page.matches)
+    for i, (m, title) in enumerate(zip(page.matches, titles), 1):
+        assert title.endswith(f"#{i} = {m.figure_id}" if m.shown else f"#{i}")
+    for fig in figs:
+        plt.close(fig)
