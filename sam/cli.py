@@ -3,8 +3,8 @@
 This module is the top layer of the package: it imports the library (the
 models, integrators and analyses) and nothing in the library imports it.
 Each command is a ``_register_<name>(subparsers)`` function here, adding a
-sub-parser whose ``func(args)`` returns the exit status; :data:`COMMANDS`
-lists them in ``--help`` order. Bad input exits with status 2 and a one-line
+sub-parser (:func:`_command`, its texts in :data:`_TEXTS`) whose ``func(args)``
+returns the exit status; :data:`COMMANDS` lists them in ``--help`` order. Bad input exits with status 2 and a one-line
 message naming the parameter, never a traceback.
 """
 from __future__ import annotations
@@ -115,30 +115,47 @@ def report_run(args, run) -> int:
     one-line summary. The outputs are checked before the run
     (:func:`check_outputs`) and written atomically (:mod:`sam.core.atomicio`).
     """
+    return _report(args, run, _paper_figure)
+
+
+def _paper_figure(traj):
+    """The paper-style figure of ``traj``, or ``None`` (said on stderr) for an overflowed run."""
     from sam.core.figures import paper_figure
 
+    if traj.status == "overflow":
+        print("figure not written: the paper does not draw an overflowed trajectory", file=sys.stderr)
+        return None
+    return paper_figure(traj)
+
+
+def _report(args, run, figure) -> int:
+    """:func:`report_run` with the figure drawn by ``figure(traj)`` (a matplotlib figure, or ``None`` for none)."""
     check_outputs(args)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        traj = run()
-    for w in caught:
-        print(f"Warning: {w.message}", file=sys.stderr)
+    traj = _run_warned(run)
     print(traj.message)
     if args.csv:
         write_csv(traj, args.csv)
         print(f"data written to {args.csv}")
     if args.output:
-        if traj.status == "overflow":
-            print("figure not written: the paper does not draw an overflowed trajectory", file=sys.stderr)
-        else:
+        fig = figure(traj)
+        if fig is not None:
             import matplotlib.pyplot as plt
 
-            fig = paper_figure(traj)
             save_figure(fig, args.output)
             plt.close(fig)
             print(f"figure written to {args.output}")
     print(_summary(traj))
     return 0
+
+
+def _run_warned(run):
+    """``run()``, each warning it raises printed on stderr as ``Warning: ...`` (after the run)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        traj = run()
+    for w in caught:
+        print(f"Warning: {w.message}", file=sys.stderr)
+    return traj
 
 
 def _summary(traj) -> str:
@@ -167,19 +184,93 @@ def _cmd_trajectory(args) -> int:
 # --------------------------------------------------------------------------
 # commands
 # --------------------------------------------------------------------------
-def _register_trajectory(sub) -> None:
-    p = sub.add_parser(
-        "trajectory",
-        help="integrate one trajectory (the paper's Program 1)",
-        description="Integrate one trajectory with the paper's RK4 and print the paper's messages. "
+#: Each sub-command's ``help`` (its line in ``python -m sam --help``) and ``description``
+#: (the lead of its own ``--help``), in ``--help`` order.
+_TEXTS = {
+    "trajectory": (
+        "integrate one trajectory (the paper's Program 1)",
+        "Integrate one trajectory with the paper's RK4 and print the paper's messages. "
         "Angles are in degrees; the figure uses the paper's sign convention.",
-    )
+    ),
+    "sweep": (
+        "sweep mu over a grid (the paper's Program 2): summary CSV, optional images, resumable",
+        "Integrate one trajectory per mu = mu_start + k * mu_step (up to mu_stop, exact decimal grid, "
+        f"at most {MAX_SWEEP_VALUES:,} values) with the paper's RK4 and write DIR/summary.csv "
+        "(mu, status, t_end, n_points, r_min, r_max, energy_bound, energy_drift) and, with --images, "
+        "one paper-style PNG per mu; with --diagnostics, also the verdicts and numbers of "
+        "sam.analysis.classify (size, singular, bounded, unbounded, lyapunov, lyapunov_half, lyapunov_status, "
+        "lyapunov_t, chaotic, return_distance, return_time, periodic, motion). Results are saved in chunks as they finish: after an "
+        "interruption, rerun with --resume. Angles are in degrees.",
+    ),
+    "pulleys": (
+        "integrate the SAM with massive pulleys (Pujol et al. 2010)",
+        "Integrate the SAM with two pulleys of radius R and moment of inertia I_p with the "
+        "paper's RK4. Angles in degrees, positive away from the counterweight's pulley. "
+        "R = 0 (with I_p = 0) runs the pulley-less SAM (python -m sam trajectory, mu = M/m).",
+    ),
+    "twoswing": (
+        "integrate two swinging masses on one string over two point pulleys",
+        "Integrate two masses that both swing, each below its own point pulley, joined by one "
+        "string (r1 + r2 fixed), with the paper's RK4. Angles in degrees from the downward vertical.",
+    ),
+    "classify": (
+        "classify one trajectory: singular, bounded, periodic / quasiperiodic / chaotic, with the numbers",
+        "Integrate one trajectory with the paper's RK4 and print each verdict of sam.analysis.classify "
+        "next to the number it was decided from. Angles are in degrees.",
+    ),
+    "periodic": (
+        "find the exactly periodic orbit from rest nearest a given mu (root finding on mu)",
+        "Find mu* near MU at which the orbit from rest at (r0, theta0) is exactly periodic "
+        "(a symmetric return to rest), with its period and residuals. Angles are in degrees.",
+    ),
+    "brake-scan": (
+        "list every symmetric periodic orbit from rest (brake orbit) over a range of mu",
+        "Scan (MU_MIN, MU_MAX] for the orbits from rest at (r0, theta0) that come to rest again "
+        "(brake orbits), with their minimal periods. Angles are in degrees.",
+    ),
+}
+
+
+def _command(subparsers, name, func) -> argparse.ArgumentParser:
+    """Add the sub-command ``name`` (run by ``func(args)``, with its :data:`_TEXTS`) to ``subparsers``;
+    return its parser."""
+    help, description = _TEXTS[name]
+    p = subparsers.add_parser(name, help=help, description=description)
+    p.set_defaults(func=func)
+    return p
+
+
+#: In a row of :func:`_add_floats`: the option has no default, the user must give it.
+_REQUIRED = object()
+
+
+def _add_floats(p, *rows) -> None:
+    """A float option of ``p`` per row, in order: ``(flag, default, help)`` (``default`` may be
+    :data:`_REQUIRED`), or the name of a run parameter of :mod:`sam.core.runspec`
+    (:func:`add_run_option`)."""
+    for row in rows:
+        if isinstance(row, str):
+            add_run_option(p, row)
+            continue
+        flag, default, help = row
+        if default is _REQUIRED:
+            p.add_argument(flag, type=float, required=True, help=help)
+        else:
+            p.add_argument(flag, type=float, default=default, help=help)
+
+
+def _add_outputs(p, figure_help, csv_help) -> None:
+    """``-o/--output FIG.png`` and ``--csv DATA.csv``, with their helps (:func:`report_run` writes them)."""
+    p.add_argument("-o", "--output", metavar="FIG.png", help=figure_help)
+    p.add_argument("--csv", metavar="DATA.csv", help=csv_help)
+
+
+def _register_trajectory(sub) -> None:
+    p = _command(sub, "trajectory", _cmd_trajectory)
     add_run_arguments(p)
-    p.add_argument("-o", "--output", metavar="FIG.png", help="write the paper-style polar figure here")
-    p.add_argument("--csv", metavar="DATA.csv",
-                   help="write t (s), r (m), rdot (m/s), theta (rad), thetadot (rad/s) here, with the run's "
-                   "parameters as '#' comment lines and a header line of named columns")
-    p.set_defaults(func=_cmd_trajectory)
+    _add_outputs(p, "write the paper-style polar figure here",
+                 "write t (s), r (m), rdot (m/s), theta (rad), thetadot (rad/s) here, with the run's "
+                 "parameters as '#' comment lines and a header line of named columns")
 
 
 #: The options of ``python -m sam sweep`` by the parameter names of the
@@ -277,22 +368,10 @@ def _cmd_sweep(args) -> int:
 
 def _register_sweep(subparsers) -> None:
     """Add the ``sweep`` sub-command to ``python -m sam``."""
-    p = subparsers.add_parser(
-        "sweep",
-        help="sweep mu over a grid (the paper's Program 2): summary CSV, optional images, resumable",
-        description=(
-            "Integrate one trajectory per mu = mu_start + k * mu_step (up to mu_stop, exact decimal grid, "
-            f"at most {MAX_SWEEP_VALUES:,} values) with the paper's RK4 and write DIR/summary.csv "
-            "(mu, status, t_end, n_points, r_min, r_max, energy_bound, energy_drift) and, with --images, "
-            "one paper-style PNG per mu; with --diagnostics, also the verdicts and numbers of "
-            "sam.analysis.classify (size, singular, bounded, unbounded, lyapunov, lyapunov_half, lyapunov_status, "
-            "lyapunov_t, chaotic, return_distance, return_time, periodic, motion). Results are saved in chunks as they finish: after an "
-            "interruption, rerun with --resume. Angles are in degrees."
-        ),
-    )
-    p.add_argument("--mu-start", type=float, required=True, help="first mass ratio M/m (> 0)")
-    p.add_argument("--mu-stop", type=float, required=True, help="last mass ratio (>= mu-start; included if on the grid)")
-    p.add_argument("--mu-step", type=float, required=True, help="grid spacing (> 0)")
+    p = _command(subparsers, "sweep", _cmd_sweep)
+    _add_floats(p, ("--mu-start", _REQUIRED, "first mass ratio M/m (> 0)"),
+                ("--mu-stop", _REQUIRED, "last mass ratio (>= mu-start; included if on the grid)"),
+                ("--mu-step", _REQUIRED, "grid spacing (> 0)"))
     add_run_arguments(p, mu_required=False)
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (must be empty unless --resume)")
     p.add_argument("--images", action="store_true", help="also write DIR/images/mu_<mu>.png for every mu")
@@ -308,7 +387,6 @@ def _register_sweep(subparsers) -> None:
                    help=f"mu values per task and per saved chunk (default {DEFAULT_CHUNK_SIZE})")
     p.add_argument("--resume", action="store_true", help="finish an interrupted sweep in DIR")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
-    p.set_defaults(func=_cmd_sweep)
 
 
 def _cmd_pulleys(args) -> int:
@@ -319,22 +397,14 @@ def _cmd_pulleys(args) -> int:
 
 def _register_pulleys(subparsers) -> None:
     """Add the ``pulleys`` sub-command to ``python -m sam``."""
-    p = subparsers.add_parser(
-        "pulleys",
-        help="integrate the SAM with massive pulleys (Pujol et al. 2010)",
-        description="Integrate the SAM with two pulleys of radius R and moment of inertia I_p with the "
-        "paper's RK4. Angles in degrees, positive away from the counterweight's pulley. "
-        "R = 0 (with I_p = 0) runs the pulley-less SAM (python -m sam trajectory, mu = M/m).",
-    )
+    p = _command(subparsers, "pulleys", _cmd_pulleys)
     p.add_argument("--m", type=float, required=True, metavar="KG", help="swinging mass in kg (> 0)")
     p.add_argument("--M", type=float, required=True, metavar="KG", help="counterweight in kg (> 0)")
     p.add_argument("--R", type=float, default=0.0, metavar="METRES", help="pulley radius in m (>= 0; default 0)")
     p.add_argument("--I-p", dest="I_p", type=float, default=0.0, metavar="KG_M2",
                    help="moment of inertia of each pulley in kg m^2 (>= 0, 0 if R = 0; default 0)")
     add_run_arguments(p, mu_required=False)
-    p.add_argument("-o", "--output", metavar="FIG.png", help="write the paper-style polar figure here")
-    p.add_argument("--csv", metavar="DATA.csv", help="write t, r, rdot, theta (rad), thetadot (rad/s) here")
-    p.set_defaults(func=_cmd_pulleys)
+    _add_outputs(p, "write the paper-style polar figure here", "write t, r, rdot, theta (rad), thetadot (rad/s) here")
 
 
 def _check_d(d) -> float:
@@ -355,70 +425,51 @@ def _cmd_twoswing(args) -> int:
     )
     _twoswing_build(args.m1, args.m2, kw["r1_0"], kw["r2_0"], kw["r1dot0"], kw["theta1_0"], kw["thetadot1_0"],
                     kw["theta2_0"], kw["thetadot2_0"], kw["g"], kw["t_max"], kw["dt"], kw["threshold"])
-    check_outputs(args)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        traj = simulate_twoswing(args.m1, args.m2, **kw)
-    for w in caught:
-        print(f"Warning: {w.message}", file=sys.stderr)
-    print(traj.message)
-    if args.csv:
-        write_csv(traj, args.csv)
-        print(f"data written to {args.csv}")
-    if args.output:
-        import matplotlib.pyplot as plt
+    return _report(args, lambda: simulate_twoswing(args.m1, args.m2, **kw), lambda traj: _twoswing_figure(traj, d))
 
-        fig, ax = plt.subplots(figsize=(6.4, 4.8))
-        x1, y1, x2, y2 = traj.positions(d=d)
-        ax.plot(x1, y1, lw=0.8, label="mass 1")
-        ax.plot(x2, y2, lw=0.8, label="mass 2")
-        ax.plot([0, d], [0, 0], "ko")
-        ax.set_aspect("equal")
-        ax.set_xlabel("x (m)")
-        ax.set_ylabel("y (m)")
-        ax.legend()
-        save_figure(fig, args.output)
-        plt.close(fig)
-        print(f"figure written to {args.output}")
-    print(_summary(traj))
-    return 0
+
+def _twoswing_figure(traj, d):
+    """Both masses' paths in the plane, the pulleys ``d`` apart (drawn also for an overflowed run)."""
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    x1, y1, x2, y2 = traj.positions(d=d)
+    ax.plot(x1, y1, lw=0.8, label="mass 1")
+    ax.plot(x2, y2, lw=0.8, label="mass 2")
+    ax.plot([0, d], [0, 0], "ko")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.legend()
+    return fig
 
 
 def _register_twoswing(subparsers) -> None:
     """Add the ``twoswing`` sub-command to ``python -m sam``."""
-    p = subparsers.add_parser(
-        "twoswing",
-        help="integrate two swinging masses on one string over two point pulleys",
-        description="Integrate two masses that both swing, each below its own point pulley, joined by one "
-        "string (r1 + r2 fixed), with the paper's RK4. Angles in degrees from the downward vertical.",
+    p = _command(subparsers, "twoswing", _cmd_twoswing)
+    _add_floats(
+        p,
+        ("--m1", _REQUIRED, "mass 1 in kg (> 0)"),
+        ("--m2", _REQUIRED, "mass 2 in kg (> 0)"),
+        ("--theta1", _REQUIRED, "initial angle of mass 1, degrees"),
+        ("--theta2", 0.0, "initial angle of mass 2, degrees (default 0)"),
+        ("--r1", 1.0, "initial length below pulley 1 in m (> 0; default 1)"),
+        ("--r2", 1.0, "initial length below pulley 2 in m (> 0; default 1)"),
+        ("--r1dot", 0.0, "initial dr1/dt in m/s (default 0)"),
+        ("--thetadot1", 0.0, "initial angular velocity of mass 1, deg/s"),
+        ("--thetadot2", 0.0, "initial angular velocity of mass 2, deg/s"),
+        "g", "t_max", "dt",
+        ("--threshold", runspec.THRESHOLD,
+         f"stop when r1 or r2 falls to this fraction of its initial value, in [0, 1) (default {runspec.THRESHOLD:g})"),
+        ("--d", 1.0, "pulley separation in m, for the figure only (finite, > 0; default 1)"),
     )
-    p.add_argument("--m1", type=float, required=True, help="mass 1 in kg (> 0)")
-    p.add_argument("--m2", type=float, required=True, help="mass 2 in kg (> 0)")
-    p.add_argument("--theta1", type=float, required=True, help="initial angle of mass 1, degrees")
-    p.add_argument("--theta2", type=float, default=0.0, help="initial angle of mass 2, degrees (default 0)")
-    p.add_argument("--r1", type=float, default=1.0, help="initial length below pulley 1 in m (> 0; default 1)")
-    p.add_argument("--r2", type=float, default=1.0, help="initial length below pulley 2 in m (> 0; default 1)")
-    p.add_argument("--r1dot", type=float, default=0.0, help="initial dr1/dt in m/s (default 0)")
-    p.add_argument("--thetadot1", type=float, default=0.0, help="initial angular velocity of mass 1, deg/s")
-    p.add_argument("--thetadot2", type=float, default=0.0, help="initial angular velocity of mass 2, deg/s")
-    add_run_option(p, "g", "t_max", "dt")
-    p.add_argument("--threshold", type=float, default=runspec.THRESHOLD,
-                   help=f"stop when r1 or r2 falls to this fraction of its initial value, in [0, 1) (default {runspec.THRESHOLD:g})")
-    p.add_argument("--d", type=float, default=1.0,
-                   help="pulley separation in m, for the figure only (finite, > 0; default 1)")
-    p.add_argument("-o", "--output", metavar="FIG.png", help="write a figure of both masses' paths here")
-    p.add_argument("--csv", metavar="DATA.csv",
-                   help="write t (s), r1 (m), r1dot (m/s), theta1 (rad), thetadot1 (rad/s), theta2 (rad), thetadot2 "
-                   "(rad/s) here, with the run's parameters as '#' comment lines and a header line of named columns")
-    p.set_defaults(func=_cmd_twoswing)
+    _add_outputs(p, "write a figure of both masses' paths here",
+                 "write t (s), r1 (m), r1dot (m/s), theta1 (rad), thetadot1 (rad/s), theta2 (rad), thetadot2 "
+                 "(rad/s) here, with the run's parameters as '#' comment lines and a header line of named columns")
 
 
 def _cmd_classify(args) -> int:
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        traj = simulate(args.mu, **run_kwargs(args))
-    for w in caught:
-        print(f"Warning: {w.message}", file=sys.stderr)
+    traj = _run_warned(lambda: simulate(args.mu, **run_kwargs(args)))
     if not (math.isfinite(args.lyap_horizon) and args.lyap_horizon > 0):
         raise ValueError(f"lyap_horizon must be > 0 s (got {args.lyap_horizon!r})")
     c = classify(traj, lyap_horizon=args.lyap_horizon)
@@ -436,16 +487,9 @@ def _cmd_classify(args) -> int:
 
 def _register_classify(subparsers) -> None:
     """Add the ``classify`` sub-command to ``python -m sam``."""
-    p = subparsers.add_parser(
-        "classify",
-        help="classify one trajectory: singular, bounded, periodic / quasiperiodic / chaotic, with the numbers",
-        description="Integrate one trajectory with the paper's RK4 and print each verdict of sam.analysis.classify "
-        "next to the number it was decided from. Angles are in degrees.",
-    )
+    p = _command(subparsers, "classify", _cmd_classify)
     add_run_arguments(p)
-    p.add_argument("--lyap-horizon", type=float, default=LYAP_HORIZON,
-                   help=f"integration time of the Lyapunov exponent in s (default {LYAP_HORIZON:g})")
-    p.set_defaults(func=_cmd_classify)
+    _add_floats(p, ("--lyap-horizon", LYAP_HORIZON, f"integration time of the Lyapunov exponent in s (default {LYAP_HORIZON:g})"))
 
 
 def _cmd_periodic(args) -> int:
@@ -484,36 +528,35 @@ def _cmd_brake_scan(args) -> int:
     return 0
 
 
+#: What ``periodic`` and ``brake-scan`` share: the help of ``--theta0`` and the row of ``--dt``
+#: (:func:`_add_floats`).
+_THETA0_HELP = "release angle from the downward vertical, degrees"
+_DT_ROW = ("--dt", 1e-3, "RK4 step in s (default 0.001)")
+
+
 def _register_periodic(subparsers) -> None:
     """Add the ``periodic`` and ``brake-scan`` sub-commands to ``python -m sam``."""
-    p = subparsers.add_parser(
-        "periodic",
-        help="find the exactly periodic orbit from rest nearest a given mu (root finding on mu)",
-        description="Find mu* near MU at which the orbit from rest at (r0, theta0) is exactly periodic "
-        "(a symmetric return to rest), with its period and residuals. Angles are in degrees.",
+    p = _command(subparsers, "periodic", _cmd_periodic)
+    _add_floats(
+        p,
+        ("--mu", _REQUIRED, "starting mass ratio M/m (> 0)"),
+        ("--theta0", _REQUIRED, _THETA0_HELP),
+        "r0", "g",
+        ("--max-period", 20.0, "largest period considered, s (> --dt, at most 20,000,000 steps; default 20)"),
+        ("--half-width", 0.02, "half-width of the mu window (in (0, --mu); default 0.02)"),
+        _DT_ROW,
     )
-    p.add_argument("--mu", type=float, required=True, help="starting mass ratio M/m (> 0)")
-    p.add_argument("--theta0", type=float, required=True, help="release angle from the downward vertical, degrees")
-    add_run_option(p, "r0", "g")
-    p.add_argument("--max-period", type=float, default=20.0, help="largest period considered, s (> --dt, at most 20,000,000 steps; default 20)")
-    p.add_argument("--half-width", type=float, default=0.02, help="half-width of the mu window (in (0, --mu); default 0.02)")
-    p.add_argument("--dt", type=float, default=1e-3, help="RK4 step in s (default 0.001)")
-    p.set_defaults(func=_cmd_periodic)
-
-    q = subparsers.add_parser(
-        "brake-scan",
-        help="list every symmetric periodic orbit from rest (brake orbit) over a range of mu",
-        description="Scan (MU_MIN, MU_MAX] for the orbits from rest at (r0, theta0) that come to rest again "
-        "(brake orbits), with their minimal periods. Angles are in degrees.",
+    q = _command(subparsers, "brake-scan", _cmd_brake_scan)
+    _add_floats(
+        q,
+        ("--mu-min", 1.0, "lower end of the range, excluded (>= 1; default 1)"),
+        ("--mu-max", 25.0, "upper end of the range (> --mu-min; default 25)"),
+        ("--theta0", 90.0, _THETA0_HELP),
+        "r0", "g",
+        ("--max-period", 15.0, "largest minimal period, s (> --dt, at most 20,000,000 steps; default 15)"),
+        ("--mu-step", 1e-3, "grid spacing in mu (in (0, --mu-max - --mu-min]; default 0.001)"),
+        _DT_ROW,
     )
-    q.add_argument("--mu-min", type=float, default=1.0, help="lower end of the range, excluded (>= 1; default 1)")
-    q.add_argument("--mu-max", type=float, default=25.0, help="upper end of the range (> --mu-min; default 25)")
-    q.add_argument("--theta0", type=float, default=90.0, help="release angle from the downward vertical, degrees")
-    add_run_option(q, "r0", "g")
-    q.add_argument("--max-period", type=float, default=15.0, help="largest minimal period, s (> --dt, at most 20,000,000 steps; default 15)")
-    q.add_argument("--mu-step", type=float, default=1e-3, help="grid spacing in mu (in (0, --mu-max - --mu-min]; default 0.001)")
-    q.add_argument("--dt", type=float, default=1e-3, help="RK4 step in s (default 0.001)")
-    q.set_defaults(func=_cmd_brake_scan)
 
 
 #: The commands, in ``--help`` order: each adds its sub-parser(s).
