@@ -38,6 +38,22 @@ def point_energy(r, rdot, theta, thetadot, mu, g):
     return 0.5 * (1 + mu) * (rdot * rdot) + 0.5 * (r * r) * (thetadot * thetadot) + g * r * (mu - math.cos(theta))
 
 
+@numba.njit(cache=True, inline="always")
+def _start_lane(k, st, steps, lmin, lmax, le0, lmx, lnan, r0, rdot0, theta0, thetadot0, mu, g):
+    """Start lane ``k`` of :func:`_summary_kernel` on the orbit of ``mu``: the initial state, no
+    steps yet, its summary that of the initial point alone (``r`` range, ``E0``, no error)."""
+    st[k, 0] = r0
+    st[k, 1] = rdot0
+    st[k, 2] = theta0
+    st[k, 3] = thetadot0
+    steps[k] = 0
+    lmin[k] = r0
+    lmax[k] = r0
+    le0[k] = point_energy(r0, rdot0, theta0, thetadot0, mu, g)
+    lmx[k] = 0.0
+    lnan[k] = False
+
+
 @numba.njit(cache=True, error_model="numpy")
 def _summary_kernel(mus, lanes, r0, rdot0, theta0, thetadot0, g, dt, n, r_stop):
     """Integrate one trajectory per ``mu`` with :func:`sam.core.integrate.rk4_step`, ``lanes`` at a time.
@@ -74,20 +90,9 @@ def _summary_kernel(mus, lanes, r0, rdot0, theta0, thetadot0, g, dt, n, r_stop):
     for k in range(lanes):
         if nxt < m:
             job[k] = nxt
+            _start_lane(k, st, steps, lmin, lmax, le0, lmx, lnan, r0, rdot0, theta0, thetadot0, mus[nxt], g)
             nxt += 1
             busy += 1
-    for k in range(lanes):
-        if job[k] >= 0:
-            st[k, 0] = r0
-            st[k, 1] = rdot0
-            st[k, 2] = theta0
-            st[k, 3] = thetadot0
-            steps[k] = 0
-            lmin[k] = r0
-            lmax[k] = r0
-            le0[k] = point_energy(r0, rdot0, theta0, thetadot0, mus[job[k]], g)
-            lmx[k] = 0.0
-            lnan[k] = False
     while busy > 0:
         for k in range(lanes):
             jk = job[k]
@@ -132,16 +137,7 @@ def _summary_kernel(mus, lanes, r0, rdot0, theta0, thetadot0, g, dt, n, r_stop):
                 e0s[jk] = le0[k]
                 if nxt < m:
                     job[k] = nxt
-                    st[k, 0] = r0
-                    st[k, 1] = rdot0
-                    st[k, 2] = theta0
-                    st[k, 3] = thetadot0
-                    steps[k] = 0
-                    lmin[k] = r0
-                    lmax[k] = r0
-                    le0[k] = point_energy(r0, rdot0, theta0, thetadot0, mus[nxt], g)
-                    lmx[k] = 0.0
-                    lnan[k] = False
+                    _start_lane(k, st, steps, lmin, lmax, le0, lmx, lnan, r0, rdot0, theta0, thetadot0, mus[nxt], g)
                     nxt += 1
                 else:
                     job[k] = -1
