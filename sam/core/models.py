@@ -53,8 +53,9 @@ class Keywords:
     decorator it shows the keywords in a function's signature in place of its
     ``**run`` (``inspect.signature``, ``help``); the function's body calls
     :meth:`bind` on ``run``. Used by :func:`sam.simulate`,
-    :func:`sam.simulate_reference`, :func:`sam.core.pulleys.simulate_pulleys` and
-    their siblings, so the paper's defaults (``r0 = 1`` m, ``g = 9.8``,
+    :func:`sam.simulate_reference`, :func:`sam.core.pulleys.simulate_pulleys`,
+    :func:`sam.sweep`, :func:`sam.analysis.sweeps.run_to_directory` and their
+    siblings, so the paper's defaults (``r0 = 1`` m, ``g = 9.8``,
     ``t_max = 20`` s, ``dt = 1`` ms, ``threshold = 0.01``) are not typed in
     every signature.
     """

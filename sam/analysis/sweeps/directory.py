@@ -14,7 +14,7 @@ import numpy as np
 
 from sam.core.atomicio import atomic_open, check_output_dir
 from sam.analysis.classify import LYAP_HORIZON, MOTIONS
-from sam.core.runspec import DT, G, THRESHOLD, T_MAX
+from sam.core.models import SAM_KEYWORDS
 from sam.core.trajectory import STATUSES
 from .grid import DEFAULT_CHUNK_SIZE, IMAGE_DPI, MuGrid, _CHUNKS, _FORMAT, _IMAGES, _MANIFEST, _SUMMARY, _atomic_write, _columns, _csv_text
 from .execute import _ChunkTask, _check_chunk_size, _check_lyap_horizon, _check_workers, _execute, _max_pending, _validated_run
@@ -130,18 +130,11 @@ def _remove_temporaries(out: Path) -> None:
                 p.unlink(missing_ok=True)
 
 
+@SAM_KEYWORDS
 def run_to_directory(
     grid: MuGrid,
     out,
     *,
-    theta0,
-    r0=1.0,
-    rdot0=0.0,
-    thetadot0=0.0,
-    g=G,
-    t_max=T_MAX,
-    dt=DT,
-    threshold=THRESHOLD,
     images=False,
     image_dpi=IMAGE_DPI,
     resume=False,
@@ -154,6 +147,7 @@ def run_to_directory(
     diagnostics=False,
     lyap_horizon=LYAP_HORIZON,
     dry_run=False,
+    **run,
 ) -> SweepReport | None:
     """Run a sweep over ``grid``, streaming results to ``out`` (what ``python -m sam sweep`` does).
 
@@ -204,10 +198,11 @@ def run_to_directory(
         Before any work: bad parameters, ``out`` not empty without
         ``resume``, or parameters differing from the run being resumed.
     """
+    run = SAM_KEYWORDS.bind("run_to_directory", run)
     t_start = time.perf_counter()
     if not isinstance(grid, MuGrid):
         raise ValueError(f"grid must be a sam.analysis.sweeps.MuGrid (got {type(grid).__name__})")
-    run = _validated_run(grid.start, theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold)
+    run = _validated_run(grid.start, **run)
     workers = _check_workers(workers)
     chunk_size = _check_chunk_size(chunk_size)
     horizon = _check_lyap_horizon(diagnostics, lyap_horizon)

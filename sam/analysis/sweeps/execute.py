@@ -17,7 +17,7 @@ import numpy as np
 from sam.analysis.classify import LYAP_HORIZON, classify
 from sam.core.integrate import build_run, simulate
 from sam.core.params import SAMParams, check_finite
-from sam.core.runspec import DT, G, THRESHOLD, T_MAX
+from sam.core.models import SAM_KEYWORDS
 from .grid import DEFAULT_CHUNK_SIZE, MAX_SWEEP_VALUES, MuGrid, SweepRow
 from .images import PaperImageWriter
 from .kernel import summary_rows
@@ -254,23 +254,17 @@ def _validated_run(first_mu, theta0, r0, rdot0, thetadot0, g, t_max, dt, thresho
     )
 
 
+@SAM_KEYWORDS
 def sweep(
     mus,
     *,
-    theta0,
-    r0=1.0,
-    rdot0=0.0,
-    thetadot0=0.0,
-    g=G,
-    t_max=T_MAX,
-    dt=DT,
-    threshold=THRESHOLD,
     executor=None,
     workers=None,
     chunk_size=DEFAULT_CHUNK_SIZE,
     max_pending=None,
     diagnostics=False,
     lyap_horizon=LYAP_HORIZON,
+    **run,
 ) -> list[SweepRow]:
     """Integrate one trajectory per ``mu`` and summarise each (the paper's Program 2, without images).
 
@@ -315,13 +309,14 @@ def sweep(
         parameter (by :mod:`sam.core.params`), too many values, or bad
         ``workers`` / ``chunk_size`` / ``lyap_horizon``.
     """
+    run = SAM_KEYWORDS.bind("sweep", run)
     horizon = _check_lyap_horizon(diagnostics, lyap_horizon)
     mus = [float(m) for m in (mus.values() if isinstance(mus, MuGrid) else mus)]
     if len(mus) > MAX_SWEEP_VALUES:
         raise ValueError(f"mus has {len(mus):,} values, more than the cap of {MAX_SWEEP_VALUES:,} (sam.analysis.sweeps.MAX_SWEEP_VALUES)")
     if not mus:
         return []
-    run = _validated_run(mus[0], theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold)
+    run = _validated_run(mus[0], **run)
     from sam.core.params import SAMParams
 
     for mu in mus:
