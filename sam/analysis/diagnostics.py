@@ -85,6 +85,27 @@ def _renormalise(y0, y1, y2, y3, p0, p1, p2, p3, d0):
 
 
 @numba.njit(cache=True, inline="always")
+def _partner(y0, y1, y2, y3, d0, u0, u1, u2, u3):
+    """The companion of a Benettin pair: ``y + d0 u``."""
+    return y0 + d0 * u0, y1 + d0 * u1, y2 + d0 * u2, y3 + d0 * u3
+
+
+@numba.njit(cache=True, inline="always")
+def _renormalise_at(k, t, times, est, acc, y0, y1, y2, y3, p0, p1, p2, p3, d0):
+    """:func:`_renormalise` at time ``t`` (s), the ``k``-th time: adds ``log(d / d0)`` to ``acc``
+    and records ``times[k] = t`` and the running estimate ``est[k] = acc / t``.
+
+    Returns ``(ok, acc, p')``; when not ``ok`` nothing is recorded (the run stops).
+    """
+    ok, growth, p0, p1, p2, p3 = _renormalise(y0, y1, y2, y3, p0, p1, p2, p3, d0)
+    if ok:
+        acc += growth
+        times[k] = t
+        est[k] = acc / times[k]
+    return ok, acc, p0, p1, p2, p3
+
+
+@numba.njit(cache=True, inline="always")
 def _henon_f(y0, y1, y2, y3, mu, g, j):
     f0, f1, f2, f3 = accel(y0, y1, y2, y3, mu, g)
     if j == 0:
@@ -119,6 +140,20 @@ def _henon_step(y0, y1, y2, y3, mu, g, j, ds):
     )
 
 
+@numba.njit(cache=True, inline="always")
+def _store_crossing(out, m, t, y0, y1, y2, y3, mu, g, j, target, ds):
+    """Store the crossing of ``y_j = target`` in the step from ``y`` at time ``t`` as column ``m``
+    of ``out`` (rows r, rdot, theta, thetadot, t): :func:`_henon_step` of ``ds = target - y_j``,
+    with ``y_j`` set to ``target`` exactly."""
+    h0, h1, h2, h3, ht = _henon_step(y0, y1, y2, y3, mu, g, j, ds)
+    out[0, m] = h0
+    out[1, m] = h1
+    out[2, m] = h2
+    out[3, m] = h3
+    out[j, m] = target
+    out[4, m] = t + ht
+
+
 @numba.njit(cache=True)
 def integrate_to(y0, y1, y2, y3, mu, g, dt, t_end):
     """Integrate to exactly ``t_end``: whole steps of ``dt``, then one partial step."""
@@ -141,10 +176,7 @@ def _benettin(y0, y1, y2, y3, mu, g, dt, n_steps, renorm, d0, u0, u1, u2, u3, r_
     n_ren = n_steps // renorm
     times = np.empty(n_ren)
     est = np.empty(n_ren)
-    p0 = y0 + d0 * u0
-    p1 = y1 + d0 * u1
-    p2 = y2 + d0 * u2
-    p3 = y3 + d0 * u3
+    p0, p1, p2, p3 = _partner(y0, y1, y2, y3, d0, u0, u1, u2, u3)
     acc = 0.0
     code = 0
     m = 0
@@ -157,13 +189,11 @@ def _benettin(y0, y1, y2, y3, mu, g, dt, n_steps, renorm, d0, u0, u1, u2, u3, r_
             p0, p1, p2, p3 = _rk4_step(p0, p1, p2, p3, mu, g, dt)
         if code != 0:
             break
-        ok, growth, p0, p1, p2, p3 = _renormalise(y0, y1, y2, y3, p0, p1, p2, p3, d0)
+        ok, acc, p0, p1, p2, p3 = _renormalise_at(k, (k + 1) * renorm * dt, times, est, acc,
+                                                  y0, y1, y2, y3, p0, p1, p2, p3, d0)
         if not ok:
             code = 2
             break
-        acc += growth
-        times[k] = (k + 1) * renorm * dt
-        est[k] = acc / times[k]
         m = k + 1
     return times[:m].copy(), est[:m].copy(), m, code
 
@@ -187,10 +217,7 @@ def _section_benettin(y0, y1, y2, y3, mu, g, dt, t_max, max_cross, r_stop, r_slo
     times = np.empty(n_ren)
     est = np.empty(n_ren)
     u = 0.5
-    p0 = y0 + d0 * u
-    p1 = y1 + d0 * u
-    p2 = y2 + d0 * u
-    p3 = y3 + d0 * u
+    p0, p1, p2, p3 = _partner(y0, y1, y2, y3, d0, u, u, u, u)
     m = 0
     k = 0
     code = 0
@@ -210,24 +237,16 @@ def _section_benettin(y0, y1, y2, y3, mu, g, dt, t_max, max_cross, r_stop, r_slo
         k_new = math.floor(z2 / TWO_PI)
         if k_new > k_old and z3 > 0.0:
             target = k_new * TWO_PI
-            h0, h1, h2, h3, ht = _henon_step(y0, y1, y2, y3, mu, g, 2, target - y2)
-            out[0, m] = h0
-            out[1, m] = h1
-            out[2, m] = target
-            out[3, m] = h3
-            out[4, m] = t + ht
+            _store_crossing(out, m, t, y0, y1, y2, y3, mu, g, 2, target, target - y2)
             m += 1
         p0, p1, p2, p3 = _rk4_step(p0, p1, p2, p3, mu, g, h)
         y0, y1, y2, y3 = z0, z1, z2, z3
         t += h
         if t >= next_ren:
-            ok, growth, p0, p1, p2, p3 = _renormalise(y0, y1, y2, y3, p0, p1, p2, p3, d0)
+            ok, acc, p0, p1, p2, p3 = _renormalise_at(k, t, times, est, acc, y0, y1, y2, y3, p0, p1, p2, p3, d0)
             if not ok:
                 code = 2
                 break
-            acc += growth
-            times[k] = t
-            est[k] = acc / t
             k += 1
             next_ren += renorm
     return out[:, :m].copy(), m, times[:k].copy(), est[:k].copy(), code
@@ -608,22 +627,12 @@ def symmetry_events(y0, y1, y2, y3, mu, g, dt, n_steps, max_events, r_stop):
         k_new = math.floor(z2 / math.pi)
         if k_new != k_old and m < max_events:
             target = max(k_old, k_new) * math.pi
-            h0, h1, h2, h3, ht = _henon_step(y0, y1, y2, y3, mu, g, 2, target - y2)
             kind[m] = 0
-            out[0, m] = h0
-            out[1, m] = h1
-            out[2, m] = target
-            out[3, m] = h3
-            out[4, m] = t + ht
+            _store_crossing(out, m, t, y0, y1, y2, y3, mu, g, 2, target, target - y2)
             m += 1
         if y3 != 0.0 and (z3 == 0.0 or (y3 > 0.0) != (z3 > 0.0)) and m < max_events:
-            h0, h1, h2, h3, ht = _henon_step(y0, y1, y2, y3, mu, g, 3, -y3)
             kind[m] = 1
-            out[0, m] = h0
-            out[1, m] = h1
-            out[2, m] = h2
-            out[3, m] = 0.0
-            out[4, m] = t + ht
+            _store_crossing(out, m, t, y0, y1, y2, y3, mu, g, 3, 0.0, -y3)
             m += 1
         if m >= max_events:
             break
