@@ -560,35 +560,50 @@ def _draw_section(ax, st, R, ylabel) -> None:
         ax.set_ylabel(r"$p_r$ (kg m/s)")
 
 
-def section_figure(studies) -> Figure:
-    """Section crossings (black: from rest; colours: launched) and fixed points (red x), one panel per radius."""
+def _study_row(studies, draw, share) -> Figure:
+    """One row of panels, one per radius of ``studies`` (radius (m) -> its :class:`SectionStudy`):
+    ``draw(ax, study, R, ylabel)``, the y label on the first panel only; the panels share the
+    axes named in ``share`` ("y" or "xy")."""
     radii = list(studies)
     fig = Figure(figsize=(4.2 * len(radii), 4.2))
-    axes = np.atleast_1d(fig.subplots(1, len(radii), sharey=True))
+    axes = np.atleast_1d(fig.subplots(1, len(radii), sharex="x" in share, sharey="y" in share))
     for i, (ax, R) in enumerate(zip(axes, radii)):
-        _draw_section(ax, studies[R], R, ylabel=i == 0)
+        draw(ax, studies[R], R, ylabel=i == 0)
     fig.tight_layout()
     return fig
 
 
-def section_panels(studies) -> list:
-    """The panels of :func:`section_figure`, one ``Figure`` per radius.
+def _study_panels(studies, draw, share) -> list:
+    """The panels of :func:`_study_row`, one ``Figure`` per radius.
 
     Parameters
     ----------
     studies : dict
         Radius (m) -> its :class:`SectionStudy`.
+    draw, share
+        As in :func:`_study_row`.
 
     Returns
     -------
     list of matplotlib.figure.Figure
         One figure of one axes per radius, in the order of ``studies``, all
-        with the same ``p_r`` limits (the row's shared axis), each labelled.
+        with the same limits on the axes of ``share`` (the row's shared axes), each labelled.
     """
     def drawer(R):
-        return lambda ax: _draw_section(ax, studies[R], R, ylabel=True)
+        return lambda ax: draw(ax, studies[R], R, ylabel=True)
 
-    return _one_panel_figures([drawer(R) for R in studies], share="y")
+    return _one_panel_figures([drawer(R) for R in studies], share=share)
+
+
+def section_figure(studies) -> Figure:
+    """Section crossings (black: from rest; colours: launched) and fixed points (red x), one panel per radius."""
+    return _study_row(studies, _draw_section, share="y")
+
+
+def section_panels(studies) -> list:
+    """The panels of :func:`section_figure`, one ``Figure`` per radius (``studies``: radius (m) -> its
+    :class:`SectionStudy`), all with the same ``p_r`` limits (the row's shared axis), each labelled."""
+    return _study_panels(studies, _draw_section, share="y")
 
 
 def periodic_orbit(study: SectionStudy, f) -> P.PulleyTrajectory:
@@ -614,33 +629,13 @@ def _draw_periodic(ax, st, R, ylabel) -> None:
 
 def periodic_figure(studies) -> Figure:
     """The periodic orbits through the fixed points, in the plane over one period, one panel per radius."""
-    radii = list(studies)
-    fig = Figure(figsize=(4.2 * len(radii), 4.2))
-    axes = np.atleast_1d(fig.subplots(1, len(radii), sharex=True, sharey=True))
-    for i, (ax, R) in enumerate(zip(axes, radii)):
-        _draw_periodic(ax, studies[R], R, ylabel=i == 0)
-    fig.tight_layout()
-    return fig
+    return _study_row(studies, _draw_periodic, share="xy")
 
 
 def periodic_panels(studies) -> list:
-    """The panels of :func:`periodic_figure`, one ``Figure`` per radius.
-
-    Parameters
-    ----------
-    studies : dict
-        Radius (m) -> its :class:`SectionStudy`.
-
-    Returns
-    -------
-    list of matplotlib.figure.Figure
-        One figure of one axes per radius, in the order of ``studies``, all
-        with the same x and y limits (the row's shared axes), each labelled.
-    """
-    def drawer(R):
-        return lambda ax: _draw_periodic(ax, studies[R], R, ylabel=True)
-
-    return _one_panel_figures([drawer(R) for R in studies], share="xy")
+    """The panels of :func:`periodic_figure`, one ``Figure`` per radius (``studies``: radius (m) -> its
+    :class:`SectionStudy`), all with the same x and y limits (the row's shared axes), each labelled."""
+    return _study_panels(studies, _draw_periodic, share="xy")
 
 
 # --- Pujol et al. (2010): their published numbers, recomputed ---------------------------------
