@@ -31,8 +31,7 @@ from sam.analysis.periodic import check_periodic_inputs, check_scan_inputs, find
 from sam.core.pulleys import CLI_OPTIONS as PULLEY_OPTIONS
 from sam.core.pulleys import check_pulley_params, simulate_pulleys
 from sam.analysis.sweeps import _IMAGES, DEFAULT_CHUNK_SIZE, IMAGE_DPI, MAX_SWEEP_VALUES, MuGrid, run_to_directory
-from sam.core.twoswing import _build as _twoswing_build
-from sam.core.twoswing import simulate_twoswing
+from sam.core.twoswing import build_twoswing_run, simulate_twoswing
 
 __all__ = [
     "main",
@@ -423,8 +422,8 @@ def _cmd_twoswing(args) -> int:
         r1dot0=args.r1dot, thetadot1_0=math.radians(args.thetadot1), thetadot2_0=math.radians(args.thetadot2),
         g=args.g, t_max=args.t_max, dt=args.dt, threshold=args.threshold,
     )
-    _twoswing_build(args.m1, args.m2, kw["r1_0"], kw["r2_0"], kw["r1dot0"], kw["theta1_0"], kw["thetadot1_0"],
-                    kw["theta2_0"], kw["thetadot2_0"], kw["g"], kw["t_max"], kw["dt"], kw["threshold"])
+    build_twoswing_run(args.m1, args.m2, kw["r1_0"], kw["r2_0"], kw["r1dot0"], kw["theta1_0"], kw["thetadot1_0"],
+                       kw["theta2_0"], kw["thetadot2_0"], kw["g"], kw["t_max"], kw["dt"], kw["threshold"])
     return _report(args, lambda: simulate_twoswing(args.m1, args.m2, **kw), lambda traj: _twoswing_figure(traj, d))
 
 

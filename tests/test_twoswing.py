@@ -1,4 +1,4 @@
-"""Two swinging masses (sam.core.twoswing) and their SymPy derivation."""
+"""Two swinging masses (sam.core.twoswing), their chapter (sam.book.twoswingchapter) and their SymPy derivation."""
 import math
 
 import numpy as np
@@ -6,8 +6,9 @@ import pytest
 
 import sam
 from sam.analysis import symbolic_extensions as se
-from sam.core import twoswing as W
+from sam.book import twoswingchapter as C
 from sam.cli import main
+from sam.core import twoswing as W
 from sam.core.twoswing import (
     TwoSwingInitial,
     TwoSwingParams,
@@ -189,7 +190,7 @@ CH = dict(m1=0.118, m2=0.118, theta1_deg=90.0, theta2_deg=45.0, t_max=2.0, refer
 
 
 def _chapter(**kw):
-    return W.TwoSwingChapter(**{**CH, **kw})
+    return C.TwoSwingChapter(**{**CH, **kw})
 
 
 @pytest.mark.parametrize(
@@ -222,7 +223,7 @@ def test_chapter_runs_in_radians_with_the_settings():
     assert tr.theta2[0] == math.pi / 4 and tr.config.t_max == 2.0
     ref = c.reference()
     assert ref.method == "dop853" and ref.config.t_max == 0.5
-    assert 0 < W.state_gap(tr, ref) < 1e-6
+    assert 0 < C.state_gap(tr, ref) < 1e-6
     gal = c.gallery()
     assert [g.theta2[0] for g in gal] == [math.radians(a) for a in c.gallery_theta2_deg]
     with pytest.raises(AttributeError):
@@ -233,27 +234,27 @@ def test_state_gap_sees_every_component():
     c = _chapter()
     a = c.run()
     b = c.run(thetadot2_0=1e-3)
-    assert W.state_gap(a, a) == 0.0
-    assert W.state_gap(a, b) >= 1e-3
+    assert C.state_gap(a, a) == 0.0
+    assert C.state_gap(a, b) >= 1e-3
 
 
 def test_reduction_to_the_sam():
-    red = W.reduction(_chapter(t_max=3.0), early=1.0)
+    red = C.reduction(_chapter(t_max=3.0), early=1.0)
     assert red.still and red.early == 1.0
     assert red.gap_early <= red.gap < 1e-12
     assert red.sam_run.params.mu == pytest.approx(1.0)
-    text = W.reduction_text(red)
+    text = C.reduction_text(red)
     assert "**True**" in text and "over the first 1 s" in text
     # equal masses from 90 deg: mass 2 reaches its pulley first, so the endings differ and the text says why
     assert red.two.status != red.sam_run.status and "runs end differently" in text
     # a case where both complete: no such remark
-    calm = W.reduction(_chapter(m2=0.3, theta1_deg=10.0, t_max=1.0))
+    calm = C.reduction(_chapter(m2=0.3, theta1_deg=10.0, t_max=1.0))
     assert calm.two.status == calm.sam_run.status == "completed"
-    assert "runs end differently" not in W.reduction_text(calm)
+    assert "runs end differently" not in C.reduction_text(calm)
     # the early window is the first `early` s of the common run, the full gap the whole of it
     k = int(calm.early / 0.001)
     assert calm.gap_early == float(np.max(np.abs(calm.two.r1[:k] - calm.sam_run.r[:k])))
-    long = W.reduction(_chapter(m2=0.3, theta1_deg=10.0, t_max=3.0), early=1.0)
+    long = C.reduction(_chapter(m2=0.3, theta1_deg=10.0, t_max=3.0), early=1.0)
     assert long.gap_early < long.gap == float(np.max(np.abs(long.two.r1 - long.sam_run.r[:len(long.two)])))
 
 
@@ -263,9 +264,9 @@ def test_reduction_reports_a_mass_2_that_moves(monkeypatch):
     def tilted(m1, m2, **kw):  # a model in which the hanging mass would not stay vertical
         return run(m1, m2, **{**kw, "theta2_0": 0.1})
 
-    monkeypatch.setattr(W, "simulate_twoswing", tilted)
-    red = W.reduction(_chapter(t_max=0.5))
-    assert not red.still and "**False**" in W.reduction_text(red)
+    monkeypatch.setattr(C, "simulate_twoswing", tilted)
+    red = C.reduction(_chapter(t_max=0.5))
+    assert not red.still and "**False**" in C.reduction_text(red)
 
 
 def test_gallery_table_and_figures():
@@ -276,10 +277,10 @@ def test_gallery_table_and_figures():
 
     c = _chapter()
     gal = c.gallery()
-    lines = W.gallery_table(c.gallery_theta2_deg, gal).splitlines()
+    lines = C.gallery_table(c.gallery_theta2_deg, gal).splitlines()
     assert len(lines) == 2 + len(gal)
     assert lines[3].startswith(f"| 30 | {gal[1].status} | {gal[1].t_end:.2f} |")
-    fig = W.gallery_figure(c.gallery_theta2_deg, gal, c.d)
+    fig = C.gallery_figure(c.gallery_theta2_deg, gal, c.d)
     assert isinstance(fig, Figure) and len(fig.axes) == 4
     assert not fig.axes[3].axison and fig.axes[0].get_title().startswith("theta2(0) = 0 deg")
     # pulley 2 is drawn at (d, 0)
@@ -303,8 +304,8 @@ def test_panels_are_the_panels_of_the_figures():
 
     c = _chapter()
     gal = c.gallery()
-    row = W.gallery_figure(c.gallery_theta2_deg, gal, c.d)
-    panels = W.gallery_panels(c.gallery_theta2_deg, gal, c.d)
+    row = C.gallery_figure(c.gallery_theta2_deg, gal, c.d)
+    panels = C.gallery_panels(c.gallery_theta2_deg, gal, c.d)
     assert len(panels) == len(gal) and all(isinstance(f, Figure) and len(f.axes) == 1 for f in panels)
     for f, ax in zip(panels, row.axes):
         same(f.axes[0], ax)
