@@ -50,6 +50,14 @@ def test_listing_defaults_are_the_repository_values():
     )
 
 
+def test_the_run_specs_defaults_are_the_listings_own():
+    """ListingParameters takes its defaults from sam.core.runspec: they must be the listing's."""
+    d = listing_defaults()
+    p = ListingParameters(mu=d["mu"], theta0=d["theta0"])
+    assert {k: getattr(p, k) for k in d if k not in ("mu", "theta0")} == {k: v for k, v in d.items()
+                                                                         if k not in ("mu", "theta0")}
+
+
 def test_patches_change_only_the_documented_lines(tmp_path):
     published = listing_text().splitlines()
     params = ListingParameters(mu=2.394, theta0=90 * DEG, max_time=5.0)

@@ -84,6 +84,12 @@ class ToleranceRun:
     r_min: float
 
 
+def _per_run(attr: str) -> property:
+    """A read-only property of a scan: ``tuple(run.<attr> for run in self.runs)``, loosest tolerance first."""
+    return property(lambda self: tuple(getattr(r, attr) for r in self.runs),
+                    doc=f"``{attr}`` of each run, loosest tolerance first.")
+
+
 @dataclass(frozen=True)
 class OutcomeScan:
     """The outcome of one initial state at several tolerances (see :func:`outcome_scan`).
@@ -140,21 +146,10 @@ class OutcomeScan:
     outcome: str | None
     statement: str
 
-    @property
-    def rtols(self) -> tuple:
-        return tuple(r.rtol for r in self.runs)
-
-    @property
-    def statuses(self) -> tuple:
-        return tuple(r.status for r in self.runs)
-
-    @property
-    def t_ends(self) -> tuple:
-        return tuple(r.t_end for r in self.runs)
-
-    @property
-    def r_mins(self) -> tuple:
-        return tuple(r.r_min for r in self.runs)
+    rtols = _per_run("rtol")
+    statuses = _per_run("status")
+    t_ends = _per_run("t_end")
+    r_mins = _per_run("r_min")
 
     def rows(self):
         """One row per tolerance, loosest first, for a table.

@@ -41,6 +41,9 @@ from pathlib import Path
 import numpy as np
 from numpy import array, cos, errstate, sin, zeros
 
+from sam.core.paths import REPO_ROOT
+from sam.core.runspec import DT, G, R0, T_MAX, THRESHOLD
+
 __all__ = [
     "program1",
     "LISTING_REPOSITORY",
@@ -134,7 +137,7 @@ LISTING_COMMIT = "d97f37fe46cd451e42f651d9e53086972d67b78d"
 #: Git blob id of ``main.py`` at that commit (``git hash-object``): the file is kept byte for byte.
 LISTING_BLOB = "446c3ca211fa763ab46be13620c1969dbd2274cf"
 #: The reference copy, found from the package (a clone has it; nothing outside the repository is read).
-LISTING_PATH = Path(__file__).resolve().parents[2] / "tests" / "reference" / "swinging-atwood-rk4" / "main.py"
+LISTING_PATH = REPO_ROOT / "tests" / "reference" / "swinging-atwood-rk4" / "main.py"
 
 #: The listing's parameter lines, in its order: our name -> (the listing's variable, its line as published).
 LISTING_PARAMETER_LINES = {
@@ -243,19 +246,20 @@ class ListingParameters:
     ``theta0`` and ``thetadot0`` are the listing's variables (radians, rad/s):
     the listing integrates from ``[r0, rdot0, -theta0, -thetadot0]`` and its
     caption prints ``theta0``, so they are the angles of the paper's captions
-    and of ``book/figures.yml``. Defaults: the repository's own values except
-    ``mu`` and ``theta0``, which must be given.
+    and of ``book/figures.yml``. Defaults: the run spec's (:mod:`sam.core.runspec`),
+    which are the listing's own values (a test checks them against
+    :func:`listing_defaults`), except ``mu`` and ``theta0``, which must be given.
     """
 
     mu: float
     theta0: float
-    r0: float = 1.0
+    r0: float = R0
     rdot0: float = 0.0
     thetadot0: float = 0.0
-    g: float = 9.8
-    step: float = 0.001
-    max_time: float = 20.0
-    threshold: float = 0.01
+    g: float = G
+    step: float = DT
+    max_time: float = T_MAX
+    threshold: float = THRESHOLD
 
     def __post_init__(self):
         for name in ("mu", "theta0", "r0", "rdot0", "thetadot0", "g", "step", "max_time", "threshold"):

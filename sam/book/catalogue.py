@@ -13,6 +13,7 @@ import yaml
 
 from sam.core import runspec
 from sam.core.params import RunSpec
+from sam.core.paths import REPO_ROOT
 
 __all__ = [
     "CATALOGUE_PATH",
@@ -27,7 +28,6 @@ __all__ = [
     "get_entry",
 ]
 
-REPO_ROOT = Path(__file__).resolve().parents[2]
 CATALOGUE_PATH = REPO_ROOT / "book" / "figures.yml"
 
 #: Parameters of an entry, in the notebook template's units and order (:data:`sam.core.runspec.TEMPLATE_ORDER`).

@@ -43,6 +43,7 @@ from pathlib import Path
 from typing import Mapping
 
 from sam.core import runspec
+from sam.core.paths import REPO_ROOT
 
 __all__ = [
     "SliderSpec",
@@ -69,7 +70,6 @@ __all__ = [
     "main",
 ]
 
-REPO_ROOT = Path(__file__).resolve().parents[2]
 #: The notebook the Voila app serves.
 NOTEBOOK = REPO_ROOT / "notebooks" / "explorer.ipynb"
 #: Voila's default port; ``serve`` without ``--port`` falls back to a free port

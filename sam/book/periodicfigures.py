@@ -15,6 +15,7 @@ from matplotlib.figure import Figure
 
 from sam.core.figures import draw_paper_axes
 from sam.core.integrate import simulate
+from sam.core.runspec import THRESHOLD
 
 __all__ = ["brake_orbit_trajectory", "brake_orbits_figure", "scan_figures", "THUMB_LINEWIDTH"]
 
@@ -22,13 +23,13 @@ __all__ = ["brake_orbit_trajectory", "brake_orbits_figure", "scan_figures", "THU
 THUMB_LINEWIDTH = 0.6
 
 
-def brake_orbit_trajectory(b, threshold: float = 0.01):
+def brake_orbit_trajectory(b, threshold: float = THRESHOLD):
     """One minimal period of a scanned orbit (:class:`sam.analysis.periodic.BrakeOrbit`), RK4 at its step."""
     p = b.orbit
     return simulate(p.mu, theta0=p.theta0, r0=p.r0, g=p.g, t_max=p.period + p.dt, dt=p.dt, threshold=threshold)
 
 
-def brake_orbits_figure(orbits, *, ncols: int = 8, size: float = 1.45, labels=None, threshold: float = 0.01,
+def brake_orbits_figure(orbits, *, ncols: int = 8, size: float = 1.45, labels=None, threshold: float = THRESHOLD,
                         dpi: int = 72) -> Figure:
     """A grid of small polar plots, one per orbit, titled with ``mu*`` and the minimal period.
 
@@ -77,7 +78,7 @@ def brake_orbits_figure(orbits, *, ncols: int = 8, size: float = 1.45, labels=No
     return fig
 
 
-def scan_figures(matches, *, per_figure: int, ncols: int, threshold: float = 0.01):
+def scan_figures(matches, *, per_figure: int, ncols: int, threshold: float = THRESHOLD):
     """The figures of the chapter (``notebooks/periodic_orbits.ipynb``): :func:`brake_orbits_figure` of
     ``per_figure`` orbits at a time, yielded one by one (the caller closes each).
 

@@ -27,6 +27,7 @@ from matplotlib.patches import Circle
 
 from sam.core import pulleys as P
 from sam.core.params import check_finite, check_positive
+from sam.core.runspec import DT, R0, T_MAX, THRESHOLD
 
 #: A fixed point's printed digits (six decimals) count as stable when the
 #: root re-solved with ``dt/4`` moves by less than half a unit in the sixth decimal.
@@ -93,11 +94,11 @@ class PulleyChapter:
     radii: tuple
     g: float = 9.81
     theta0_deg: float = 90.0
-    r0: float = 1.0
-    t_max: float = 20.0
+    r0: float = R0
+    t_max: float = T_MAX
     reference_t_max: float = 5.0
-    dt: float = 0.001
-    threshold: float = 0.01
+    dt: float = DT
+    threshold: float = THRESHOLD
     mirror_window: float = 3.0
     section_orbits: int = 6
     ring_orbits: int = 4

@@ -17,6 +17,7 @@ import numpy as np
 
 from sam.core.integrate import simulate
 from sam.core.params import check_finite, check_positive
+from sam.core.runspec import DT, G, R0, T_MAX, THRESHOLD
 from sam.core.twoswing import (TwoSwingTrajectory, build_twoswing_run, draw_twoswing, simulate_twoswing,
                                simulate_twoswing_reference)
 
@@ -41,13 +42,13 @@ class TwoSwingChapter:
     theta2_deg: float
     thetadot1_deg: float = 0.0
     thetadot2_deg: float = 0.0
-    r1_0: float = 1.0
-    r2_0: float = 1.0
+    r1_0: float = R0
+    r2_0: float = R0
     r1dot0: float = 0.0
-    g: float = 9.8
-    t_max: float = 20.0
-    dt: float = 0.001
-    threshold: float = 0.01
+    g: float = G
+    t_max: float = T_MAX
+    dt: float = DT
+    threshold: float = THRESHOLD
     d: float = 3.0
     reference_t_max: float = 5.0
     gallery_theta2_deg: tuple = (0.0,)

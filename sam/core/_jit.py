@@ -25,9 +25,11 @@ import os
 import sys
 from pathlib import Path
 
+from sam.core.paths import PACKAGE
+
 __all__ = ["SOURCE_HASH", "CACHE_DIR", "package_sources", "source_hash"]
 
-_PKG = Path(__file__).resolve().parents[1]  # the package sam/, all its layers
+_PKG = PACKAGE  # the package sam/, all its layers
 
 
 def package_sources(pkg: Path = _PKG) -> list:

@@ -57,6 +57,7 @@ from sam.core.integrate import EquilibriumWarning
 from sam.core.models import SAM_KEYWORDS, Model, check_tolerance, dop853_on_grid  # noqa: F401  (dop853_on_grid: its former home)
 from sam.core.params import InitialState, RunConfig, check_finite, check_positive
 from sam.core.rk4 import first_length, rk4_loop, rk4_step
+from sam.core.runspec import G
 from sam.core.trajectory import PolarTrajectory
 
 __all__ = [
@@ -118,7 +119,7 @@ def _in_range(label, value, unit, zero_ok):
     raise ValueError(f"{label} must be {rule} (got {value!r}); allowed range: {allowed}")
 
 
-def check_pulley_params(m, M, R=0.0, I_p=0.0, g=9.8, names=None) -> tuple:
+def check_pulley_params(m, M, R=0.0, I_p=0.0, g=G, names=None) -> tuple:
     """Validate the parameters of :class:`PulleyParams`; return them as floats ``(m, M, R, I_p, g)``.
 
     ``names`` maps a parameter to the name a message uses for it (the command
@@ -175,7 +176,7 @@ class PulleyParams:
     M: float
     R: float = 0.0
     I_p: float = 0.0
-    g: float = 9.8
+    g: float = G
 
     def __post_init__(self):
         values = check_pulley_params(self.m, self.M, self.R, self.I_p, self.g)

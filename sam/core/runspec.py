@@ -48,6 +48,7 @@ from dataclasses import dataclass
 
 __all__ = [
     "G",
+    "R0",
     "DT",
     "T_MAX",
     "FIGURE_T_MAX",
@@ -67,6 +68,8 @@ __all__ = [
 
 #: Gravitational acceleration of the paper, m/s^2 (its Program 1: ``g = 9.8``).
 G = 9.8
+#: The paper's initial length r0, m (the API default).
+R0 = 1.0
 #: The paper's RK4 step, s.
 DT = 0.001
 #: Maximum time of the paper's Program 1 listing, s: the API, command-line and template default.
@@ -166,7 +169,7 @@ PARAMETERS = (
     Parameter("mu", "-", "-", "mass ratio M/m", low=0.0, low_open=True, cli_help="mass ratio M/m (> 0)"),
     Parameter("theta0", "rad", "deg", "initial angle from the downward vertical",
               cli_help="initial angle from the downward vertical, degrees"),
-    Parameter("r0", "m", "m", "initial length", default=1.0, low=0.0, low_open=True,
+    Parameter("r0", "m", "m", "initial length", default=R0, low=0.0, low_open=True,
               cli_help="initial length in m (> 0; default {default:g})"),
     Parameter("rdot0", "m/s", "m/s", "initial radial velocity", default=0.0,
               cli_help="initial radial velocity in m/s (default {default:g})"),

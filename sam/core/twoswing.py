@@ -41,6 +41,7 @@ import numpy as np
 from sam.core.models import GRID_KEYWORDS, REQUIRED, Keywords, Model, dataclass_defaults
 from sam.core.params import RunConfig, check_finite, check_positive
 from sam.core.rk4 import rk4_loop
+from sam.core.runspec import G, R0
 from sam.core.trajectory import GridTrajectory
 
 __all__ = [
@@ -77,7 +78,7 @@ class TwoSwingParams:
     m1: float
     m2: float
     ell: float
-    g: float = 9.8
+    g: float = G
 
     def __post_init__(self):
         for name in ("m1", "m2", "ell", "g"):
@@ -97,8 +98,8 @@ class TwoSwingInitial:
     ``r2' = -r1'``, so only ``r1dot0`` is given.
     """
 
-    r1_0: float = 1.0
-    r2_0: float = 1.0
+    r1_0: float = R0
+    r2_0: float = R0
     r1dot0: float = 0.0
     theta1_0: float = 0.0
     thetadot1_0: float = 0.0
