@@ -1,0 +1,175 @@
+"""The paper's code, run (``notebooks/paper_code.ipynb``): the published Program 1 against ``sam.simulate``.
+
+The notebook holds the narrative and calls these functions; the runs
+themselves are :mod:`sam.analysis.paper`'s (:func:`~sam.analysis.paper.check_figures`,
+:func:`~sam.analysis.paper.reader_today`). Each function here returns the
+``(headers, rows)`` of one table of the page (shown with
+:func:`sam.book.report.show_table`) or one paragraph of Markdown, and
+:func:`write_report` writes :data:`REPORT_FILE`, the page's results for the
+claims ledger.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from sam.analysis import paper
+from sam.book.catalogue import get_entry, load_catalogue
+from sam.core.paths import REPO_ROOT
+
+__all__ = ["REPORT_FILE", "file_table", "parameters_sentence", "listing_markdown", "patches_table", "diff_example",
+           "paper_entries", "checks_table", "checks_summary", "messages_table", "findings_table", "pivot_message",
+           "write_report", "closing_sentence"]
+
+#: The file the page writes into the build's output directory (:func:`write_report`).
+REPORT_FILE = "paper_code.json"
+
+
+def _yes(flag) -> str:
+    """``"yes"``, or a bold ``"**no**"`` (the tables' yes/no cells)."""
+    return "yes" if flag else "**no**"
+
+
+def file_table(text: str) -> tuple:
+    """The published file: where it comes from and the copy read here.
+
+    Parameters
+    ----------
+    text : str
+        The listing, :func:`sam.analysis.paper.listing_text` (counted for its lines).
+
+    Returns
+    -------
+    headers, rows : list, list of tuple
+        ``["item", "value"]`` and one row per item (repository, file, commit, the two blob ids, the
+        copy's path, lines).
+    """
+    return ["item", "value"], [
+        ("repository", paper.LISTING_REPOSITORY),
+        ("file", "`main.py`"),
+        ("commit that last changed it", f"`{paper.LISTING_COMMIT}`"),
+        ("git blob id, published", f"`{paper.LISTING_BLOB}`"),
+        ("git blob id of the copy read here", f"`{paper.git_blob_id(paper.LISTING_PATH.read_bytes())}`"),
+        ("copy in this repository", f"`{paper.LISTING_PATH.relative_to(REPO_ROOT).as_posix()}`"),
+        ("lines", len(text.splitlines())),
+    ]
+
+
+def parameters_sentence(text: str) -> str:
+    """The listing's own parameter lines (those a run replaces), in the order of
+    :func:`sam.analysis.paper.listing_defaults` of ``text``."""
+    defaults = paper.listing_defaults(text)
+    return ("Its own parameters (the lines the runs below replace): "
+            + ", ".join(f"`{paper.LISTING_PARAMETER_LINES[k][1]}`" for k in defaults) + ".")
+
+
+def listing_markdown(text: str) -> str:
+    """``text`` as a fenced Python code block."""
+    return "```python\n" + text + "```"
+
+
+def patches_table() -> tuple:
+    """``(headers, rows)``: each of :data:`sam.analysis.paper.LISTING_PATCHES`, then the parameter lines and the
+    saving epilogue that every run adds."""
+    rows = [(f"`{p.name}`", f"`{p.old.strip()}`",
+             f"`{p.new.strip().splitlines()[-1] if p.name != 'numpy2-math' else 'from numpy import * / import math'}`",
+             p.reason)
+            for p in paper.LISTING_PATCHES]
+    rows.append(("parameters", "the nine lines above", "`name = <repr of the value>`", "the run's parameters"))
+    rows.append(("save", "(after the last line)", "`savez(file, variables=variables, flag=flag)`",
+                 "the arrays, read back from the file (numpy's `savez`, from the file's own `from numpy import *`)"))
+    return ["patch", "published", "replaced by", "why"], rows
+
+
+def diff_example(figure_id: str) -> tuple:
+    """``(sentence, diff)``: the whole difference between the published file and the text executed for one
+    catalogue figure, introduced by a sentence with its parameters, the diff as a fenced block."""
+    example = paper.listing_parameters(get_entry(figure_id))
+    sentence = ("The whole difference between the published file and the text executed for "
+                f"`{figure_id}` (mu = {example.mu:g}, caption theta0 = {math.degrees(example.theta0):g} deg, "
+                f"t_max = {example.max_time:g} s):")
+    return sentence, "```diff\n" + paper.listing_diff(example) + "```"
+
+
+def paper_entries(catalogue=None) -> list:
+    """The catalogue's figures of :data:`sam.analysis.paper.PAPER_FIGURE_GROUPS` (the paper's own twelve),
+    in catalogue order, from ``catalogue`` (the default catalogue when ``None``)."""
+    return [e for e in load_catalogue(catalogue) if e.group in paper.PAPER_FIGURE_GROUPS]
+
+
+def _checks(checks) -> tuple:
+    """``checks`` as a tuple of :class:`sam.analysis.paper.FigureCheck`, or ``ValueError``."""
+    checks = tuple(checks)
+    if not checks or not all(isinstance(c, paper.FigureCheck) for c in checks):
+        raise ValueError(f"checks must be one or more sam.analysis.paper.FigureCheck (got {checks!r})")
+    return checks
+
+
+def checks_table(checks) -> tuple:
+    """``(headers, rows)``: one row per :class:`sam.analysis.paper.FigureCheck`, the listing against
+    ``sam.simulate``."""
+    headers = ["figure", "caption", "grid points computed", "outcome", "stop index equal", "max abs difference",
+               "bit-identical", "listing run time (s)"]
+    return headers, [(c.figure_id, c.title, f"{c.points:,}", c.status, _yes(c.stop_equal), repr(c.max_abs_diff),
+                      _yes(c.bit_identical), f"{c.listing_seconds:.2f}") for c in _checks(checks)]
+
+
+def checks_summary(checks) -> str:
+    """How many figures are bit-identical, the verdict (:func:`sam.analysis.paper.reproduces_program1`), and
+    the listing's steps and time per step.
+
+    Raises
+    ------
+    ValueError
+        If ``checks`` is empty, is not made of ``FigureCheck``, or has no RK4 step at all.
+    """
+    checks = _checks(checks)
+    n_ok = sum(c.bit_identical for c in checks)
+    steps = sum(c.points - 1 for c in checks)
+    if steps <= 0:
+        raise ValueError(f"the checks computed no RK4 step (points: {[c.points for c in checks]})")
+    secs = sum(c.listing_seconds for c in checks)
+    verdict = paper.reproduces_program1(checks)
+    return (f"**{n_ok} of {len(checks)}** figures bit-identical; verdict *sam.simulate reproduces the paper's "
+            f"program bit for bit*: **{'yes' if verdict else 'no'}**. The published listing computed {steps:,} RK4 "
+            f"steps in {secs:.1f} s of wall-clock time, process start-up included "
+            f"({secs / steps * 1e6:.0f} microseconds per step on average).")
+
+
+def messages_table(checks) -> tuple:
+    """``(headers, rows)``: for each check that did not complete, what the (patched) listing printed and what
+    ``sam`` prints for the same catalogue figure (:meth:`sam.book.catalogue.FigureEntry.simulate`)."""
+    rows = [(c.figure_id, " / ".join(c.stdout.strip().splitlines()), get_entry(c.figure_id).simulate().message)
+            for c in _checks(checks) if c.status != "completed"]
+    return ["figure", "the listing prints (patched)", "sam prints"], rows
+
+
+def findings_table(findings) -> tuple:
+    """``(headers, rows)``: one row per :class:`sam.analysis.paper.ListingFinding` (:func:`~sam.analysis.paper.reader_today`)."""
+    findings = tuple(findings)
+    if not all(isinstance(f, paper.ListingFinding) for f in findings):
+        raise ValueError(f"findings must be sam.analysis.paper.ListingFinding objects (got {findings!r})")
+    return (["", "what", "observed in this build", "confirmed"],
+            [(f"`{f.name}`", f.claim, f.observed, _yes(f.confirmed)) for f in findings])
+
+
+def pivot_message(figure_id: str) -> str:
+    """The message ``sam`` prints for a catalogue figure, after its id and title."""
+    e = get_entry(figure_id)
+    return f"`{e.id}` ({e.title}): *{e.simulate().message}*"
+
+
+def write_report(outdir, checks, findings) -> Path:
+    """Write the checks and the findings to ``<outdir>/``:data:`REPORT_FILE`
+    (:func:`sam.analysis.paper.write_program1_report`); returns the path."""
+    path = Path(outdir) / REPORT_FILE
+    paper.write_program1_report(path, _checks(checks), findings)
+    return path
+
+
+def closing_sentence(path, seconds: float) -> str:
+    """Where the page's results are saved, and how long the page took (``seconds``, >= 0)."""
+    if isinstance(seconds, bool) or not isinstance(seconds, (int, float)) or not seconds >= 0:
+        raise ValueError(f"seconds must be a number >= 0 (got {seconds!r})")
+    return (f"The results of this page are saved in `{Path(path).name}` (for the claims ledger). "
+            f"This page took {seconds:.0f} s.")
