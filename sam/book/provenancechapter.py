@@ -1,0 +1,96 @@
+"""The provenance page (``notebooks/provenance.ipynb``): what produced this book.
+
+The notebook holds the narrative and calls these functions; the facts are
+gathered by :mod:`sam.book.report` (``git_state``, ``package_versions``,
+``npm_versions``, ``execution_rows``) and :mod:`sam.book.citation`, and the
+executions are those the build recorded in ``provenance.json``
+(:data:`sam.book.bookbuild.PROVENANCE`). Each function returns the
+``(headers, rows)`` of one table (shown with :func:`sam.book.report.show_table`)
+or Markdown.
+"""
+from __future__ import annotations
+
+import json
+import platform
+import sys
+from pathlib import Path
+
+from sam.book import citation
+from sam.book.bookbuild import PROVENANCE
+from sam.book.report import execution_rows, npm_versions, package_versions
+from sam.core.paths import REPO_ROOT
+
+__all__ = ["read_provenance", "source_table", "citation_markdown", "software_table", "npm_table",
+           "executions_table", "executions_summary"]
+
+
+def _provenance(prov) -> dict:
+    """``prov`` if it has the form the build writes (a dict with a ``"notebooks"`` dict), else ``ValueError``."""
+    if not (isinstance(prov, dict) and isinstance(prov.get("notebooks"), dict)):
+        raise ValueError(f"provenance must be a dict with a 'notebooks' dict, as the build writes "
+                         f"{PROVENANCE} (got {type(prov).__name__})")
+    return prov
+
+
+def read_provenance(outdir) -> dict:
+    """The build's record ``<outdir>/provenance.json`` (``ValueError`` if it is not one)."""
+    path = Path(outdir) / PROVENANCE
+    return _provenance(json.loads(path.read_text(encoding="utf-8")))
+
+
+def source_table(git: dict, catalogue) -> tuple:
+    """``(headers, rows)``: the git commit, the tracked files with uncommitted changes, the catalogue's file name.
+
+    Parameters
+    ----------
+    git : dict
+        ``{"commit", "dirty"}``, :func:`sam.book.report.git_state`.
+    catalogue : str or path
+        The figure catalogue the build read (its file name is shown).
+    """
+    if not (isinstance(git, dict) and "commit" in git and "dirty" in git):
+        raise ValueError(f"git must be the dict of sam.book.report.git_state, with 'commit' and 'dirty' (got {git!r})")
+    dirty = ", ".join(f"`{f}`" for f in git["dirty"]) or "none"
+    return ["item", "value"], [
+        ("git commit", f"`{git['commit']}`"),
+        ("tracked files with uncommitted changes", dirty),
+        ("figure catalogue", f"`{Path(catalogue).name}`"),
+    ]
+
+
+def citation_markdown(cff: dict, commit: str) -> list:
+    """How to cite: the citation with the git ``commit``, the BibTeX entry, and the numbered references, read
+    from ``cff`` (:func:`sam.book.citation.load_citation`); three Markdown texts."""
+    return [citation.citation_text(cff) + f" Git commit `{commit}`.",
+            "BibTeX:\n\n```bibtex\n" + citation.bibtex(cff) + "\n```",
+            "References (from `CITATION.cff`):\n\n"
+            + "\n".join(f"{i}. {citation.reference_text(r)}" for i, r in enumerate(cff["references"], 1))]
+
+
+def software_table(executable=None, repo=REPO_ROOT) -> tuple:
+    """``(headers, rows)``: Python, the platform, the kernel's executable (relative to ``repo`` when inside it;
+    ``sys.executable`` by default), then :func:`sam.book.report.package_versions`."""
+    exe = sys.executable if executable is None else executable
+    shown = Path(exe).relative_to(repo) if Path(exe).is_relative_to(repo) else exe
+    return ["item", "version"], [("Python", platform.python_version()), ("platform", platform.platform()),
+                                 ("kernel executable", f"`{shown}`")] + package_versions()
+
+
+def npm_table(lock_path) -> tuple:
+    """``(headers, rows)``: the npm packages the book serves, versions from ``package-lock.json`` at ``lock_path``."""
+    return ["npm package", "version"], npm_versions(lock_path)
+
+
+def executions_table(prov: dict) -> tuple:
+    """``(headers, rows)``: one row per notebook execution recorded in ``prov`` (:func:`read_provenance`),
+    in the order of :func:`sam.book.report.execution_rows`."""
+    return (["notebook", "kind", "execution time (s)", "executed at (UTC)"],
+            [(name, kind, f"{sec:.1f}", when) for name, kind, sec, when in execution_rows(_provenance(prov))])
+
+
+def executions_summary(prov: dict) -> str:
+    """How many notebooks ``prov`` records and the sum of their execution times."""
+    rows = execution_rows(_provenance(prov))
+    total = sum(r[2] for r in rows)
+    return (f"{len(rows)} notebooks recorded; sum of their execution times {total:.1f} s "
+            "(two run in parallel, so the build's wall-clock time is shorter).")
