@@ -1,0 +1,291 @@
+"""The paper-code, conclusions and provenance pages' tables and sentences (sam.book.papercodechapter,
+sam.book.conclusionschapter, sam.book.provenancechapter), from small fake inputs built with the real types."""
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from sam.analysis import decidable as D
+from sam.analysis import paper
+from sam.book import citation
+from sam.book import conclusionschapter as CC
+from sam.book import papercodechapter as PC
+from sam.book import provenancechapter as PV
+from sam.book.catalogue import REPO_ROOT, get_entry, load_groups
+from sam.book.ledger import PARTLY, REFUTED, REPRODUCED, UNTESTABLE
+
+NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
+
+
+def _check(figure_id="paper-mu10", *, points=1001, status="completed", identical=True, seconds=1.5, stdout=""):
+    return paper.FigureCheck(figure_id=figure_id, title=f"title of {figure_id}", points=points, status=status,
+                             stop_equal=identical, max_abs_diff=0.0 if identical else 1e-3, bit_identical=identical,
+                             listing_seconds=seconds, stdout=stdout)
+
+
+# -- the notebooks hold narrative and short calls ---------------------------------------------------------
+@pytest.mark.parametrize("name, alias", [("paper_code", "PC"), ("conclusions", "CC"), ("provenance", "PV")])
+def test_the_notebook_calls_its_module_and_keeps_no_logic(name, alias):
+    nb = json.loads((NOTEBOOKS / f"{name}.ipynb").read_text(encoding="utf-8"))
+    code = ["".join(c["source"]) for c in nb["cells"] if c["cell_type"] == "code"]
+    assert any(f" as {alias}\n" in s for s in code) and sum(f"{alias}." in s for s in code) >= 3
+    for s in code:
+        assert not any(x in s for x in ("def ", "lambda", 'f"', "f'", ".join(", "sorted(", "sum(")), s
+        assert len(s.splitlines()) <= 10, s
+
+
+# -- the paper's code --------------------------------------------------------------------------------------
+def test_file_table_names_the_published_blob_and_the_copy():
+    text = paper.listing_text()
+    headers, rows = PC.file_table(text)
+    items = dict(rows)
+    assert headers == ["item", "value"] and len(rows) == 7
+    assert items["git blob id, published"] == items["git blob id of the copy read here"] == f"`{paper.LISTING_BLOB}`"
+    assert items["copy in this repository"] == "`tests/reference/swinging-atwood-rk4/main.py`"
+    assert items["lines"] == len(text.splitlines()) > 0
+
+
+def test_parameters_sentence_lists_the_nine_lines_and_the_listing_is_fenced():
+    text = paper.listing_text()
+    s = PC.parameters_sentence(text)
+    assert all(f"`{line}`" in s for _, line in paper.LISTING_PARAMETER_LINES.values())
+    assert s.count("`") == 2 * len(paper.LISTING_PARAMETER_LINES) and s.endswith(".")
+    assert PC.listing_markdown("x = 1\n") == "```python\nx = 1\n```"
+
+
+def test_patches_table_has_each_patch_then_the_two_additions():
+    headers, rows = PC.patches_table()
+    assert headers == ["patch", "published", "replaced by", "why"]
+    assert [r[0] for r in rows] == [f"`{p.name}`" for p in paper.LISTING_PATCHES] + ["parameters", "save"]
+    assert rows[0][2] == "`from numpy import * / import math`"
+    assert rows[1] == ("`singular-format`", "`(%.2 f s )`", "`(%.2f s )`", paper.LISTING_PATCHES[1].reason)
+
+
+def test_diff_example_states_the_run_and_fences_the_diff():
+    sentence, diff = PC.diff_example("wiki-mu2.394")
+    assert "`wiki-mu2.394` (mu = 2.394, " in sentence and sentence.endswith("s):")
+    assert diff.startswith("```diff\n--- ") and diff.endswith("```") and "+mu = " in diff
+    with pytest.raises(KeyError, match="no-such-figure"):
+        PC.diff_example("no-such-figure")
+
+
+def test_paper_entries_are_the_twelve_figures_of_the_paper():
+    entries = PC.paper_entries()
+    assert len(entries) == 12 and {e.group for e in entries} == set(paper.PAPER_FIGURE_GROUPS)
+
+
+def test_checks_table_and_summary_count_the_fake_checks():
+    checks = [_check("paper-mu10", points=1001), _check("wiki-mu2.394", points=2001, identical=False)]
+    headers, rows = PC.checks_table(checks)
+    assert len(headers) == 8 and len(rows) == 2
+    assert rows[0][2:7] == ("1,001", "completed", "yes", "0.0", "yes") and rows[0][7] == "1.50"
+    assert rows[1][4] == rows[1][6] == "**no**"
+    s = PC.checks_summary(checks)
+    assert s.startswith("**1 of 2** figures bit-identical") and "bit for bit*: **no**." in s
+    assert "computed 3,000 RK4 steps in 3.0 s" in s and "(1000 microseconds per step" in s
+    assert "**yes**" in PC.checks_summary(checks[:1])
+
+
+@pytest.mark.parametrize("bad, match", [([], "one or more"), ([{"figure_id": "x"}], "FigureCheck"),
+                                        ([_check(points=1)], "no RK4 step")])
+def test_checks_summary_refuses_bad_checks(bad, match):
+    with pytest.raises(ValueError, match=match):
+        PC.checks_summary(bad)
+
+
+def test_messages_table_only_for_the_runs_that_did_not_complete():
+    checks = [_check("wiki-mu2.394"), _check("paper-mu10", status="singular", stdout="first\nsecond\n")]
+    headers, rows = PC.messages_table(checks)
+    assert headers == ["figure", "the listing prints (patched)", "sam prints"]
+    assert rows == [("paper-mu10", "first / second", get_entry("paper-mu10").simulate().message)]
+    assert PC.messages_table(checks[:1])[1] == []
+
+
+def test_findings_table_and_the_pivot_message():
+    findings = [paper.ListingFinding("a", "claim a", "seen", True), paper.ListingFinding("b", "claim b", "not", False)]
+    headers, rows = PC.findings_table(findings)
+    assert len(headers) == 4 and rows == [("`a`", "claim a", "seen", "yes"), ("`b`", "claim b", "not", "**no**")]
+    with pytest.raises(ValueError, match="ListingFinding"):
+        PC.findings_table([("a", "claim", "seen", True)])
+    e = get_entry("pivot-mu3-teardrop")
+    assert PC.pivot_message(e.id) == f"`{e.id}` ({e.title}): *{e.simulate().message}*"
+
+
+def test_write_report_and_the_closing_sentence(tmp_path):
+    checks = [_check(), _check("wiki-mu2.394", identical=False)]
+    path = PC.write_report(tmp_path, checks, [paper.ListingFinding("a", "claim", "seen", True)])
+    assert path == tmp_path / PC.REPORT_FILE == tmp_path / "paper_code.json"
+    doc = json.loads(path.read_text())
+    assert doc["reproduces_program1"] is False and [f["figure_id"] for f in doc["figures"]] == ["paper-mu10",
+                                                                                              "wiki-mu2.394"]
+    assert PC.closing_sentence(path, 12.4) == ("The results of this page are saved in `paper_code.json` (for the "
+                                               "claims ledger). This page took 12 s.")
+    for bad in (-1.0, math.nan, True, "3"):
+        with pytest.raises(ValueError, match="seconds"):
+            PC.closing_sentence(path, bad)
+
+
+# -- the conclusions ---------------------------------------------------------------------------------------
+def _part(verdict, **kw):
+    return {"statement": kw.get("statement", "a statement"), "verdict": verdict, "criterion": None,
+            "counterexample": kw.get("counterexample"), "reason": kw.get("reason"),
+            "cases": kw.get("cases", [])}
+
+
+def _claim(cid, source, verdict, *parts):
+    return {"id": cid, "source": source, "verdict": verdict, "claim": f"What {cid} says.",
+            "readings": [{"parts": list(parts)}]}
+
+
+LEDGER = {"sources": {"seed": "the paper", "wikipedia": "the article", "pujol2010": "Pujol et al."},
+          "claims": [
+              _claim("seed-1", "seed", REPRODUCED,
+                     _part(REPRODUCED, cases=[{"ok": True, "name": "fig-a", "detail": "r = 1", "evidence": "ledger"}])),
+              _claim("seed-2", "seed", PARTLY, _part(REPRODUCED, statement="first"),
+                     _part(REFUTED, statement="second", counterexample="fig-b is bounded")),
+              _claim("wiki-1", "wikipedia", REFUTED, _part(REFUTED, counterexample="fig-c escapes")),
+              _claim("pujol-1", "pujol2010", UNTESTABLE, _part(UNTESTABLE, reason="no computation decides it")),
+          ]}
+
+
+def test_in_short_counts_the_verdicts_or_says_there_is_no_ledger():
+    assert CC.in_short(None) == [CC.NO_LEDGER]
+    table, by_source = CC.in_short(LEDGER)
+    assert table.splitlines()[0] == "| verdict | meaning | claims |"
+    counts = {line.split(" | ")[0][2:]: line.split(" | ")[-1][:-2] for line in table.splitlines()[2:]}
+    assert counts == {REPRODUCED: "1", REFUTED: "1", PARTLY: "1", UNTESTABLE: "1"}
+    assert len(by_source.splitlines()) == 3
+    assert "2 claim(s)" in by_source.splitlines()[0] and "refuted in whole or in part: seed-2" in by_source
+
+
+def test_wikipedia_sections_and_the_other_sources():
+    confirmed, contradicted, undecided = CC.wikipedia_sections(LEDGER)
+    assert confirmed == "**Confirmed by computation**\n\n- none"
+    assert contradicted.startswith("**Contradicted by computation**\n\n- **wiki-1**") and "fig-c escapes" in contradicted
+    assert undecided.endswith("- none")
+    pujol, project = CC.published_and_own(LEDGER)
+    assert "**pujol-1**" in pujol and "no computation decides it" in pujol and "- none" not in pujol
+    assert project == ""
+
+
+@pytest.mark.parametrize("bad", [{"claims": "x", "sources": {}}, {"claims": []}, [], None])
+def test_the_ledger_functions_refuse_what_is_not_a_ledger(bad):
+    for f in (CC.wikipedia_sections, CC.published_and_own) + ((CC.in_short,) if bad is not None else ()):
+        with pytest.raises(ValueError, match="claims ledger"):
+            f(bad)
+
+
+def test_read_ledger(tmp_path):
+    assert CC.read_ledger(tmp_path) is None
+    (tmp_path / CC.LEDGER_FILE).write_text(json.dumps(LEDGER))
+    assert CC.read_ledger(tmp_path) == LEDGER
+    (tmp_path / CC.LEDGER_FILE).write_text("[1, 2]")
+    with pytest.raises(ValueError, match="ledger.json must be a claims ledger"):
+        CC.read_ledger(tmp_path)
+
+
+def test_load_names_the_missing_figure_report(tmp_path):
+    with pytest.raises(FileNotFoundError, match="execute the figure notebook"):
+        CC.load(tmp_path)
+
+
+def _row(fid, group="paper-own", *, status="completed", ref_status="completed", fraction=1.0):
+    return {"id": fid, "group": group, "status": status, "ref_status": ref_status,
+            "same_outcome": status == ref_status, "t_end": 1.353 if status == "singular" else 20.0,
+            "ref_t_end": 20.0, "agreement_time": fraction * 20.0, "agrees_throughout": fraction == 1.0,
+            "agreement_fraction": fraction, "within_bound": True}
+
+
+ROWS = [_row("a", fraction=0.5), _row("b", "pivot", status="singular", fraction=0.25), _row("c")]
+
+
+def test_figures_table_sentences_and_counts():
+    table = CC.figures_table(ROWS, load_groups())
+    lines = table.splitlines()
+    assert lines[0].startswith("| group | figures | completed | singular |") and len(lines) == 2 + 2
+    assert CC.figure_counts(ROWS) == {"n_figures": 3, "n_differ": 1}
+    s = CC.integrator_sentence(ROWS)
+    assert s.startswith("The outcome depends on the integrator for [b](b.ipynb) (RK4 `singular` at 1.35 s, "
+                        "DOP853 `completed` at 20.00 s):")
+    assert CC.integrator_sentence([ROWS[0], ROWS[2]]) == "All 2 figures end the same way under both integrators."
+    assert CC.parting_sentence(ROWS).endswith("reached): b 25%, a 50%.")
+    assert CC.parting_sentence([ROWS[2]]) is None
+
+
+def test_show_figures_displays_and_glues_in_page_order(monkeypatch):
+    import myst_nb
+
+    shown = []
+    monkeypatch.setattr(CC, "say", lambda text: shown.append(("say", text[:20])))
+    monkeypatch.setattr(myst_nb, "glue", lambda name, value, display: shown.append((name, value, display)))
+    CC.show_figures(ROWS, load_groups())
+    assert [s[0] for s in shown] == ["say", "conclusions/n_figures", "conclusions/n_differ", "say", "say"]
+    assert shown[1][1:] == (3, False) and shown[2][1:] == (1, False)
+
+
+def _scan(fid, decidable=True):
+    return {"figure_id": fid, "dt": 0.001, "runs": [{"rtol": 1e-10, "status": "singular", "t_end": 1.35},
+                                                    {"rtol": 1e-12, "status": "completed", "t_end": 80.0}],
+            "horizon": None if decidable else 12.5, "decidable": decidable, "outcome": "singular",
+            "statement": f"statement on {fid}"}
+
+
+def test_decidable_markdown_and_scans(monkeypatch, tmp_path):
+    table, statements = CC.decidable_markdown([_scan("b"), _scan("z", False)], ROWS)
+    lines = table.splitlines()
+    assert "paper's RK4 (dt = 0.001 s)" in lines[0] and "DOP853 at rtol 1e-10 / 1e-12" in lines[0]
+    assert lines[2] == ("| [b](b.ipynb) | singular at 1.35 s | singular 1.35 s / completed 80.00 s | n/a | "
+                        "yes: singular |")
+    assert lines[3].endswith("| n/a | singular 1.35 s / completed 80.00 s | 12.50 s | **no** |")
+    assert statements == "- statement on b\n- statement on z"
+    assert CC.decidable_markdown([], ROWS) == []
+    monkeypatch.setattr(D, "read_scans", lambda path, entries: [_scan("b")])
+    assert CC.decidable_scans(tmp_path, []) == ([_scan("b")], False)
+    monkeypatch.setattr(D, "read_scans", lambda path, entries: None)
+    monkeypatch.setattr(D, "figure_scans", lambda entries: [])
+    assert CC.decidable_scans(tmp_path, []) == ([], True)
+
+
+# -- the provenance ----------------------------------------------------------------------------------------
+PROV = {"notebooks": {"b": {"kind": "chapter", "seconds": 2, "executed_at": "t1"},
+                      "a": {"kind": "figure", "seconds": 1.25, "executed_at": "t2"}}}
+
+
+def test_source_table():
+    headers, rows = PV.source_table({"commit": "abc", "dirty": []}, "book/figures.yml")
+    assert headers == ["item", "value"]
+    assert rows == [("git commit", "`abc`"), ("tracked files with uncommitted changes", "none"),
+                    ("figure catalogue", "`figures.yml`")]
+    assert PV.source_table({"commit": "abc", "dirty": ["x.py", "y"]}, "c.yml")[1][1][1] == "`x.py`, `y`"
+    with pytest.raises(ValueError, match="git_state"):
+        PV.source_table({"commit": "abc"}, "c.yml")
+
+
+def test_citation_markdown_reads_the_file():
+    cff = citation.load_citation()
+    text, bib, refs = PV.citation_markdown(cff, "abc")
+    assert text == citation.citation_text(cff) + " Git commit `abc`."
+    assert bib.startswith("BibTeX:\n\n```bibtex\n@software{sam-report,") and bib.endswith("\n```")
+    assert len(refs.splitlines()) == 2 + len(cff["references"]) and refs.splitlines()[-1].startswith(
+        f"{len(cff['references'])}. ")
+
+
+def test_software_and_npm_tables():
+    headers, rows = PV.software_table(REPO_ROOT / ".venv" / "bin" / "python", REPO_ROOT)
+    assert headers == ["item", "version"] and [r[0] for r in rows[:3]] == ["Python", "platform", "kernel executable"]
+    assert rows[2][1] == "`.venv/bin/python`" and dict(rows)["numpy"] != "not installed"
+    assert PV.software_table("/elsewhere/python", REPO_ROOT)[1][2][1] == "`/elsewhere/python`"
+    headers, rows = PV.npm_table(REPO_ROOT / "package-lock.json")
+    assert headers == ["npm package", "version"] and "mathjax" in dict(rows)
+
+
+def test_executions_table_and_summary(tmp_path):
+    headers, rows = PV.executions_table(PROV)
+    assert len(headers) == 4 and rows == [("a", "figure", "1.2", "t2"), ("b", "chapter", "2.0", "t1")]
+    assert PV.executions_summary(PROV).startswith("2 notebooks recorded; sum of their execution times 3.2 s ")
+    (tmp_path / "provenance.json").write_text(json.dumps(PROV))
+    assert PV.read_provenance(tmp_path) == PROV
+    for bad in ({}, {"notebooks": []}, []):
+        with pytest.raises(ValueError, match="'notebooks' dict"):
+            PV.executions_summary(bad)
