@@ -330,6 +330,16 @@ def test_published_fixed_points_are_reproduced_to_every_printed_digit(pujol):
             assert w.reproduced and w.digits == w.significant, w
 
 
+def test_pujol_values_are_the_numbers_the_text_quotes(pujol):
+    v = PR.pujol_values(pujol)
+    assert list(v)[:6] == ["r350", "p350", "r180", "p180", "period350", "period180"]  # the page's glue order
+    assert v["r350"] == pujol.fixed[("M = 350 g", 0)].r and v["p180"] == pujol.fixed[("M = 180 g", 0)].p_r
+    assert v["worst_ref"] == max(f.reference_residual for f in pujol.fixed.values()) < 1e-9
+    assert v["n_rows"] == len(pujol.rows) and 0 < v["n_num_ok"] <= v["n_num"] <= v["n_rows"]
+    assert v["th0_digits"] == _row(pujol, "M = 350 g", "rest point of that periodic orbit: theta0").digits
+    assert (v["E350"], v["E180"]) == (PR.PUJOL_CASES[0].energy, PR.PUJOL_CASES[1].energy)
+
+
 def test_rest_points_of_the_periodic_orbits(pujol):
     # M = 350 g: published (0.61316 m, 64.032 deg); ours 0.6131575 m, 64.03272 deg
     r0 = _row(pujol, "M = 350 g", "rest point of that periodic orbit: r0")

@@ -957,6 +957,36 @@ class PujolStudy:
 ESCAPE_SETTINGS = ((200, 1e-3), (2000, 1e-3), (200, 2.5e-4), (2000, 2.5e-4))
 
 
+def pujol_values(pujol: PujolStudy) -> dict:
+    """The numbers the chapter's text quotes from :func:`pujol_study`, ``{name: value}`` in page order.
+
+    The notebook glues each as ``pulleys/pujol_<name>``: the fixed points and
+    periods of both cases, the worst reference residual and tolerance change,
+    the brake orbits' rest points, the crossing from their rest point, the
+    counts of the comparison's rows and the digits matched of four of them.
+    """
+    f350, f180 = pujol.fixed[("M = 350 g", 0)], pujol.fixed[("M = 180 g", 0)]
+    b350, b180 = pujol.brakes["M = 350 g"], pujol.brakes["M = 180 g"]
+    c350 = pujol.crossings["M = 350 g"]
+    row = {(w.case, w.quantity): w for w in pujol.rows}
+    return {
+        "r350": f350.r, "p350": f350.p_r, "r180": f180.r, "p180": f180.p_r,
+        "period350": f350.period, "period180": f180.period,
+        "worst_ref": max(f.reference_residual for f in pujol.fixed.values()),
+        "worst_change": max(f.change for f in pujol.fixed.values()),
+        "brake350_r": b350[0][1], "brake350_th": b350[0][2], "brake350_th2": b350[1][2], "brake180_th2": b180[1][2],
+        "cross350_r": c350[0], "cross350_p": c350[1],
+        "n_rows": len(pujol.rows),
+        "n_num": sum(w.kind == "numerical" for w in pujol.rows),
+        "n_num_ok": sum(w.kind == "numerical" and w.reproduced for w in pujol.rows),
+        "th0_digits": row[("M = 350 g", "rest point of that periodic orbit: theta0 (deg)")].digits,
+        "cross_r_digits": row[("M = 350 g", "orbit from rest at their (r0, theta0): r on the section (m)")].digits,
+        "cross_p_digits": row[("M = 350 g", "orbit from rest at their (r0, theta0): p_r on the section (kg m/s)")].digits,
+        "escape_digits": next(w.digits for w in pujol.rows if "escape" in w.quantity),
+        "E350": PUJOL_CASES[0].energy, "E180": PUJOL_CASES[1].energy,
+    }
+
+
 def pujol_study(*, dt=1e-3, escape_settings=ESCAPE_SETTINGS, escape_tol=1e-6) -> PujolStudy:
     """Recompute every published number of Pujol et al. that this project can (see :data:`PUJOL_CASES`).
 
