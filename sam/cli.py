@@ -30,7 +30,7 @@ from sam.analysis.periodic import CLI_OPTIONS as PERIODIC_OPTIONS
 from sam.analysis.periodic import check_periodic_inputs, check_scan_inputs, find_periodic_orbit, scan_brake_orbits
 from sam.core.pulleys import CLI_OPTIONS as PULLEY_OPTIONS
 from sam.core.pulleys import check_pulley_params, simulate_pulleys
-from sam.analysis.sweeps import _IMAGES, DEFAULT_CHUNK_SIZE, IMAGE_DPI, MAX_SWEEP_VALUES, MuGrid, run_to_directory
+from sam.analysis.sweeps import DEFAULT_CHUNK_SIZE, IMAGE_DPI, IMAGES_DIR, MAX_SWEEP_VALUES, MuGrid, run_to_directory
 from sam.core.twoswing import build_twoswing_run, simulate_twoswing
 
 __all__ = [
@@ -360,7 +360,7 @@ def _cmd_sweep(args) -> int:
         print("motion: " + ", ".join(f"{n} {m}" for m, n in report.motions.items()))
     print(f"summary written to {report.summary_path}")
     if args.images:
-        print(f"{report.images} images written to {report.out / _IMAGES}")
+        print(f"{report.images} images written to {report.out / IMAGES_DIR}")
     print(f"Total calculation time: {report.elapsed:.2f} s")
     return 0
 

@@ -310,6 +310,23 @@ def test_the_template_runs_with_defaults_from_any_directory(tmp_path):
     assert (tmp_path / "out" / "custom.npz").exists() and (tmp_path / "out" / "custom.drift.png").exists()
 
 
+@pytest.mark.slow
+def test_the_template_renders_an_overflowed_run(tmp_path):
+    """An overflow (mu = 10 from -90 deg with no threshold, 10.6 s) has no finite RK4 energy drift:
+    the page says n/a and writes its files instead of stopping with a TypeError."""
+    import papermill
+
+    nb = papermill.execute_notebook(str(bb.TEMPLATE), str(tmp_path / "out.ipynb"),
+                                    parameters={"mu": 10.0, "theta0": -90.0, "threshold": 0.0}, cwd=str(tmp_path),
+                                    kernel_name=bb.KERNEL, progress_bar=False)
+    tables = ["".join(o["data"]["text/markdown"]) for c in nb.cells for o in c.get("outputs", [])
+              if "text/markdown" in o.get("data", {})]
+    assert any("| status | `overflow` |" in t for t in tables)
+    assert any("| paper's RK4, dt = 0.001 s | n/a |" in t for t in tables)
+    data = json.loads((tmp_path / "out" / "custom.json").read_text())
+    assert data["report"]["status"] == "overflow" and data["report"]["energy_drift"] is None
+
+
 def test_prune_forgets_notebooks_no_longer_planned(tmp_path):
     (tmp_path / bb.HASHES).write_text(json.dumps({"a": "1", "gone": "2"}))
     (tmp_path / bb.PROVENANCE).write_text(json.dumps({"notebooks": {"a": {}, "gone": {}}}))

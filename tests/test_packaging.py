@@ -199,6 +199,18 @@ def _package_modules():
     return out
 
 
+def _absolute_imports(path):
+    """Every absolute ``sam...`` module name ``path`` imports, anywhere in it (``from sam import x`` gives
+    ``sam.x``), read from its syntax tree, so a parenthesised or multi-line import counts too."""
+    names = []
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            names += [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            names += [node.module] + ([f"sam.{a.name}" for a in node.names] if node.module == "sam" else [])
+    return [n for n in names if n == "sam" or n.startswith("sam.")]
+
+
 def test_the_tree_is_the_layers():
     """Below ``sam/`` there are the layer folders and, beside them, only the facade and the command line."""
     import sam
@@ -221,9 +233,7 @@ def test_every_module_is_in_a_layer_and_imports_none_above_it():
             if _rank(other) > _rank(mod):
                 upward.append(f"{mod} imports {other}")
         # inside the package, modules are imported by their real names, never by the short aliases
-        src = path.read_text(encoding="utf-8")
-        short += [f"{mod}: sam.{name}" for name in sam._homes()
-                  if re.search(rf"(?:^|\n)\s*(?:from|import) sam\.{name}\b", src)
-                  or re.search(rf"(?:^|\n)\s*from sam import [^\n]*\b{name}\b", src)]
+        short += [f"{mod}: {name}" for name in _absolute_imports(path)
+                  if name.split(".")[:2][-1] in sam._homes() and name.split(".")[0] == "sam"]
     assert not upward, "imports of a higher layer: " + "; ".join(sorted(upward))
     assert not short, "imports by a short name inside the package: " + "; ".join(short)

@@ -109,6 +109,13 @@ def test_page_sections_glue_the_gallery_values_and_print_the_tables():
     assert [line.count("|") for line in table.splitlines()] == [3] * 8  # header, rule, 6 rows
 
 
+def test_page_section_of_an_undefined_energy_drift_says_so():
+    traj, ref = sam.simulate(3.0, **KW), sam.simulate_reference(3.0, **KW)
+    rep = {**report.trajectory_report(traj, ref), "energy_drift": None}  # an overflowed run's
+    glued, table = report.page_section("energy", rep, 0.001)
+    assert glued == {"energy_drift": None} and "| paper's RK4, dt = 0.001 s | n/a |" in table
+
+
 def test_page_sections_of_an_unbounded_run_and_a_bad_name():
     traj, ref = sam.simulate(0.9, **KW), sam.simulate_reference(0.9, **KW)
     glued, table = report.page_section("radius", report.trajectory_report(traj, ref), 0.001)

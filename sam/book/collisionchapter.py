@@ -22,7 +22,7 @@ from sam.book.catalogue import FigureEntry, get_entry
 from sam.book.ledger import COLLISION_ANGLES
 from sam.book.report import markdown_table
 from sam.core.integrate import simulate
-from sam.core.runspec import check_finite, check_positive
+from sam.core.runspec import DT, T_MAX, check_finite, check_positive
 
 __all__ = ["Collisions", "compute", "write_ledger_limits", "show", "first_order", "invariant_paragraph",
            "drift_paragraph", "launch_paragraph", "sequence_heading", "sequence_table", "order_paragraph",
@@ -129,7 +129,8 @@ def _validate(speeds, drift_mu_min, drift_mu_max, drift_n, window, near_vertical
         raise ValueError(f"drift_mu_min must be < drift_mu_max (got {drift_mu_min!r} and {drift_mu_max!r})")
     if isinstance(drift_n, bool) or not isinstance(drift_n, (int, np.integer)) or drift_n < 2:
         raise ValueError(f"drift_n must be an integer >= 2 (got {drift_n!r})")
-    check_positive("window", window)
+    if not DT < check_positive("window", window) <= T_MAX:  # sam.analysis.collision.invariant_drift's defaults
+        raise ValueError(f"window must be in ({DT:g}, {T_MAX:g}] s, the drift runs' step and length (got {window!r})")
     check_finite("near_vertical", near_vertical)
     check_finite("fixed_thetadot", fixed_thetadot)
 
@@ -148,7 +149,8 @@ def compute(*, speeds, drift_mu_min, drift_mu_max, drift_n, window, limit_halvin
     drift_n : int
         Number of mass ratios of the drift figure (>= 2).
     window : float
-        Time window of the measured drift rate, s (in ``(dt, t_max]`` of ``gallery-mu3``).
+        Time window of the measured drift rate, s, in ``(0.001, 20]``: the drift runs of
+        :func:`sam.analysis.collision.invariant_drift` use the run spec's step and ``t_max``.
     limit_halvings : int
         Number of halvings of the launch radius in the limit ``eps -> 0`` (3 to 30), from the catalogue's ``r0``.
     limit_rtol : float

@@ -27,7 +27,7 @@ from matplotlib.patches import Circle
 
 from sam.core import pulleys as P
 from sam.core.params import check_finite, check_positive
-from sam.core.runspec import DT, R0, T_MAX, THRESHOLD
+from sam.core.runspec import DT, R0, T_MAX, THRESHOLD, check_nonnegative
 
 #: A fixed point's printed digits (six decimals) count as stable when the
 #: root re-solved with ``dt/4`` moves by less than half a unit in the sixth decimal.
@@ -36,12 +36,6 @@ DIGIT_TOLERANCE = 5e-7
 #: ``(r, -p_r)`` is in the set to within this distance (m + kg m/s).
 SYMMETRY_TOLERANCE = 1e-6
 _COLOURS = ("r", "b", "g", "m", "c", "y")
-
-
-
-
-def _nonnegative(name, value):
-    return P._nonnegative(name, value)
 
 
 def _count(name, value, low):
@@ -112,7 +106,7 @@ class PulleyChapter:
         for name in ("m", "M", "g", "r0", "t_max", "reference_t_max", "dt", "mirror_window", "section_budget"):
             object.__setattr__(self, name, check_positive(name, getattr(self, name)))
         for name in ("I_p", "threshold", "ring_step"):
-            object.__setattr__(self, name, _nonnegative(name, getattr(self, name)))
+            object.__setattr__(self, name, check_nonnegative(name, getattr(self, name)))
         object.__setattr__(self, "theta0_deg", check_finite("theta0_deg", self.theta0_deg))
         for name, low in (("section_orbits", 0), ("ring_orbits", 0), ("section_points", 1), ("scan_n", 1),
                           ("n_seeds", 1)):
@@ -123,7 +117,7 @@ class PulleyChapter:
             raise ValueError(f"radii must be a sequence of radii in m, each >= 0 (got {self.radii!r})") from None
         if not radii:
             raise ValueError("radii must hold at least one radius (got an empty sequence); allowed range: [0, inf)")
-        object.__setattr__(self, "radii", tuple(_nonnegative("radii", R) for R in radii))
+        object.__setattr__(self, "radii", tuple(check_nonnegative("radii", R) for R in radii))
 
     @property
     def theta0(self) -> float:
@@ -492,7 +486,7 @@ def section_study(params: P.PulleyParams, E, y0, *, dt=0.001, scan_n=30, n_seeds
     n_seeds = _count("n_seeds", n_seeds, 1)
     section_orbits = _count("section_orbits", section_orbits, 0)
     ring_orbits = _count("ring_orbits", ring_orbits, 0)
-    ring_step = _nonnegative("ring_step", ring_step)
+    ring_step = check_nonnegative("ring_step", ring_step)
     E = check_finite("E", E)
     r_max, _ = P.section_bounds(params, E)
     rs, ps, D = P.scan_return_map(params, E, n=scan_n, dt=dt)

@@ -1,6 +1,6 @@
-"""Numbers shown on a figure page of the book, computed from two integrations.
+"""The book's page helpers: a figure page's numbers and tables, and what every chapter shares.
 
-A figure notebook (``notebooks/trajectory.ipynb``) integrates one catalogue
+A figure page: its notebook (``notebooks/trajectory.ipynb``) integrates one catalogue
 entry twice, with the paper's RK4 (:func:`sam.simulate`) and with DOP853
 (:func:`sam.simulate_reference`), and calls :func:`trajectory_report` for the
 numbers it prints, glues and writes to ``<figure_id>.json``.
@@ -14,7 +14,16 @@ numbers it prints, glues and writes to ``<figure_id>.json``.
 
 The agreement time is the first grid time at which the two integrations
 differ by more than a stated tolerance, in ``r`` (m) or in ``theta`` (rad);
-:data:`AGREEMENT_TOL` is the default.
+:data:`AGREEMENT_TOL` is the default. :func:`page_section` gives each result
+section's glued values and table, :func:`validate_parameters` checks the
+template's parameters, :func:`write_report` writes ``<figure_id>.json``.
+
+Every chapter: :func:`say` (prose), :func:`markdown_table` and
+:func:`show_table` (tables), :func:`fmt` (numbers), :func:`png_image` (a
+figure drawn once). The provenance and conclusions pages:
+:func:`package_versions`, :func:`npm_versions`, :func:`git_state`,
+:func:`execution_rows`, :func:`load_reports`, :func:`outcome_rows`,
+:func:`group_summary`.
 """
 from __future__ import annotations
 
@@ -45,6 +54,17 @@ __all__ = [
     "PAGE_SECTIONS",
     "page_section",
     "show_page_section",
+    "fmt",
+    "png_image",
+    "package_versions",
+    "all_package_versions",
+    "npm_versions",
+    "git_state",
+    "execution_rows",
+    "load_reports",
+    "outcome_rows",
+    "group_summary",
+    "verdict_counts",
 ]
 
 #: Default tolerance of the RK4 / DOP853 agreement (m for r, rad for theta).
@@ -258,8 +278,8 @@ def page_section(section: str, rep: dict, dt: float) -> tuple[dict, str]:
     if section == "energy":
         return ({"energy_drift": rep["energy_drift"]},
                 markdown_table(["integrator", "relative energy drift"],
-                               [("paper's RK4, dt = %g s" % dt, f"{rep['energy_drift']:.3e}"),
-                                ("DOP853 (rtol = atol = 1e-12)", f"{rep['ref_energy_drift']:.3e}")]))
+                               [("paper's RK4, dt = %g s" % dt, fmt(rep["energy_drift"], ".3e")),
+                                ("DOP853 (rtol = atol = 1e-12)", fmt(rep["ref_energy_drift"], ".3e"))]))
     if section == "agreement":
         verdict = ("the runs differ by more than the tolerance from t = %.3f s on" % rep["agreement_time"]
                    if rep["agreement_diverged"] else "the runs agree within the tolerance over the whole common span")

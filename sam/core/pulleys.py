@@ -57,7 +57,7 @@ from sam.core.integrate import EquilibriumWarning
 from sam.core.models import SAM_KEYWORDS, Model, check_tolerance, dop853_on_grid  # noqa: F401  (dop853_on_grid: its former home)
 from sam.core.params import InitialState, RunConfig, check_finite, check_positive
 from sam.core.rk4 import first_length, rk4_loop, rk4_step
-from sam.core.runspec import G
+from sam.core.runspec import G, check_nonnegative
 from sam.core.trajectory import PolarTrajectory
 
 __all__ = [
@@ -86,13 +86,6 @@ __all__ = [
 ]
 
 TWO_PI = 2.0 * math.pi
-
-
-def _nonnegative(name, value):
-    x = check_finite(name, value)
-    if x < 0:
-        raise ValueError(f"{name} must be >= 0 (got {value!r}); allowed range: [0, inf)")
-    return x
 
 
 #: Allowed range of the masses ``m``, ``M`` (kg), the radius ``R`` (m, besides 0) and the moment of
@@ -512,7 +505,7 @@ def section_crossings(params: PulleyParams, y0, *, n_cross, dt=0.001, t_max=1000
         raise ValueError(f"n_cross must be >= 1 (got {n_cross!r})")
     dt = check_positive("dt", dt)
     t_max = check_positive("t_max", t_max)
-    r_stop = _nonnegative("r_stop", r_stop)
+    r_stop = check_nonnegative("r_stop", r_stop)
     r0, rd0, th0, thd0 = (check_finite(nm, v) for nm, v in zip(("r0", "rdot0", "theta0", "thetadot0"), y0))
     only_k0 = winding == "zero"
     rows, count, code = _crossings(r0, rd0, th0, thd0, params.R, params.mu, params.mu_t, params.g,
@@ -582,7 +575,7 @@ def return_map_reference(params: PulleyParams, energy, r, p_r, *, t_max=50.0, r_
     check_tolerance("rtol", rtol)
     check_tolerance("atol", atol)
     t_max = check_positive("t_max", t_max)
-    r_stop = _nonnegative("r_stop", r_stop)
+    r_stop = check_nonnegative("r_stop", r_stop)
     y = section_state(params, energy, r, p_r)
 
     def fun(t, z):

@@ -61,6 +61,7 @@ __all__ = [
     "FIGURE_DEFAULTS",
     "parameter",
     "check_finite",
+    "check_nonnegative",
     "check_positive",
     "to_si",
     "si_kwargs",
@@ -209,6 +210,14 @@ def check_finite(name: str, value) -> float:
         raise ValueError(f"{name} must be a real number (got {value!r})") from None
     if not math.isfinite(x):
         raise ValueError(f"{name} must be finite (got {value!r})")
+    return x
+
+
+def check_nonnegative(name: str, value) -> float:
+    """:func:`check_finite`, and ``>= 0``; else ``ValueError`` naming ``name`` and the allowed range."""
+    x = check_finite(name, value)
+    if x < 0:
+        raise ValueError(f"{name} must be >= 0 (got {value!r}); allowed range: [0, inf)")
     return x
 
 

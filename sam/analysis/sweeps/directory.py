@@ -16,7 +16,7 @@ from sam.core.atomicio import atomic_open, check_output_dir
 from sam.analysis.classify import LYAP_HORIZON, MOTIONS
 from sam.core.models import SAM_KEYWORDS
 from sam.core.trajectory import STATUSES
-from .grid import DEFAULT_CHUNK_SIZE, IMAGE_DPI, MuGrid, _CHUNKS, _FORMAT, _IMAGES, _MANIFEST, _SUMMARY, _atomic_write, _columns, _csv_text
+from .grid import DEFAULT_CHUNK_SIZE, IMAGE_DPI, MuGrid, _CHUNKS, _FORMAT, IMAGES_DIR, _MANIFEST, _SUMMARY, _atomic_write, _columns, _csv_text
 from .execute import _ChunkTask, _check_chunk_size, _check_lyap_horizon, _check_workers, _execute, _max_pending, _validated_run
 
 __all__ = ["SweepReport", "run_to_directory"]
@@ -124,7 +124,7 @@ def _finished_chunks(out: Path, grid: MuGrid, chunk_size: int, n_chunks: int) ->
 
 
 def _remove_temporaries(out: Path) -> None:
-    for d in (out, out / _CHUNKS, out / _IMAGES):
+    for d in (out, out / _CHUNKS, out / IMAGES_DIR):
         if d.is_dir():
             for p in d.glob(".*.tmp"):
                 p.unlink(missing_ok=True)
@@ -239,7 +239,7 @@ def run_to_directory(
             _atomic_write(out / _MANIFEST, (json.dumps(manifest, indent=2) + "\n").encode())
         (out / _CHUNKS).mkdir(exist_ok=True)
         if image_dpi:
-            (out / _IMAGES).mkdir(exist_ok=True)
+            (out / IMAGES_DIR).mkdir(exist_ok=True)
     except OSError as exc:
         if created and out.is_dir() and not any(out.iterdir()):
             out.rmdir()
@@ -272,7 +272,7 @@ def run_to_directory(
         labels = grid.labels(k0, k0 + len(rows))
         for label, png in zip(labels, pngs):
             if png is not None:
-                _atomic_write(out / _IMAGES / f"mu_{label}.png", png)
+                _atomic_write(out / IMAGES_DIR / f"mu_{label}.png", png)
                 state["images"] += 1
         _atomic_write(_chunk_path(out, index), _csv_text(rows, header=False).encode())
         state["computed"] += len(rows)

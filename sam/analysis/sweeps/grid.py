@@ -18,7 +18,7 @@ from sam.core.model import energy_bound
 from sam.core.params import check_finite
 from sam.core.trajectory import STATUSES
 
-__all__ = ["DEFAULT_CHUNK_SIZE", "DIAGNOSTICS_COLUMNS", "IMAGE_DPI", "MAX_SWEEP_VALUES", "MuGrid", "SUMMARY_COLUMNS", "SweepRow", "as_columns", "read_summary", "write_summary"]
+__all__ = ["DEFAULT_CHUNK_SIZE", "DIAGNOSTICS_COLUMNS", "IMAGE_DPI", "IMAGES_DIR", "MAX_SWEEP_VALUES", "MuGrid", "SUMMARY_COLUMNS", "SweepRow", "as_columns", "read_summary", "write_summary"]
 
 #: Largest number of mu values in one sweep (a grid or a list). At 1e6 values
 #: the summary is ~100 MB of CSV and a full-resolution sweep ~1 day of CPU.
@@ -38,7 +38,8 @@ DIAGNOSTICS_COLUMNS = tuple(f for f in Classification.__dataclass_fields__ if f 
 _MANIFEST = "sweep.json"
 _SUMMARY = "summary.csv"
 _CHUNKS = "chunks"
-_IMAGES = "images"
+#: The folder of a sweep directory that holds its images (one PNG per mu, ``mu_<label>.png``).
+IMAGES_DIR = "images"
 _FORMAT = 1
 
 
