@@ -127,13 +127,6 @@ def test_the_ledgers_limits_are_written_only_with_the_catalogue_speed(ch, tmp_pa
     assert not (tmp_path / "none").exists()
 
 
-def test_show_closes_every_figure(capsys):
-    import matplotlib.pyplot as plt
-
-    plt.close("all")
-    C.show(plt.figure() for _ in range(2))
-    assert plt.get_fignums() == []
-
 
 @pytest.mark.parametrize("name, bad", [("speeds", []), ("speeds", [2.0, -1.0]), ("speeds", "2.0"),
                                        ("drift_mu_min", math.nan), ("drift_mu_min", 7.0), ("drift_n", 1),

@@ -70,6 +70,12 @@ def test_committed_baselines_cover_the_catalogue_with_its_parameters():
         assert 0 < meta["horizon"]["time"] <= meta["invariants"]["t_end"]
 
 
+def test_the_gate_reads_the_file_the_ledger_writes():
+    from sam.book import conclusionschapter, ledger
+
+    assert drift.LEDGER_NAME == ledger.LEDGER_FILE == conclusionschapter.LEDGER_FILE == ledger.LEDGER_PATH.name
+
+
 def test_committed_baselines_are_small():
     total = sum(p.stat().st_size for p in BASELINES.iterdir())
     assert total < 5_000_000, f"tests/baselines holds {total / 1e6:.1f} MB"

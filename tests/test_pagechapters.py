@@ -119,8 +119,8 @@ def test_write_report_and_the_closing_sentence(tmp_path):
     doc = json.loads(path.read_text())
     assert doc["reproduces_program1"] is False and [f["figure_id"] for f in doc["figures"]] == ["paper-mu10",
                                                                                               "wiki-mu2.394"]
-    assert PC.closing_sentence(path, 12.4) == ("The results of this page are saved in `paper_code.json` (for the "
-                                               "claims ledger). This page took 12 s.")
+    assert PC.closing_sentence(path, 12.4) == ("The results of this page are saved in `paper_code.json` (its "
+                                               "checks and findings as data). This page took 12 s.")
     for bad in (-1.0, math.nan, True, "3"):
         with pytest.raises(ValueError, match="seconds"):
             PC.closing_sentence(path, bad)

@@ -109,6 +109,14 @@ def test_page_sections_glue_the_gallery_values_and_print_the_tables():
     assert [line.count("|") for line in table.splitlines()] == [3] * 8  # header, rule, 6 rows
 
 
+def test_display_figures_closes_every_figure(capsys):
+    import matplotlib.pyplot as plt
+
+    plt.close("all")
+    report.display_figures(plt.figure() for _ in range(2))
+    assert plt.get_fignums() == []
+
+
 def test_page_section_of_an_undefined_energy_drift_says_so():
     traj, ref = sam.simulate(3.0, **KW), sam.simulate_reference(3.0, **KW)
     rep = {**report.trajectory_report(traj, ref), "energy_drift": None}  # an overflowed run's

@@ -728,7 +728,7 @@ def reproduces_program1(checks) -> bool:
 
 
 def write_program1_report(path, checks, findings) -> None:
-    """Write the checks and the reader's findings as JSON, whole or not at all (for the ledger)."""
+    """Write the checks and the reader's findings as JSON, whole or not at all."""
     import json
 
     path = Path(path)

@@ -24,7 +24,7 @@ from sam.book.report import markdown_table
 from sam.core.integrate import simulate
 from sam.core.runspec import DT, T_MAX, check_finite, check_positive
 
-__all__ = ["Collisions", "compute", "write_ledger_limits", "show", "first_order", "invariant_paragraph",
+__all__ = ["Collisions", "compute", "write_ledger_limits", "first_order", "invariant_paragraph",
            "drift_paragraph", "launch_paragraph", "sequence_heading", "sequence_table", "order_paragraph",
            "limits_table", "law_paragraph", "returns_table", "returns_paragraph", "tension_paragraph"]
 
@@ -219,14 +219,6 @@ def write_ledger_limits(ch: Collisions, outdir) -> Path | None:
     return path
 
 
-def show(figs) -> None:
-    """Display each figure of ``figs`` in the notebook, closing it once shown."""
-    import matplotlib.pyplot as plt
-    from IPython.display import display
-
-    for fig in figs:
-        display(fig)
-        plt.close(fig)
 
 
 def first_order(ch: Collisions, c) -> float:

@@ -18,6 +18,7 @@ from typing import NamedTuple
 
 from sam.analysis import decidable as D
 from sam.book import ledgerpage as P
+from sam.book.ledger import LEDGER_FILE
 from sam.book.catalogue import load_catalogue, load_groups
 from sam.book.report import group_summary, load_reports, markdown_table, outcome_rows, say
 
@@ -25,8 +26,6 @@ __all__ = ["LEDGER_FILE", "NO_LEDGER", "STALE_SCANS", "Inputs", "load", "read_le
            "wikipedia_sections", "published_and_own", "figures_table", "figure_counts", "integrator_sentence",
            "parting_sentence", "show_figures", "decidable_scans", "decidable_markdown", "show_decidable"]
 
-#: The claims ledger's file in the build's output directory (:func:`sam.book.ledger.write_ledger`).
-LEDGER_FILE = "ledger.json"
 #: What the page says instead of the verdicts when the build has no ledger.
 NO_LEDGER = ("The claims ledger is not part of this build (no `ledger.json` was written), so no verdicts are "
              "summarised here.")

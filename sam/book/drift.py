@@ -209,6 +209,8 @@ ENERGY_ENVELOPE = 10.0
 GENERATED_DIR = REPO_ROOT / "book" / "generated"
 BASELINE_DIR = REPO_ROOT / "tests" / "baselines"
 REPORT_DIR = REPO_ROOT / "_build" / "drift-report"
+#: :data:`sam.book.ledger.LEDGER_FILE`, written again so that the gate does not import the ledger's
+#: analyses (a test checks the two agree).
 LEDGER_NAME = "ledger.json"
 MANIFEST_NAME = "manifest.json"
 FORMAT = 2

@@ -88,6 +88,7 @@ __all__ = [
     "hamilton_residual",
     "CHAOTIC_EXAMPLE",
     "PERIODIC_CHECKS",
+    "LEDGER_FILE",
     "LEDGER_PATH",
     "CLAIMS_PATH",
     "CHECKS",
@@ -106,7 +107,9 @@ __all__ = [
 REPRODUCED, REFUTED, PARTLY, UNTESTABLE = VERDICTS = (
     "reproduced", "refuted", "partly", "not testable by computation")
 RULES = ("universal", "existential", "conjunction", "untestable")
-LEDGER_PATH = REPO_ROOT / "book" / "generated" / "ledger.json"
+#: The ledger's file name in a build's output directory (read by the conclusions and the drift gate).
+LEDGER_FILE = "ledger.json"
+LEDGER_PATH = REPO_ROOT / "book" / "generated" / LEDGER_FILE
 CLAIMS_PATH = REPO_ROOT / "book" / "claims.yml"
 
 #: A chaotic orbit from rest found by a scan of the Lyapunov exponent

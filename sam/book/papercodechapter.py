@@ -5,8 +5,8 @@ themselves are :mod:`sam.analysis.paper`'s (:func:`~sam.analysis.paper.check_fig
 :func:`~sam.analysis.paper.reader_today`). Each function here returns the
 ``(headers, rows)`` of one table of the page (shown with
 :func:`sam.book.report.show_table`) or one paragraph of Markdown, and
-:func:`write_report` writes :data:`REPORT_FILE`, the page's results for the
-claims ledger.
+:func:`write_report` writes :data:`REPORT_FILE`, the page's results as data
+(nothing else in the build reads it).
 """
 from __future__ import annotations
 
@@ -171,5 +171,5 @@ def closing_sentence(path, seconds: float) -> str:
     """Where the page's results are saved, and how long the page took (``seconds``, >= 0)."""
     if isinstance(seconds, bool) or not isinstance(seconds, (int, float)) or not seconds >= 0:
         raise ValueError(f"seconds must be a number >= 0 (got {seconds!r})")
-    return (f"The results of this page are saved in `{Path(path).name}` (for the claims ledger). "
+    return (f"The results of this page are saved in `{Path(path).name}` (its checks and findings as data). "
             f"This page took {seconds:.0f} s.")

@@ -51,6 +51,7 @@ __all__ = [
     "report_path",
     "say",
     "show_table",
+    "display_figures",
     "PAGE_SECTIONS",
     "page_section",
     "show_page_section",
@@ -592,6 +593,16 @@ def say(text) -> None:
     from IPython.display import Markdown, display
 
     display(Markdown(text))
+
+
+def display_figures(figs) -> None:
+    """Display each figure of ``figs`` in the notebook, closing it once shown (the chapters' figure loops)."""
+    import matplotlib.pyplot as plt
+    from IPython.display import display
+
+    for fig in figs:
+        display(fig)
+        plt.close(fig)
 
 
 def show_table(headers, rows) -> None:
