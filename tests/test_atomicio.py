@@ -1,5 +1,6 @@
 """sam.core.atomicio: files written whole or not at all; output paths checked before any work (issue 13, items 2, 5)."""
 import os
+import re
 import signal
 import stat
 import time
@@ -137,3 +138,9 @@ def test_ctrl_c_while_the_csv_is_written_leaves_no_csv(tmp_path):
     assert proc.returncode == 130, (out, err)
     assert "Traceback" not in err and "interrupted" in err
     assert tree(tmp_path) == set()  # neither int.csv nor its temporary file
+
+
+@pytest.mark.parametrize("bad", [123, None, ["a"]])
+def test_check_output_dir_names_the_option_for_a_value_that_is_no_path(bad):
+    with pytest.raises(ValueError, match=rf"^outdir must be a directory path \(got {re.escape(repr(bad))}"):
+        atomicio.check_output_dir(bad, "outdir")

@@ -130,7 +130,8 @@ def test_the_ledgers_limits_are_written_only_with_the_catalogue_speed(ch, tmp_pa
 
 @pytest.mark.parametrize("name, bad", [("speeds", []), ("speeds", [2.0, -1.0]), ("speeds", "2.0"),
                                        ("drift_mu_min", math.nan), ("drift_mu_min", 7.0), ("drift_n", 1),
-                                       ("drift_n", 2.5), ("window", 0.0), ("window", 30.0), ("near_vertical", "x"),
+                                       ("drift_n", 2.5), ("window", 0.0), ("window", 30.0), ("limit_halvings", 2),
+                                       ("limit_rtol", 0.0), ("near_vertical", 200.0), ("near_vertical", "x"),
                                        ("fixed_thetadot", math.inf)])
 def test_a_bad_parameter_is_named(name, bad):
     with pytest.raises(ValueError, match=name):

@@ -72,3 +72,10 @@ def test_decidable_markdown_is_the_scans_table():
     assert table == markdown_table(headers, rows) and table.count("\n") == 2
     assert f"[{entry.id}]({entry.id}.ipynb)" in table
     assert statements == f"- {stated[0]}"
+
+
+@pytest.mark.parametrize("t_max, dt, renorm", [(400.0, 0.001, 0.0005), (0.5, 0.001, 0.1), (0.0, 0.001, 0.1)])
+def test_a_renormalisation_the_runs_cannot_honour_is_refused_before_any_run(t_max, dt, renorm):
+    name = "t_max" if t_max <= 0 else "renorm"
+    with pytest.raises(ValueError, match=rf"^{name} must be"):
+        L.lyapunov_runs(t_max, dt, 1e-8, renorm)

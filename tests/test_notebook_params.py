@@ -66,3 +66,30 @@ def test_a_bad_parameter_is_the_first_line_of_the_notebooks_output(tmp_path):
     assert first["ename"] == "ValueError" and first["evalue"] == "mu must be > 0 (got -1); allowed range: (0, inf)"
     assert len(first["traceback"]) == 1 and "mu must be > 0" in first["traceback"][0]  # one line, no stack
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("notebook, args, message", [
+    ("collisions", ["-p", "limit_rtol", "0"], "limit_rtol must be in [1e-11, 1e-6]"),
+    ("collisions", ["-p", "limit_halvings", "2"], "limit_halvings must be an integer in [3, 30]"),
+    ("lyapunov", ["-p", "renorm", "0.0005"], "renorm must be in [dt, t_max/8]"),
+    ("lyapunov", ["-p", "t_max", "0.5"], "renorm must be in [dt, t_max/8]"),
+    ("periodic_orbits", ["-p", "ncols", "0"], "ncols must be an integer >= 1"),
+    ("poincare", ["-y", "outdir: 123"], "outdir must be a directory path (got 123, a int)"),
+])
+def test_a_chapters_bad_parameter_is_one_line_naming_it(tmp_path, notebook, args, message):
+    """A chapter template re-run with a bad parameter stops in its first code cell, before the chapter's
+    computation, with one error line that names the parameter (the hostile test of 2026-12-21)."""
+    import nbformat
+
+    out = tmp_path / "out.ipynb"
+    proc = run("-m", "papermill", str(REPO / "notebooks" / f"{notebook}.ipynb"), str(out), *args,
+               "--cwd", str(tmp_path), timeout=600)
+    assert proc.returncode != 0
+    nb = nbformat.read(out, as_version=4)
+    code = [c for c in nb.cells if c.cell_type == "code" and "injected-parameters" not in c.metadata.get("tags", [])]
+    failed = [i for i, c in enumerate(code) if any(o["output_type"] == "error" for o in c.get("outputs", []))]
+    assert failed == [1], failed  # the cell after the parameters: nothing of the chapter was computed
+    error = next(o for o in code[1].outputs if o["output_type"] == "error")
+    assert error["ename"] == "ValueError" and message in error["evalue"], error["evalue"]
+    assert len(error["traceback"]) == 1, error["traceback"]  # one line, no stack of library internals

@@ -100,3 +100,14 @@ def test_scan_figures_number_the_panels_as_the_table(page):
         assert title.endswith(f"#{i} = {m.figure_id}" if m.shown else f"#{i}")
     for fig in figs:
         plt.close(fig)
+
+
+@pytest.mark.parametrize("per_figure, ncols, name", [(0, 10, "per_figure"), (-1, 10, "per_figure"),
+                                                     (60, 0, "ncols"), (60, 2.5, "ncols"), (True, 10, "per_figure")])
+def test_a_bad_figure_layout_is_named(per_figure, ncols, name):
+    from sam.book.periodicfigures import check_layout, scan_figures
+
+    with pytest.raises(ValueError, match=rf"^{name} must be an integer >= 1"):
+        check_layout(per_figure, ncols)
+    with pytest.raises(ValueError, match=rf"^{name} must be an integer >= 1"):
+        next(scan_figures([], per_figure=per_figure, ncols=ncols))  # also where the figures are drawn

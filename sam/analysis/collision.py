@@ -34,6 +34,7 @@ from sam.core.runspec import DT, G, T_MAX
 
 __all__ = [
     "InvariantDrift",
+    "check_limit_settings",
     "invariant_drift",
     "invariant_rate_at",
     "CollisionReturn",
@@ -468,20 +469,27 @@ def _launch_return(params, launch_angle, eps, v_eps, threshold, t_max, rtol):
     return float(sol.t_events[0][0]), float(sol.y_events[0][0][2])
 
 
+def check_limit_settings(n_halvings, rtol, names=("n_halvings", "rtol")) -> None:
+    """Raise ``ValueError`` unless ``n_halvings`` is an integer in [3, 30] and ``rtol`` in [1e-11, 1e-6]
+    (the settings of :func:`collision_limit`); ``names`` are the two parameters' names in the messages."""
+    if isinstance(n_halvings, bool) or not isinstance(n_halvings, int) or not 3 <= n_halvings <= 30:
+        raise ValueError(f"{names[0]} must be an integer in [3, 30] (got {n_halvings!r})")
+    rtol = check_finite(names[1], rtol)
+    if not 1e-11 <= rtol <= 1e-6:
+        raise ValueError(f"{names[1]} must be in [1e-11, 1e-6] (its check runs at {names[1]} / 256) (got {rtol!r})")
+
+
 def _validated_limit_args(launch_angle, speed, mu, eps0, n_halvings, g, threshold, rtol, t_max):
     launch_angle = check_finite("theta_launch", launch_angle)
     params = SAMParams(mu, g)
     for name, x in (("speed", speed), ("eps0", eps0)):
         if not (isinstance(x, (int, float)) and math.isfinite(x) and x > 0):
             raise ValueError(f"{name} must be > 0 and finite (got {x!r}); allowed range: (0, inf)")
-    if isinstance(n_halvings, bool) or not isinstance(n_halvings, int) or not 3 <= n_halvings <= 30:
-        raise ValueError(f"n_halvings must be an integer in [3, 30] (got {n_halvings!r})")
+    check_limit_settings(n_halvings, rtol)
     threshold = check_finite("threshold", threshold)
     if not 0 < threshold < 1:
         raise ValueError(f"threshold must be in (0, 1) as a fraction of eps (got {threshold!r})")
-    rtol = check_finite("rtol", rtol)
-    if not 1e-11 <= rtol <= 1e-6:
-        raise ValueError(f"rtol must be in [1e-11, 1e-6] (its check runs at rtol / 256) (got {rtol!r})")
+    rtol = float(rtol)
     t_max = 10 * speed / params.g if t_max is None else check_finite("t_max", t_max)
     if t_max <= 0:
         raise ValueError(f"t_max must be > 0 s (got {t_max!r})")

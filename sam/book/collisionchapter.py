@@ -16,8 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
-from sam.analysis.collision import (LIMITS_FILE, collision_limit, collision_peak, collision_return,
-                                    first_order_return_time, invariant_drift, invariant_rate_at, write_limits)
+from sam.analysis.collision import (LIMITS_FILE, check_limit_settings, collision_limit, collision_peak,
+                                    collision_return, first_order_return_time, invariant_drift, invariant_rate_at,
+                                    write_limits)
 from sam.book.catalogue import FigureEntry, get_entry
 from sam.book.ledger import COLLISION_ANGLES
 from sam.book.report import markdown_table
@@ -44,7 +45,7 @@ class Collisions:
     window : float
         Time window of the measured drift rate, s.
     near_vertical : float
-        Launch angle of the non-uniformity check near the vertical, deg.
+        Launch angle of the non-uniformity check near the vertical, deg, in [0, 180].
     fixed_thetadot : float
         Angular velocity of the fixed state of the instantaneous rate, rad/s.
     g3 : FigureEntry
@@ -117,7 +118,8 @@ class Collisions:
     peaks: list
 
 
-def _validate(speeds, drift_mu_min, drift_mu_max, drift_n, window, near_vertical, fixed_thetadot):
+def _validate(speeds, drift_mu_min, drift_mu_max, drift_n, window, limit_halvings, limit_rtol, near_vertical,
+              fixed_thetadot):
     """Raise ``ValueError`` naming the first bad notebook parameter (the values themselves are used unchanged)."""
     if isinstance(speeds, (str, bytes)) or not hasattr(speeds, "__iter__") or not list(speeds):
         raise ValueError(f"speeds must be a non-empty list of speeds in m/s (got {speeds!r})")
@@ -131,7 +133,9 @@ def _validate(speeds, drift_mu_min, drift_mu_max, drift_n, window, near_vertical
         raise ValueError(f"drift_n must be an integer >= 2 (got {drift_n!r})")
     if not DT < check_positive("window", window) <= T_MAX:  # sam.analysis.collision.invariant_drift's defaults
         raise ValueError(f"window must be in ({DT:g}, {T_MAX:g}] s, the drift runs' step and length (got {window!r})")
-    check_finite("near_vertical", near_vertical)
+    check_limit_settings(limit_halvings, limit_rtol, names=("limit_halvings", "limit_rtol"))
+    if not 0 <= check_finite("near_vertical", near_vertical) <= 180:
+        raise ValueError(f"near_vertical must be a launch angle in [0, 180] deg (got {near_vertical!r})")
     check_finite("fixed_thetadot", fixed_thetadot)
 
 
@@ -156,7 +160,7 @@ def compute(*, speeds, drift_mu_min, drift_mu_max, drift_n, window, limit_halvin
     limit_rtol : float
         DOP853 relative tolerance of the limit sequence, in [1e-11, 1e-6] (checked at ``limit_rtol / 256``).
     near_vertical : float
-        Launch angle of the non-uniformity check near the vertical, deg.
+        Launch angle of the non-uniformity check near the vertical, deg, in [0, 180].
     fixed_thetadot : float
         Angular velocity of the fixed state (``r0``, ``theta0`` of ``gallery-mu3``) of the instantaneous rate,
         rad/s.
@@ -170,7 +174,8 @@ def compute(*, speeds, drift_mu_min, drift_mu_max, drift_n, window, limit_halvin
     ValueError
         Naming the bad parameter.
     """
-    _validate(speeds, drift_mu_min, drift_mu_max, drift_n, window, near_vertical, fixed_thetadot)
+    _validate(speeds, drift_mu_min, drift_mu_max, drift_n, window, limit_halvings, limit_rtol, near_vertical,
+              fixed_thetadot)
     g3 = get_entry("gallery-mu3")
     t3 = g3.simulate()
     near = [simulate(mu, **g3.simulate_kwargs()) for mu in (2.9, 3.1)]

@@ -17,6 +17,7 @@ from sam.analysis.diagnostics import LyapunovResult, lyapunov
 from sam.book.catalogue import get_entry
 from sam.book.ledger import CHAOTIC_EXAMPLE
 from sam.book.report import markdown_table
+from sam.core.runspec import check_positive
 
 __all__ = ["LyapunovRuns", "lyapunov_runs", "parameters_markdown", "runs_table", "convergence_summary",
            "long_run_note", "decidable_markdown"]
@@ -62,7 +63,15 @@ class LyapunovRuns:
 
 
 def lyapunov_runs(t_max: float, dt: float, d0: float, renorm: float) -> LyapunovRuns:
-    """Every exponent of the chapter from the notebook's parameters (see :class:`LyapunovRuns`)."""
+    """Every exponent of the chapter from the notebook's parameters (see :class:`LyapunovRuns`).
+
+    ``renorm`` must lie in ``[dt, t_max / 8]`` s, checked before any run: at least one RK4 step per interval
+    (as the page prints it), and two intervals in the shortest run (``t_max / 4``).
+    """
+    t_max, dt, renorm = (check_positive(n, v) for n, v in (("t_max", t_max), ("dt", dt), ("renorm", renorm)))
+    if not dt <= renorm <= t_max / 8:
+        raise ValueError(f"renorm must be in [dt, t_max/8] = [{dt:g}, {t_max / 8:g}] s: at least one RK4 step, and "
+                         f"two intervals in the shortest run, t_max/4 (got {renorm!r})")
     def run(mu, theta0_deg, horizon=t_max):
         return lyapunov(mu, theta0=math.radians(theta0_deg), t_max=horizon, dt=dt, d0=d0, renorm=renorm)
 

@@ -9,6 +9,7 @@ scan's step. The panels are small, so the line is thinner than the paper's
 from __future__ import annotations
 
 import math
+import numbers
 
 import matplotlib.pyplot as plt
 from matplotlib.figure import Figure
@@ -17,7 +18,7 @@ from sam.core.figures import draw_paper_axes
 from sam.core.integrate import simulate
 from sam.core.runspec import THRESHOLD
 
-__all__ = ["brake_orbit_trajectory", "brake_orbits_figure", "scan_figures", "THUMB_LINEWIDTH"]
+__all__ = ["brake_orbit_trajectory", "brake_orbits_figure", "check_layout", "scan_figures", "THUMB_LINEWIDTH"]
 
 #: Line width of the small panels (the paper's figures use 1.0 at full size).
 THUMB_LINEWIDTH = 0.6
@@ -78,6 +79,14 @@ def brake_orbits_figure(orbits, *, ncols: int = 8, size: float = 1.45, labels=No
     return fig
 
 
+def check_layout(per_figure, ncols) -> None:
+    """Raise ``ValueError`` naming ``per_figure`` or ``ncols`` unless each is an integer >= 1
+    (the chapter checks them before its scan)."""
+    for name, value in (("per_figure", per_figure), ("ncols", ncols)):
+        if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 1:
+            raise ValueError(f"{name} must be an integer >= 1 (got {value!r}); allowed range: [1, inf)")
+
+
 def scan_figures(matches, *, per_figure: int, ncols: int, threshold: float = THRESHOLD):
     """The figures of the chapter (``notebooks/periodic_orbits.ipynb``): :func:`brake_orbits_figure` of
     ``per_figure`` orbits at a time, yielded one by one (the caller closes each).
@@ -86,6 +95,7 @@ def scan_figures(matches, *, per_figure: int, ncols: int, threshold: float = THR
     each panel is labelled with its number (from 1, as in the chapter's table) and, for an orbit within rounding
     of a printed figure, that figure's id.
     """
+    check_layout(per_figure, ncols)
     for start in range(0, len(matches), per_figure):
         chunk = matches[start:start + per_figure]
         labels = [f"#{start + i + 1}" + (f" = {m.figure_id}" if m.shown else "") for i, m in enumerate(chunk)]

@@ -168,6 +168,8 @@ def check_output_dir(path, option: str, create: bool = True) -> Path:
     Raises ``ValueError`` naming ``option`` when ``path`` is a file, lies
     under a regular file, cannot be created, or does not accept new files.
     """
+    if not isinstance(path, (str, os.PathLike)):
+        raise ValueError(f"{option} must be a directory path (got {path!r}, a {type(path).__name__})")
     p = Path(path)
     if str(path) == "":
         raise ValueError(f"{option} '': not a directory name")
