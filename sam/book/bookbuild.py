@@ -103,6 +103,7 @@ from pathlib import Path
 
 from sam.core.atomicio import atomic_path, temp_name, write_bytes, write_text
 from sam.core.dirlock import check_unlocked, folder_lock
+from sam.book.owned import check_owned, clear_owned, files_in, read_record, write_record
 from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT
 
 __all__ = [
@@ -1037,42 +1038,97 @@ def _patch_cdn(path: Path) -> int:
     return n
 
 
+#: The vendor folder's record of the files the build copied into it (:mod:`sam.book.owned`).
+VENDOR_RECORD = ".sam-vendor.json"
+_VENDOR_KIND = "sam-vendored-javascript"
+_VENDOR_WHAT = "the build's vendoring of MathJax, require.js and the ipywidgets HTML manager"
+
+
+def vendor_owned(dest: Path = VENDOR_DIR):
+    """The files of ``dest`` that :func:`vendor_assets` wrote (its record), or ``None`` when it has none.
+
+    A folder vendored before the record existed (its ``.source`` stamp, a SHA-256) counts as the
+    build's for the files of the vendored layout only (``require.min.js``, ``mathjax/``, ``html-manager/``).
+    """
+    dest = Path(dest)
+    rec = read_record(dest / VENDOR_RECORD, _VENDOR_KIND)
+    if rec is not None:
+        return rec | {VENDOR_RECORD}
+    stamp = dest / ".source"
+    try:
+        legacy = stamp.is_file() and re.fullmatch(r"[0-9a-f]{64}\s*", stamp.read_text(errors="replace")) is not None
+    except OSError:
+        legacy = False
+    if legacy:
+        tops = set(VENDOR_FILES) | set(VENDOR_TREES) | {".source"}
+        return {f for f in files_in(dest) if f.split("/")[0] in tops}
+    return None
+
+
+def check_vendor_dir(dest: Path | None = None) -> None:
+    """Refuse (``ValueError``, one line) a vendor folder (default :data:`VENDOR_DIR`) holding a file the
+    build did not copy there."""
+    dest = Path(dest or VENDOR_DIR)
+    check_owned(Path(dest).parent, (Path(dest).name,),
+                {f"{Path(dest).name}/{f}" for f in (vendor_owned(dest) or ())} if Path(dest).is_dir() else set(),
+                "vendor folder", _VENDOR_WHAT)
+
+
 def vendor_assets(node_modules: Path = NODE_MODULES, dest: Path = VENDOR_DIR, log=print) -> Path:
     """Copy the pinned JavaScript into ``dest`` and neutralise CDN addresses in it.
 
-    Raises :class:`BuildError` when ``node_modules`` lacks a package (run ``npm ci``).
+    The new set is built aside and swapped in whole (:func:`sam.core.atomicio.replace_dir`); the files
+    the previous one copied (its record, :data:`VENDOR_RECORD`) are the only ones deleted, and a folder
+    holding any other file is refused. Raises :class:`BuildError` when ``node_modules`` lacks a package
+    (run ``npm ci``) or ``dest`` holds a file that is not the build's.
     """
+    from sam.core.atomicio import replace_dir
+
+    dest = Path(dest)
     stamp_src = node_modules / ".package-lock.json"
-    stamp = dest / ".source"
     key = _sha(stamp_src.read_bytes() if stamp_src.exists() else b"", CDN_RE.pattern, LOCAL_FALLBACK,
                json.dumps([VENDOR_FILES, VENDOR_TREES], sort_keys=True))
-    if stamp.exists() and stamp.read_text() == key:
+    owned = vendor_owned(dest)
+    try:
+        check_vendor_dir(dest)
+    except ValueError as exc:
+        raise BuildError(str(exc)) from None
+    rec = read_record(dest / VENDOR_RECORD, _VENDOR_KIND)
+    try:
+        fresh = rec is not None and (dest / ".source").read_text() == key and all((dest / f).exists() for f in rec)
+    except OSError:
+        fresh = False
+    if fresh:
         return dest
     for rel in list(VENDOR_FILES.values()) + [src for src, _ in VENDOR_TREES.values()]:
         if not (node_modules / rel).exists():
             raise BuildError(f"{node_modules / rel} is missing: run `npm ci` (make node) to install the pinned "
                              f"JavaScript from package-lock.json")
-    if dest.exists():
-        shutil.rmtree(dest)
-    dest.mkdir(parents=True)
-    for d, s in VENDOR_FILES.items():
-        shutil.copy2(node_modules / s, dest / d)
-    for d, (s, patterns) in VENDOR_TREES.items():
-        src = node_modules / s
-        for pat in patterns:
-            for p in sorted(src.glob(pat)):
-                target = dest / d / p.relative_to(src)
-                target.parent.mkdir(parents=True, exist_ok=True)
-                if p.is_dir():
-                    shutil.copytree(p, target, dirs_exist_ok=True)
-                else:
-                    shutil.copy2(p, target)
     patched = 0
-    for p in dest.rglob("*"):
-        if p.is_file() and p.suffix in (".js", ".css", ".html", ".json"):
-            patched += _patch_cdn(p)
-    write_text(stamp, key)
-    log(f"vendored MathJax, require.js and the ipywidgets HTML manager into {dest.relative_to(REPO_ROOT)} "
+    try:
+        with replace_dir(dest, owned, "vendor folder", _VENDOR_WHAT) as stage:
+            stage = Path(stage)
+            for d, s in VENDOR_FILES.items():
+                shutil.copy2(node_modules / s, stage / d)
+            for d, (s, patterns) in VENDOR_TREES.items():
+                src = node_modules / s
+                for pat in patterns:
+                    for p in sorted(src.glob(pat)):
+                        target = stage / d / p.relative_to(src)
+                        target.parent.mkdir(parents=True, exist_ok=True)
+                        if p.is_dir():
+                            shutil.copytree(p, target, dirs_exist_ok=True)
+                        else:
+                            shutil.copy2(p, target)
+            for p in stage.rglob("*"):
+                if p.is_file() and p.suffix in (".js", ".css", ".html", ".json"):
+                    patched += _patch_cdn(p)
+            write_text(stage / ".source", key)
+            write_record(stage / VENDOR_RECORD, _VENDOR_KIND, files_in(stage) | {VENDOR_RECORD})
+    except ValueError as exc:  # a foreign file appeared meanwhile
+        raise BuildError(str(exc)) from None
+    where = dest.relative_to(REPO_ROOT) if dest.is_relative_to(REPO_ROOT) else dest
+    log(f"vendored MathJax, require.js and the ipywidgets HTML manager into {where} "
         f"({patched} CDN fall-back addresses made local)")
     return dest
 
@@ -1095,8 +1151,36 @@ def html_inputs_hash(repo: Path = REPO_ROOT) -> str:
     return _sha(*parts)
 
 
+#: What the HTML build writes under ``_build`` (its record lists the files there: :func:`html_owned`).
+HTML_SUBS = ("html", ".doctrees", "jupyter_execute")
+HTML_RECORD = ".sam-html-build.json"
+_HTML_KIND = "sam-html-build"
+
+
+def html_owned(build: Path):
+    """The files under ``build``'s :data:`HTML_SUBS` the last HTML build wrote (relative to ``build``), or
+    ``None`` when it left no record; a build of before the record (its ``.sam-html-inputs`` stamp) counts
+    as the build's for those folders."""
+    rec = read_record(Path(build) / HTML_RECORD, _HTML_KIND)
+    if rec is not None:
+        return rec
+    if (Path(build) / ".sam-html-inputs").is_file():
+        return files_in(build, HTML_SUBS)
+    return None
+
+
+def check_html_build(build: Path | None = None) -> None:
+    """Refuse (``ValueError``, one line) before any work when ``build``'s HTML folders (default
+    :data:`BUILD_DIR`) hold a file the HTML build did not write (or it is not a folder), so that no
+    notebook runs for a build that would stop."""
+    build = Path(build or BUILD_DIR)
+    if build.is_symlink() or (build.exists() and not build.is_dir()):
+        raise ValueError(f"HTML build folder {build}: is not a folder (a link or a file); move it away")
+    check_owned(build, HTML_SUBS, html_owned(build), "HTML build folder", "the HTML build")
+
+
 def build_html(repo: Path = REPO_ROOT, log=print, force: bool = False) -> bool:
-    """``jupyter-book build . -W --keep-going`` from a clean ``_build``.
+    """``jupyter-book build . -W --keep-going`` from clean ``_build`` folders (:data:`HTML_SUBS`).
 
     Skipped (returns False) when the inputs did not change since the last
     successful build. Raises :class:`BuildError` on failure.
@@ -1107,13 +1191,25 @@ def build_html(repo: Path = REPO_ROOT, log=print, force: bool = False) -> bool:
     if not force and stamp.exists() and stamp.read_text() == key and (build / "html" / "index.html").exists():
         log("HTML up to date (no input changed since the last successful build): jupyter-book build skipped")
         return False
-    if build.exists():
-        shutil.rmtree(build)
+    # only what the last HTML build wrote is deleted (its record): the drift report, the PDF or a
+    # user's file under _build stay, and a build folder holding a file of someone else's is refused
+    try:
+        if build.is_symlink() or (build.exists() and not build.is_dir()):
+            raise ValueError(f"HTML build folder {build}: is not a folder (a link or a file); move it away")
+        clear_owned(build, HTML_SUBS, html_owned(build), "HTML build folder", "the HTML build")
+    except ValueError as exc:
+        raise BuildError(str(exc)) from None
+    if stamp.is_file() and not stamp.is_symlink():
+        stamp.unlink()
+    build.mkdir(exist_ok=True)
     exe = Path(sys.executable).parent / "jupyter-book"
     cmd = [str(exe) if exe.exists() else "jupyter-book", "build", ".", "-W", "--keep-going"]
-    log("$ " + " ".join(["jupyter-book", *cmd[1:]]) + "   (clean _build)")
+    log("$ " + " ".join(["jupyter-book", *cmd[1:]]) + "   (clean " + ", ".join(f"_build/{s}" for s in HTML_SUBS) + ")")
     t0 = time.perf_counter()
-    proc = subprocess.run(cmd, cwd=repo, capture_output=True, text=True)
+    try:
+        proc = subprocess.run(cmd, cwd=repo, capture_output=True, text=True)
+    finally:  # even after a failure or Ctrl-C: what jupyter-book wrote there is the build's, for the next one
+        write_record(build / HTML_RECORD, _HTML_KIND, files_in(build, HTML_SUBS))
     dt = time.perf_counter() - t0
     out = proc.stdout + proc.stderr
     warnings = [ln for ln in out.splitlines() if "WARNING" in ln or "ERROR" in ln]
@@ -1276,6 +1372,9 @@ def main(argv=None) -> int:
             if unknown:
                 raise ValueError(f"--only: unknown notebook(s) {unknown}; known: {sorted(known)}")
             jobs = [j for j in jobs if j.name in args.only]
+        if not (args.no_html or args.only or outdir != DEFAULT_OUTDIR.resolve()):  # the folders the HTML writes
+            check_vendor_dir()
+            check_html_build()
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

@@ -1476,7 +1476,11 @@ def _check_paths(args) -> None:
         entries = load_catalogue(args.catalogue)
     except ValueError as exc:
         raise ValueError(f"--catalogue {args.catalogue}: {' '.join(str(exc).split())}") from None
-    del entries  # read for its errors only: the checks of the build against it are the gate's own
+    # a folder holding none of the catalogue's outputs is no build at all: a usage error, not drift
+    if entries and not any((args.generated / f"{e.id}{ext}").exists() for e in entries for ext in (".ipynb", ".npz")):
+        raise ValueError(f"--generated {args.generated}: holds no build output (none of the {len(entries)} catalogue "
+                         "figures' .npz or .ipynb; build the book first: make book)")
+    del entries  # the other checks of the build against the catalogue are the gate's own
     g, b = Path(os.path.realpath(args.generated)), Path(os.path.realpath(args.baselines))
     nested = g == b or g in b.parents or b in g.parents  # the gate's own check names both options
     if not args.regenerate and not nested and not (args.baselines / MANIFEST_NAME).is_file():
