@@ -23,6 +23,16 @@ injected-parameters cell papermill would insert (its own translator) and the fir
 to the shared check :func:`sam.book.report.check_parameters` (the figure template's whole first
 cell, whose checks are the run's); one real papermill run per template checks the injection path.
 The count of cases is printed by the last test.
+
+The path family includes a read-only file system (``rofs``: as root a ``chmod`` is ignored, so a
+read-only tmpfs is mounted), a full one (``fullfs``: a 64 KiB tmpfs filled to its last block) and a
+hard link to a user's file (``hardlink``); the mounts are made through the C library's ``mount`` and
+skipped, with the reason, where this process may not mount. Nothing can be written on ``rofs``, so
+every path option must refuse it at the door. With the work replaced nothing is written, so one real
+write per *writer path* (:data:`REAL_WRITERS`: the figure, the CSV, the sweep's folder, the gate's
+report) checks the full disk and the hard link: the other commands write through the same calls (the
+code path is identical), and running each for real would multiply this module's time (already the
+longest of the suite) for no new path; the sampled writes take a few seconds in all.
 """
 from __future__ import annotations
 
@@ -376,7 +386,9 @@ NUMBER_VALUES = ("nan", "inf", "-inf", "0", "-1", "1e308", "5e-324", "", "abc", 
 HUGE_COUNT = "1000000000000"
 TEXT_VALUES = ("", "abc", "True")
 PATHS = ("missing/x", "file/x", "file", "dir", "/dev/null", "fifo", "link", "dangling", "n" * 300,
-         "d" * 300 + "/x")
+         "d" * 300 + "/x", "rofs", "rofs/x", "fullfs/x", "hardlink")
+#: The values of :data:`PATHS` that live on a mount of their own (:func:`_mounts`).
+MOUNTED = ("rofs", "rofs/x", "fullfs/x")
 
 
 def _value_cases():
@@ -442,6 +454,54 @@ def _make_paths(tmp: Path):
     (tmp / "target").write_text("keep")
     (tmp / "link").symlink_to(tmp / "target")
     (tmp / "dangling").symlink_to(tmp / "nowhere")
+    (tmp / "userfile").write_text("keep")
+    os.link(tmp / "userfile", tmp / "hardlink")  # the user's file under a second name
+
+
+_LIBC = None
+
+
+def _mount_tmpfs(where: Path, options: str, flags: int = 0) -> None:
+    """``mount -t tmpfs -o options tmpfs where`` by the C library (no process started); ``pytest.skip`` with
+    the reason when this process may not mount (not root, or a container without the capability)."""
+    import ctypes
+    import ctypes.util
+
+    global _LIBC
+    _LIBC = _LIBC or ctypes.CDLL(ctypes.util.find_library("c"), use_errno=True)
+    where.mkdir(exist_ok=True)
+    if _LIBC.mount(b"tmpfs", os.fsencode(where), b"tmpfs", ctypes.c_ulong(flags), options.encode()) != 0:
+        errno = ctypes.get_errno()
+        pytest.skip(f"cannot mount a tmpfs at {where}: {os.strerror(errno)} (read-only and full file systems "
+                    f"need root with CAP_SYS_ADMIN)")
+
+
+def _umount(where: Path) -> None:
+    if _LIBC is not None and os.path.ismount(where):
+        if _LIBC.umount2(os.fsencode(where), 0) != 0:
+            _LIBC.umount2(os.fsencode(where), 2)  # MNT_DETACH: a file still open in it
+
+
+@contextlib.contextmanager
+def _mounts(tmp: Path, value: str):
+    """The mount a path value lives on: ``rofs`` a read-only tmpfs (as root a ``chmod`` is ignored, a
+    read-only mount is not), ``fullfs`` a 64 KiB tmpfs filled to its last block by ``fullfs/fill``."""
+    top = value.split("/")[0]
+    if value not in MOUNTED and top not in ("rofs", "fullfs"):
+        yield
+        return
+    where = tmp / top
+    try:
+        if top == "rofs":
+            _mount_tmpfs(where, "size=1m", flags=1)  # MS_RDONLY
+        else:
+            _mount_tmpfs(where, "size=64k")
+            with open(where / "fill", "wb", buffering=0) as fh, contextlib.suppress(OSError):
+                while fh.write(b"\0" * 4096):
+                    pass
+        yield
+    finally:
+        _umount(where)
 
 
 @pytest.mark.parametrize("prog, sub, flag, value", PATH_CASES)
@@ -451,11 +511,79 @@ def test_a_bad_path_is_refused_naming_the_option(prog, sub, flag, value, tmp_pat
     _make_paths(tmp_path)
     argv = _with(_base_argv(sub, parser, tmp_path), flag, value)
     is_dir = _is_dir_option(action)
+    # a folder the command reads (the gate's build and baselines) must hold something to read
+    is_input_dir = is_dir and action.dest not in ("out", "outdir", "output", "report")
     must_refuse = value.startswith("file/") or len(value) > 255 or value == "d" * 300 + "/x" or (
-        value == "file" and is_dir) or (value == "dir" and not is_dir)
-    _assert_case(f"{prog} {' '.join(argv)}", prog, argv, tmp_path, monkeypatch, action.option_strings,
-                 "refused" if must_refuse else "either", allowed_new=(value, "out", "nowhere"))
+        value == "file" and is_dir) or (value == "dir" and (not is_dir or is_input_dir)) or (
+        value.startswith("rofs"))  # nothing can be written there, nor read (empty)
+    with _mounts(tmp_path, value):
+        _assert_case(f"{prog} {' '.join(argv)}", prog, argv, tmp_path, monkeypatch, action.option_strings,
+                     "refused" if must_refuse else "either", allowed_new=(value, "out", "nowhere"))
     assert (tmp_path / "file").read_text() == "keep" and (tmp_path / "target").read_text() == "keep"
+    assert (tmp_path / "userfile").read_text() == "keep"
+
+
+#: One real write per writer path (the work not replaced): the figure, the CSV, the sweep's folder and the
+#: gate's report. ``pulleys`` and ``twoswing`` write their ``--output``/``--csv`` by the same calls as
+#: ``trajectory`` (:func:`sam.core.atomicio.atomic_open` via the same savers), and the book build's and the
+#: PDF's outputs by the same module, so they are sampled here by ``trajectory`` and left to the door cases
+#: above (a real book build or PDF takes minutes). ``{p}`` is the path under test.
+REAL_WRITERS = {
+    "trajectory -o": ("python -m sam", ["trajectory", "--mu", "2", "--theta0", "90", "--t-max", "0.05", "-o", "{p}"]),
+    "trajectory --csv": ("python -m sam", ["trajectory", "--mu", "2", "--theta0", "90", "--t-max", "0.05",
+                                           "--csv", "{p}"]),
+    "sweep --out": ("python -m sam", ["sweep", "--mu-start", "2", "--mu-stop", "2", "--mu-step", "1", "--theta0",
+                                      "90", "--t-max", "0.05", "--workers", "1", "-q", "--out", "{p}"]),
+    "drift --report": ("python -m sam.drift", ["--generated", "{tmp}/build", "--report", "{p}"]),
+}
+
+
+@pytest.mark.parametrize("family", ["hardlink", "fullfs"])
+@pytest.mark.parametrize("writer", list(REAL_WRITERS))
+def test_a_real_write_keeps_a_hard_link_and_a_full_disk_whole(writer, family, tmp_path):
+    """Whole or not at all, really written: a hard-linked target is replaced by a rename, which breaks the
+    link (the user's other name keeps its content, the target gets the new one: never a half-new pair);
+    on a full file system the command fails with one line, no traceback, nothing under the final name and
+    no temporary file left. A folder writer (sweep, report) is given a folder ``hardlink`` holding the link."""
+    prog, argv = REAL_WRITERS[writer]
+    COUNTS[prog] += 1
+    folder = writer.endswith(("--out", "--report"))
+    _stub_build(tmp_path)
+    with _mounts(tmp_path, f"{family}/x"):
+        if family == "hardlink":
+            (tmp_path / "userfile").write_text("keep")
+            target = tmp_path / ("hl" if folder else "hardlink")
+            if folder:  # the folder's one file is the user's under another name: refused, both names kept
+                target.mkdir()
+                os.link(tmp_path / "userfile", target / "hardlink")
+            else:
+                os.link(tmp_path / "userfile", target)
+        else:
+            target = tmp_path / "fullfs" / "x"
+        before = _tree(tmp_path)
+        argv = [a.format(p=target, tmp=tmp_path) for a in argv]
+        main = PROGRAMS[prog][0]
+        out, err = io.StringIO(), io.StringIO()
+        with contextlib.chdir(tmp_path), contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            try:
+                status = main(argv)
+            except SystemExit as exc:
+                status = exc.code
+        err = err.getvalue()
+        assert "Traceback" not in err, err
+        if family == "hardlink":
+            assert (tmp_path / "userfile").read_text() == "keep"
+            if folder:  # not empty and not the command's: refused at the door, naming the option
+                assert status == 2 and len(err.strip().splitlines()) == 1 and argv[-2] in err, (status, err)
+                assert (target / "hardlink").read_text() == "keep"
+            else:
+                assert status in (0, None), err
+                assert target.read_bytes() != b"keep" and target.stat().st_nlink == 1
+        else:
+            assert status not in (0, None) and len(err.strip().splitlines()) == 1, (status, err)
+            assert sorted(os.listdir(tmp_path / "fullfs")) == ["fill"], os.listdir(tmp_path / "fullfs")
+        gone = before - _tree(tmp_path)
+        assert not gone, gone
 
 
 @pytest.mark.parametrize("prog, sub", [(p, s) for p, s, _ in COMMANDS])

@@ -1378,12 +1378,15 @@ def main(argv=None) -> int:
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    created = not outdir.exists()
     try:
         from sam.core.atomicio import check_output_dir
 
         check_output_dir(outdir, "--outdir")  # creates it; refuses /proc/..., read-only, ...
         lock = folder_lock(outdir, option="--outdir", what="book build")  # one build per folder at a time
     except ValueError as exc:
+        if created and outdir.is_dir() and not any(outdir.iterdir()):
+            outdir.rmdir()  # refused: no empty folder of ours left behind
         print(f"error: {exc}", file=sys.stderr)
         return 2
     import signal

@@ -1449,10 +1449,12 @@ def _check_paths(args) -> None:
 
     def folder(flag, path, may_be_new):
         m = kind(flag, path)
-        if m is None and may_be_new:
-            parent = kind(flag, path.parent)
-            if parent is None or not stat.S_ISDIR(parent):
-                raise ValueError(f"{flag} {path}: its folder {path.parent} does not exist")
+        if m is None and may_be_new:  # made with its missing folders (a fresh clone has no _build yet)
+            up = path.absolute().parent
+            while kind(flag, up) is None and up != up.parent:
+                up = up.parent
+            if not stat.S_ISDIR(kind(flag, up)):
+                raise ValueError(f"{flag} {path}: {up} is not a folder")
             return
         if m is None:
             hint = " (run `make baselines` after `make book`)" if flag == "--baselines" else ""
@@ -1462,9 +1464,25 @@ def _check_paths(args) -> None:
         if not stat.S_ISDIR(m):
             raise ValueError(f"{flag} {path}: not a folder")
 
+    def swappable(flag, path):
+        """A folder replaced whole by a rename (:func:`sam.core.atomicio.replace_dir`): its real parent must
+        accept a new folder, and it cannot be a mount point (a rename cannot move one)."""
+        from sam.core.atomicio import unwritable
+
+        real = Path(os.path.realpath(path))
+        if os.path.ismount(real):
+            raise ValueError(f"{flag} {path}: a mount point, which cannot be replaced whole; give a folder inside it")
+        near = next(q for q in real.parents if q.is_dir())  # made as needed, from here
+        why = unwritable(near)
+        if why:
+            raise ValueError(f"{flag} {path}: cannot write in {near} ({why})")
+
     folder("--generated", args.generated, False)
     folder("--baselines", args.baselines, args.regenerate)
     folder("--report", args.report, True)
+    swappable("--report", args.report)
+    if args.regenerate:
+        swappable("--baselines", args.baselines)
     m = kind("--catalogue", args.catalogue)
     if m is None:
         raise ValueError(f"--catalogue {args.catalogue}: no such file")
@@ -1476,10 +1494,14 @@ def _check_paths(args) -> None:
         entries = load_catalogue(args.catalogue)
     except ValueError as exc:
         raise ValueError(f"--catalogue {args.catalogue}: {' '.join(str(exc).split())}") from None
+    if not args.regenerate:
+        _check_report_dir(args.report)  # a folder of the user's named by --report: said before the build's state
     # a folder holding none of the catalogue's outputs is no build at all: a usage error, not drift
-    if entries and not any((args.generated / f"{e.id}{ext}").exists() for e in entries for ext in (".ipynb", ".npz")):
-        raise ValueError(f"--generated {args.generated}: holds no build output (none of the {len(entries)} catalogue "
-                         "figures' .npz or .ipynb; build the book first: make book)")
+    outputs = [args.generated / LEDGER_NAME] + [args.generated / f"{e.id}{ext}" for e in entries
+                                                 for ext in (".ipynb", ".npz", ".drift.png")]
+    if not any(p.exists() for p in outputs):
+        raise ValueError(f"--generated {args.generated}: holds no build output (no {LEDGER_NAME} and none of the "
+                         f"{len(entries)} catalogue figures' .npz, .ipynb or .drift.png; build the book first: make book)")
     del entries  # the other checks of the build against the catalogue are the gate's own
     g, b = Path(os.path.realpath(args.generated)), Path(os.path.realpath(args.baselines))
     nested = g == b or g in b.parents or b in g.parents  # the gate's own check names both options

@@ -67,6 +67,7 @@ __all__ = [
     "copy_file",
     "check_output_file",
     "check_output_dir",
+    "unwritable",
     "check_distinct",
     "foreign_files",
     "check_owned_dir",
@@ -337,6 +338,20 @@ def check_output_file(path, option: str) -> Path:
     return p
 
 
+def unwritable(folder) -> str | None:
+    """Why no file can be created in the existing ``folder`` (``"read-only file system"``, ``"permission
+    denied"``), or ``None``; asks the kernel (``access(2)``, which sees a read-only mount even for root),
+    writing nothing."""
+    if os.access(folder, os.W_OK | os.X_OK):
+        return None
+    try:
+        if os.statvfs(folder).f_flag & os.ST_RDONLY:
+            return "read-only file system"
+    except OSError:
+        pass
+    return "permission denied"
+
+
 def check_output_dir(path, option: str, create: bool = True) -> Path:
     """Check (and with ``create``, make) an output directory, before any work.
 
@@ -355,7 +370,11 @@ def check_output_dir(path, option: str, create: bool = True) -> Path:
             if not parent.is_dir():
                 raise ValueError(f"{option} {path}: {parent} is a file, not a directory")
             break
-    if not create:
+    if not create:  # nothing is written yet: the nearest existing folder must accept a new file
+        near = p if p.is_dir() else next((q for q in p.absolute().parents if q.is_dir()), None)
+        why = unwritable(near) if near is not None else None
+        if why:
+            raise ValueError(f"{option} {path}: cannot write in {near} ({why})")
         return p
     try:
         p.mkdir(parents=True, exist_ok=True)

@@ -101,8 +101,12 @@ class FolderLock:
             os.close(fd)  # the holder removed the file after we opened it: take the new one
         self.fd = fd
         record = {"pid": os.getpid(), "command": " ".join([Path(sys.argv[0]).name, *sys.argv[1:]])[:300]}
-        os.ftruncate(fd, 0)
-        os.pwrite(fd, (json.dumps(record) + "\n").encode(), 0)
+        try:
+            os.ftruncate(fd, 0)
+            os.pwrite(fd, (json.dumps(record) + "\n").encode(), 0)
+        except OSError as exc:  # a full disk: the folder cannot take the command's files either
+            self.release()
+            raise ValueError(f"{option} {self.folder}: cannot write there ({exc.strerror or exc})") from None
 
     def release(self) -> None:
         """Remove the lock file, then free the lock (idempotent)."""

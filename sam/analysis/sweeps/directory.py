@@ -356,7 +356,12 @@ def run_to_directory(
         raise ValueError(f"--out {out}: cannot write the sweep there ({exc.strerror or exc})") from None
     # One writer at a time: everything below holds the lock of --out, and what was checked above
     # is checked again under it (another sweep may have started or finished in between).
-    lock = folder_lock(out, option="--out", what="sweep")
+    try:
+        lock = folder_lock(out, option="--out", what="sweep")
+    except ValueError:  # held by another sweep, or a full disk: leave no folder of ours behind
+        if created and out.is_dir() and not any(out.iterdir()):
+            out.rmdir()
+        raise
     try:
         return _run_locked(grid, out, manifest, sweep_hash, n_chunks, ncols, created, run=run, resume=resume,
                            image_dpi=image_dpi, horizon=horizon, robustness=robustness, chunk_size=chunk_size,
