@@ -386,7 +386,7 @@ NUMBER_VALUES = ("nan", "inf", "-inf", "0", "-1", "1e308", "5e-324", "", "abc", 
 HUGE_COUNT = "1000000000000"
 TEXT_VALUES = ("", "abc", "True")
 PATHS = ("missing/x", "file/x", "file", "dir", "/dev/null", "fifo", "link", "dangling", "n" * 300,
-         "d" * 300 + "/x", "rofs", "rofs/x", "fullfs/x", "hardlink")
+         "d" * 300 + "/x", "rofs", "rofs/x", "fullfs/x", "hardlink", "-", "new/")
 #: The values of :data:`PATHS` that live on a mount of their own (:func:`_mounts`).
 MOUNTED = ("rofs", "rofs/x", "fullfs/x")
 
@@ -515,10 +515,11 @@ def test_a_bad_path_is_refused_naming_the_option(prog, sub, flag, value, tmp_pat
     is_input_dir = is_dir and action.dest not in ("out", "outdir", "output", "report")
     must_refuse = value.startswith("file/") or len(value) > 255 or value == "d" * 300 + "/x" or (
         value == "file" and is_dir) or (value == "dir" and (not is_dir or is_input_dir)) or (
-        value.startswith("rofs"))  # nothing can be written there, nor read (empty)
+        value.startswith("rofs")) or (  # nothing can be written there, nor read (empty)
+        value in ("-", "new/") and not is_dir)  # a file named "-" or "new" is never what was meant
     with _mounts(tmp_path, value):
         _assert_case(f"{prog} {' '.join(argv)}", prog, argv, tmp_path, monkeypatch, action.option_strings,
-                     "refused" if must_refuse else "either", allowed_new=(value, "out", "nowhere"))
+                     "refused" if must_refuse else "either", allowed_new=(value.rstrip("/"), "out", "nowhere"))
     assert (tmp_path / "file").read_text() == "keep" and (tmp_path / "target").read_text() == "keep"
     assert (tmp_path / "userfile").read_text() == "keep"
 

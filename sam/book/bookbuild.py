@@ -102,7 +102,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 from sam.core.atomicio import atomic_path, temp_name, write_bytes, write_text
-from sam.core.dirlock import check_unlocked, folder_lock
+from sam.core.dirlock import LOCK_NAME, check_unlocked, folder_lock
 from sam.book.owned import check_owned, clear_owned, files_in, read_record, write_record
 from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT
 
@@ -523,6 +523,21 @@ def check_outdir(path) -> Path:
             raise ValueError(f"--outdir {path}: lies in {rel}/, whose files the build would overwrite; "
                              f"choose a folder outside notebooks/, sam/ and tests/")
     return real
+
+
+def check_build_folder(path) -> None:
+    """Refuse (``ValueError`` naming ``--outdir``) a folder that is not empty and holds no build record
+    (:data:`HASHES`): the build writes ``<id>.ipynb``, ``ledger.json``, ... by name, and would overwrite a
+    user's files of those names (``--outdir ~/Documents``, ``--outdir /etc``)."""
+    p = Path(path)
+    if not p.is_dir() or (p / HASHES).is_file():
+        return
+    with os.scandir(p) as it:  # the first entries are enough
+        first = sorted(e.name for _, e in zip(range(4), it) if e.name != LOCK_NAME)
+    if first:
+        listed = ", ".join(first[:3]) + (" and more" if len(first) > 3 else "")
+        raise ValueError(f"--outdir {path}: is not empty and is not a book build's folder (no {HASHES}; it holds "
+                         f"{listed}); choose an empty or new folder: the build would overwrite files by name")
 
 
 def _load_json(path: Path) -> dict:
@@ -1359,6 +1374,7 @@ def main(argv=None) -> int:
             check_path_names(args.outdir, "--outdir")
             check_outdir(args.outdir)  # not in notebooks/, sam/, tests/ or the baselines
             check_output_dir(args.outdir, "--outdir", create=False)  # a file, or under a file
+            check_build_folder(args.outdir)  # a user's folder: its files are never overwritten by name
         check_unlocked(outdir, option="--outdir", what="book build")  # another build writing there: say who
         if args.write_toc:
             changed = _write_if_changed(TOC_PATH, toc_yaml(catalogue))

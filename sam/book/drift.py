@@ -468,11 +468,20 @@ def _sample_indices(horizon_index: int) -> np.ndarray:
 
 
 def _load_npz(path: Path) -> dict:
+    """The arrays of the npz at ``path``; ``ValueError`` naming it when it cannot be read (truncated,
+    not a zip, a member cut short), never the zip or numpy library's traceback."""
+    import zipfile
+
     out = {}
-    with np.load(path, allow_pickle=False) as z:
-        for k in z.files:
-            v = z[k]  # each z[k] reads and parses the member again: once only
-            out[k] = v.item() if v.ndim == 0 else v
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            for k in z.files:
+                v = z[k]  # each z[k] reads and parses the member again: once only
+                out[k] = v.item() if v.ndim == 0 else v
+    except (zipfile.BadZipFile, EOFError, OSError, ValueError, KeyError) as exc:
+        if isinstance(exc, FileNotFoundError):
+            raise
+        raise ValueError(f"{path}: cannot be read as an npz ({type(exc).__name__}: {' '.join(str(exc).split())[:120]})") from None
     return out
 
 
@@ -1117,7 +1126,11 @@ def check(generated=None, baselines=None, *, catalogue=None, report_dir=None, le
             if not npz.exists():
                 failures.append(Failure(fid, "missing", f"{npz} is missing from the build"))
                 continue
-            data = _load_npz(npz)
+            try:
+                data = _load_npz(npz)
+            except ValueError as exc:  # a truncated or corrupt output: drift of the build, named
+                failures.append(Failure(fid, "missing", str(exc)))
+                continue
             if not _compare_params(fid, data, meta["params"], "baseline"):
                 # matches the baseline but not the catalogue: a stale build, or
                 # a notebook that ignores a parameter

@@ -82,8 +82,9 @@ def _toc_root(repo: Path) -> str:
 
 def build_singlehtml(repo: Path = REPO_ROOT, log=print) -> Path:
     """``jupyter-book build . --builder singlehtml`` into a clean ``_build/singlehtml``; returns its start page."""
-    if not (repo / "book" / "generated").is_dir():
-        raise PdfError("book/generated is missing: run `make book` first (the PDF prints the executed notebooks)")
+    root = _toc_root(repo)  # an empty or half-made build (no root page) fails here in one line, not in Sphinx
+    if not any((repo / f"{root}{ext}").is_file() for ext in (".ipynb", ".md")):
+        raise PdfError(f"{root}.ipynb is missing: run `make book` first (the PDF prints the executed notebooks)")
     out = repo / "_build" / "singlehtml"
     if out.exists():
         shutil.rmtree(out)
@@ -516,11 +517,13 @@ def main(argv=None) -> int:
     from sam.core.argparsing import Parser  # one-line errors, exit status 2
 
     p = Parser(prog="python -m sam.pdf", description=main.__doc__)
-    p.add_argument("--out", type=Path, default=PDF_PATH, help=f"the PDF (default {PDF_PATH.relative_to(REPO_ROOT)})")
+    # str, not Path: Path("new/") drops the slash that says a folder was meant (checked, then made a Path)
+    p.add_argument("--out", type=str, default=PDF_PATH, help=f"the PDF (default {PDF_PATH.relative_to(REPO_ROOT)})")
     args = p.parse_args(argv)
     try:
         if args.out != PDF_PATH:
             check_output_file(args.out, "--out")  # before the build and the print, not after them
+            args.out = Path(args.out)
     except ValueError as exc:
         print(f"python -m sam.pdf: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return 2

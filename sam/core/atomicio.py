@@ -312,8 +312,12 @@ def check_output_file(path, option: str) -> Path:
     Raises ``ValueError`` naming ``option`` (e.g. ``"--csv"``) otherwise.
     """
     p = Path(path)
-    if str(path) == "" or p.name in ("", ".", ".."):
-        raise ValueError(f"{option} {str(path)!r}: not a file name")
+    text = os.fsdecode(path) if isinstance(path, (str, bytes, os.PathLike)) else str(path)
+    if text == "" or p.name in ("", ".", "..") or text.endswith(("/", "/.", "/..")):
+        # pathlib drops a trailing slash: "new/" would become a file named "new", not the folder meant
+        raise ValueError(f"{option} {text!r}: not a file name (a folder's name)")
+    if text == "-":
+        raise ValueError(f"{option} '-': standard output is written as /dev/stdout (a file named '-' is not made)")
     for part in p.parts:
         if len(os.fsencode(part)) > NAME_MAX:
             raise ValueError(f"{option} {_short(path)}: a name in it is too long ({len(os.fsencode(part))} bytes; "

@@ -1,0 +1,127 @@
+"""Defects a hostile tester found from the README alone (2026-12-24, issue 22), each by its principle.
+
+* The book build writes its outputs by name: ``--outdir`` of a user's folder (``~/Documents``, ``/etc``)
+  overwrote the user's ``<id>.ipynb`` and wrote ``ledger.json``, ``.logs``, ... among their files. A
+  non-empty folder without the build's record is refused at the door.
+* A corrupt build output (an npz cut short, not a zip, empty) ended the drift gate in a ``BadZipFile``
+  traceback: it is a failure of the build, named, like a missing one.
+* ``sam.pdf`` on an empty or half-made ``book/generated`` ran Sphinx and printed its traceback: the
+  build's root page is checked first, in one line.
+"""
+from __future__ import annotations
+
+import contextlib
+import io
+import zipfile
+
+import numpy as np
+import pytest
+
+import standin
+
+from sam.book import bookbuild, drift, pdf
+
+
+# -- the book build's --outdir ---------------------------------------------------------------
+@pytest.mark.parametrize("files", [("wiki-mu21.ipynb",), ("ledger.json",), ("notes.txt",), ("sub/x",)],
+                         ids=lambda f: f[0])
+def test_the_build_refuses_a_users_folder_as_outdir(files, tmp_path, monkeypatch):
+    out = tmp_path / "mine"
+    for f in files:
+        (out / f).parent.mkdir(parents=True, exist_ok=True)
+        (out / f).write_text("the user's")
+
+    def no_work(*a, **k):
+        raise AssertionError("a notebook ran")
+
+    monkeypatch.setattr(bookbuild, "run_jobs", no_work)
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        status = bookbuild.main(["--only", "wiki-mu21", "--no-html", "--outdir", str(out)])
+    lines = err.getvalue().strip().splitlines()
+    assert status == 2 and len(lines) == 1 and "--outdir" in lines[0], lines
+    assert sorted(p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file()) == sorted(files)
+    assert all((out / f).read_text() == "the user's" for f in files)
+
+
+@pytest.mark.parametrize("record", [True, False], ids=["its-own-folder", "empty"])
+def test_the_build_accepts_its_own_or_an_empty_folder(record, tmp_path, monkeypatch):
+    out = tmp_path / "g"
+    out.mkdir()
+    if record:
+        (out / bookbuild.HASHES).write_text("{}")
+        (out / "wiki-mu21.ipynb").write_text("{}")
+
+    class Ran(Exception):
+        pass
+
+    def work(*a, **k):
+        raise Ran()
+
+    monkeypatch.setattr(bookbuild, "run_jobs", work)
+    with contextlib.redirect_stderr(io.StringIO()), contextlib.redirect_stdout(io.StringIO()), \
+            pytest.raises(Ran):
+        bookbuild.main(["--only", "wiki-mu21", "--no-html", "--outdir", str(out)])
+
+
+# -- the drift gate on corrupt outputs ---------------------------------------------------------
+def _corrupt(path, how):
+    data = path.read_bytes()
+    if how == "empty":
+        path.write_bytes(b"")
+    elif how == "cut":
+        path.write_bytes(data[: len(data) // 2])
+    elif how == "not-a-zip":
+        path.write_bytes(b"not an npz at all\n" * 10)
+    elif how == "member-cut":  # a valid zip whose array member is shorter than its header says
+        with zipfile.ZipFile(path) as z:
+            members = {n: z.read(n) for n in z.namelist()}
+        with zipfile.ZipFile(path, "w") as z:
+            for n, b in members.items():
+                z.writestr(n, b[: max(len(b) // 2, 1)] if len(b) > 200 else b)
+
+
+HOW = ("empty", "cut", "not-a-zip", "member-cut")
+
+
+@pytest.mark.parametrize("how", HOW)
+def test_a_corrupt_npz_is_refused_naming_it(how, tmp_path):
+    p = tmp_path / "x.npz"
+    np.savez(p, r=np.linspace(0, 1, 1000), mu=np.float64(2.0))
+    _corrupt(p, how)
+    with pytest.raises(ValueError) as exc:
+        drift._load_npz(p)
+    assert str(p) in str(exc.value) and "\n" not in str(exc.value)
+
+
+@pytest.fixture(scope="module")
+def gate_build(tmp_path_factory):
+    cat = standin.trimmed_catalogue(tmp_path_factory.mktemp("cat"), ("paper-mu10",))
+    ledger = {"claims": [{"id": "bounded-r", "verdict": "reproduced", "measured": {"r_max": 1.0}}]}
+    return cat, standin.standin_build(tmp_path_factory.mktemp("standin"), cat, ledger)
+
+
+@pytest.mark.parametrize("how", HOW)
+def test_the_gate_reports_a_corrupt_build_output_without_a_traceback(how, gate_build, tmp_path, capsys):
+    cat, pristine = gate_build
+    gen, bl = standin.private_copy(pristine, tmp_path)
+    _corrupt(gen / "paper-mu10.npz", how)
+    status = drift.main(["--generated", str(gen), "--baselines", str(bl), "--catalogue", str(cat),
+                         "--report", str(tmp_path / "rep")])
+    out, err = capsys.readouterr()
+    assert status == 1 and "Traceback" not in out + err, (out, err)
+    assert "paper-mu10" in out and "cannot be read" in out, out
+
+
+# -- the PDF of a half-made build ---------------------------------------------------------------
+def test_the_pdf_of_an_empty_build_fails_in_one_line_before_sphinx(tmp_path, monkeypatch):
+    (tmp_path / "book" / "generated").mkdir(parents=True)
+    (tmp_path / "_toc.yml").write_text("format: jb-book\nroot: book/generated/findings\n")
+
+    def no_sphinx(*a, **k):
+        raise AssertionError("jupyter-book ran")
+
+    monkeypatch.setattr(pdf.subprocess, "run", no_sphinx)
+    with pytest.raises(pdf.PdfError) as exc:
+        pdf.build_singlehtml(tmp_path, log=lambda *a: None)
+    assert "findings" in str(exc.value) and "\n" not in str(exc.value)
