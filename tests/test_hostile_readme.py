@@ -125,3 +125,71 @@ def test_the_pdf_of_an_empty_build_fails_in_one_line_before_sphinx(tmp_path, mon
     with pytest.raises(pdf.PdfError) as exc:
         pdf.build_singlehtml(tmp_path, log=lambda *a: None)
     assert "findings" in str(exc.value) and "\n" not in str(exc.value)
+
+
+# -- the Python API's doors, generated from the run parameters ---------------------------------------
+import math  # noqa: E402
+from dataclasses import FrozenInstanceError  # noqa: E402
+
+import sam  # noqa: E402
+from sam.core import runspec  # noqa: E402
+
+#: Values no run parameter admits, of every odd type a caller may pass.
+ODD = {"None": None, "str": "2", "bytes": b"2", "bool": True, "np.bool_": np.bool_(True), "complex": 2 + 0j,
+       "list": [2.0], "dict": {}, "object": object(), "array1": np.array([2.0]), "huge-int": 10 ** 400,
+       "nan": math.nan}
+_BASE = {"mu": 2.0, "theta0": math.radians(90), "t_max": 0.05}
+
+
+def _door_cases():
+    for p in runspec.PARAMETERS:
+        for label, v in ODD.items():
+            yield pytest.param("simulate", p.name, v, id=f"simulate-{p.name}={label}")
+            yield pytest.param("RunSpec.from_degrees", p.name, v, id=f"RunSpec-{p.name}={label}")
+    for label, v in ODD.items():
+        if label not in ("list", "array1"):  # a list or an array of one number is a sweep of one mu
+            yield pytest.param("sweep", "mus", v, id=f"sweep-mus={label}")
+        yield pytest.param("sweep", "mus", [2.0, v], id=f"sweep-mus[1]={label}")
+    yield pytest.param("sweep", "mus", [], id="sweep-mus=empty")
+
+
+def _call(door, name, value):
+    if door == "simulate":
+        kw = dict(_BASE) | {name: value}
+        return sam.simulate(kw.pop("mu"), **kw)
+    if door == "RunSpec.from_degrees":
+        return sam.RunSpec.from_degrees(**({"mu": 2.0, "theta0": 90.0} | {name: value}))
+    return sam.sweep(value, theta0=math.radians(90), t_max=0.05)
+
+
+@pytest.mark.parametrize("door, name, value", list(_door_cases()))
+def test_an_api_door_refuses_an_odd_value_in_one_short_line(door, name, value):
+    """``ValueError`` (a ``ParameterTypeError`` is one) naming the parameter, one line of at most 300
+    characters: never an ``AttributeError``/``KeyError`` from inside, never a 400-digit number, never a run."""
+    with pytest.raises(ValueError) as exc:
+        _call(door, name, value)
+    msg = str(exc.value)
+    assert name.split("[")[0] in msg and "\n" not in msg and len(msg) <= 300, msg
+
+
+@pytest.mark.parametrize("call", [
+    lambda: sam.RunSpec.from_degrees(mu=2, theta0=90, tmax=3),
+    lambda: sam.simulate(2.0, theta0=1.0, t_max=0.05, tmax=3),
+], ids=["RunSpec.from_degrees", "simulate"])
+def test_a_misspelt_keyword_is_a_type_error_naming_it(call):
+    with pytest.raises(TypeError) as exc:
+        call()
+    assert "tmax" in str(exc.value) and not isinstance(exc.value, KeyError)
+
+
+@pytest.mark.parametrize("value", ["abc", None, 3, sam.RunSpec.from_degrees(mu=2, theta0=90)],
+                         ids=["str", "None", "int", "RunSpec"])
+def test_the_figure_of_not_a_trajectory_is_a_type_error(value):
+    with pytest.raises(TypeError) as exc:
+        sam.paper_figure(value)
+    assert "Trajectory" in str(exc.value)
+
+
+def test_a_run_spec_is_frozen():
+    with pytest.raises(FrozenInstanceError):
+        sam.RunSpec.from_degrees(mu=2, theta0=90).mu = 3

@@ -72,8 +72,12 @@ def paper_figure(traj, *, figsize=(6.4, 4.8), dpi=100, title: bool = True) -> Fi
     """The paper's polar figure of a trajectory; returns the ``Figure``.
 
     Never calls ``plt.show()``. Refuses (``OverflowTrajectoryError``) to draw
-    an ``"overflow"`` trajectory, as the paper does.
+    an ``"overflow"`` trajectory, as the paper does; ``TypeError`` for anything but a trajectory.
     """
+    from sam.core.trajectory import PolarTrajectory
+
+    if not isinstance(traj, PolarTrajectory):
+        raise TypeError(f"traj must be a sam.Trajectory (from sam.simulate), not a {type(traj).__name__}")
     if traj.status == "overflow":
         raise OverflowTrajectoryError(traj.message)
     fig = plt.figure(figsize=figsize, dpi=dpi)

@@ -182,6 +182,10 @@ class RunSpec:
         """A run from parameters in display units (``theta0`` in degrees,
         ``thetadot0`` in degrees/s), as the command line, the notebook templates
         and the catalogue give them; missing ones take their defaults."""
+        unknown = sorted(set(values) - set(NAMES))
+        if unknown:  # as Python says it of any function's keyword, not a KeyError
+            raise TypeError(f"RunSpec.from_degrees() got an unexpected keyword argument {unknown[0]!r}; "
+                            f"known: {', '.join(NAMES)}")
         return cls(**{name: parameter(name).to_si(v) for name, v in values.items()})
 
     def build(self):

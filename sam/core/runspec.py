@@ -154,7 +154,8 @@ class Parameter:
         A boolean or a string is refused first (:func:`check_number`): ``math.radians(True)``
         would run 1 degree."""
         check_number(self.name, value)
-        return math.radians(value) if self.degrees else value
+        # an array or a 400-digit integer would fail inside math.radians: said here, naming the parameter
+        return math.radians(check_finite(self.name, value)) if self.degrees else value
 
     def check(self, value) -> float:
         """``value`` as a float if it is finite and lies in the allowed range, else
@@ -206,6 +207,14 @@ TEMPLATE_ORDER = ("mu", "theta0", "r0", "rdot0", "thetadot0", "t_max", "dt", "th
 #: run is validated and a build stores its parameters (SI units).
 SI_ORDER = ("mu", "g", "r0", "rdot0", "theta0", "thetadot0", "t_max", "dt", "threshold")
 
+def _shown(value, limit: int = 60) -> str:
+    """``repr(value)`` for a message, at most ``limit`` characters (``10**400`` is not printed whole)."""
+    if isinstance(value, int) and not isinstance(value, bool) and abs(value) >= 10 ** 20:
+        return f"an integer of {len(str(abs(value)))} digits"
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
 def check_number(name: str, value):
     """``value`` itself if it is a number, else ``TypeError`` naming ``name``: the one type check of
     every door (the API, the command line, the catalogue, the notebook templates).
@@ -217,11 +226,11 @@ def check_number(name: str, value):
     """
     kind = type(value).__name__
     if isinstance(value, bool) or kind in ("bool_", "bool"):
-        raise ParameterTypeError(f"{name} must be a number, not a boolean (got {value!r})")
+        raise ParameterTypeError(f"{name} must be a number, not a boolean (got {_shown(value)})")
     if isinstance(value, (str, bytes, bytearray)):
-        raise ParameterTypeError(f"{name} must be a real number, not a string (got {value!r}); give it unquoted")
+        raise ParameterTypeError(f"{name} must be a real number, not a string (got {_shown(value)}); give it unquoted")
     if not hasattr(value, "__float__") and not hasattr(value, "__index__"):
-        raise ParameterTypeError(f"{name} must be a real number (got {value!r}, a {kind})")
+        raise ParameterTypeError(f"{name} must be a real number (got {_shown(value)}, a {kind})")
     return value
 
 
@@ -239,11 +248,11 @@ def check_finite(name: str, value) -> float:
     try:
         x = float(value)
     except OverflowError:
-        raise ValueError(f"{name} must be finite (got {value!r})") from None
+        raise ValueError(f"{name} must be finite (got {_shown(value)})") from None
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a real number (got {value!r})") from None
+        raise ValueError(f"{name} must be a real number (got {_shown(value)})") from None
     if not math.isfinite(x):
-        raise ValueError(f"{name} must be finite (got {value!r})")
+        raise ValueError(f"{name} must be finite (got {_shown(value)})")
     return x
 
 

@@ -85,7 +85,8 @@ def _check_mus(mus) -> list:
 
     # a text is not its characters, a mapping not its keys, a set has no order for the rows
     if isinstance(mus, (str, bytes, bytearray, Mapping, Set)) or not hasattr(mus, "__iter__"):
-        raise ParameterTypeError(f"mus must be an iterable of numbers or a MuGrid (got {mus!r}, a {type(mus).__name__})")
+        shown = repr(mus) if len(repr(mus)) <= 60 else repr(mus)[:57] + "..."
+        raise ParameterTypeError(f"mus must be an iterable of numbers or a MuGrid (got {shown}, a {type(mus).__name__})")
     out = []
     for k, m in enumerate(mus):
         if k >= MAX_SWEEP_VALUES:
@@ -349,8 +350,8 @@ def sweep(
     horizon = _check_lyap_horizon(diagnostics, lyap_horizon)
     robustness = _check_robustness(robustness)
     mus = _check_mus(mus)
-    if not mus:
-        return []
+    if not mus:  # an empty sweep would return [] with its other parameters never checked
+        raise ValueError("mus is empty: give at least one mass ratio (e.g. sam.sweep([2.0, 2.5], ...))")
     run = _validated_run(mus[0], **run)
     from sam.core.params import SAMParams
 
