@@ -702,6 +702,12 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("interrupted (no output file was left half-written)", file=sys.stderr)
         return 130
+    except SystemError as exc:
+        # Ctrl-C inside a compiled (numba) loop: the KeyboardInterrupt comes back wrapped in a SystemError
+        if not isinstance(exc.__cause__ or exc.__context__, KeyboardInterrupt):
+            raise
+        print("interrupted (no output file was left half-written)", file=sys.stderr)
+        return 130
 
 
 def _one_line(exc) -> str:

@@ -193,3 +193,35 @@ def test_the_figure_of_not_a_trajectory_is_a_type_error(value):
 def test_a_run_spec_is_frozen():
     with pytest.raises(FrozenInstanceError):
         sam.RunSpec.from_degrees(mu=2, theta0=90).mu = 3
+
+
+# -- Ctrl-C inside compiled code; the book build's kernel count -------------------------------------
+def test_ctrl_c_inside_a_compiled_loop_is_one_line_and_exit_130(monkeypatch, capsys):
+    """A SIGINT while numba's RK4 runs comes back as ``SystemError`` (the ``KeyboardInterrupt`` its
+    context): ``python -m sam trajectory`` printed that traceback; it ends like any Ctrl-C."""
+    import sam.cli
+
+    def interrupted(*a, **k):
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt:
+            raise SystemError("CPUDispatcher(<function _rk4_paper>) returned a result with an exception set")
+
+    monkeypatch.setattr(sam.cli, "simulate", interrupted)
+    status = sam.cli.main(["trajectory", "--mu", "2", "--theta0", "90", "--t-max", "1"])
+    err = capsys.readouterr().err
+    assert status == 130 and len(err.strip().splitlines()) == 1 and "interrupted" in err, err
+
+
+@pytest.mark.parametrize("jobs", ["100000", "cap+1"])
+def test_the_builds_kernel_count_is_capped(jobs, tmp_path, monkeypatch, capsys):
+    import os
+
+    from sam.analysis.sweeps.execute import MAX_WORKERS_PER_CPU
+
+    n = MAX_WORKERS_PER_CPU * len(os.sched_getaffinity(0)) + 1 if jobs == "cap+1" else int(jobs)
+    monkeypatch.setattr(bookbuild, "run_jobs", lambda *a, **k: pytest.fail("a notebook ran"))
+    status = bookbuild.main(["--jobs", str(n), "--only", "wiki-mu21", "--no-html", "--outdir", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert status == 2 and len(err.strip().splitlines()) == 1 and "--jobs" in err, err
+    assert not (tmp_path / "o").exists()

@@ -1362,6 +1362,12 @@ def main(argv=None) -> int:
     try:
         if args.jobs < 1:
             raise ValueError(f"--jobs must be >= 1 (got {args.jobs})")
+        from sam.analysis.sweeps.execute import MAX_WORKERS_PER_CPU
+
+        cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+        if args.jobs > MAX_WORKERS_PER_CPU * cpus:  # each job is a kernel: 100,000 of them would never end well
+            raise ValueError(f"--jobs must be in [1, {MAX_WORKERS_PER_CPU * cpus}] (got {args.jobs}): at most "
+                             f"{MAX_WORKERS_PER_CPU} kernels per CPU, and {cpus} CPUs are available")
         from sam.core.paths import check_path_names
 
         catalogue = None
