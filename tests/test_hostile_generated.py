@@ -760,10 +760,11 @@ def test_papermill_itself_refuses_an_undeclared_parameter(name, tmp_path):
 
 def test_zz_count_of_generated_cases(capsys):
     """The number of generated cases (and what failed), printed."""
-    total = len(VALUE_CASES) + len(PATH_CASES) + len(TEMPLATE_CASES) + len(FIGURE_CASES) + len(TEMPLATES) + len(COMMANDS)
+    real = 2 * len(REAL_WRITERS)  # a hard link and a full disk per writer path
+    total = len(VALUE_CASES) + len(PATH_CASES) + len(TEMPLATE_CASES) + len(FIGURE_CASES) + len(TEMPLATES) + len(COMMANDS) + real
     with capsys.disabled():
         print(f"\ngenerated hostile cases: {total} ({len(VALUE_CASES)} option values, {len(PATH_CASES)} paths, "
-              f"{len(COMMANDS)} base commands, {len(TEMPLATE_CASES)} + {len(FIGURE_CASES)} template parameters, "
+              f"{len(COMMANDS)} base commands, {real} real writes, {len(TEMPLATE_CASES)} + {len(FIGURE_CASES)} template parameters, "
               f"{len(TEMPLATES)} papermill runs); run in this session: {dict(COUNTS)}; failing: {len(FOUND)}")
         for case, problems in FOUND:
             print(f"  {case}: {'; '.join(problems)}")
