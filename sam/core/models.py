@@ -36,7 +36,7 @@ import numpy as np
 from sam.core.params import InitialState, RunConfig, SAMParams
 from sam.core.rk4 import STATUSES, first_length
 
-__all__ = ["Model", "initial_r0", "Keywords", "REQUIRED", "dataclass_defaults", "GRID_KEYWORDS", "SAM_KEYWORDS", "dop853_on_grid", "check_tolerance", "ENGINES", "check_engine"]
+__all__ = ["Model", "REGISTRY", "MU_MODELS", "get_model", "model_names", "initial_r0", "Keywords", "REQUIRED", "dataclass_defaults", "GRID_KEYWORDS", "SAM_KEYWORDS", "dop853_on_grid", "check_tolerance", "ENGINES", "check_engine"]
 
 #: The DOP853 implementations of :meth:`Model.reference`: ``scipy``'s ``solve_ivp`` (the default) and
 #: the compiled one of :mod:`sam.core.dop853` (the same algorithm, agreeing to round-off).
@@ -44,6 +44,39 @@ ENGINES = ("scipy", "compiled")
 
 #: The default of a :class:`Keywords` parameter that must be given.
 REQUIRED = inspect.Parameter.empty
+
+
+#: Every model of the package by name, as ``"module:attribute"`` (imported on demand by :func:`get_model`,
+#: so that this module imports no model). A new model adds its line here.
+REGISTRY = {
+    "sam": "sam.core.integrate:SAM",
+    "damped": "sam.core.damped:DAMPED",
+    "pulleys": "sam.core.pulleys:PULLEYS",
+    "twoswing": "sam.core.twoswing:TWOSWING",
+}
+
+#: The models whose parameters are ``mu``, ``g`` and the :attr:`Model.extra` ones, with one swinging mass
+#: (state ``r, rdot, theta, thetadot``): what the catalogue's ``model:`` key, the figure template, the
+#: classification and the sweeps accept.
+MU_MODELS = ("sam", "damped")
+
+
+def model_names(names=None) -> tuple:
+    """The registered names (``names``: a subset, e.g. :data:`MU_MODELS`)."""
+    return tuple(REGISTRY) if names is None else tuple(names)
+
+
+def get_model(model, *, allowed=MU_MODELS, name: str = "model") -> "Model":
+    """The :class:`Model` named ``model`` (a registered name) or ``model`` itself; ``ValueError`` naming
+    ``name`` and the allowed models otherwise (``allowed``: the names accepted, default :data:`MU_MODELS`)."""
+    if isinstance(model, Model):
+        if model.name not in allowed:
+            raise ValueError(f"{name} must be one of {', '.join(allowed)} (got the model {model.name!r})")
+        return model
+    if not (isinstance(model, str) and model in allowed and model in REGISTRY):
+        raise ValueError(f"{name} must be one of {', '.join(allowed)} (got {model!r})")
+    module, attr = REGISTRY[model].split(":")
+    return getattr(importlib.import_module(module), attr)
 
 
 def dataclass_defaults(cls, *names) -> tuple:
@@ -200,6 +233,11 @@ class Model:
         model's cached call of :func:`sam.core.dop853.dop853_loop` on ``f``
         and ``lengths`` (the compiled DOP853 of ``engine="compiled"`` and
         :meth:`reference_summary`); None when the model has none.
+    parameters : type, optional
+        The model's frozen parameters dataclass, built by :meth:`params` (a model of
+        :data:`MU_MODELS`: fields ``mu``, ``g`` and the :attr:`extra` ones).
+    extra : tuple, default ()
+        ``(name, default)`` of the parameters beyond ``mu`` and ``g`` (the damped SAM's ``gamma``).
     """
 
     name: str
@@ -214,6 +252,8 @@ class Model:
     initial_lengths: Callable = initial_r0
     draw: str = "sam.core.figures:paper_figure"
     accurate: Callable | None = None
+    parameters: type | None = None
+    extra: tuple = ()
 
     def __post_init__(self):
         from sam.core.trajectory import GridTrajectory
@@ -225,6 +265,18 @@ class Model:
                              f"(got {self.trajectory._ARRAYS!r})")
         if not (isinstance(self.draw, str) and self.draw.count(":") == 1):
             raise ValueError(f"draw must be 'module:function' (got {self.draw!r})")
+
+    def params(self, mu, g, **extra):
+        """The validated parameters ``parameters(mu=mu, g=g, **extra)``; an extra parameter not given takes
+        its default (:attr:`extra`), one the model does not have is a ``TypeError``."""
+        if self.parameters is None:
+            raise ValueError(f"the model {self.name!r} has no parameters dataclass")
+        known = dict(self.extra)
+        for k in extra:
+            if k not in known:
+                raise TypeError(f"the model {self.name!r} has no parameter {k!r} (its extra parameters: "
+                                f"{', '.join(known) or 'none'})")
+        return self.parameters(mu=mu, g=g, **{**known, **extra})
 
     @property
     def state_names(self) -> tuple:
