@@ -261,8 +261,13 @@ def _undetermined_reason(traj, unbounded, chaotic, lam_t, d_ret, periodic) -> st
     return ""
 
 
-def classify(traj, *, lyap_horizon=LYAP_HORIZON) -> Classification:
-    """Classify a :class:`sam.Trajectory` (see the module docstring).
+def classify(traj, *, lyap_horizon=LYAP_HORIZON, model=None) -> Classification:
+    """Classify a :class:`sam.Trajectory` (see the module docstring), or a run of another model of
+    :data:`sam.core.models.MU_MODELS` (the damped SAM's :class:`sam.core.damped.DampedTrajectory`).
+
+    ``model`` (a name or a :class:`sam.core.models.Model`) is the model whose RK4 the Lyapunov run steps; by
+    default the trajectory's own (:func:`sam.core.models.model_of`), so a SAM run is classified exactly as
+    before models were a parameter.
 
     The Lyapunov exponent is computed from the trajectory's own initial
     state, parameters, step and threshold over ``lyap_horizon`` seconds
@@ -271,6 +276,9 @@ def classify(traj, *, lyap_horizon=LYAP_HORIZON) -> Classification:
     A motion without the data for it is ``undetermined``, with the
     ``reason``.
     """
+    from sam.core.models import extra_of, get_model, model_of
+
+    the_model = model_of(traj) if model is None else get_model(model)
     horizon = check_lyap_horizon(lyap_horizon, traj.config.dt)
     r0 = traj.initial.r0
     r_min = float(np.min(traj.r))
@@ -294,7 +302,8 @@ def classify(traj, *, lyap_horizon=LYAP_HORIZON) -> Classification:
             theta0=traj.initial.theta0, r0=r0, rdot0=traj.initial.rdot0, thetadot0=traj.initial.thetadot0,
             g=traj.g, dt=traj.config.dt, threshold=traj.config.threshold,
         )
-        res = lyapunov(traj.mu, t_max=max(horizon, traj.config.t_max), **kw)
+        res = lyapunov(traj.mu, t_max=max(horizon, traj.config.t_max), model=the_model,
+                       extra=extra_of(the_model, traj.params), **kw)
         lam_status, lam_t = res.status, res.t_reached
         lam, lam_half, chaotic = chaos_verdict(res)
     if traj.status == "completed" and not unbounded:

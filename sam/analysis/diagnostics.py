@@ -24,7 +24,8 @@ import numba
 import numpy as np
 
 from sam.core.integrate import build_run, rk4_step
-from sam.core.model import accel, energy
+from sam.core import rk4
+from sam.core.model import accel, accel_yp, energy
 from sam.core.params import SAMParams, check_finite
 from sam.core.runspec import DT, G, THRESHOLD
 
@@ -166,9 +167,9 @@ def integrate_to(y0, y1, y2, y3, mu, g, dt, t_end):
     return y0, y1, y2, y3
 
 
-@numba.njit(cache=True)
-def _benettin(y0, y1, y2, y3, mu, g, dt, n_steps, renorm, d0, u0, u1, u2, u3, r_stop):
-    """Two-trajectory Benettin. Returns ``(times, running_estimate, m, code)``.
+@numba.njit(inline="always", error_model="numpy")
+def _benettin_body(f, y0, y1, y2, y3, p, dt, n_steps, renorm, d0, u0, u1, u2, u3, r_stop):
+    """Two-trajectory Benettin on the model's compiled right-hand side ``f(y, p)``. Returns ``(times, running_estimate, m, code)``.
 
     ``code``: 0 completed, 1 a trajectory reached ``r <= r_stop`` (singular),
     2 non-finite state. ``m`` renormalisations were done.
@@ -185,8 +186,8 @@ def _benettin(y0, y1, y2, y3, mu, g, dt, n_steps, renorm, d0, u0, u1, u2, u3, r_
             if y0 <= r_stop or p0 <= r_stop:
                 code = 1
                 break
-            y0, y1, y2, y3 = _rk4_step(y0, y1, y2, y3, mu, g, dt)
-            p0, p1, p2, p3 = _rk4_step(p0, p1, p2, p3, mu, g, dt)
+            y0, y1, y2, y3 = rk4.rk4_step(f, (y0, y1, y2, y3), p, dt)
+            p0, p1, p2, p3 = rk4.rk4_step(f, (p0, p1, p2, p3), p, dt)
         if code != 0:
             break
         ok, acc, p0, p1, p2, p3 = _renormalise_at(k, (k + 1) * renorm * dt, times, est, acc,
@@ -196,6 +197,20 @@ def _benettin(y0, y1, y2, y3, mu, g, dt, n_steps, renorm, d0, u0, u1, u2, u3, r_
             break
         m = k + 1
     return times[:m].copy(), est[:m].copy(), m, code
+
+
+@numba.njit(cache=True)
+def _benettin(y0, y1, y2, y3, mu, g, dt, n_steps, renorm, d0, u0, u1, u2, u3, r_stop):
+    """:func:`_benettin_body` of the SAM (:func:`sam.core.model.accel_yp`, ``p = (mu, g)``: the paper's step,
+    :func:`sam.core.integrate.rk4_step`), cached."""
+    return _benettin_body(accel_yp, y0, y1, y2, y3, (mu, g), dt, n_steps, renorm, d0, u0, u1, u2, u3, r_stop)
+
+
+@numba.njit(error_model="numpy")
+def _benettin_any(f, y0, y1, y2, y3, p, dt, n_steps, renorm, d0, u0, u1, u2, u3, r_stop):
+    """:func:`_benettin_body` of any model's ``f`` (compiled once per process: numba caches no function that
+    takes a function)."""
+    return _benettin_body(f, y0, y1, y2, y3, p, dt, n_steps, renorm, d0, u0, u1, u2, u3, r_stop)
 
 
 @numba.njit(cache=True)
@@ -310,6 +325,8 @@ def lyapunov(
     threshold=THRESHOLD,
     d0=LYAP_D0,
     renorm=LYAP_RENORM,
+    model="sam",
+    extra=None,
 ) -> LyapunovResult:
     """Largest Lyapunov exponent of the orbit from a given initial state.
 
@@ -333,12 +350,21 @@ def lyapunov(
     renorm : float
         Renormalisation interval in s, a multiple of ``dt`` (rounded to the
         nearest whole number of steps, at least one).
+    model : str or sam.core.models.Model, default "sam"
+        The model whose RK4 is stepped, one of :data:`sam.core.models.MU_MODELS` (the SAM: the paper's
+        step, bit for bit as before models were a parameter).
+    extra : dict, optional
+        The model's extra parameters (the damped SAM's ``gamma``).
 
     Returns
     -------
     LyapunovResult
     """
+    from sam.core.models import get_model
+
+    the_model = get_model(model)
     params, initial, config = build_run(mu, theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold)
+    model_params = the_model.params(params.mu, params.g, **(extra or {}))
     d0 = check_finite("d0", d0)
     if not 0 < d0 <= 1e-3:
         raise ValueError(f"d0 must be in (0, 1e-3] (got {d0!r})")
@@ -347,10 +373,12 @@ def lyapunov(
         raise ValueError(f"renorm must be in (0, t_max/2] s (got {renorm!r})")
     k = max(1, int(round(renorm / config.dt)))
     n = int(config.t_max / config.dt)
-    times, est, m, code = _benettin(
-        initial.r0, initial.rdot0, initial.theta0, initial.thetadot0, params.mu, params.g,
-        config.dt, n, k, d0, 0.5, 0.5, 0.5, 0.5, config.threshold * initial.r0,
-    )
+    start = (initial.r0, initial.rdot0, initial.theta0, initial.thetadot0)
+    rest = (config.dt, n, k, d0, 0.5, 0.5, 0.5, 0.5, config.threshold * initial.r0)
+    if the_model.name == "sam":
+        times, est, m, code = _benettin(*start, params.mu, params.g, *rest)
+    else:
+        times, est, m, code = _benettin_any(the_model.f, *start, the_model.pack(model_params), *rest)
     status = ("completed", "singular", "overflow")[code]
     half = math.nan
     if m:

@@ -199,7 +199,8 @@ def _dop853_damped(y0, p, n, dt, stops, rtol, atol, store, times):
 #: The damped SAM as :class:`sam.core.models.Model`: state ``[r, rdot, theta, thetadot]``, ``p = (mu, g, gamma)``.
 DAMPED = Model(name="damped", f=_damped_f, kernel=_rk4_damped, pack=_pack, rhs=damped_rhs, energy=damped_energy,
                trajectory=DampedTrajectory, method="rk4-damped", accurate=_dop853_damped,
-               parameters=DampedParams, extra=(("gamma", 0.0),))
+               parameters=DampedParams, extra=(("gamma", 0.0),),
+               api=("sam.core.damped:simulate_damped", "sam.core.damped:simulate_damped_reference"))
 
 
 # --- Python API -------------------------------------------------------------

@@ -36,7 +36,8 @@ import numpy as np
 from sam.core.params import InitialState, RunConfig, SAMParams
 from sam.core.rk4 import STATUSES, first_length
 
-__all__ = ["Model", "REGISTRY", "MU_MODELS", "get_model", "model_names", "initial_r0", "Keywords", "REQUIRED", "dataclass_defaults", "GRID_KEYWORDS", "SAM_KEYWORDS", "dop853_on_grid", "check_tolerance", "ENGINES", "check_engine"]
+__all__ = ["Model", "REGISTRY", "MU_MODELS", "get_model", "model_names", "model_of",
+           "simulate_model", "simulate_model_reference", "extra_of", "initial_r0", "Keywords", "REQUIRED", "dataclass_defaults", "GRID_KEYWORDS", "SAM_KEYWORDS", "dop853_on_grid", "check_tolerance", "ENGINES", "check_engine"]
 
 #: The DOP853 implementations of :meth:`Model.reference`: ``scipy``'s ``solve_ivp`` (the default) and
 #: the compiled one of :mod:`sam.core.dop853` (the same algorithm, agreeing to round-off).
@@ -77,6 +78,48 @@ def get_model(model, *, allowed=MU_MODELS, name: str = "model") -> "Model":
         raise ValueError(f"{name} must be one of {', '.join(allowed)} (got {model!r})")
     module, attr = REGISTRY[model].split(":")
     return getattr(importlib.import_module(module), attr)
+
+
+def model_of(traj) -> "Model":
+    """The model of :data:`MU_MODELS` whose trajectory class is exactly ``type(traj)`` (the SAM's
+    :class:`sam.core.trajectory.Trajectory`, the damped SAM's subclass of it); ``ValueError`` otherwise."""
+    for name in MU_MODELS:
+        m = get_model(name)
+        if type(traj) is m.trajectory:
+            return m
+    raise ValueError(f"traj must be a trajectory of one of the models {', '.join(MU_MODELS)} "
+                     f"(got a {type(traj).__name__})")
+
+
+def extra_of(model: "Model", params) -> dict:
+    """``{name: value}`` of ``model``'s extra parameters (:attr:`Model.extra`) in ``params``."""
+    return {k: getattr(params, k) for k, _ in model.extra}
+
+
+def _api(model, which: int, extra):
+    m = get_model(model)
+    if not m.api:
+        raise ValueError(f"the model {m.name!r} has no keyword API")
+    known = dict(m.extra)
+    for k in extra or {}:
+        if k not in known:
+            raise ValueError(f"the model {m.name!r} has no parameter {k!r} (its extra parameters: "
+                             f"{', '.join(known) or 'none'})")
+    module, name = m.api[which].split(":")
+    return getattr(importlib.import_module(module), name)
+
+
+def simulate_model(model, mu, extra=None, **run):
+    """The paper's RK4 run of ``model`` (a name of :data:`MU_MODELS` or a :class:`Model`) through its keyword
+    API (:attr:`Model.api`; the SAM's is :func:`sam.simulate`, so its runs are exactly ``sam.simulate``'s):
+    ``mu``, the model's extra parameters ``extra`` (a dict) and :func:`sam.simulate`'s keywords ``run``."""
+    return _api(model, 0, extra)(mu, **(extra or {}), **run)
+
+
+def simulate_model_reference(model, mu, extra=None, **run):
+    """The DOP853 run of :func:`simulate_model` (the SAM's :func:`sam.simulate_reference`); ``run`` may hold
+    ``rtol``, ``atol`` and ``engine``."""
+    return _api(model, 1, extra)(mu, **(extra or {}), **run)
 
 
 def dataclass_defaults(cls, *names) -> tuple:
@@ -238,6 +281,9 @@ class Model:
         :data:`MU_MODELS`: fields ``mu``, ``g`` and the :attr:`extra` ones).
     extra : tuple, default ()
         ``(name, default)`` of the parameters beyond ``mu`` and ``g`` (the damped SAM's ``gamma``).
+    api : tuple, default ()
+        ``("module:simulate", "module:reference")``: the model's keyword functions ``f(mu, **extra, **run)``
+        (the SAM's :func:`sam.simulate` and :func:`sam.simulate_reference`), used by :func:`simulate_model`.
     """
 
     name: str
@@ -254,6 +300,7 @@ class Model:
     accurate: Callable | None = None
     parameters: type | None = None
     extra: tuple = ()
+    api: tuple = ()
 
     def __post_init__(self):
         from sam.core.trajectory import GridTrajectory

@@ -37,6 +37,8 @@ class _ChunkTask:
     image_dpi: int | None = None  # None: no images
     lyap_horizon: float | None = None  # None: no diagnostics
     robustness: bool = False  # the orbit's answer beside each row (sam.analysis.robustness.sweep_verdict)
+    model: str = "sam"  # a name of sam.core.models.MU_MODELS (a name: it pickles to a worker)
+    extra: tuple = ()  # the model's extra parameters, (name, value) pairs
 
 
 def _with_robustness(task: _ChunkTask, rows: list) -> list:
@@ -58,11 +60,17 @@ def _run_chunk(task: _ChunkTask):
     """
     diagnostics = task.lyap_horizon is not None
     if not task.image_dpi and not diagnostics:
-        return task.index, _with_robustness(task, summary_rows(task.mus, task.run)), [None] * len(task.mus)
+        rows = summary_rows(task.mus, task.run, model=task.model, extra=dict(task.extra))
+        return task.index, _with_robustness(task, rows), [None] * len(task.mus)
     writer = PaperImageWriter(task.image_dpi) if task.image_dpi else None
     rows, pngs = [], []
     for mu in task.mus:
-        traj = simulate(mu, **task.run)
+        if task.model == "sam":
+            traj = simulate(mu, **task.run)
+        else:
+            from sam.core.models import simulate_model
+
+            traj = simulate_model(task.model, mu, dict(task.extra), **task.run)
         rows.append(SweepRow.from_trajectory(traj, diagnostics=diagnostics, lyap_horizon=task.lyap_horizon))
         pngs.append(writer.png(traj) if writer is not None and traj.status != "overflow" else None)
     return task.index, _with_robustness(task, rows), pngs
@@ -164,7 +172,7 @@ def _warm(tasks):
         return iter(())
     run = dict(first.run, t_max=2.5 * first.run["dt"])
     simulate(first.mus[0], **run)
-    summary_rows(first.mus[:1], run)
+    summary_rows(first.mus[:1], run, model=first.model, extra=dict(first.extra))
     if first.lyap_horizon is not None:  # the Lyapunov kernel
         classify(simulate(first.mus[0], **dict(run, t_max=0.5)), lyap_horizon=0.5)
     if first.image_dpi:
@@ -295,6 +303,8 @@ def sweep(
     diagnostics=False,
     lyap_horizon=LYAP_HORIZON,
     robustness=False,
+    model="sam",
+    extra=None,
     **run,
 ) -> list[SweepRow]:
     """Integrate one trajectory per ``mu`` and summarise each (the paper's Program 2, without images).
@@ -329,7 +339,11 @@ def sweep(
         Also the orbit's answer for each ``mu`` (:attr:`SweepRow.robustness`,
         :func:`sam.analysis.robustness.sweep_verdict`: the compiled DOP853 at the two
         tolerances :data:`sam.analysis.robustness.SWEEP_RTOLS`, and the robustness
-        verdict of the paper's program's outcome against it).
+        verdict of the paper's program's outcome against it). The SAM's only.
+    model : str, default "sam"
+        The model integrated, a name of :data:`sam.core.models.MU_MODELS` (the damped SAM: ``"damped"``).
+    extra : dict, optional
+        The model's extra parameters, shared by every ``mu`` (the damped SAM's ``{"gamma": 0.1}``).
 
     Returns
     -------
@@ -345,13 +359,20 @@ def sweep(
         parameter (by :mod:`sam.core.params`), too many values, or bad
         ``workers`` / ``chunk_size`` / ``lyap_horizon``.
     """
+    from sam.core.models import get_model
+
     run = SAM_KEYWORDS.bind("sweep", run)
     horizon = _check_lyap_horizon(diagnostics, lyap_horizon)
     robustness = _check_robustness(robustness)
+    the_model = get_model(model)
+    if robustness and the_model.name != "sam":
+        raise ValueError(f"robustness=True is available for model 'sam' only (got model {the_model.name!r})")
     mus = _check_mus(mus)
     if not mus:
         return []
     run = _validated_run(mus[0], **run)
+    extra = tuple(sorted((extra or {}).items()))
+    the_model.params(mus[0], run["g"], **dict(extra))  # the extra parameters checked before any work
     from sam.core.params import SAMParams
 
     if horizon is not None:
@@ -366,7 +387,7 @@ def sweep(
         workers = 1
     tasks = (
         _ChunkTask(index=i, mus=tuple(mus[i * chunk_size : (i + 1) * chunk_size]), run=run, lyap_horizon=horizon,
-                   robustness=robustness)
+                   robustness=robustness, model=the_model.name, extra=extra)
         for i in range(n_chunks)
     )
     results: dict[int, list] = {}

@@ -9,8 +9,9 @@ import math
 import numba
 import numpy as np
 
-from sam.core.integrate import STATUS_CODES, build_run, rk4_step, warn_equilibrium
-from sam.core.model import energy_bound
+from sam.core import rk4
+from sam.core.integrate import STATUS_CODES, build_run, warn_equilibrium
+from sam.core.model import accel_yp, energy_bound
 from sam.core.params import SAMParams
 from .grid import SweepRow
 
@@ -54,9 +55,11 @@ def _start_lane(k, st, steps, lmin, lmax, le0, lmx, lnan, r0, rdot0, theta0, the
     lnan[k] = False
 
 
-@numba.njit(cache=True, error_model="numpy")
-def _summary_kernel(mus, lanes, r0, rdot0, theta0, thetadot0, g, dt, n, r_stop):
-    """Integrate one trajectory per ``mu`` with :func:`sam.core.integrate.rk4_step`, ``lanes`` at a time.
+@numba.njit(inline="always", error_model="numpy")
+def _summary_body(f, tail, mus, lanes, r0, rdot0, theta0, thetadot0, g, dt, n, r_stop):
+    """Integrate one trajectory per ``mu`` with the paper's RK4 (:func:`sam.core.rk4.rk4_step`) on the
+    model's compiled right-hand side ``f(y, p)``, ``p = (mu,) + tail`` (the SAM's ``tail = (g,)``, so its
+    step is :func:`sam.core.integrate.rk4_step`), ``lanes`` at a time.
 
     Each loop iteration advances every busy lane by one step (independent
     trajectories, so their libm latencies overlap); a lane that stops is
@@ -119,7 +122,7 @@ def _summary_kernel(mus, lanes, r0, rdot0, theta0, thetadot0, g, dt, n, r_stop):
             elif y0 <= r_stop:
                 done = 1
             else:
-                z0, z1, z2, z3 = rk4_step(y0, y1, y2, y3, mu, g, dt)
+                z0, z1, z2, z3 = rk4.rk4_step(f, (y0, y1, y2, y3), (mu,) + tail, dt)
                 if not (math.isfinite(z0) and math.isfinite(z1) and math.isfinite(z2) and math.isfinite(z3)):
                     done = 2
                 else:
@@ -145,7 +148,20 @@ def _summary_kernel(mus, lanes, r0, rdot0, theta0, thetadot0, g, dt, n, r_stop):
     return npts, code, rmin, rmax, emax, e0s
 
 
-def summary_rows(mus, run: dict, lanes: int = SWEEP_LANES) -> list[SweepRow]:
+@numba.njit(cache=True, error_model="numpy")
+def _summary_kernel(mus, lanes, r0, rdot0, theta0, thetadot0, g, dt, n, r_stop):
+    """:func:`_summary_body` of the SAM (:func:`sam.core.model.accel_yp`, ``p = (mu, g)``), cached."""
+    return _summary_body(accel_yp, (g,), mus, lanes, r0, rdot0, theta0, thetadot0, g, dt, n, r_stop)
+
+
+@numba.njit(error_model="numpy")
+def _summary_kernel_any(f, tail, mus, lanes, r0, rdot0, theta0, thetadot0, g, dt, n, r_stop):
+    """:func:`_summary_body` of any model of :data:`sam.core.models.MU_MODELS` (compiled once per process:
+    numba caches no function that takes a function)."""
+    return _summary_body(f, tail, mus, lanes, r0, rdot0, theta0, thetadot0, g, dt, n, r_stop)
+
+
+def summary_rows(mus, run: dict, lanes: int = SWEEP_LANES, *, model="sam", extra=None) -> list[SweepRow]:
     """The rows of ``mus`` from the compiled kernel, without storing trajectories.
 
     Equal, field by field, to ``SweepRow.from_trajectory(sam.simulate(mu, **run))``
@@ -159,17 +175,32 @@ def summary_rows(mus, run: dict, lanes: int = SWEEP_LANES) -> list[SweepRow]:
         Keyword arguments of :func:`sam.simulate` other than ``mu`` (all of them).
     lanes : int, default :data:`SWEEP_LANES`
         Trajectories interleaved in one loop iteration, ``>= 1``.
+    model : str or sam.core.models.Model, default "sam"
+        A model of :data:`sam.core.models.MU_MODELS`; its rows equal
+        ``SweepRow.from_trajectory(sam.core.models.simulate_model(model, mu, extra, **run))``. The energy
+        columns are the SAM's energy ``E/m`` (the damped SAM's decays: its ``energy_drift`` is the damping).
+    extra : dict, optional
+        The model's extra parameters (the damped SAM's ``gamma``), shared by every ``mu``.
     """
     if isinstance(lanes, bool) or not isinstance(lanes, (int, np.integer)) or lanes < 1:
         raise ValueError(f"lanes must be an integer >= 1 (got {lanes!r})")
     mus = [float(m) for m in mus]
     if not mus:
         return []
+    from sam.core.models import get_model
+
+    the_model = get_model(model)
     params, initial, config = build_run(mus[0], **run)
     for mu in mus[1:]:
         SAMParams(mu=mu, g=params.g)
+    tail = the_model.pack(the_model.params(mus[0], params.g, **(extra or {})))[1:]  # p = (mu,) + tail
     warn_equilibrium(initial, 3)
-    npts, code, rmin, rmax, emax, e0s = _summary_kernel(
+    if the_model.name == "sam":
+        kernel = _summary_kernel
+    else:
+        def kernel(*args):
+            return _summary_kernel_any(the_model.f, tail, *args)
+    npts, code, rmin, rmax, emax, e0s = kernel(
         np.array(mus, dtype=np.float64),
         int(lanes),
         initial.r0,
