@@ -41,6 +41,9 @@ parts:
       - file: book/generated/pivot-mu3-heart
       - file: book/generated/pivot-mu2
       - file: book/generated/pivot-mu6
+  - caption: "Figures: Extensions of the machine"
+    chapters:
+      - file: book/generated/damped-mu3
   - caption: "Beyond the paper"
     chapters:
       - file: book/generated/paper_code

@@ -35,6 +35,9 @@ groups:
   pivot:
     title: Orbits launched from the pivot
     source: "Wikipedia's singular and mu = 3 collision orbits (Tufillaro's Type B); launch parameters chosen here, not read from the article"
+  extensions:
+    title: Extensions of the machine
+    source: "Pujol, Pérez, Ramis, Sierra, Luque, Tufillaro et al., 'Swinging Atwood Machine: experimental and numerical results', Physica D 239 (2010) 1067 (friction on the string; they measure an exponential energy decay); a linear damping rate gamma chosen here, not measured"
 
 figures:
   # --- the paper's six Wikipedia comparisons --------------------------------
@@ -203,3 +206,9 @@ figures:
   - {id: pivot-mu3-heart,    group: pivot, title: "μ = 3 collision orbit, heart (launch at 120°)",   mu: 3.0, theta0: 120.0, r0: 0.01, rdot0: 3.0, t_max: 3.0, dt: 0.0001, threshold: 0.5}
   - {id: pivot-mu2,          group: pivot, title: "μ = 2 singular orbit from the pivot (launch at 45°)", mu: 2.0, theta0: 45.0, r0: 0.01, rdot0: 3.0, t_max: 5.0, dt: 0.0001, threshold: 0.5}
   - {id: pivot-mu6,          group: pivot, title: "μ = 6 singular orbit from the pivot (launch at 45°)", mu: 6.0, theta0: 45.0, r0: 0.01, rdot0: 3.0, t_max: 5.0, dt: 0.0001, threshold: 0.5}
+
+  # --- extensions of the machine (model: a model of sam.core.models.MU_MODELS other than the SAM) --------
+  # The SAM with linear damping on the string (sam.core.damped): -gamma rdot in the radial equation, from a
+  # Rayleigh dissipation gamma rdot^2 / 2; the energy decays at dE/dt = -gamma rdot^2. Wikipedia's mu = 3 orbit
+  # from rest at 90 deg (gallery-mu3), damped at gamma = 0.1 1/s: the same template and the same drift gate.
+  - {id: damped-mu3, group: extensions, model: damped, gamma: 0.1, title: "μ = 3, θ₀ = +90°, linear damping on the string (γ = 0.1 1/s)", mu: 3.0, theta0: 90.0}

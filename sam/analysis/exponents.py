@@ -95,12 +95,13 @@ def span_of(study) -> float:
 
 
 def exponent_spread(mu, *, theta0, r0=1.0, rdot0=0.0, thetadot0=0.0, g=9.8, threshold=0.01, span,
-                    dt=LYAP_DT) -> ExponentSpread:
+                    dt=LYAP_DT, model="sam", extra=None) -> ExponentSpread:
     """The exponent over ``span`` s with the baseline and each changed setting (see the module docstring).
 
     ``dt`` is the baseline step (the figure's own; the ladder is ``dt``, ``dt/2``, ``dt/4``). Each run's
     verdict is :func:`sam.analysis.classify.chaos_verdict` (the exponent against its own value at half the time
     reached, over at least ``LYAP_MIN_TIME``); the exponent is chaotic only if every run is, regular only if none is.
+    ``model`` and ``extra``: the model the Lyapunov runs step (:func:`sam.analysis.diagnostics.lyapunov`).
     """
     ladder = tuple(dt * f / LYAP_DT for f in DT_LADDER)
     settings = [("baseline", ladder[0], LYAP_D0, LYAP_RENORM)]
@@ -114,7 +115,7 @@ def exponent_spread(mu, *, theta0, r0=1.0, rdot0=0.0, thetadot0=0.0, g=9.8, thre
     if span < 2 * RENORM_ALTERNATIVE:
         return ExponentSpread(float(span), tuple(settings), (), (), (), math.nan, math.nan, TOO_SHORT)
     runs = [lyapunov(mu, theta0=theta0, r0=r0, rdot0=rdot0, thetadot0=thetadot0, g=g, t_max=span, dt=dt,
-                     threshold=threshold, d0=d0, renorm=rn) for _, dt, d0, rn in settings]
+                     threshold=threshold, d0=d0, renorm=rn, model=model, extra=extra) for _, dt, d0, rn in settings]
     verdicts = [chaos_verdict(r) for r in runs]
     ests = tuple(float(v[0]) for v in verdicts)
     halves = tuple(float(v[1]) for v in verdicts)
@@ -134,7 +135,8 @@ def exponent_spread(mu, *, theta0, r0=1.0, rdot0=0.0, thetadot0=0.0, g=9.8, thre
 def orbit_exponent(study) -> ExponentSpread:
     """:func:`exponent_spread` of a robustness study's orbit over :func:`span_of` it."""
     return exponent_spread(study.mu, theta0=study.theta0, r0=study.r0, rdot0=study.rdot0, thetadot0=study.thetadot0,
-                           g=study.g, threshold=study.threshold, span=span_of(study), dt=study.dt)
+                           g=study.g, threshold=study.threshold, span=span_of(study), dt=study.dt,
+                           model=getattr(study, "model", "sam"), extra=dict(getattr(study, "extra", ())))
 
 
 def spread_dict(x: ExponentSpread) -> dict:

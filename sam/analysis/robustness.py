@@ -222,6 +222,10 @@ class RobustnessStudy:
         is singular, s.
     exit_decimals : int or None
         The decimals on which every converged event time agrees.
+    model : str, default "sam"
+        The model both ladders integrate (a name of :data:`sam.core.models.MU_MODELS`).
+    extra : tuple, default ()
+        Its extra parameters, ``(name, value)`` pairs (the damped SAM's ``gamma``).
     """
 
     mu: float
@@ -245,6 +249,8 @@ class RobustnessStudy:
     exit_verdict: str | None
     exit_time: float | None
     exit_decimals: int | None
+    model: str = "sam"
+    extra: tuple = ()
 
     @property
     def orbit_answer(self) -> str:
@@ -299,15 +305,18 @@ class OrbitAnswer:
     exit_decimals: int | None
 
 
-def _orbit_answer(mu, run: dict, dt: float, rtols, engine: str, agreement_tol: float):
-    """``(OrbitAnswer, the most accurate trajectory)`` on validated inputs (``run``: simulate keywords but ``dt``)."""
+def _orbit_answer(mu, run: dict, dt: float, rtols, engine: str, agreement_tol: float, model="sam", extra=None):
+    """``(OrbitAnswer, the most accurate trajectory)`` on validated inputs (``run``: simulate keywords but ``dt``;
+    ``model``, ``extra``: :func:`sam.core.models.simulate_model_reference`, the SAM's :func:`sam.simulate_reference`)."""
     import warnings
 
-    from sam.core.integrate import EquilibriumWarning, simulate_reference
+    from sam.core.integrate import EquilibriumWarning
+    from sam.core.models import simulate_model_reference
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", EquilibriumWarning)
-        acc = [simulate_reference(mu, **run, dt=dt, rtol=rt, atol=rt, engine=engine) for rt in rtols]
+        acc = [simulate_model_reference(model, mu, extra, **run, dt=dt, rtol=rt, atol=rt, engine=engine)
+               for rt in rtols]
     thr, r0 = run["threshold"], run["r0"]
 
     def closest(t):
@@ -353,7 +362,7 @@ def orbit_answer(mu, *, theta0, r0=1.0, rdot0=0.0, thetadot0=0.0, g=G, t_max, dt
 
 
 def robustness_study(mu, *, theta0, r0=1.0, rdot0=0.0, thetadot0=0.0, g=G, t_max, dt=DT, threshold=THRESHOLD,
-                     step_factors=STEP_FACTORS, rtols=RTOLS, engine=ENGINE) -> RobustnessStudy:
+                     step_factors=STEP_FACTORS, rtols=RTOLS, engine=ENGINE, model="sam", extra=None) -> RobustnessStudy:
     """Both ladders of one initial state, and the verdicts (see the module docstring).
 
     Parameters
@@ -368,18 +377,28 @@ def robustness_study(mu, *, theta0, r0=1.0, rdot0=0.0, thetadot0=0.0, g=G, t_max
         DOP853 tolerances (rtol = atol), at least 2, strictly decreasing.
     engine : {"compiled", "scipy"}
         The DOP853 of :func:`sam.simulate_reference` (default :data:`ENGINE`).
+    model : str, default "sam"
+        The model both ladders integrate, a name of :data:`sam.core.models.MU_MODELS`
+        (:func:`sam.core.models.simulate_model`: the SAM's runs are :func:`sam.simulate`'s).
+    extra : dict, optional
+        The model's extra parameters (the damped SAM's ``gamma``).
 
     Raises
     ------
     ValueError
         On bad input, naming the parameter, before any integration.
     """
+    from sam.core.models import get_model, simulate_model
+
+    the_model = get_model(model)
     factors = tuple(step_factors)
     if any(isinstance(f, bool) or not isinstance(f, (int, float)) or not (math.isfinite(f) and f > 0)
            for f in factors) or 1.0 not in factors:
         raise ValueError(f"step_factors must be positive numbers including 1 (the paper's step) (got {step_factors!r})")
     rtols, _ = decidable._validated_tolerances(rtols, None)
     params, initial, config = build_run(mu, theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold)
+    the_model.params(params.mu, params.g, **(extra or {}))  # the extra parameters checked before any work
+    extra = dict(extra or {})
     # a rung finer than the paper's step whose grid would pass the package's cap is left out (and listed)
     factors = tuple(f for f in factors if f >= 1.0 or config.t_max / (config.dt * f) <= MAX_POINTS)
     run = dict(theta0=initial.theta0, r0=initial.r0, rdot0=initial.rdot0, thetadot0=initial.thetadot0, g=params.g,
@@ -395,7 +414,7 @@ def robustness_study(mu, *, theta0, r0=1.0, rdot0=0.0, thetadot0=0.0, g=G, t_max
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", EquilibriumWarning)
-        rk = {f: simulate(params.mu, **run, dt=config.dt * f) for f in factors}
+        rk = {f: simulate_model(the_model, params.mu, extra, **run, dt=config.dt * f) for f in factors}
         fine = sorted(rk)[:2]
         a_, b_ = (rk[f] for f in fine) if len(fine) == 2 else (None, None)
         unsettled = a_ is not None and (outcome_class(a_.status) != outcome_class(b_.status)
@@ -403,11 +422,11 @@ def robustness_study(mu, *, theta0, r0=1.0, rdot0=0.0, thetadot0=0.0, g=G, t_max
         if unsettled:
             for f in EXTRA_FACTORS:  # not settled: finer rungs, within the package's grid cap
                 if f < fine[0] and config.t_max / (config.dt * f) <= MAX_POINTS:
-                    rk[f] = simulate(params.mu, **run, dt=config.dt * f)
+                    rk[f] = simulate_model(the_model, params.mu, extra, **run, dt=config.dt * f)
     steps = tuple(StepRun(dt=config.dt * f, status=t.status, t_end=float(t.t_end), r_min=float(np.min(t.r)),
                           r_max=float(np.max(t.r)), margin=_margin(float(np.min(t.r)), config.threshold, initial.r0))
                   for f, t in rk.items())
-    ans, best = _orbit_answer(params.mu, run, config.dt, rtols, engine, agreement_tol)
+    ans, best = _orbit_answer(params.mu, run, config.dt, rtols, engine, agreement_tol, the_model, extra)
     paper = rk[1.0]
     program_agreement = _first_parting(paper, best, agreement_tol)
     program = outcome_class(paper.status)
@@ -420,6 +439,7 @@ def robustness_study(mu, *, theta0, r0=1.0, rdot0=0.0, thetadot0=0.0, g=G, t_max
         accurate=ans.accurate, agreement_tol=agreement_tol, horizon=ans.horizon, program_agreement=program_agreement,
         program=program, program_t_end=float(paper.t_end), converged=ans.converged, verdict=verdict,
         exit_verdict=exit_v, exit_time=ans.exit_time, exit_decimals=ans.exit_decimals,
+        model=the_model.name, extra=tuple(extra.items()),
     )
 
 
@@ -442,9 +462,12 @@ def study_dict(s: RobustnessStudy) -> dict:
         return [{key: getattr(r, key), "status": r.status, "t_end": r.t_end, "r_min": _num(r.r_min),
                  "r_max": _num(r.r_max), "margin": _num(r.margin)} for r in rs]
 
+    inputs = {"mu": s.mu, "theta0": s.theta0, "r0": s.r0, "rdot0": s.rdot0, "thetadot0": s.thetadot0, "g": s.g,
+              "t_max": s.t_max, "dt": s.dt, "threshold": s.threshold}
+    if s.model != "sam":  # a SAM study's data are as before models were a parameter
+        inputs.update({"model": s.model, **dict(s.extra)})
     return {
-        "inputs": {"mu": s.mu, "theta0": s.theta0, "r0": s.r0, "rdot0": s.rdot0, "thetadot0": s.thetadot0, "g": s.g,
-                   "t_max": s.t_max, "dt": s.dt, "threshold": s.threshold},
+        "inputs": inputs,
         "steps": runs(s.steps, "dt"), "accurate": runs(s.accurate, "rtol"),
         "agreement_tol": s.agreement_tol, "horizon": _num(s.horizon), "program_agreement": _num(s.program_agreement),
         "program": s.program, "program_t_end": s.program_t_end, "converged": s.converged, "verdict": s.verdict,

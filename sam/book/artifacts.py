@@ -95,13 +95,12 @@ def artifact_paths(figure_id: str, outdir) -> dict:
 
 
 def _head(traj, upto: int):
-    """``traj`` cut after grid point ``upto`` (same outcome and parameters)."""
+    """``traj`` cut after grid point ``upto`` (same outcome and parameters); the arrays cut are the ones the
+    trajectory's class names (``_ARRAYS``: ``t`` and its model's state names, :attr:`sam.core.models.Model.state_names`)."""
     import dataclasses
 
     cut = slice(0, upto + 1)
-    return dataclasses.replace(
-        traj, t=traj.t[cut], r=traj.r[cut], rdot=traj.rdot[cut], theta=traj.theta[cut], thetadot=traj.thetadot[cut]
-    )
+    return dataclasses.replace(traj, **{name: getattr(traj, name)[cut] for name in traj._ARRAYS})
 
 
 def render_drift_png(traj, path, *, upto: int | None = None) -> Path:
@@ -160,8 +159,8 @@ def drift_span(traj, half=None) -> dict:
     ----------
     traj : sam.Trajectory
     half : sam.Trajectory, optional
-        The same run at ``dt/2`` (default: ``sam.simulate`` of ``traj``'s
-        parameters at ``dt/2``, in the arithmetic of the ``sam`` that runs).
+        The same run at ``dt/2`` (default: the run of ``traj``'s model, ``sam.simulate`` for the SAM, with
+        its parameters at ``dt/2``, in the arithmetic of the ``sam`` that runs).
 
     Returns
     -------
@@ -173,12 +172,13 @@ def drift_span(traj, half=None) -> dict:
     from sam.book.drift import horizon_between, render_index
 
     if half is None:
-        from sam.core.integrate import simulate
+        from sam.core.models import extra_of, model_of, simulate_model
 
         i, c = traj.initial, traj.config
-        half = simulate(
-            traj.mu, theta0=i.theta0, r0=i.r0, rdot0=i.rdot0, thetadot0=i.thetadot0, g=traj.g,
-            t_max=c.t_max, dt=c.dt / 2, threshold=c.threshold,
+        model = model_of(traj)  # the run's own model (the SAM's: sam.simulate)
+        half = simulate_model(
+            model, traj.mu, extra_of(model, traj.params), theta0=i.theta0, r0=i.r0, rdot0=i.rdot0,
+            thetadot0=i.thetadot0, g=traj.g, t_max=c.t_max, dt=c.dt / 2, threshold=c.threshold,
         )
     hz = horizon_between(traj, half)
     return {

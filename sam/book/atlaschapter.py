@@ -191,7 +191,8 @@ def catalogue_marks(entries, *, mu_min, mu_max, **run) -> list:
     out = []
     for e in entries:
         kw = e.simulate_kwargs()
-        if mu_min <= e.mu <= mu_max and all(kw.get(k) == v for k, v in run.items()):
+        if (getattr(e, "model", "sam") == "sam"  # the atlas sweeps the SAM: another model's figure is not on it
+                and mu_min <= e.mu <= mu_max and all(kw.get(k) == v for k, v in run.items())):
             out.append((e, SweepRow.from_trajectory(e.simulate())))
     return out
 

@@ -45,6 +45,23 @@ RESERVED_IDS = frozenset({"collisions", "ledger", "paper_code", "periodic_orbits
 #: Parameters of an entry, in the notebook template's units and order (:data:`sam.core.runspec.TEMPLATE_ORDER`).
 PARAMETERS = runspec.TEMPLATE_ORDER
 
+#: The model of an entry without a ``model:`` key: the paper's SAM.
+DEFAULT_MODEL = "sam"
+
+
+def model_extras(model: str) -> tuple:
+    """``(name, default)`` of the extra parameters of the catalogue model ``model`` (a name of
+    :data:`sam.core.models.MU_MODELS`; :attr:`sam.core.models.Model.extra`)."""
+    from sam.core.models import get_model
+
+    return get_model(model).extra
+
+
+def _all_extras() -> set:
+    from sam.core.models import MU_MODELS
+
+    return {name for m in MU_MODELS for name, _ in model_extras(m)}
+
 
 @dataclass(frozen=True)
 class Group:
@@ -72,11 +89,24 @@ class FigureEntry:
     g: float
     #: Where the seed paper shows the figure (``position``, ``caption``, ``says``), or None (not a paper figure).
     paper: dict | None = None
+    #: The model integrated (the key ``model:``), a name of :data:`sam.core.models.MU_MODELS`.
+    model: str = DEFAULT_MODEL
+    #: The model's extra parameters (e.g. the damped SAM's ``gamma``), ``(name, value)`` pairs in the
+    #: model's order (:attr:`sam.core.models.Model.extra`); empty for the SAM.
+    extra: tuple = ()
+
+    def extra_params(self) -> dict:
+        """The model's extra parameters, ``{name: value}`` (``{}`` for the SAM)."""
+        return dict(self.extra)
 
     def parameters(self) -> dict:
-        """The papermill parameters of this entry (template units) plus ``figure_id``."""
+        """The papermill parameters of this entry (template units) plus ``figure_id``; for a model other than the
+        SAM also ``model`` and its extra parameters (a SAM figure's parameters are the same as before models)."""
         d = {k: getattr(self, k) for k in PARAMETERS}
         d["figure_id"] = self.id
+        if self.model != DEFAULT_MODEL:
+            d["model"] = self.model
+            d.update(self.extra)
         return d
 
     def simulate_kwargs(self) -> dict:
@@ -88,14 +118,16 @@ class FigureEntry:
         return RunSpec(mu=self.mu, **self.simulate_kwargs())
 
     def simulate(self):
-        from sam.core.integrate import simulate
+        """The paper's RK4 run of this entry's model (:func:`sam.simulate` for the SAM)."""
+        from sam.core.models import simulate_model
 
-        return simulate(self.mu, **self.simulate_kwargs())
+        return simulate_model(self.model, self.mu, self.extra_params(), **self.simulate_kwargs())
 
     def simulate_reference(self, **kw):
-        from sam.core.integrate import simulate_reference
+        """The DOP853 run of this entry's model (:func:`sam.simulate_reference` for the SAM)."""
+        from sam.core.models import simulate_model_reference
 
-        return simulate_reference(self.mu, **self.simulate_kwargs(), **kw)
+        return simulate_model_reference(self.model, self.mu, self.extra_params(), **self.simulate_kwargs(), **kw)
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -250,6 +282,17 @@ def validate_catalogue(data, name: str = "catalogue") -> None:
                                  f"page's file under that name); allowed: any other id, not one of "
                                  f"{', '.join(sorted(reserved))}")
         seen.add(raw["id"])
+        from sam.core.models import MU_MODELS
+
+        model = raw.get("model", DEFAULT_MODEL)
+        if model not in MU_MODELS:
+            raise CatalogueError(f"{name}: {where}: model: got {model!r}; allowed: one of the registered models "
+                                 f"{', '.join(MU_MODELS)} (sam.core.models.MU_MODELS; default {DEFAULT_MODEL})")
+        own = {k for k, _ in model_extras(model)}
+        for k in sorted(_all_extras() - own):
+            if k in raw:
+                raise CatalogueError(f"{name}: {where}: {k}: the model {model!r} has no parameter {k!r}; allowed "
+                                     f"with model {model!r}: {', '.join(sorted(own)) or 'no extra parameter'}")
         if raw["group"] not in data["groups"]:
             raise CatalogueError(f"{name}: {where}: group: got {raw['group']!r}; allowed: one of the groups "
                                  f"declared under 'groups:' ({', '.join(data['groups'])})")
@@ -287,9 +330,14 @@ def load_catalogue(path=None) -> list[FigureEntry]:
             source=groups[raw["group"]].source,
             **{k: float(merged[k]) for k in PARAMETERS},
             paper=raw.get("paper"),
+            model=raw.get("model", DEFAULT_MODEL),
+            extra=tuple((k, float(raw.get(k, default))) for k, default in model_extras(raw.get("model", DEFAULT_MODEL))),
         )
         try:  # the physics ranges, so a bad catalogue fails before any notebook runs
             entry.run_spec()
+            from sam.core.models import get_model
+
+            get_model(entry.model).params(entry.mu, entry.g, **entry.extra_params())
         except ValueError as exc:
             raise CatalogueError(f"{shown}: figure {entry.id!r} (figures[{i}]): {exc}") from None
         entries.append(entry)

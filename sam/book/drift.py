@@ -349,8 +349,10 @@ class Horizon:
 # measurements
 # --------------------------------------------------------------------------
 def entry_params(entry) -> dict:
-    """The run parameters of a catalogue entry as stored in a build npz (SI, radians)."""
-    return {"mu": float(entry.mu), **{k: float(v) for k, v in entry.simulate_kwargs().items()}}
+    """The run parameters of a catalogue entry as stored in a build npz (SI, radians), with its model's extra
+    parameters (the damped SAM's ``gamma``; none for the SAM)."""
+    return {"mu": float(entry.mu), **{k: float(v) for k, v in entry.simulate_kwargs().items()},
+            **{k: float(v) for k, v in getattr(entry, "extra", ())}}
 
 
 def horizon_between(full, half, tol: float = HORIZON_TOL) -> Horizon:
@@ -395,10 +397,11 @@ def predictability_horizon(entry, tol: float = HORIZON_TOL) -> Horizon:
     Horizon
         See :func:`horizon_between`.
     """
-    from sam.core.integrate import simulate
+    from sam.core.models import simulate_model
 
-    kw = entry.simulate_kwargs()
-    return horizon_between(simulate(entry.mu, **kw), simulate(entry.mu, **{**kw, "dt": kw["dt"] / 2}), tol)
+    kw, model, extra = entry.simulate_kwargs(), getattr(entry, "model", "sam"), dict(getattr(entry, "extra", ()))
+    return horizon_between(simulate_model(model, entry.mu, extra, **kw),
+                           simulate_model(model, entry.mu, extra, **{**kw, "dt": kw["dt"] / 2}), tol)
 
 
 def render_index(horizon: Horizon, dt: float) -> int:
@@ -509,12 +512,20 @@ def _rk4_member(y0, p, dt, n, stops, reverse, seed):
     return rk4_loop(accel_yp, first_length, y0, p, dt, n, stops, reverse, seed)
 
 
+@numba.njit(error_model="numpy")
+def _rk4_member_any(f, lengths, y0, p, dt, n, stops, reverse, seed):
+    """:func:`_rk4_member` of any model (its ``f`` and ``lengths``, :class:`sam.core.models.Model`): the loop of
+    the model's own kernel with the same perturbation (compiled once per process: numba caches no function that
+    takes a function)."""
+    return rk4_loop(f, lengths, y0, p, dt, n, stops, reverse, seed)
+
+
 def _ulp_up(x: float, scale: float) -> float:
     return float(np.nextafter(x, math.inf)) if x != 0 else float(np.spacing(abs(scale)))
 
 
-def run_member(params: dict, member: int, *, dt: float | None = None):
-    """One member of the round-off ensemble, as a :class:`sam.Trajectory`.
+def run_member(params: dict, member: int, *, dt: float | None = None, model="sam"):
+    """One member of the round-off ensemble, as a trajectory of ``model`` (a :class:`sam.Trajectory` for the SAM).
 
     Parameters
     ----------
@@ -526,13 +537,19 @@ def run_member(params: dict, member: int, *, dt: float | None = None):
     dt : float, optional
         Step in s instead of ``params["dt"]`` (the same perturbation at
         ``dt/2`` gives the member's own predictability horizon).
+    model : str or sam.core.models.Model, default "sam"
+        The model whose RK4 loop runs (a name of :data:`sam.core.models.MU_MODELS`); ``params`` then also
+        holds its extra parameters (:func:`entry_params`). The SAM's is the cached :func:`_rk4_member`.
 
     Returns
     -------
-    sam.Trajectory
+    trajectory of the model (``sam.Trajectory`` for the SAM)
     """
     from sam.core.integrate import STATUS_CODES, build_run
+    from sam.core.models import get_model
     from sam.core.trajectory import Trajectory
+
+    the_model = get_model(model)
 
     if not (isinstance(member, int) and -1 <= member < len(ENSEMBLE)):
         raise ValueError(f"member must be an int in [-1, {len(ENSEMBLE) - 1}] (got {member!r})")
@@ -548,15 +565,22 @@ def run_member(params: dict, member: int, *, dt: float | None = None):
         scales = (initial.r0, math.sqrt(sam_params.g * initial.r0), 1.0, math.sqrt(sam_params.g / initial.r0))
         y[arg] = _ulp_up(y[arg], scales[arg])
     n = config.n_points
-    out, m, code = _rk4_member(
-        tuple(y), (sam_params.mu, sam_params.g), config.dt, n, (config.threshold * initial.r0,),
-        kind == "reverse", arg if kind == "noise" else 0,
-    )
+    perturbation = (kind == "reverse", arg if kind == "noise" else 0)
+    if the_model.name == "sam":
+        out, m, code = _rk4_member(tuple(y), (sam_params.mu, sam_params.g), config.dt, n,
+                                   (config.threshold * initial.r0,), *perturbation)
+        model_params, traj_class, method = sam_params, Trajectory, {}
+    else:
+        model_params = the_model.params(sam_params.mu, sam_params.g, **{k: p[k] for k, _ in the_model.extra if k in p})
+        out, m, code = _rk4_member_any(the_model.f, the_model.lengths, tuple(y), the_model.pack(model_params),
+                                       config.dt, n, the_model.stops(initial, config), *perturbation)
+        traj_class, method = the_model.trajectory, {"method": the_model.method}
     if m < n:
         out = out[:, :m].copy()
-    return Trajectory(
-        t=np.arange(m) * config.dt, r=out[0], rdot=out[1], theta=out[2], thetadot=out[3],
-        status=STATUS_CODES[code], t_end=(m - 1) * config.dt, params=sam_params, initial=initial, config=config,
+    return traj_class(
+        np.arange(m) * config.dt, *out,
+        status=STATUS_CODES[code], t_end=(m - 1) * config.dt, params=model_params, initial=initial, config=config,
+        **method,
     )
 
 
@@ -575,7 +599,8 @@ def _fmt(x) -> str:
 
 def _compare_params(fid: str, actual: dict, expected: dict, what: str) -> list:
     diffs = []
-    for k in PARAM_KEYS:
+    # the run parameters, then a model's extra ones the expected side names (the damped SAM's gamma)
+    for k in tuple(PARAM_KEYS) + tuple(k for k in expected if k not in PARAM_KEYS):
         if k not in actual:
             diffs.append(f"{k} missing")
         elif not _close(float(actual[k]), float(expected[k]), PARAM_RTOL):
@@ -1224,7 +1249,8 @@ def _ensemble(entry, data: dict, meta: dict, baselines: Path, workdir: Path) -> 
     from sam.book.artifacts import write_artifacts
 
     p = meta["params"]
-    runs = [(run_member(p, m), run_member(p, m, dt=p["dt"] / 2)) for m in range(len(ENSEMBLE))]
+    model = getattr(entry, "model", "sam")
+    runs = [(run_member(p, m, model=model), run_member(p, m, dt=p["dt"] / 2, model=model)) for m in range(len(ENSEMBLE))]
     base = _Run(data)
     span = robust_span(base, [f for f, _ in runs])
     meta["span"] = {"index": span, "time": float(base.t[span]), "full": span == len(base.t) - 1,
@@ -1359,7 +1385,7 @@ def _regenerate_into(baselines: Path, generated: Path, entries, catalogue, log) 
         for e in entries:
             data = _load_npz(generated / f"{e.id}.npz")
             p = entry_params(e)
-            hz = horizon_between(_Run(data), run_member(p, -1, dt=p["dt"] / 2))
+            hz = horizon_between(_Run(data), run_member(p, -1, dt=p["dt"] / 2, model=e.model))
             ri = min(render_index(hz, p["dt"]), len(data["t"]) - 1)
             if int(data.get("drift_render_index", -1)) != ri:
                 raise ValueError(
@@ -1369,10 +1395,8 @@ def _regenerate_into(baselines: Path, generated: Path, entries, catalogue, log) 
             has_png = data["status"] != "overflow"
             png = generated / f"{e.id}.drift.png"
             if has_png:
-                from sam.core.integrate import simulate
-
                 probe = Path(tmp) / f"{e.id}.probe.png"
-                render_drift_png(simulate(e.mu, **e.simulate_kwargs()), probe, upto=ri)
+                render_drift_png(e.simulate(), probe, upto=ri)
                 if probe.read_bytes() != png.read_bytes():
                     raise ValueError(f"generated: {png} is not what this checkout draws for {e.id} (run `make book` first)")
                 atomicio.copy_file(png, baselines / f"{e.id}.png")

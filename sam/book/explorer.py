@@ -314,6 +314,15 @@ class FigureRenderer:
         return buf.getvalue()
 
 
+
+def _sam_entry(entry, parameter: str):
+    """``entry`` if it is a figure of the SAM (the explorer's sliders are the SAM's), else ``ValueError`` naming
+    ``parameter``."""
+    if getattr(entry, "model", "sam") != "sam":
+        raise ValueError(f"{parameter}: the figure {entry.id!r} is a run of the model {entry.model!r}; the explorer "
+                         f"runs the SAM only (allowed: a figure without a 'model:' key, i.e. model sam)")
+    return entry
+
 class Explorer:
     """Sliders, the figure (an ``ipywidgets.Image``) and the readout.
 
@@ -407,7 +416,7 @@ class Explorer:
         explorer template's ``start_figure``) and the known ids."""
         from sam.book.catalogue import get_entry
 
-        entry = get_entry(figure_id, name=parameter)
+        entry = _sam_entry(get_entry(figure_id, name=parameter), parameter)
         params = entry.parameters()
         params.pop("figure_id")
         params.update(overrides)
@@ -556,7 +565,7 @@ def static_explorer(figure_id: str = DEFAULT_FIGURE, *, parameter: str = "figure
 
     from sam.book.catalogue import get_entry
 
-    entry = get_entry(figure_id, name=parameter)
+    entry = _sam_entry(get_entry(figure_id, name=parameter), parameter)
     params = entry.parameters()
     params.pop("figure_id")
     params.update(overrides)

@@ -490,7 +490,9 @@ class LedgerContext:
         """
         from sam.book.robustnesschapter import studies_for
 
-        ctx = cls(entries=list(catalogue if catalogue is not None else load_catalogue()), outdir=outdir)
+        entries = catalogue if catalogue is not None else load_catalogue()
+        # the claims are the SAM's: a figure of another model (catalogue key model:) is no instance of them
+        ctx = cls(entries=[e for e in entries if getattr(e, "model", "sam") == "sam"], outdir=outdir)
         for e in ctx.entries:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", EquilibriumWarning)

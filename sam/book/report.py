@@ -39,6 +39,8 @@ __all__ = [
     "AGREEMENT_TOL",
     "BOUND_RTOL",
     "PARAMETER_DOC",
+    "MODEL_DOC",
+    "validate_model",
     "Agreement",
     "agreement_time",
     "trajectory_agreement",
@@ -83,6 +85,36 @@ BOUND_RTOL = 1e-6
 PARAMETER_DOC = (("figure_id", "-", "catalogue id; names the output files"),) + tuple(
     (p.name, p.display_unit, p.meaning) for p in map(runspec.parameter, runspec.TEMPLATE_ORDER)
 )
+
+#: The figure template's model parameters (the catalogue's ``model:`` key and a model's extra parameters),
+#: ``(name, unit, meaning)``; a page's parameter table shows them for a model other than the SAM.
+MODEL_DOC = (
+    ("model", "-", "the model integrated: sam (the paper's) or damped (linear damping on the string)"),
+    ("gamma", "1/s", "damping rate of the string, >= 0 (model damped only)"),
+)
+
+
+def validate_model(model, **given) -> dict:
+    """The figure template's ``model`` and its extra parameters ``given`` (``gamma=...``, as the template
+    declares them); returns the model's extra parameters ``{name: value}`` (``{}`` for the SAM).
+
+    Raises ``ValueError`` (one line) naming ``model`` and the allowed models, or the extra parameter: a value
+    outside its range, or one the model does not have set to other than its default (``gamma`` with the SAM).
+    """
+    from sam.core.models import MU_MODELS, get_model
+
+    if not isinstance(model, str) or model not in MU_MODELS:
+        raise ValueError(f"model must be one of {', '.join(MU_MODELS)} (got {model!r})")
+    the_model = get_model(model)
+    own = dict(the_model.extra)
+    for name, value in given.items():
+        _number(name, value)
+        if name not in own and value != 0:
+            raise ValueError(f"{name} must be 0 with model {model!r} (got {value!r}): the model has no parameter "
+                             f"{name!r}; allowed: {name} = 0, or a model that has it")
+    extra = {k: given.get(k, default) for k, default in the_model.extra}
+    the_model.params(1.0, runspec.G, **extra)  # the ranges, e.g. gamma >= 0, naming the parameter
+    return extra
 
 
 @dataclass(frozen=True)
@@ -315,11 +347,12 @@ def parameter_rows(params: dict) -> list[tuple]:
     ``params`` maps the template's parameter names to values; names not in
     :data:`PARAMETER_DOC` raise ``ValueError``, missing ones are skipped.
     """
-    known = {name for name, _, _ in PARAMETER_DOC}
+    doc = PARAMETER_DOC + MODEL_DOC
+    known = {name for name, _, _ in doc}
     unknown = sorted(set(params) - known)
     if unknown:
-        raise ValueError(f"unknown parameters {unknown}; allowed: {[n for n, _, _ in PARAMETER_DOC]}")
-    return [(name, params[name], unit, meaning) for name, unit, meaning in PARAMETER_DOC if name in params]
+        raise ValueError(f"unknown parameters {unknown}; allowed: {[n for n, _, _ in doc]}")
+    return [(name, params[name], unit, meaning) for name, unit, meaning in doc if name in params]
 
 
 #: Names an IPython kernel puts in a notebook's namespace itself: not parameters.

@@ -22,13 +22,14 @@ __all__ = ["STUDIES_FILE", "page_study", "compute_studies", "write_studies", "lo
            "show_ladder_figure", "EXPONENT_HEADERS", "exponent_rows"]
 
 
-def page_study(mu, run: dict) -> dict:
+def page_study(mu, run: dict, model: str = "sam", extra=None) -> dict:
     """The study a figure page computes and stores (``run``: :func:`sam.simulate` keywords): the robustness study
     (:func:`sam.analysis.robustness.study_dict`) with the orbit's Lyapunov exponent and its spread under
-    ``"exponent"`` (:func:`sam.analysis.exponents.orbit_exponent`)."""
+    ``"exponent"`` (:func:`sam.analysis.exponents.orbit_exponent`). ``model``, ``extra``: the model integrated
+    (:func:`sam.analysis.robustness.robustness_study`); ``"pivot"`` is the SAM's launch test of the initial state."""
     from sam.analysis.vocabulary import launched_from_pivot
 
-    study = R.robustness_study(mu, **run)
+    study = R.robustness_study(mu, **run, model=model, extra=extra)
     return {**R.study_dict(study), "exponent": X.spread_dict(X.orbit_exponent(study)),
             "pivot": launched_from_pivot(mu, **run)}
 
@@ -125,14 +126,18 @@ STUDIES_FILE = "robustness.json"
 
 
 def _inputs(entry) -> dict:
-    return {"mu": float(entry.mu), **{k: float(v) for k, v in entry.simulate_kwargs().items()}}
+    d = {"mu": float(entry.mu), **{k: float(v) for k, v in entry.simulate_kwargs().items()}}
+    model = getattr(entry, "model", "sam")
+    if model != "sam":  # as sam.analysis.robustness.study_dict records it
+        d.update({"model": model, **dict(getattr(entry, "extra", ()))})
+    return d
 
 
 def compute_studies(entries, log=None) -> dict:
     """``{figure_id: page_study}`` for ``entries`` (catalogue entries), in their order."""
     out = {}
     for e in entries:
-        out[e.id] = page_study(e.mu, e.simulate_kwargs())
+        out[e.id] = page_study(e.mu, e.simulate_kwargs(), getattr(e, "model", "sam"), dict(getattr(e, "extra", ())))
         if log:
             log(e.id)
     return out
@@ -174,14 +179,15 @@ def studies_for(entries, outdir=None) -> dict:
     return {e.id: have[e.id] for e in entries}
 
 
-def study_for_page(figure_id: str, mu, run: dict, outdir) -> dict:
-    """The study a figure page shows: the chapter's for ``figure_id`` when it was made for exactly this run,
-    else computed now (a page run by hand with other parameters)."""
+def study_for_page(figure_id: str, mu, run: dict, outdir, model: str = "sam", extra=None) -> dict:
+    """The study a figure page shows: the chapter's for ``figure_id`` when it was made for exactly this run
+    (and model), else computed now (a page run by hand with other parameters)."""
     from types import SimpleNamespace
 
-    entry = SimpleNamespace(id=figure_id, mu=mu, simulate_kwargs=lambda: run)
+    extra = tuple((extra or {}).items())
+    entry = SimpleNamespace(id=figure_id, mu=mu, simulate_kwargs=lambda: run, model=model, extra=extra)
     got = load_studies(outdir, [entry])
-    return got[figure_id] if figure_id in got else page_study(mu, run)
+    return got[figure_id] if figure_id in got else page_study(mu, run, model, dict(extra))
 
 
 SUMMARY_HEADERS = ("figure", f"{R.PROGRAM} (its RK4 at the figure's step)", f"{R.ORBIT} (converged DOP853)", "verdict",
