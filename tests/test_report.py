@@ -194,7 +194,7 @@ def test_validate_parameters_names_the_bad_one(args, name):
 def test_template_parameters_match_the_documented_units():
     """papermill --help-notebook documents each parameter with the unit of PARAMETER_DOC."""
     inferred = papermill.inspect_notebook(str(TEMPLATE))
-    doc = {name: unit for name, unit, _ in report.PARAMETER_DOC}
+    doc = {name: unit for name, unit, _ in report.PARAMETER_DOC + report.MODEL_DOC}
     assert set(doc) <= set(inferred)
     assert set(inferred) - set(doc) == {"outdir"}
     for name, unit in doc.items():
@@ -206,8 +206,10 @@ def test_template_parameters_are_the_catalogue_parameters():
     from sam.book.catalogue import PARAMETERS
 
     inferred = papermill.inspect_notebook(str(TEMPLATE))
-    assert set(PARAMETERS) | {"figure_id", "outdir"} == set(inferred)
-    assert set(load_catalogue()[0].parameters()) | {"outdir"} == set(inferred)
+    model = {name for name, _, _ in report.MODEL_DOC}  # the model and its extra parameters (catalogue key model:)
+    assert set(PARAMETERS) | {"figure_id", "outdir"} | model == set(inferred)
+    assert set(load_catalogue()[0].parameters()) | {"outdir"} | model == set(inferred)
+    assert {k for e in load_catalogue() for k in e.parameters()} | {"outdir"} == set(inferred)
 
 
 def test_template_defaults_are_the_catalogue_defaults():

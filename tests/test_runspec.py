@@ -57,8 +57,11 @@ def test_the_notebook_parameters_cell_agrees_with_the_schema():
     for node in tree.body:
         assert isinstance(node, ast.AnnAssign), ast.dump(node)
         cell[node.target.id] = (node.annotation.id, ast.literal_eval(node.value))
-    names = [n for n in cell if n not in ("figure_id", "outdir")]
+    model = [n for n, _, _ in report.MODEL_DOC]  # the model parameters (sam.book.report.MODEL_DOC), after the run's
+    names = [n for n in cell if n not in ("figure_id", "outdir", *model)]
     assert tuple(names) == runspec.TEMPLATE_ORDER
+    assert [n for n in cell if n in model] == model
+    assert cell["model"] == ("str", "sam") and cell["gamma"] == ("float", 0.0)  # the SAM, undamped, by default
     comments = {line.split(":")[0]: line.split("#", 1)[1].strip() for line in _parameters_cell().splitlines()}
     for name in names:
         p = runspec.parameter(name)

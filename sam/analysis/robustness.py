@@ -53,7 +53,7 @@ from dataclasses import dataclass
 import numpy as np
 
 import sam.analysis.decidable as decidable
-from sam.core.integrate import build_run, simulate
+from sam.core.integrate import build_run
 from sam.core.params import MAX_POINTS
 from sam.core.runspec import DT, G, THRESHOLD
 
