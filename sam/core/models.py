@@ -7,8 +7,9 @@ compiled RK4 kernel, its energy, its trajectory class and how to draw a run.
 :meth:`Model.simulate` (the paper's RK4) and :meth:`Model.reference` (DOP853
 on the same grid, :func:`dop853_on_grid`) are then the same code for every
 model. The package's models: ``sam.core.integrate.SAM`` (the paper's machine),
+``sam.core.damped.DAMPED`` (the SAM with linear damping on the string),
 ``sam.core.pulleys.PULLEYS`` (massive pulleys) and ``sam.core.twoswing.TWOSWING`` (two
-swinging masses).
+swinging masses), by name in :data:`REGISTRY` (:func:`get_model`).
 
 A new model needs, in its own module: a parameters dataclass (with its
 validation), an initial-state dataclass with ``as_tuple()`` (or
@@ -21,7 +22,17 @@ return rk4_loop(f, lengths, y0, p, dt, n, stops)``, a
 :class:`Model` that ties them together. For the compiled DOP853
 (``Model.reference(..., engine="compiled")``, :meth:`Model.reference_summary`)
 it also gives :attr:`Model.accurate`, the same kind of one-line kernel calling
-:func:`sam.core.dop853.dop853_loop`.
+:func:`sam.core.dop853.dop853_loop`. It adds its line to :data:`REGISTRY`.
+
+A model whose parameters are ``mu``, ``g`` and extras (:attr:`Model.extra`,
+built by :attr:`Model.parameters`, packed with ``mu`` first) and whose state
+is ``r, rdot, theta, thetadot`` also adds its name to :data:`MU_MODELS` and
+gives its keyword API (:attr:`Model.api`, ``simulate_x(mu, **extra, **run)``):
+then the catalogue's ``model:`` key, the figure template, the drift gate's
+ensemble, :func:`sam.analysis.classify.classify`, the sweeps, the Lyapunov
+run and the robustness study run it (:func:`simulate_model`; the compiled
+analyses step its :attr:`Model.f`), with nothing else to edit. The damped SAM
+(:mod:`sam.core.damped`) is the example.
 """
 from __future__ import annotations
 

@@ -34,7 +34,7 @@ line that calls :func:`rk4_loop` with its own ``f`` and ``lengths`` (a
 kernel made by a factory closure would not be cacheable: numba keys the cache
 of a closure by its cell contents, and a dispatcher pickles with a fresh
 random id in every process). ``sam.core.integrate._rk4_paper``,
-``sam.core.pulleys._rk4_pulleys``, ``sam.core.twoswing._rk4_twoswing`` and the drift
+``sam.core.damped._rk4_damped``, ``sam.core.pulleys._rk4_pulleys``, ``sam.core.twoswing._rk4_twoswing`` and the drift
 gate's ``sam.book.drift._rk4_member`` are those kernels.
 """
 from __future__ import annotations
