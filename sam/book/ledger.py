@@ -490,9 +490,7 @@ class LedgerContext:
         """
         from sam.book.robustnesschapter import studies_for
 
-        entries = catalogue if catalogue is not None else load_catalogue()
-        # the claims are the SAM's: a figure of another model (catalogue key model:) is no instance of them
-        ctx = cls(entries=[e for e in entries if getattr(e, "model", "sam") == "sam"], outdir=outdir)
+        ctx = cls(entries=list(catalogue if catalogue is not None else load_catalogue()), outdir=outdir)
         for e in ctx.entries:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", EquilibriumWarning)
@@ -503,6 +501,11 @@ class LedgerContext:
         # each figure's robustness study, as its page computed it (or computed here without a build)
         ctx.studies = studies_for(ctx.entries, outdir)
         return ctx
+
+    def sam_entries(self) -> list:
+        """The figures of the SAM (no catalogue key ``model:``, or ``model: sam``): the claims are the SAM's, so a
+        figure of another model (the damped SAM's) is classified with the rest but is no instance of a claim."""
+        return [e for e in self.entries if getattr(e, "model", "sam") == "sam"]
 
     def entry(self, eid):
         return next(e for e in self.entries if e.id == eid)
@@ -887,7 +890,7 @@ def _types_parts(ctx, entries, kinds, *, unbounded_excluded=False, question=RB.P
 
 
 def check_motion_types(ctx, spec):
-    above = [e for e in ctx.entries if e.mu > 1]
+    above = [e for e in ctx.sam_entries() if e.mu > 1]
     lam, _, chaotic = chaos_verdict(_chaotic_example())
     ex = CHAOTIC_EXAMPLE
     ex_case = Case(f"mu = {ex['mu']:g} from rest at {ex['theta0_deg']:g} deg", chaotic,
@@ -911,7 +914,7 @@ def check_motion_types(ctx, spec):
 
     q1, q2 = _questions(spec)
     r1 = parts_for(above, True, q1)
-    r2 = parts_for([e for e in ctx.entries if e.mu <= 1], False, q2)
+    r2 = parts_for([e for e in ctx.sam_entries() if e.mu <= 1], False, q2)
     measured = {f"n_{p.statement.split()[0]}": sum(c.ok for c in p.cases) for p in r1}
     measured["n_unbounded_mu_le_1"] = sum(c.ok for c in r2[-1].cases)
     return Outcome("Classify every catalogue orbit by the analysis criteria (terminating = singular: stopped at the "
@@ -920,7 +923,7 @@ def check_motion_types(ctx, spec):
 
 
 def check_nonsingular(ctx, spec):
-    above = [e for e in ctx.entries if e.mu > 1]
+    above = [e for e in ctx.sam_entries() if e.mu > 1]
     readings = tuple((_types_parts(ctx, above, ("nonsingular",), question=q)[0],) for q in _questions(spec))
     ok = [e for e, c in zip(above, readings[0][0].cases) if c.ok]
     return Outcome("Among the catalogue orbits with mu > 1, those that run their whole t_max without coming within the "

@@ -137,7 +137,9 @@ def compute_studies(entries, log=None) -> dict:
     """``{figure_id: page_study}`` for ``entries`` (catalogue entries), in their order."""
     out = {}
     for e in entries:
-        out[e.id] = page_study(e.mu, e.simulate_kwargs(), getattr(e, "model", "sam"), dict(getattr(e, "extra", ())))
+        model = getattr(e, "model", "sam")
+        out[e.id] = (page_study(e.mu, e.simulate_kwargs()) if model == "sam"
+                     else page_study(e.mu, e.simulate_kwargs(), model, dict(getattr(e, "extra", ()))))
         if log:
             log(e.id)
     return out
