@@ -189,7 +189,9 @@ def study_for_page(figure_id: str, mu, run: dict, outdir, model: str = "sam", ex
     extra = tuple((extra or {}).items())
     entry = SimpleNamespace(id=figure_id, mu=mu, simulate_kwargs=lambda: run, model=model, extra=extra)
     got = load_studies(outdir, [entry])
-    return got[figure_id] if figure_id in got else page_study(mu, run, model, dict(extra))
+    if figure_id in got:
+        return got[figure_id]
+    return page_study(mu, run) if model == "sam" else page_study(mu, run, model, dict(extra))
 
 
 SUMMARY_HEADERS = ("figure", f"{R.PROGRAM} (its RK4 at the figure's step)", f"{R.ORBIT} (converged DOP853)", "verdict",
