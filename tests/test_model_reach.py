@@ -79,3 +79,26 @@ def test_the_readme_row_for_a_model_names_exactly_the_files_the_damped_model_tou
     # and what the row says about the registry is the registry
     assert set(MU_MODELS) <= set(REGISTRY) and "damped" in MU_MODELS
     assert all(get_model(m, allowed=tuple(REGISTRY)).name == m for m in REGISTRY)
+
+
+def test_the_drift_artifacts_cut_any_models_state_and_record_its_extra_parameters(tmp_path):
+    from sam.book.artifacts import _head, write_artifacts
+    from sam.book.drift import entry_params, run_member
+    from sam.core.twoswing import simulate_twoswing
+
+    two = simulate_twoswing(1.0, 2.0, theta1_0=0.5, theta2_0=0.3, t_max=0.1)  # other state names than r, rdot, theta, thetadot
+    cut = _head(two, 5)
+    assert all(len(getattr(cut, k)) == 6 for k in two._ARRAYS)
+    e = _damped_entry()
+    short = dict(entry_params(e), t_max=2.0)
+    base = run_member(short, -1, model=e.model)
+    from sam.core.models import simulate_model
+
+    same = simulate_model(e.model, e.mu, e.extra_params(), **{k: v for k, v in short.items() if k not in ("mu", "gamma")})
+    assert isinstance(base, DampedTrajectory) and base.r.tobytes() == same.r.tobytes()  # the ensemble's unperturbed run
+    assert run_member(short, 4, model=e.model).r.tobytes() != same.r.tobytes()  # and a perturbed one moves
+    paths = write_artifacts(same, e.id, tmp_path)
+    import numpy as np
+
+    with np.load(paths["npz"]) as z:
+        assert float(z["gamma"]) == dict(e.extra)["gamma"] and str(z["method"]) == "rk4-damped"
