@@ -7,8 +7,9 @@ compiled RK4 kernel, its energy, its trajectory class and how to draw a run.
 :meth:`Model.simulate` (the paper's RK4) and :meth:`Model.reference` (DOP853
 on the same grid, :func:`dop853_on_grid`) are then the same code for every
 model. The package's models: ``sam.core.integrate.SAM`` (the paper's machine),
+``sam.core.damped.DAMPED`` (the SAM with linear damping on the string),
 ``sam.core.pulleys.PULLEYS`` (massive pulleys) and ``sam.core.twoswing.TWOSWING`` (two
-swinging masses).
+swinging masses), by name in :data:`REGISTRY` (:func:`get_model`).
 
 A new model needs, in its own module: a parameters dataclass (with its
 validation), an initial-state dataclass with ``as_tuple()`` (or
@@ -21,7 +22,17 @@ return rk4_loop(f, lengths, y0, p, dt, n, stops)``, a
 :class:`Model` that ties them together. For the compiled DOP853
 (``Model.reference(..., engine="compiled")``, :meth:`Model.reference_summary`)
 it also gives :attr:`Model.accurate`, the same kind of one-line kernel calling
-:func:`sam.core.dop853.dop853_loop`.
+:func:`sam.core.dop853.dop853_loop`. It adds its line to :data:`REGISTRY`.
+
+A model whose parameters are ``mu``, ``g`` and extras (:attr:`Model.extra`,
+built by :attr:`Model.parameters`, packed with ``mu`` first) and whose state
+is ``r, rdot, theta, thetadot`` also adds its name to :data:`MU_MODELS` and
+gives its keyword API (:attr:`Model.api`, ``simulate_x(mu, **extra, **run)``):
+then the catalogue's ``model:`` key, the figure template, the drift gate's
+ensemble, :func:`sam.analysis.classify.classify`, the sweeps, the Lyapunov
+run and the robustness study run it (:func:`simulate_model`; the compiled
+analyses step its :attr:`Model.f`), with nothing else to edit. The damped SAM
+(:mod:`sam.core.damped`) is the example.
 """
 from __future__ import annotations
 
@@ -36,7 +47,8 @@ import numpy as np
 from sam.core.params import InitialState, RunConfig, SAMParams
 from sam.core.rk4 import STATUSES, first_length
 
-__all__ = ["Model", "initial_r0", "Keywords", "REQUIRED", "dataclass_defaults", "GRID_KEYWORDS", "SAM_KEYWORDS", "dop853_on_grid", "check_tolerance", "ENGINES", "check_engine"]
+__all__ = ["Model", "REGISTRY", "MU_MODELS", "get_model", "model_names", "model_of",
+           "simulate_model", "simulate_model_reference", "extra_of", "initial_r0", "Keywords", "REQUIRED", "dataclass_defaults", "GRID_KEYWORDS", "SAM_KEYWORDS", "dop853_on_grid", "check_tolerance", "ENGINES", "check_engine"]
 
 #: The DOP853 implementations of :meth:`Model.reference`: ``scipy``'s ``solve_ivp`` (the default) and
 #: the compiled one of :mod:`sam.core.dop853` (the same algorithm, agreeing to round-off).
@@ -44,6 +56,81 @@ ENGINES = ("scipy", "compiled")
 
 #: The default of a :class:`Keywords` parameter that must be given.
 REQUIRED = inspect.Parameter.empty
+
+
+#: Every model of the package by name, as ``"module:attribute"`` (imported on demand by :func:`get_model`,
+#: so that this module imports no model). A new model adds its line here.
+REGISTRY = {
+    "sam": "sam.core.integrate:SAM",
+    "damped": "sam.core.damped:DAMPED",
+    "pulleys": "sam.core.pulleys:PULLEYS",
+    "twoswing": "sam.core.twoswing:TWOSWING",
+}
+
+#: The models whose parameters are ``mu``, ``g`` and the :attr:`Model.extra` ones, with one swinging mass
+#: (state ``r, rdot, theta, thetadot``): what the catalogue's ``model:`` key, the figure template, the
+#: classification and the sweeps accept.
+MU_MODELS = ("sam", "damped")
+
+
+def model_names(names=None) -> tuple:
+    """The registered names (``names``: a subset, e.g. :data:`MU_MODELS`)."""
+    return tuple(REGISTRY) if names is None else tuple(names)
+
+
+def get_model(model, *, allowed=MU_MODELS, name: str = "model") -> "Model":
+    """The :class:`Model` named ``model`` (a registered name) or ``model`` itself; ``ValueError`` naming
+    ``name`` and the allowed models otherwise (``allowed``: the names accepted, default :data:`MU_MODELS`)."""
+    if isinstance(model, Model):
+        if model.name not in allowed:
+            raise ValueError(f"{name} must be one of {', '.join(allowed)} (got the model {model.name!r})")
+        return model
+    if not (isinstance(model, str) and model in allowed and model in REGISTRY):
+        raise ValueError(f"{name} must be one of {', '.join(allowed)} (got {model!r})")
+    module, attr = REGISTRY[model].split(":")
+    return getattr(importlib.import_module(module), attr)
+
+
+def model_of(traj) -> "Model":
+    """The model of :data:`MU_MODELS` whose trajectory class is exactly ``type(traj)`` (the SAM's
+    :class:`sam.core.trajectory.Trajectory`, the damped SAM's subclass of it); ``ValueError`` otherwise."""
+    for name in MU_MODELS:
+        m = get_model(name)
+        if type(traj) is m.trajectory:
+            return m
+    raise ValueError(f"traj must be a trajectory of one of the models {', '.join(MU_MODELS)} "
+                     f"(got a {type(traj).__name__})")
+
+
+def extra_of(model: "Model", params) -> dict:
+    """``{name: value}`` of ``model``'s extra parameters (:attr:`Model.extra`) in ``params``."""
+    return {k: getattr(params, k) for k, _ in model.extra}
+
+
+def _api(model, which: int, extra):
+    m = get_model(model)
+    if not m.api:
+        raise ValueError(f"the model {m.name!r} has no keyword API")
+    known = dict(m.extra)
+    for k in extra or {}:
+        if k not in known:
+            raise ValueError(f"the model {m.name!r} has no parameter {k!r} (its extra parameters: "
+                             f"{', '.join(known) or 'none'})")
+    module, name = m.api[which].split(":")
+    return getattr(importlib.import_module(module), name)
+
+
+def simulate_model(model, mu, extra=None, **run):
+    """The paper's RK4 run of ``model`` (a name of :data:`MU_MODELS` or a :class:`Model`) through its keyword
+    API (:attr:`Model.api`; the SAM's is :func:`sam.simulate`, so its runs are exactly ``sam.simulate``'s):
+    ``mu``, the model's extra parameters ``extra`` (a dict) and :func:`sam.simulate`'s keywords ``run``."""
+    return _api(model, 0, extra)(mu, **(extra or {}), **run)
+
+
+def simulate_model_reference(model, mu, extra=None, **run):
+    """The DOP853 run of :func:`simulate_model` (the SAM's :func:`sam.simulate_reference`); ``run`` may hold
+    ``rtol``, ``atol`` and ``engine``."""
+    return _api(model, 1, extra)(mu, **(extra or {}), **run)
 
 
 def dataclass_defaults(cls, *names) -> tuple:
@@ -200,6 +287,14 @@ class Model:
         model's cached call of :func:`sam.core.dop853.dop853_loop` on ``f``
         and ``lengths`` (the compiled DOP853 of ``engine="compiled"`` and
         :meth:`reference_summary`); None when the model has none.
+    parameters : type, optional
+        The model's frozen parameters dataclass, built by :meth:`params` (a model of
+        :data:`MU_MODELS`: fields ``mu``, ``g`` and the :attr:`extra` ones).
+    extra : tuple, default ()
+        ``(name, default)`` of the parameters beyond ``mu`` and ``g`` (the damped SAM's ``gamma``).
+    api : tuple, default ()
+        ``("module:simulate", "module:reference")``: the model's keyword functions ``f(mu, **extra, **run)``
+        (the SAM's :func:`sam.simulate` and :func:`sam.simulate_reference`), used by :func:`simulate_model`.
     """
 
     name: str
@@ -214,6 +309,9 @@ class Model:
     initial_lengths: Callable = initial_r0
     draw: str = "sam.core.figures:paper_figure"
     accurate: Callable | None = None
+    parameters: type | None = None
+    extra: tuple = ()
+    api: tuple = ()
 
     def __post_init__(self):
         from sam.core.trajectory import GridTrajectory
@@ -225,6 +323,18 @@ class Model:
                              f"(got {self.trajectory._ARRAYS!r})")
         if not (isinstance(self.draw, str) and self.draw.count(":") == 1):
             raise ValueError(f"draw must be 'module:function' (got {self.draw!r})")
+
+    def params(self, mu, g, **extra):
+        """The validated parameters ``parameters(mu=mu, g=g, **extra)``; an extra parameter not given takes
+        its default (:attr:`extra`), one the model does not have is a ``TypeError``."""
+        if self.parameters is None:
+            raise ValueError(f"the model {self.name!r} has no parameters dataclass")
+        known = dict(self.extra)
+        for k in extra:
+            if k not in known:
+                raise TypeError(f"the model {self.name!r} has no parameter {k!r} (its extra parameters: "
+                                f"{', '.join(known) or 'none'})")
+        return self.parameters(mu=mu, g=g, **{**known, **extra})
 
     @property
     def state_names(self) -> tuple:
