@@ -40,6 +40,7 @@ figures:
   # --- the paper's six Wikipedia comparisons --------------------------------
   - id: wiki-mu21
     group: "wikipedia-comparison"
+    roles: [paper-comparison, paper-first-set]
     title: "μ = 21, θ₀ = +90°"
     mu: 21.0
     theta0: 90.0
@@ -54,6 +55,7 @@ figures:
         - "The comparison images are almost exactly identical."
   - id: wiki-mu24
     group: "wikipedia-comparison"
+    roles: [paper-comparison, paper-first-set]
     title: "μ = 24, θ₀ = +90°"
     mu: 24.0
     theta0: 90.0
@@ -68,6 +70,7 @@ figures:
         - "The comparison images are almost exactly identical."
   - id: wiki-mu1.667
     group: "wikipedia-comparison"
+    roles: [paper-comparison, paper-first-set]
     title: "μ = 1.667, θ₀ = +90°"
     mu: 1.667
     theta0: 90.0
@@ -82,6 +85,7 @@ figures:
         - "The comparison images are almost exactly identical."
   - id: wiki-mu2.394
     group: "wikipedia-comparison"
+    roles: [paper-comparison, paper-first-set]
     title: "μ = 2.394, θ₀ = +90°"
     mu: 2.394
     theta0: 90.0
@@ -96,6 +100,7 @@ figures:
         - "The comparison images are almost exactly identical."
   - id: wiki-mu1.173
     group: "wikipedia-comparison"
+    roles: [paper-comparison, paper-latter-set]
     title: "μ = 1.173, θ₀ = −90°"
     mu: 1.173
     theta0: -90.0
@@ -107,6 +112,7 @@ figures:
         - "The comparison images are almost exactly identical."
   - id: wiki-mu1.555
     group: "wikipedia-comparison"
+    roles: [paper-comparison, paper-latter-set]
     title: "μ = 1.555, θ₀ = −90°"
     mu: 1.555
     theta0: -90.0
@@ -119,6 +125,7 @@ figures:
   # --- the paper's own six ----------------------------------------------------
   - id: paper-mu10
     group: "paper-own"
+    roles: [paper-own]
     title: "μ = 10, θ₀ = −90°"
     mu: 10.0
     theta0: -90.0
@@ -130,6 +137,7 @@ figures:
         - "The last images (non-comparisons) show that there exist trajectories that are markedly chaotic"
   - id: paper-mu25
     group: "paper-own"
+    roles: [paper-own]
     title: "μ = 25, θ₀ = −90°"
     mu: 25.0
     theta0: -90.0
@@ -141,6 +149,7 @@ figures:
         - "The last images (non-comparisons) show that there exist trajectories that are markedly chaotic"
   - id: paper-mu8.3
     group: "paper-own"
+    roles: [paper-own]
     title: "μ = 8.3, θ₀ = −90°"
     mu: 8.3
     theta0: -90.0
@@ -152,6 +161,7 @@ figures:
         - "The last images (non-comparisons) show that there exist trajectories that are markedly chaotic"
   - id: paper-mu8.6
     group: "paper-own"
+    roles: [paper-own]
     title: "μ = 8.6, θ₀ = −90°"
     mu: 8.6
     theta0: -90.0
@@ -163,6 +173,7 @@ figures:
         - "The last images (non-comparisons) show that there exist trajectories that are markedly chaotic"
   - id: paper-mu8.9
     group: "paper-own"
+    roles: [paper-own]
     title: "μ = 8.9, θ₀ = −90°"
     mu: 8.9
     theta0: -90.0
@@ -174,6 +185,7 @@ figures:
         - "The last images (non-comparisons) show that there exist trajectories that are markedly chaotic"
   - id: paper-mu0.9
     group: "paper-own"
+    roles: [paper-own]
     title: "μ = 0.9, θ₀ = −90°, tₘₐₓ = 20 s"
     mu: 0.9
     theta0: -90.0
@@ -186,12 +198,12 @@ figures:
         - "The last images (non-comparisons) show that there exist trajectories that are markedly chaotic"
         - "... and the last image is unbounded as well."
   # --- Wikipedia's non-singular gallery (parameters inferred) -----------------
-  - {id: gallery-mu2,  group: wikipedia-gallery, title: "μ = 2, θ₀ = +90°",  mu: 2.0,  theta0: 90.0}
-  - {id: gallery-mu3,  group: wikipedia-gallery, title: "μ = 3, θ₀ = +90°",  mu: 3.0,  theta0: 90.0}
-  - {id: gallery-mu5,  group: wikipedia-gallery, title: "μ = 5, θ₀ = +90°",  mu: 5.0,  theta0: 90.0}
-  - {id: gallery-mu6,  group: wikipedia-gallery, title: "μ = 6, θ₀ = +90°",  mu: 6.0,  theta0: 90.0}
-  - {id: gallery-mu16, group: wikipedia-gallery, title: "μ = 16, θ₀ = +90°", mu: 16.0, theta0: 90.0}
-  - {id: gallery-mu19, group: wikipedia-gallery, title: "μ = 19, θ₀ = +90°", mu: 19.0, theta0: 90.0}
+  - {id: gallery-mu2,  group: wikipedia-gallery, roles: [wikipedia-gallery, mechanics-sample], title: "μ = 2, θ₀ = +90°",  mu: 2.0,  theta0: 90.0}
+  - {id: gallery-mu3,  group: wikipedia-gallery, roles: [wikipedia-gallery], title: "μ = 3, θ₀ = +90°",  mu: 3.0,  theta0: 90.0}
+  - {id: gallery-mu5,  group: wikipedia-gallery, roles: [wikipedia-gallery], title: "μ = 5, θ₀ = +90°",  mu: 5.0,  theta0: 90.0}
+  - {id: gallery-mu6,  group: wikipedia-gallery, roles: [wikipedia-gallery], title: "μ = 6, θ₀ = +90°",  mu: 6.0,  theta0: 90.0}
+  - {id: gallery-mu16, group: wikipedia-gallery, roles: [wikipedia-gallery], title: "μ = 16, θ₀ = +90°", mu: 16.0, theta0: 90.0}
+  - {id: gallery-mu19, group: wikipedia-gallery, roles: [wikipedia-gallery], title: "μ = 19, θ₀ = +90°", mu: 19.0, theta0: 90.0}
   # --- launched from the pivot ------------------------------------------------
   # A trajectory through r = 0 cannot start at r = 0 (the equations divide by
   # r), so it starts at r0 = 0.01 m moving outward at rdot0 = 3 m/s with no
@@ -199,7 +211,7 @@ figures:
   # at most 4e-4 of a typical value at r ~ 1, so at mu = 3 it is a collision
   # orbit to that accuracy. dt = 1e-4 s resolves the fast passage near the
   # pivot; threshold 0.5 stops the run when it comes back within r0/2.
-  - {id: pivot-mu3-teardrop, group: pivot, title: "μ = 3 collision orbit, teardrop (launch at 30°)", mu: 3.0, theta0: 30.0,  r0: 0.01, rdot0: 3.0, t_max: 3.0, dt: 0.0001, threshold: 0.5}
-  - {id: pivot-mu3-heart,    group: pivot, title: "μ = 3 collision orbit, heart (launch at 120°)",   mu: 3.0, theta0: 120.0, r0: 0.01, rdot0: 3.0, t_max: 3.0, dt: 0.0001, threshold: 0.5}
-  - {id: pivot-mu2,          group: pivot, title: "μ = 2 singular orbit from the pivot (launch at 45°)", mu: 2.0, theta0: 45.0, r0: 0.01, rdot0: 3.0, t_max: 5.0, dt: 0.0001, threshold: 0.5}
-  - {id: pivot-mu6,          group: pivot, title: "μ = 6 singular orbit from the pivot (launch at 45°)", mu: 6.0, theta0: 45.0, r0: 0.01, rdot0: 3.0, t_max: 5.0, dt: 0.0001, threshold: 0.5}
+  - {id: pivot-mu3-teardrop, group: pivot, roles: [pivot-launch, collision-launch], title: "μ = 3 collision orbit, teardrop (launch at 30°)", mu: 3.0, theta0: 30.0,  r0: 0.01, rdot0: 3.0, t_max: 3.0, dt: 0.0001, threshold: 0.5}
+  - {id: pivot-mu3-heart,    group: pivot, roles: [pivot-launch], title: "μ = 3 collision orbit, heart (launch at 120°)",   mu: 3.0, theta0: 120.0, r0: 0.01, rdot0: 3.0, t_max: 3.0, dt: 0.0001, threshold: 0.5}
+  - {id: pivot-mu2,          group: pivot, roles: [pivot-launch], title: "μ = 2 singular orbit from the pivot (launch at 45°)", mu: 2.0, theta0: 45.0, r0: 0.01, rdot0: 3.0, t_max: 5.0, dt: 0.0001, threshold: 0.5}
+  - {id: pivot-mu6,          group: pivot, roles: [pivot-launch], title: "μ = 6 singular orbit from the pivot (launch at 45°)", mu: 6.0, theta0: 45.0, r0: 0.01, rdot0: 3.0, t_max: 5.0, dt: 0.0001, threshold: 0.5}

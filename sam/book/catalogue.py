@@ -30,6 +30,11 @@ __all__ = [
     "load_catalogue",
     "load_groups",
     "get_entry",
+    "ROLES",
+    "PAPER_ROLES",
+    "with_role",
+    "paper_figures",
+    "count_words",
 ]
 
 CATALOGUE_PATH = REPO_ROOT / "book" / "figures.yml"
@@ -72,6 +77,8 @@ class FigureEntry:
     g: float
     #: Where the seed paper shows the figure (``position``, ``caption``, ``says``), or None (not a paper figure).
     paper: dict | None = None
+    #: The roles the figure plays (:data:`ROLES`): claims and chapters select figures by role, never by id or group.
+    roles: tuple = ()
 
     def parameters(self) -> dict:
         """The papermill parameters of this entry (template units) plus ``figure_id``."""
@@ -160,6 +167,11 @@ def _error_message(data, err) -> str:
         extra = sorted(set(err.instance) - set(schema.get("properties", {})))
         known = ", ".join(schema.get("properties", {}))
         return f"{where}: unknown key {extra[0]!r}; allowed keys: {known}"
+    if err.validator == "enum":
+        name = key if key is not None else (path[-1] if path else "value")
+        return f"{where}: {name}: got {err.instance!r}; allowed: one of {', '.join(map(str, err.validator_value))}"
+    if err.validator == "uniqueItems":
+        return f"{where}: {key}: a value appears twice in {err.instance!r}; allowed: each once"
     if err.validator == "propertyNames":
         return f"{where}: the name is not allowed; allowed: {err.validator_value.get('description', '')}"
     if key is None:
@@ -211,6 +223,40 @@ def _read(path=None) -> dict:
                              f"(see {_display(SCHEMA_PATH)})")
     validate_catalogue(data, shown)
     return data
+
+
+def _roles() -> tuple:
+    return tuple(_schema()["$defs"]["role"]["enum"])
+
+
+#: The roles a figure may play (``roles:`` of ``book/figures.yml``), declared with their meaning in the
+#: schema :data:`SCHEMA_PATH` (``$defs/role``).
+ROLES = _roles()
+#: The roles of the seed paper's own images (its reproductions of Wikipedia's figures and its own trajectories):
+#: "the paper's figures" are the catalogue's figures with one of these roles, counted, never typed in.
+PAPER_ROLES = ("paper-comparison", "paper-own")
+
+
+def with_role(entries, *roles) -> list:
+    """The entries that play one of ``roles`` (:data:`ROLES`), in catalogue order."""
+    unknown = [r for r in roles if r not in ROLES]
+    if unknown or not roles:
+        raise ValueError(f"roles: got {unknown[0] if unknown else 'none'!r}; allowed: one or more of {', '.join(ROLES)}")
+    return [e for e in entries if any(r in e.roles for r in roles)]
+
+
+def paper_figures(entries) -> list:
+    """The seed paper's figures among ``entries`` (those with one of :data:`PAPER_ROLES`), in catalogue order."""
+    return with_role(entries, *PAPER_ROLES)
+
+
+_WORDS = ("zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "eleven", "twelve",
+          "thirteen", "fourteen", "fifteen", "sixteen", "seventeen", "eighteen", "nineteen", "twenty")
+
+
+def count_words(n: int) -> str:
+    """A count as a sentence writes it: ``"twelve"`` for 12 (words up to twenty, digits above)."""
+    return _WORDS[n] if 0 <= n < len(_WORDS) else str(n)
 
 
 def reserved_ids(notebooks=None) -> frozenset:
@@ -287,6 +333,7 @@ def load_catalogue(path=None) -> list[FigureEntry]:
             source=groups[raw["group"]].source,
             **{k: float(merged[k]) for k in PARAMETERS},
             paper=raw.get("paper"),
+            roles=tuple(raw.get("roles", ())),
         )
         try:  # the physics ranges, so a bad catalogue fails before any notebook runs
             entry.run_spec()
