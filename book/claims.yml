@@ -24,6 +24,15 @@
 #               conjunction   "A and B and ...": each part judged by its own rule; reproduced if all are,
 #                             refuted if all are, otherwise partly (each part's verdict shown)
 #               untestable    not testable by computation (the reason is given)
+#   figures   (for a check that reads catalogue figures) name -> selector of the figures the check judges
+#             under that name, BY ROLE (`roles:` of book/figures.yml), never by id or group:
+#               {role: R} or {role: [R, ...]}  the figures with one of the roles, in catalogue order
+#               first: n / last: n             only the first / last n of those in the paper's order
+#                                              (their `paper: position`)
+#   claims    (for a claim judged from other claims) name -> {ids: [...]} or {source: key}: the claims
+#             judged above it that it reads (own: the paper's own three, article: every claim of a source)
+#   with_hamiltonian  (check equations) the claim names the Hamiltonian derivation too: a third part
+# The file is validated against sam/book/claims.schema.json before any check runs.
 #
 # How the criteria came about, honestly: they are the named constants of sam/book/ledger.py,
 # sam/analysis/classify.py, sam/analysis/vocabulary.py and sam/analysis/robustness.py, each with its
@@ -76,6 +85,8 @@ claims:
         reason: The claim is about the equations and their derivation.
     check: equations
     rule: conjunction
+    with_hamiltonian: true
+    figures: {states: {role: mechanics-sample}}
   - id: wiki-2
     source: wikipedia
     where: "Hamiltonian formulation"
@@ -86,6 +97,7 @@ claims:
         reason: Each statement is a formula; each is checked against the Lagrangian of wiki-1.
     check: hamiltonian
     rule: conjunction
+    figures: {states: {role: mechanics-sample}}
   - id: wiki-3
     source: wikipedia
     where: "Introduction (rebuilt wording: reconstructed from secondary sources, unconfirmed against the article)"
@@ -144,6 +156,7 @@ claims:
         reason: Both halves of the sentence are checkable by integration.
     check: singular_reversal
     rule: conjunction
+    figures: {reversed: {role: paper-own, first: 2}, pivot: {role: pivot-launch}}
   - id: wiki-8
     source: wikipedia
     where: "Collision orbits"
@@ -154,6 +167,7 @@ claims:
         reason: A launch exactly at r = 0 cannot be integrated; the claim is about that limit.
     check: collision_symmetric
     rule: universal
+    figures: {launch: {role: collision-launch}}
   - id: wiki-9
     source: wikipedia
     where: "Collision orbits (rebuilt wording: reconstructed from secondary sources, unconfirmed against the article)"
@@ -164,6 +178,7 @@ claims:
         reason: The tension at r = 0 itself is not computable; its growth towards it is.
     check: tension
     rule: universal
+    figures: {launch: {role: collision-launch}}
   - id: wiki-10
     source: wikipedia
     where: "Integrability (rebuilt wording: reconstructed from secondary sources, unconfirmed against the article)"
@@ -186,6 +201,7 @@ claims:
         reason: The sentence states the equations and that their derivation is correct.
     check: equations
     rule: conjunction
+    figures: {states: {role: mechanics-sample}}
   - id: paper-types
     source: seed
     where: "IV. Conclusions"
@@ -200,6 +216,7 @@ claims:
         question: program
     check: paper_types
     rule: conjunction
+    figures: {set: {role: [paper-comparison, paper-own]}}
   - id: paper-first-set
     source: seed
     where: "III. Analysis"
@@ -214,6 +231,7 @@ claims:
         question: orbit
     check: first_set
     rule: conjunction
+    figures: {set: {role: paper-first-set}}
   - id: paper-first-few
     source: seed
     where: "III. Analysis"
@@ -225,6 +243,7 @@ claims:
         question: orbit
     check: first_few
     rule: universal
+    figures: {set: {role: paper-first-set}}
   - id: paper-complex-periodicity
     source: seed
     where: "III. Analysis"
@@ -236,6 +255,7 @@ claims:
         question: orbit
     check: complex_periodicity
     rule: conjunction
+    figures: {set: {role: paper-first-set}}
   - id: paper-radius
     source: seed
     where: "III. Analysis"
@@ -248,6 +268,7 @@ claims:
         reason: The sentence's own words ("for bounded cases") name no set.
     check: radius
     rule: universal
+    figures: {first: {role: paper-first-set}, paper: {role: [paper-comparison, paper-own]}}
   - id: paper-latter-singular
     source: seed
     where: "III. Analysis"
@@ -265,6 +286,7 @@ claims:
         question: orbit
     check: latter_singular
     rule: universal
+    figures: {set: {role: paper-latter-set}, next: {role: paper-own, first: 2}}
   - id: paper-chaotic
     source: seed
     where: "III. Analysis"
@@ -279,6 +301,7 @@ claims:
         question: program
     check: chaotic
     rule: existential
+    figures: {set: {role: paper-own}}
   - id: paper-last-unbounded
     source: seed
     where: "III. Analysis"
@@ -289,6 +312,7 @@ claims:
         reason: The last image of the paper is mu = 0.9.
     check: last_unbounded
     rule: universal
+    figures: {set: {role: [paper-comparison, paper-own], last: 1}}
   - id: paper-images
     source: seed
     where: "III. Analysis and IV. Conclusions"
@@ -299,6 +323,7 @@ claims:
         reason: The sentences compare the paper's images with Wikipedia's.
     check: images
     rule: untestable
+    figures: {set: {role: paper-comparison}}
   - id: paper-wikipedia-accurate
     source: seed
     where: "IV. Conclusions"
@@ -311,6 +336,7 @@ claims:
         reason: '"All of the major claims that Wikipedia made" read as the article''s claims themselves, as this ledger summarises them (three of them in rebuilt wording).'
     check: wikipedia_accurate
     rule: conjunction
+    claims: {own: {ids: [paper-equations, paper-types, paper-images]}, article: {source: wikipedia}}
   - id: paper-nice-4.177
     source: seed
     where: "III. Program 1, comment on mu"
@@ -353,3 +379,4 @@ claims:
         reason: The earlier edition measured T g / v at a finite launch radius only; the law is a statement about the limit.
     check: collision_time
     rule: universal
+    figures: {launch: {role: collision-launch}}

@@ -69,7 +69,6 @@ __all__ = [
     "SINGULAR_LAUNCH",
     "listing_parameters",
     "FigureCheck",
-    "PAPER_FIGURE_GROUPS",
     "check_figures",
     "reproduces_program1",
     "write_program1_report",
@@ -672,18 +671,14 @@ class FigureCheck:
         return asdict(self)
 
 
-#: The paper's own figure parameters: its six Wikipedia comparisons and its six own trajectories.
-PAPER_FIGURE_GROUPS = ("wikipedia-comparison", "paper-own")
-
-
 def check_figures(entries, *, timeout: float = 600.0) -> tuple:
     """Run the published listing for catalogue figures and compare it with ``sam.simulate``.
 
     Parameters
     ----------
     entries : sequence of FigureEntry
-        The catalogue figures (:mod:`sam.book.catalogue`), e.g. those of
-        :data:`PAPER_FIGURE_GROUPS` (the paper's twelve figures), at least one.
+        The catalogue figures (:mod:`sam.book.catalogue`), e.g. the paper's own
+        figures (those of the book's paper roles), at least one.
     timeout : float
         Seconds allowed to each run of the listing.
 

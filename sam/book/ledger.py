@@ -54,7 +54,7 @@ import numpy as np
 from sam.book import yamlfile
 
 from sam.core import atomicio, model
-from sam.book.catalogue import REPO_ROOT, load_catalogue
+from sam.book.catalogue import PAPER_ROLES, REPO_ROOT, count_words, load_catalogue, with_role
 from sam.analysis.classify import CHAOS_THRESHOLD, LYAP_MIN_TIME, PERIODIC_TOL, chaos_verdict, classify, within_radius
 from sam.analysis.collision import collision_peak, invariant_drift
 from sam.analysis.diagnostics import SURVEY, integrate_to, lyapunov, section_survey
@@ -120,6 +120,9 @@ RULES = ("universal", "existential", "conjunction", "untestable")
 LEDGER_FILE = "ledger.json"
 LEDGER_PATH = REPO_ROOT / "book" / "generated" / LEDGER_FILE
 CLAIMS_PATH = REPO_ROOT / "book" / "claims.yml"
+#: The declared schema of ``book/claims.yml`` (JSON Schema 2020-12), applied by :func:`load_claims`; its figure
+#: selectors name the roles of the catalogue's schema (:data:`sam.book.catalogue.SCHEMA_PATH`).
+CLAIMS_SCHEMA_PATH = Path(__file__).resolve().parent / "claims.schema.json"
 
 #: A chaotic orbit from rest found by a scan of the Lyapunov exponent
 #: (mu, theta0 in degrees, integration time in s): used as the chaotic
@@ -369,7 +372,51 @@ def load_claims(path=None) -> dict:
             if "question" in r and r["question"] not in QUESTIONS:
                 raise ValueError(f"{path}: claim {c['id']}: question {r['question']!r} is not one of "
                                  f"{', '.join(QUESTIONS)}")
+    validate_claims(data, path)
     return data
+
+
+def validate_claims(data, path="claims.yml") -> None:
+    """Check claims data against :data:`CLAIMS_SCHEMA_PATH`; ``ValueError``, one line naming the file, the claim
+    (or source), the key, what was given and what is allowed, for the first problem in document order."""
+    import jsonschema
+    from referencing import Registry, Resource
+
+    from sam.book.catalogue import SCHEMA_PATH
+
+    figures = json.loads(SCHEMA_PATH.read_text(encoding="utf-8"))
+    schema = json.loads(CLAIMS_SCHEMA_PATH.read_text(encoding="utf-8"))
+    registry = Registry().with_resource(figures["$id"], Resource.from_contents(figures))
+    validator = jsonschema.Draft202012Validator(schema, registry=registry)
+    errors = sorted(validator.iter_errors(data), key=lambda e: [(0, x) if isinstance(x, int) else (1, str(x))
+                                                                 for x in e.absolute_path])
+    if errors:
+        raise ValueError(f"{path}: {_claims_error(data, errors[0])}")
+
+
+def _claims_error(data, err) -> str:
+    p = list(err.absolute_path)
+    where, rest = "top level", p
+    if len(p) > 1 and p[0] == "claims" and isinstance(p[1], int):
+        cid = data["claims"][p[1]].get("id") if isinstance(data["claims"][p[1]], dict) else None
+        where, rest = (f"claim {cid!r} (claims[{p[1]}])" if isinstance(cid, str) else f"claims[{p[1]}]"), p[2:]
+    elif len(p) > 1 and p[0] == "sources":
+        where, rest = f"source {p[1]!r}", p[2:]
+    if err.validator == "anyOf" and err.context:  # a role or a list of roles: say what the one given misses
+        err = next((e for e in err.context if e.validator == "enum"), err.context[0])
+    key = ".".join(str(x) for x in rest) or "the entry"
+    schema = err.schema if isinstance(err.schema, dict) else {}
+    if err.validator == "enum":
+        allowed = "one of " + ", ".join(map(str, err.validator_value))
+    elif err.validator == "additionalProperties":
+        extra = sorted(set(err.instance) - set(schema.get("properties", {})))
+        return f"{where}: {key}: unknown key {extra[0]!r}; allowed keys: {', '.join(schema.get('properties', {}))}"
+    elif err.validator == "required":
+        missing = [k for k in err.validator_value if k not in err.instance]
+        return f"{where}: {key}: missing key {missing[0]!r}"
+    else:
+        allowed = schema.get("description") or err.message
+    return f"{where}: {key}: got {err.instance!r:.80}; allowed: {allowed}"
 
 # ----------------------------------------------------------------------------
 # numeric mechanics checks (independent of sam.core.model's formulas)
@@ -513,8 +560,20 @@ class LedgerContext:
                 self._survey = survey_summary([section_survey(mu) for mu in SECTION_MUS])
         return self._survey
 
-    def group(self, gid):
-        return [e for e in self.entries if e.group == gid]
+    def figures(self, spec, name) -> list:
+        """The figures the claim ``spec`` selects under ``figures: {name: selector}`` (:func:`select_figures`)."""
+        sel = (spec.get("figures") or {}).get(name)
+        if sel is None:
+            raise ValueError(f"claim {spec['id']}: figures: needs {name!r} (a selector by role) for check {spec['check']!r}")
+        return select_figures(self.entries, sel, f"claim {spec['id']}: figures: {name}")
+
+    def figure(self, spec, name):
+        """The one figure the claim ``spec`` selects under ``figures: {name: selector}``."""
+        es = self.figures(spec, name)
+        if len(es) != 1:
+            raise ValueError(f"claim {spec['id']}: figures: {name} selects {len(es)} figures "
+                             f"({', '.join(e.id for e in es) or 'none'}); allowed: exactly one")
+        return es[0]
 
     def periodic_orbit(self, key, spec):
         """Finder result for one of :data:`PERIODIC_CHECKS` (cached)."""
@@ -542,12 +601,12 @@ class LedgerContext:
                 self._brake = brake_rows(scan_brake_orbits(**BRAKE_SCAN))
         return self._brake
 
-    def collision_limits(self) -> dict:
-        """``{launch angle in degrees: sam.analysis.collision.collision_limit(...)}`` for :data:`COLLISION_ANGLES`."""
+    def collision_limits(self, e) -> dict:
+        """``{launch angle in degrees: sam.analysis.collision.collision_limit(...)}`` for :data:`COLLISION_ANGLES`,
+        with the launch settings of the catalogue figure ``e`` (the claims' ``collision-launch``)."""
         if self._collisions is None:
             from sam.analysis.collision import LIMITS_FILE, collision_limit, read_limits
 
-            e = self.entry("pivot-mu3-teardrop")
             settings = dict(speed=e.rdot0, g=e.g, eps0=e.r0, threshold=e.threshold)
             # the collisions chapter's limits when it computed these (same settings), else computed here
             if self.outdir is not None:
@@ -564,6 +623,29 @@ class LedgerContext:
             # the fixed points and the inertia need no long escape scan: one light setting
             self._pujol = pujol_comparison(escape_settings=((50, 1e-3),))
         return self._pujol
+
+
+def select_figures(entries, selector, where="figures") -> list:
+    """The catalogue entries a claim's selector picks: ``{role: R or [R, ...]}`` (the figures with one of the
+    roles, :data:`sam.book.catalogue.ROLES`, in catalogue order), optionally ``first: n`` or ``last: n`` (the
+    first or last ``n`` of those in the paper's order, ``paper: position``). Never by id or group."""
+    roles = selector["role"]
+    es = with_role(entries, *([roles] if isinstance(roles, str) else roles))
+    if "first" in selector or "last" in selector:
+        if not all(e.paper for e in es):
+            raise ValueError(f"{where}: first/last order figures by their place in the paper; "
+                             f"{next(e.id for e in es if not e.paper)!r} has no paper: position")
+        es = sorted(es, key=lambda e: e.paper["position"])
+        es = es[:selector["first"]] if "first" in selector else es[len(es) - selector["last"]:]
+    return es
+
+
+def select_claims(done: dict, selector) -> list:
+    """The claims judged so far (``done``, in claims.yml order) that a selector picks: ``{ids: [...]}`` (in that
+    order, each required) or ``{source: key}`` (every claim of that source)."""
+    if "ids" in selector:
+        return [done.get(cid) for cid in selector["ids"]]
+    return [c for c in done.values() if c.source == selector["source"]]
 
 
 def _closest_return(traj):
@@ -676,9 +758,9 @@ def _label(e):
     return f"mu = {e.mu:g} at {e.theta0:+g} deg"
 
 
-def _mech_states(ctx):
-    """States along a computed orbit (gallery mu = 2, every 400th point)."""
-    e = ctx.entry("gallery-mu2")
+def _mech_states(ctx, spec):
+    """States along a computed orbit (the claim's ``states`` figure: gallery mu = 2, every 400th point)."""
+    e = ctx.figure(spec, "states")
     return ctx.trajs[e.id].state[:, ::400], e.mu, e.g
 
 
@@ -692,7 +774,7 @@ IDENTITY_MUS = (0.9, 2.0, 21.0)
 
 
 def check_equations(ctx, spec):
-    states, _, g = _mech_states(ctx)
+    states, _, g = _mech_states(ctx, spec)
     page = _derivation_page()
     crit = f"largest relative Euler-Lagrange residual below {TOL_RESIDUAL:g} (fourth-order central differences)"
     n = states.shape[1]
@@ -702,7 +784,7 @@ def check_equations(ctx, spec):
                                     f"residual {r[k]:.2e}", page) for mu, r in res.items()])
         for k, stmt in enumerate(("the radial equation (1 + mu) r'' = r theta'^2 + g cos(theta) - mu g",
                                   "the angular equation r theta'' = -g sin(theta) - 2 r' theta'"))]
-    if spec["id"].startswith("wiki-"):  # the article's claim names the Hamiltonian derivation too
+    if spec.get("with_hamiltonian"):  # the article's claim names the Hamiltonian derivation too
         ham = {mu: hamilton_residual(states, mu, g)["hamilton"] for mu in IDENTITY_MUS}
         parts.append(universal("the Hamiltonian derivation gives the same motion (Hamilton's equations of H are "
                                "the flow of the two equations)", f"largest relative error below {TOL_RESIDUAL:g}",
@@ -716,7 +798,7 @@ def check_equations(ctx, spec):
 
 
 def check_hamiltonian(ctx, spec):
-    states, _, g = _mech_states(ctx)
+    states, _, g = _mech_states(ctx, spec)
     errs = {mu: hamilton_residual(states, mu, g) for mu in IDENTITY_MUS}
     page = _derivation_page()
     crit = f"largest relative error below {TOL_RESIDUAL:g}"
@@ -958,8 +1040,8 @@ def check_periodic_kinds(ctx, spec):
 def check_singular_reversal(ctx, spec):
     rev = []
     measured = {}
-    for eid in ("paper-mu10", "paper-mu25"):
-        e = ctx.entry(eid)
+    for e in ctx.figures(spec, "reversed"):
+        eid = e.id
         t = ctx.trajs[eid]
         dt = e.dt / REVERSAL_REFINE
         y = integrate_to(e.r0, e.rdot0, math.radians(e.theta0), math.radians(e.thetadot0), e.mu, e.g, dt, t.t_end)
@@ -968,7 +1050,7 @@ def check_singular_reversal(ctx, spec):
         rev.append(Case(_label(e), d < TOL_RETURN, f"to the threshold at {t.t_end:.3f} s and back (RK4, dt = {dt:g} s): "
                         f"{d:.1e} from the start", eid))
     piv = []
-    for e in ctx.group("pivot"):
+    for e in ctx.figures(spec, "pivot"):
         horizon = 2 * e.r0 / abs(e.rdot0)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", EquilibriumWarning)
@@ -987,11 +1069,12 @@ def check_singular_reversal(ctx, spec):
                   "the time-reversed run reaches r <= 0.01 r0 within 2 r0 / |rdot0|", piv),
     )
     return Outcome("Reverse the velocities of the paper's two shortest singular orbits at the threshold and integrate "
-                   "back; run every catalogue orbit launched from the pivot backwards.", (parts,), measured, "paper-mu10")
+                   "back; run every catalogue orbit launched from the pivot backwards.", (parts,), measured,
+                   ctx.figures(spec, "reversed")[0].id)
 
 
 def check_collision_symmetric(ctx, spec):
-    lims = ctx.collision_limits()
+    lims = ctx.collision_limits(ctx.figure(spec, "launch"))
     cases = [Case(f"launch at {a:g} deg", all(L.returned) and abs(L.asymmetry_limit) + L.asymmetry_error <= TOL_SYMMETRY,
                   f"return angle + launch angle extrapolated to eps -> 0: {L.asymmetry_limit:+.2e} rad "
                   f"(error estimate {L.asymmetry_error:.1e}; at eps = {L.eps[0]:g} m: {L.asymmetry[0]:+.2e} rad)",
@@ -1005,7 +1088,7 @@ def check_collision_symmetric(ctx, spec):
 
 
 def check_collision_time(ctx, spec):
-    lims = ctx.collision_limits()
+    lims = ctx.collision_limits(ctx.figure(spec, "launch"))
     cases = [Case(f"launch at {a:g} deg", all(L.returned) and abs(L.tg_over_v_limit - 4.0) + L.tg_over_v_error <= TOL_LAW,
                   f"T g / v extrapolated to eps -> 0: {L.tg_over_v_limit:.7f} (error estimate {L.tg_over_v_error:.1e}, "
                   f"observed order {L.order_time:.3f}; at eps = {L.eps[0]:g} m: {L.tg_over_v[0]:.6f})", "collisions")
@@ -1017,7 +1100,7 @@ def check_collision_time(ctx, spec):
 
 
 def check_tension(ctx, spec):
-    e = ctx.entry("pivot-mu3-teardrop")
+    e = ctx.figure(spec, "launch")
     eps = [e.r0 * f for f in (4.0, 2.0, 1.0, 0.5)]
     peaks = [collision_peak(math.radians(30.0), speed=e.rdot0, eps=x, g=e.g).tension_peak for x in eps]
     slope = float(np.polyfit(np.log(eps), np.log(peaks), 1)[0])
@@ -1065,22 +1148,17 @@ def check_integrable(ctx, spec):
 
 
 # --- the paper's statements ---------------------------------------------------
-def _comparisons(ctx, sign=None):
-    es = ctx.group("wikipedia-comparison")
-    return [e for e in es if sign is None or (e.theta0 > 0) == (sign > 0)]
-
-
 def check_paper_types(ctx, spec):
-    es = [e for e in ctx.entries if e.group in ("wikipedia-comparison", "paper-own")]
+    es = ctx.figures(spec, "set")
     kinds = ("nonsingular", "singular", "bounded", "unbounded", "periodic", "chaotic")
     readings = tuple(tuple(_types_parts(ctx, es, kinds, question=q)) for q in _questions(spec))
     measured = {f"n_{p.statement.split()[0]}": sum(c.ok for c in p.cases) for p in readings[0]}
-    return Outcome("Each of the paper's twelve figures judged for each kind by the analysis criteria, singular and "
+    return Outcome(f"Each of the paper's {count_words(len(es))} figures judged for each kind by the analysis criteria, singular and "
                    "non-singular for the question each reading asks.", readings, measured, "analysis")
 
 
 def check_first_set(ctx, spec):
-    es = _comparisons(ctx, +1)
+    es = ctx.figures(spec, "set")
     parts = tuple(universal(f"each is {k.replace('nonsingular', 'non-singular')}", p.criterion, p.cases)
                   for k, p in zip(("nonsingular", "bounded", "periodic"),
                                   _types_parts(ctx, es, ("nonsingular", "bounded", "periodic"),
@@ -1099,7 +1177,7 @@ def check_first_set(ctx, spec):
 
 
 def check_first_few(ctx, spec):
-    es = _comparisons(ctx, +1)
+    es = ctx.figures(spec, "set")
     p = _types_parts(ctx, es, ("nonsingular",), question=_questions(spec)[0])[0]
     part = universal("each is non-singular", p.criterion, p.cases)
     return Outcome("The four comparison figures at +90 deg.", ((part,),),
@@ -1114,9 +1192,9 @@ def _radius_part(ctx, es):
 
 
 def check_radius(ctx, spec):
-    first = _comparisons(ctx, +1)
-    bounded = [e for e in ctx.entries if e.group in ("wikipedia-comparison", "paper-own")
-               and ctx.classes[e.id].bounded is True]
+    first = ctx.figures(spec, "first")
+    bounded = [e for e in ctx.figures(spec, "paper")
+               if ctx.classes[e.id].bounded is True]
     pa, pb = _radius_part(ctx, first), _radius_part(ctx, bounded)
     worst = max(bounded, key=lambda e: ctx.classes[e.id].r_max / e.r0)
     measured = {"n_first_set_within": sum(c.ok for c in pa.cases), "n_first_set": len(pa.cases),
@@ -1128,12 +1206,12 @@ def check_radius(ctx, spec):
 
 
 def check_latter_singular(ctx, spec):
-    es = _comparisons(ctx, -1)
+    es = ctx.figures(spec, "set")
     q1, q2, q3 = _questions(spec)
     p = _types_parts(ctx, es, ("singular",), question=q1)[0]
     part = universal("each is singular", p.criterion, p.cases)
     cs = [ctx.classes[e.id] for e in es]
-    nxt = [ctx.entry("paper-mu10"), ctx.entry("paper-mu25")]
+    nxt = ctx.figures(spec, "next")
     p2 = _types_parts(ctx, nxt, ("singular",), question=q2)[0]
     p3 = _types_parts(ctx, es, ("singular",), question=q3)[0]
     return Outcome("The figures the reading names, by the paper's own test (its program exits before t_max), and by "
@@ -1145,18 +1223,18 @@ def check_latter_singular(ctx, spec):
 
 
 def check_chaotic(ctx, spec):
-    es = ctx.group("paper-own")
+    es = ctx.figures(spec, "set")
     readings = tuple((_types_parts(ctx, es, ("chaotic",), question=q)[0],) for q in _questions(spec))
     cs = [ctx.classes[e.id] for e in es]
     lams = [c.lyapunov for c in cs if math.isfinite(c.lyapunov) and c.lyapunov_t >= LYAP_MIN_TIME]
-    return Outcome("The paper's own six figures, Lyapunov exponent from each figure's initial state, for the question "
+    return Outcome(f"The paper's own {count_words(len(es))} figures, Lyapunov exponent from each figure's initial state, for the question "
                    "each reading asks.", readings,
                    {"n_chaotic": sum(c.ok for c in readings[0][0].cases), "n_usable_exponent": len(lams)},
                    "lyapunov")
 
 
 def check_last_unbounded(ctx, spec):
-    e = ctx.entry("paper-mu0.9")
+    e = ctx.figure(spec, "set")
     p = _types_parts(ctx, [e], ("unbounded",))[0]
     part = universal("it escapes", p.criterion, p.cases)
     return Outcome("The last figure, mu = 0.9 < 1, over its 20 s.", ((part,),),
@@ -1164,7 +1242,7 @@ def check_last_unbounded(ctx, spec):
 
 
 def check_images(ctx, spec):
-    es = ctx.group("wikipedia-comparison")
+    es = ctx.figures(spec, "set")
     cases = []
     for e in es:
         t = ctx.trajs[e.id]
@@ -1211,18 +1289,20 @@ def _claims_as_parts(claims):
 
 
 def check_wikipedia_accurate(ctx, spec):
-    wiki = [c for cid, c in ctx.done.items() if cid.startswith("wiki-")]
-    own = [ctx.done.get(cid) for cid in ("paper-equations", "paper-types", "paper-images")]
+    sel = spec.get("claims") or {}
+    if "own" not in sel or "article" not in sel:
+        raise ValueError(f"claim {spec['id']}: claims: needs 'own' and 'article' (selectors of claims)")
+    wiki = select_claims(ctx.done, sel["article"])
+    own = select_claims(ctx.done, sel["own"])
     if not wiki or not all(own):
-        raise ValueError("paper-wikipedia-accurate needs the wiki-* claims and paper-equations, paper-types, "
-                         "paper-images first (claims.yml order)")
+        raise ValueError(f"{spec['id']} needs the claims its 'claims:' selectors name judged first (claims.yml order)")
     measured = {f"n_{v.replace(' ', '_')}": sum(c.verdict == v for c in wiki) for v in VERDICTS}
     return Outcome("The verdicts of the claims the reading names (judged above).",
                    (_claims_as_parts(own), _claims_as_parts(wiki)), measured, "ledger")
 
 
 def check_complex_periodicity(ctx, spec):
-    es = _comparisons(ctx, +1)
+    es = ctx.figures(spec, "set")
     orbits = _orbits(ctx)
     near = [(e, min(orbits, key=lambda o: abs(o.mu - e.mu))) for e in es]
     # only a figure that is periodic in paper-first-set's sense (an exactly periodic orbit within the printed

@@ -14,7 +14,7 @@ import math
 from pathlib import Path
 
 from sam.analysis import paper
-from sam.book.catalogue import get_entry, load_catalogue
+from sam.book.catalogue import get_entry, load_catalogue, paper_figures
 from sam.core.paths import REPO_ROOT
 
 __all__ = ["REPORT_FILE", "file_table", "parameters_sentence", "listing_markdown", "patches_table", "diff_example",
@@ -92,9 +92,9 @@ def diff_example(figure_id: str) -> tuple:
 
 
 def paper_entries(catalogue=None) -> list:
-    """The catalogue's figures of :data:`sam.analysis.paper.PAPER_FIGURE_GROUPS` (the paper's own twelve),
+    """The catalogue's figures with a role of :data:`sam.book.catalogue.PAPER_ROLES` (the paper's own figures),
     in catalogue order, from ``catalogue`` (the default catalogue when ``None``)."""
-    return [e for e in load_catalogue(catalogue) if e.group in paper.PAPER_FIGURE_GROUPS]
+    return paper_figures(load_catalogue(catalogue))
 
 
 def _checks(checks) -> tuple:

@@ -2,7 +2,7 @@
 
 :func:`sam.analysis.periodic.scan_brake_orbits` finds the orbits; this module matches
 them with the catalogue's figures that the paper or Wikipedia print
-(:data:`PRINTED_GROUPS`), within the rounding of the printed ``mu``
+(:data:`PRINTED_ROLES`), within the rounding of the printed ``mu``
 (:data:`PRINTED_ROUNDING`), and writes the chapter's summary
 (:data:`SCAN_FILE`) that the claims ledger reads. The notebook holds the
 parameters, the narrative and calls of :func:`run_scan` and of the functions
@@ -18,21 +18,21 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from sam.analysis.periodic import MU_RESOLVED, PERIOD_TOL, BrakeOrbit, BrakeOrbitScan, scan_brake_orbits
-from sam.book.catalogue import load_catalogue, load_groups
+from sam.book.catalogue import PAPER_ROLES, count_words, load_catalogue, load_groups, paper_figures, with_role
 from sam.analysis.vocabulary import PRINTED_ROUNDING  # half a unit of the captions' third decimal
 
 __all__ = ["ORBITS_CSV", "CSV_COLUMNS", "orbits_csv", "write_orbits_csv", "collapsed_table",
-           "PRINTED_GROUPS", "PRINTED_ROUNDING", "printed_figures", "PrintedMatch", "match_printed",
+           "PRINTED_ROLES", "PRINTED_ROUNDING", "printed_figures", "PrintedMatch", "match_printed",
            "nearest_orbits", "SCAN_FILE", "scan_summary", "write_scan_summary", "ScanPage", "run_scan",
            "glue_values", "scan_markdown", "unresolved_note", "printed_table", "orbits_table", "shown_markdown"]
 
 
-#: Catalogue groups whose figures the paper or Wikipedia print (book/figures.yml).
-PRINTED_GROUPS = ("wikipedia-comparison", "paper-own", "wikipedia-gallery")
+#: Catalogue roles of the figures the paper or Wikipedia print (``roles:`` of book/figures.yml).
+PRINTED_ROLES = (*PAPER_ROLES, "wikipedia-gallery")
 
 
 def printed_figures(scan: BrakeOrbitScan, catalogue=None) -> tuple:
-    """The catalogue figures (:data:`PRINTED_GROUPS`) with the scan's launch: from rest at ``+-theta0``.
+    """The catalogue figures (:data:`PRINTED_ROLES`) with the scan's launch: from rest at ``+-theta0``.
 
     ``theta0`` and ``-theta0`` give the same ``r(t)`` and mirrored angles (the
     equations are symmetric under ``theta -> -theta``), so one scan covers
@@ -42,7 +42,7 @@ def printed_figures(scan: BrakeOrbitScan, catalogue=None) -> tuple:
     entries = load_catalogue() if catalogue is None else catalogue
     out = []
     for e in entries:
-        if (e.group in PRINTED_GROUPS and e.rdot0 == 0.0 and e.thetadot0 == 0.0 and e.r0 == scan.r0 and e.g == scan.g
+        if (any(r in e.roles for r in PRINTED_ROLES) and e.rdot0 == 0.0 and e.thetadot0 == 0.0 and e.r0 == scan.r0 and e.g == scan.g
                 and math.isclose(abs(math.radians(e.theta0)), abs(scan.theta0), rel_tol=0, abs_tol=1e-12)
                 and scan.mu_min < e.mu <= scan.mu_max):
             out.append(e)
@@ -265,10 +265,12 @@ def shown_markdown(page: ScanPage) -> str:
              f"[{m.figure_id}]({m.figure_id}.ipynb) (printed $\\mu$ = {m.figure_mu:g}, {m.distance:.5f} away; "
              f"group: {page.groups[m.group].title})." for m in shown]
     near = [(e, b, d) for e, b, d in page.printed if d > PRINTED_ROUNDING]
+    catalogue = load_catalogue()
+    n_paper, n_gallery = len(paper_figures(catalogue)), len(with_role(catalogue, "wikipedia-gallery"))
     return (f"Of the {n} orbits, **{len(shown)}** are shown by a printed figure within rounding:\n\n"
             + "\n".join(lines)
             + f"\n\nThe other {n - len(shown)} orbits are within rounding of none of the catalogue's printed figures "
-              "(the paper's twelve and the six of Wikipedia's gallery whose launch this book infers; the build cannot "
+              f"(the paper's {count_words(n_paper)} and the {count_words(n_gallery)} of Wikipedia's gallery whose launch this book infers; the build cannot "
               "see the article itself). "
             + "The printed figures that are not within rounding of any orbit of the scan are at best near one: "
             + "; ".join(f"{e.id} (nearest $\\mu^*$ = {b.mu:.6f}, {d:.5f} away, period {b.period:.3f} s)"
