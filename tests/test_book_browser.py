@@ -105,7 +105,7 @@ def _panel_figures():
 
     import papermill
 
-    from sam.book.ledger import SECTION_MUS
+    from sam.book.poincarechapter import SECTION_MUS
 
     def defaults(name):
         nb = REPO_ROOT / "notebooks" / f"{name}.ipynb"

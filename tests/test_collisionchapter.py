@@ -10,7 +10,7 @@ import pytest
 
 from sam.analysis.collision import LIMITS_FILE, collision_limit, collision_return, first_order_return_time, read_limits
 from sam.book import collisionchapter as C
-from sam.book.ledger import COLLISION_ANGLES
+from sam.book.collisionchapter import COLLISION_ANGLES
 
 NOTEBOOK = Path(__file__).resolve().parent.parent / "notebooks" / "collisions.ipynb"
 #: Small parameters: two speeds (one the catalogue launch's 3 m/s), three mass ratios, the shortest limit sequence

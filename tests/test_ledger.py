@@ -5,6 +5,7 @@ import math
 import pytest
 
 import sam
+from sam.analysis import residuals as R
 from sam.book import ledger as L
 
 
@@ -109,15 +110,15 @@ def _wrong_flow(r, rd, th, thd, mu, g):
 
 
 def test_euler_lagrange_residual_small_for_sams_equations_and_large_for_a_wrong_lagrangian():
-    res = L.euler_lagrange_residual(_states(), 2.0, 9.8)
+    res = R.euler_lagrange_residual(_states(), 2.0, 9.8)
     assert max(res) < 1e-7
-    assert max(L.euler_lagrange_residual(_states(), 2.0, 9.8, flow=_wrong_flow)) > 1e-3
+    assert max(R.euler_lagrange_residual(_states(), 2.0, 9.8, flow=_wrong_flow)) > 1e-3
 
 
 def test_hamilton_residual_small_and_sensitive():
-    err = L.hamilton_residual(_states(), 2.0, 9.8)
+    err = R.hamilton_residual(_states(), 2.0, 9.8)
     assert max(err.values()) < 1e-7
-    assert max(L.hamilton_residual(_states(), 2.0, 9.8, flow=_wrong_flow).values()) > 1e-3
+    assert max(R.hamilton_residual(_states(), 2.0, 9.8, flow=_wrong_flow).values()) > 1e-3
 
 
 @pytest.fixture(scope="module")

@@ -7,7 +7,7 @@ import pytest
 from sam.analysis import classify as C
 from sam.analysis.diagnostics import lyapunov
 from sam.book import lyapunovchapter as L
-from sam.book.ledger import CHAOTIC_EXAMPLE
+from sam.book.lyapunovchapter import CHAOTIC_EXAMPLE
 from sam.book.report import markdown_table
 
 T_MAX, DT, D0, RENORM = 40.0, 0.001, 1e-8, 0.1

@@ -12,7 +12,7 @@ from sam.book import conclusionschapter as CC
 from sam.book import ledgerpage as P
 from sam.book import papercodechapter as PC
 from sam.book import provenancechapter as PV
-from sam.book.catalogue import REPO_ROOT, get_entry, load_groups
+from sam.book.catalogue import PAPER_ROLES, REPO_ROOT, get_entry, load_catalogue, load_groups
 from sam.book.ledger import PARTLY, REFUTED, REPRODUCED, UNTESTABLE
 
 NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
@@ -70,9 +70,13 @@ def test_diff_example_states_the_run_and_fences_the_diff():
         PC.diff_example("no-such-figure")
 
 
-def test_paper_entries_are_the_twelve_figures_of_the_paper():
+def test_paper_entries_are_the_figures_with_the_paper_roles():
     entries = PC.paper_entries()
-    assert len(entries) == 12 and {e.group for e in entries} == set(paper.PAPER_FIGURE_GROUPS)
+    # the paper's images: exactly the catalogue figures with a place in the paper, at places 1..n, each with a paper
+    # role (the count is the catalogue's, never typed in)
+    assert entries == [e for e in load_catalogue() if e.paper is not None]
+    assert sorted(e.paper["position"] for e in entries) == list(range(1, len(entries) + 1))
+    assert all(set(e.roles) & set(PAPER_ROLES) for e in entries)
 
 
 def test_checks_table_and_summary_count_the_fake_checks():

@@ -6,7 +6,7 @@ import pytest
 from sam.analysis import classify as C
 from sam.analysis import diagnostics as D
 from sam.book import poincarechapter as P
-from sam.book.ledger import SECTION_MUS, survey_summary
+from sam.book.poincarechapter import SECTION_MUS, survey_summary
 from sam.book.report import markdown_table
 
 

@@ -2,7 +2,7 @@
 
 The notebook holds the narrative and calls these functions; the criteria's
 constants come from :mod:`sam.analysis.classify` and the periodic-orbit checks from
-:data:`sam.book.ledger.PERIODIC_CHECKS`, so the page and the claims ledger judge
+:data:`PERIODIC_CHECKS`, so the page and the claims ledger judge
 with the same numbers.
 """
 from __future__ import annotations
@@ -11,13 +11,23 @@ import math
 
 from sam.analysis import classify as C
 from sam.analysis.diagnostics import LYAP_D0, LYAP_RENORM
-from sam.book.ledger import PERIODIC_CHECKS, LedgerContext
+from sam.book.ledger import LedgerContext
 from sam.analysis import vocabulary as V
 from sam.analysis.vocabulary import PERIOD_CAP, PRINTED_ROUNDING
 from sam.book.report import fmt
 
-__all__ = ["context", "criteria_markdown", "figures_table", "figures_summary", "periodic_table",
+__all__ = ["PERIODIC_CHECKS", "context", "criteria_markdown", "figures_table", "figures_summary", "periodic_table",
            "periodic_summary"]
+
+#: The analysis chapter's table of exactly periodic orbits near figures that
+#: look periodic (catalogue id or (mu, theta0 in degrees)).
+PERIODIC_CHECKS = (
+    ("wiki-mu1.173", None),
+    ("wiki-mu1.555", None),
+    ("wiki-mu1.667", None),
+    ("wiki-mu2.394", None),
+    ("code-mu4.177", (4.177, -90.0)),
+)
 
 
 def context(lyap_horizon: float = C.LYAP_HORIZON, outdir=None) -> LedgerContext:
@@ -107,7 +117,7 @@ def figures_summary(ctx: LedgerContext) -> str:
 
 
 def periodic_table(ctx: LedgerContext) -> tuple:
-    """``(headers, rows)``: for each of :data:`sam.book.ledger.PERIODIC_CHECKS`, the nearest exactly periodic orbit."""
+    """``(headers, rows)``: for each of :data:`PERIODIC_CHECKS`, the nearest exactly periodic orbit."""
     headers = ["figure", "$\\mu$", "$\\theta_0$ (deg)", "closest return (80 s)", "$\\mu^*$", "$\\mu^* - \\mu$",
                "symmetry", "period $T$ (s)", "turning points", "residual"]
     rows = []

@@ -5,7 +5,7 @@ functions: :func:`compute` measures everything the page prints or draws
 (with :mod:`sam.analysis.collision`), one function per paragraph or table
 returns its Markdown, and :func:`write_ledger_limits` stores the limits the
 claims ledger reads (:data:`sam.analysis.collision.LIMITS_FILE`). The launch
-angles are the ledger's :data:`sam.book.ledger.COLLISION_ANGLES`, so the page
+angles are :data:`COLLISION_ANGLES`, which the claims ledger reads, so the page
 and the ledger judge the same launches.
 """
 from __future__ import annotations
@@ -20,14 +20,16 @@ from sam.analysis.collision import (LIMITS_FILE, check_limit_settings, collision
                                     collision_return, first_order_return_time, invariant_drift, invariant_rate_at,
                                     write_limits)
 from sam.book.catalogue import FigureEntry, get_entry
-from sam.book.ledger import COLLISION_ANGLES
 from sam.book.report import markdown_table
 from sam.core.integrate import simulate
 from sam.core.runspec import DT, T_MAX, check_finite, check_positive
 
-__all__ = ["Collisions", "compute", "write_ledger_limits", "first_order", "invariant_paragraph",
+__all__ = ["COLLISION_ANGLES", "Collisions", "compute", "write_ledger_limits", "first_order", "invariant_paragraph",
            "drift_paragraph", "launch_paragraph", "sequence_heading", "sequence_table", "order_paragraph",
            "limits_table", "law_paragraph", "returns_table", "returns_paragraph", "tension_paragraph"]
+
+#: Launch angles (degrees) of the collision-orbit checks (claims wiki-8, collision-return-time).
+COLLISION_ANGLES = (15.0, 30.0, 60.0, 90.0, 120.0, 150.0)
 
 
 @dataclass(frozen=True)

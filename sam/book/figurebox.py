@@ -11,14 +11,15 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from sam.book.catalogue import PAPER_ROLES
 from sam.book.robustnesschapter import orbit_text, program_text
 
 __all__ = ["ARTICLE_URL", "claims_using", "paper_box", "load_ledger", "page_box"]
 
 #: The Wikipedia article the seed paper checks (its reference [4]); the build cannot see it.
 ARTICLE_URL = "https://en.wikipedia.org/wiki/Swinging_Atwood%27s_machine"
-#: Ids of the groups that name where a figure comes from (the catalogue's groups).
-_WIKI_COMPARISON, _PAPER_OWN, _GALLERY = "wikipedia-comparison", "paper-own", "wikipedia-gallery"
+#: The roles that name where a figure comes from (``roles:`` of the catalogue, never its groups).
+_WIKI_COMPARISON, _PAPER_OWN, _GALLERY = "paper-comparison", "paper-own", "wikipedia-gallery"
 
 
 def load_ledger(outdir):
@@ -42,15 +43,20 @@ def claims_using(ledger: dict, figure_id: str) -> list:
     return out
 
 
+def _paper_role(entry):
+    """The entry's role among the paper's images (one of :data:`sam.book.catalogue.PAPER_ROLES`), or None."""
+    return next((r for r in PAPER_ROLES if r in entry.roles), None)
+
+
 def _where(entry, entries) -> str:
-    same = [e for e in entries if e.group == entry.group]
-    k = next(i for i, e in enumerate(same, 1) if e.id == entry.id)
     if entry.paper is not None:
+        same = [e for e in entries if _paper_role(e) == _paper_role(entry)]
+        k = next(i for i, e in enumerate(same, 1) if e.id == entry.id)
         n = sum(e.paper is not None for e in entries)
-        kind = ("its reproductions of figures of the Wikipedia article" if entry.group == _WIKI_COMPARISON
+        kind = ("its reproductions of figures of the Wikipedia article" if _paper_role(entry) == _WIKI_COMPARISON
                 else "its own trajectories")
         return f"The seed paper's image {entry.paper['position']} of {n} ({kind}, {k} of {len(same)})."
-    if entry.group == _GALLERY:
+    if _GALLERY in entry.roles:
         return ("An orbit of the Wikipedia article's gallery that the paper did not reproduce; its launch (from rest "
                 f"at {entry.theta0:+g}°) is **inferred**, not read from the [article]({ARTICLE_URL}).")
     return f"Not one of the paper's images: {entry.source}."
@@ -61,7 +67,7 @@ def paper_box(entry, entries, study: dict | None, ledger: dict | None) -> str:
     lines = [_where(entry, entries)]
     if entry.paper is not None:
         lines.append(f"Its caption: \u201c{entry.paper['caption']}\u201d.")
-        if entry.group == _WIKI_COMPARISON:
+        if _WIKI_COMPARISON in entry.roles:
             lines.append(f"Wikipedia's image is in the [article]({ARTICLE_URL}); this build cannot see it, so the two "
                          "pictures are not compared here (the ledger's claim paper-images).")
         says = entry.paper.get("says") or []

@@ -53,14 +53,18 @@ import numpy as np
 
 from sam.book import yamlfile
 
-from sam.core import atomicio, model
-from sam.book.catalogue import PAPER_ROLES, REPO_ROOT, count_words, load_catalogue, with_role
+from sam.core import atomicio
+from sam.book.catalogue import REPO_ROOT, count_words, load_catalogue, with_role
 from sam.analysis.classify import CHAOS_THRESHOLD, LYAP_MIN_TIME, PERIODIC_TOL, chaos_verdict, classify, within_radius
 from sam.analysis.collision import collision_peak, invariant_drift
-from sam.analysis.diagnostics import SURVEY, integrate_to, lyapunov, section_survey
+from sam.analysis.diagnostics import integrate_to, lyapunov, section_survey
 from sam.core.integrate import EquilibriumWarning, simulate
 from sam.analysis.periodic import find_periodic_orbit, state_distance
+from sam.analysis.residuals import claimed_hamiltonian, euler_lagrange_residual, hamilton_residual, lagrangian
 from sam.book.periodicchapter import SCAN_FILE
+from sam.book.collisionchapter import COLLISION_ANGLES
+from sam.book.lyapunovchapter import CHAOTIC_EXAMPLE
+from sam.book.poincarechapter import SECTION_MUS, SURVEY_FILE, load_survey, survey_summary, write_survey
 from sam.analysis import robustness as RB
 from sam.analysis.vocabulary import PERIOD_CAP, PRINTED_ROUNDING, launched_from_pivot
 from sam.book.report import fmt
@@ -92,7 +96,6 @@ __all__ = [
     "claimed_hamiltonian",
     "hamilton_residual",
     "CHAOTIC_EXAMPLE",
-    "PERIODIC_CHECKS",
     "LEDGER_FILE",
     "LEDGER_PATH",
     "CLAIMS_PATH",
@@ -123,27 +126,6 @@ CLAIMS_PATH = REPO_ROOT / "book" / "claims.yml"
 #: The declared schema of ``book/claims.yml`` (JSON Schema 2020-12), applied by :func:`load_claims`; its figure
 #: selectors name the roles of the catalogue's schema (:data:`sam.book.catalogue.SCHEMA_PATH`).
 CLAIMS_SCHEMA_PATH = Path(__file__).resolve().parent / "claims.schema.json"
-
-#: A chaotic orbit from rest found by a scan of the Lyapunov exponent
-#: (mu, theta0 in degrees, integration time in s): used as the chaotic
-#: example by the ledger and the Lyapunov chapter.
-CHAOTIC_EXAMPLE = {"mu": 8.0, "theta0_deg": 170.0, "t_max": 200.0}
-
-#: The analysis chapter's table of exactly periodic orbits near figures that
-#: look periodic (catalogue id or (mu, theta0 in degrees)).
-PERIODIC_CHECKS = (
-    ("wiki-mu1.173", None),
-    ("wiki-mu1.555", None),
-    ("wiki-mu1.667", None),
-    ("wiki-mu2.394", None),
-    ("code-mu4.177", (4.177, -90.0)),
-)
-
-#: The mass ratios of the Poincare-section chaos survey (claim wiki-10).
-SECTION_MUS = (1.5, 2.0, 3.0, 6.0, 15.0)
-
-#: Launch angles (degrees) of the collision-orbit checks (claims wiki-8, collision-return-time).
-COLLISION_ANGLES = (15.0, 30.0, 60.0, 90.0, 120.0, 150.0)
 
 #: The captions print mu with three decimals: a printed value stands for any
 #: mu within half a unit of its last digit.
@@ -419,95 +401,6 @@ def _claims_error(data, err) -> str:
     return f"{where}: {key}: got {err.instance!r:.80}; allowed: {allowed}"
 
 # ----------------------------------------------------------------------------
-# numeric mechanics checks (independent of sam.core.model's formulas)
-# ----------------------------------------------------------------------------
-def lagrangian(y, mu, g):
-    """The Lagrangian per unit swinging mass, as Wikipedia and the notes state it:
-    ``L = 1/2 (1+mu) r'^2 + 1/2 r^2 theta'^2 - g r (mu - cos theta)``."""
-    r, rd, th, thd = y
-    return 0.5 * (1 + mu) * rd**2 + 0.5 * r**2 * thd**2 - g * r * (mu - math.cos(th))
-
-
-def claimed_hamiltonian(q, p, mu, g):
-    """The Hamiltonian per unit swinging mass as claimed,
-    ``H = p_r^2/(2(1+mu)) + p_theta^2/(2 r^2) + g r (mu - cos theta)``, in ``(r, theta), (p_r, p_theta)``."""
-    r, th = q
-    pr, pt = p
-    return pr**2 / (2 * (1 + mu)) + pt**2 / (2 * r**2) + g * r * (mu - math.cos(th))
-
-
-def _shift(x, i, d):
-    z = list(x)
-    z[i] += d
-    return z
-
-
-def _partial(fun, x, i, h):
-    """Fourth-order central difference of ``fun`` in argument ``i``."""
-    return (8 * (fun(_shift(x, i, h)) - fun(_shift(x, i, -h))) - (fun(_shift(x, i, 2 * h)) - fun(_shift(x, i, -2 * h)))) / (12 * h)
-
-
-def _along(fun, y, f, h):
-    """Fourth-order derivative of ``fun`` along the velocity field ``f`` at ``y``."""
-    return (8 * (fun(y + h * f) - fun(y - h * f)) - (fun(y + 2 * h * f) - fun(y - 2 * h * f))) / (12 * h)
-
-
-def euler_lagrange_residual(states, mu, g, *, h=1e-3, flow=None):
-    """Largest relative Euler-Lagrange residual of :func:`lagrangian` on the flow of ``sam``.
-
-    At each state ``y`` with ``sam``'s velocity field ``f(y)`` (:func:`sam.core.model.accel`),
-    ``d/dt dL/dq' - dL/dq`` is evaluated by fourth-order central differences:
-    ``dL/dq'`` and ``dL/dq`` with step ``h`` in the argument, ``d/dt`` as the
-    derivative along ``f`` (step ``h`` in time). ``flow`` (default
-    :func:`sam.core.model.accel`) is the velocity field under test. Relative to
-    ``|d/dt dL/dq'| + |dL/dq|``. Returns ``(residual_r, residual_theta)``.
-    """
-    flow = flow or model.accel
-    L = lambda y: lagrangian(y, mu, g)
-    worst = [0.0, 0.0]
-    for y in np.asarray(states, dtype=float).T:
-        f = np.array(flow(y[0], y[1], y[2], y[3], mu, g))
-        for k, (iq, iv) in enumerate(((0, 1), (2, 3))):
-            P = lambda z: _partial(L, z, iv, h)
-            dP = _along(P, y, f, h)
-            dq = _partial(L, y, iq, h)
-            worst[k] = max(worst[k], abs(dP - dq) / (abs(dP) + abs(dq)))
-    return tuple(worst)
-
-
-def hamilton_residual(states, mu, g, *, h=1e-3, flow=None):
-    """Check the claimed momenta and Hamiltonian against :func:`lagrangian` and ``sam``'s flow.
-
-    Returns a dict of largest relative errors over the states:
-    ``momenta`` (``dL/dq'`` by central differences against ``(1+mu) r'``,
-    ``r^2 theta'``), ``legendre`` (``p q' - L`` against the claimed ``H``),
-    ``hamilton`` (the four Hamilton equations of the claimed ``H``, by
-    central differences, against ``sam``'s flow, ``p'`` as the derivative of
-    the momenta along the flow). ``flow``: as in :func:`euler_lagrange_residual`.
-    """
-    flow = flow or model.accel
-    L = lambda y: lagrangian(y, mu, g)
-    mom = lambda y: ((1 + mu) * y[1], y[0] ** 2 * y[3])
-    e_mom = e_leg = e_ham = 0.0
-    for y in np.asarray(states, dtype=float).T:
-        f = np.array(flow(y[0], y[1], y[2], y[3], mu, g))
-        pr, pt = mom(y)
-        p_num = (_partial(L, y, 1, h), _partial(L, y, 3, h))
-        e_mom = max(e_mom, abs(p_num[0] - pr) / abs(pr or 1), abs(p_num[1] - pt) / abs(pt or 1))
-        Hc = claimed_hamiltonian((y[0], y[2]), (pr, pt), mu, g)
-        H_leg = pr * y[1] + pt * y[3] - L(y)
-        e_leg = max(e_leg, abs(H_leg - Hc) / abs(Hc))
-        z = [y[0], y[2], pr, pt]
-        Hz = lambda v: claimed_hamiltonian((v[0], v[1]), (v[2], v[3]), mu, g)
-        qdot = (_partial(Hz, z, 2, h), _partial(Hz, z, 3, h))
-        pdot = (-_partial(Hz, z, 0, h), -_partial(Hz, z, 1, h))
-        pdot_flow = (_along(lambda z: mom(z)[0], y, f, h), _along(lambda z: mom(z)[1], y, f, h))
-        for a, b in ((qdot[0], f[0]), (qdot[1], f[2]), (pdot[0], pdot_flow[0]), (pdot[1], pdot_flow[1])):
-            e_ham = max(e_ham, abs(a - b) / max(abs(a) + abs(b), 1e-300))
-    return {"momenta": e_mom, "legendre": e_leg, "hamilton": e_ham}
-
-
-# ----------------------------------------------------------------------------
 # context: the computations several claims share
 # ----------------------------------------------------------------------------
 @dataclass
@@ -576,7 +469,7 @@ class LedgerContext:
         return es[0]
 
     def periodic_orbit(self, key, spec):
-        """Finder result for one of :data:`PERIODIC_CHECKS` (cached)."""
+        """Finder result for one of :data:`sam.book.analysischapter.PERIODIC_CHECKS` (cached)."""
         if key not in self.periodic:
             if spec is None:
                 e = self.entry(key)
@@ -702,49 +595,6 @@ def load_brake_orbits(outdir):
             k not in data for k in ("mu_min", "mu_max", "theta0", "max_period", "mu_step", "dt")):
         return None
     return [{k: row[k] for k in _ORBIT_FIELDS} for row in data["orbits"]]
-
-
-SURVEY_FILE = "poincare.json"
-
-
-def survey_summary(sections) -> dict:
-    """Per section: ``mu``, orbits, chaotic orbits (:func:`sam.analysis.classify.chaos_verdict`),
-    crossings, largest energy error and the largest exponent among regular orbits."""
-    rows = []
-    for sec in sections:
-        verdicts = [chaos_verdict(res) for res in sec.lyapunov]
-        regular = [v[0] for v, st in zip(verdicts, sec.status) if not v[2] and st == "completed" and math.isfinite(v[0])]
-        rows.append({
-            "mu": float(sec.mu),
-            "energy": float(sec.energy),
-            "n_orbits": len(sec.lyapunov),
-            "n_chaotic": int(sum(v[2] for v in verdicts)),
-            "n_points": int(sec.n_points),
-            "energy_error": float(sec.energy_error),
-            "largest_regular_exponent": float(max(regular)) if regular else None,
-            "largest_exponent": float(max((v[0] for v in verdicts if math.isfinite(v[0])), default=math.nan)),
-        })
-    return {"survey": dict(SURVEY), "sections": rows}
-
-
-def write_survey(sections, outdir=".") -> Path:
-    """Write :func:`survey_summary` to ``<outdir>/poincare.json`` (the Poincare chapter does)."""
-    path = Path(outdir) / SURVEY_FILE
-    return atomicio.write_text(path, json.dumps(survey_summary(sections), indent=1) + "\n")
-
-
-def load_survey(outdir):
-    """The survey summary written by the Poincare chapter, or ``None`` if absent or stale."""
-    path = Path(outdir) / SURVEY_FILE
-    if not path.exists():
-        return None
-    data = json.loads(path.read_text(encoding="utf-8"))
-    mus = tuple(row["mu"] for row in data.get("sections", []))
-    if data.get("survey") != dict(SURVEY) or mus != tuple(float(m) for m in SECTION_MUS):
-        return None
-    return data
-
-
 
 
 # ----------------------------------------------------------------------------

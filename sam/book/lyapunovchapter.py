@@ -14,11 +14,15 @@ from dataclasses import dataclass
 from sam.analysis import classify as C
 from sam.analysis.diagnostics import LyapunovResult, lyapunov
 from sam.book.catalogue import get_entry
-from sam.book.ledger import CHAOTIC_EXAMPLE
 from sam.core.runspec import check_positive
 
-__all__ = ["LyapunovRuns", "lyapunov_runs", "parameters_markdown", "runs_table", "convergence_summary",
+__all__ = ["CHAOTIC_EXAMPLE", "LyapunovRuns", "lyapunov_runs", "parameters_markdown", "runs_table", "convergence_summary",
            "long_run_note"]
+
+#: A chaotic orbit from rest found by a scan of the Lyapunov exponent
+#: (mu, theta0 in degrees, integration time in s): used as the chaotic
+#: example by the ledger and the Lyapunov chapter.
+CHAOTIC_EXAMPLE = {"mu": 8.0, "theta0_deg": 170.0, "t_max": 200.0}
 
 
 @dataclass(frozen=True)
@@ -33,7 +37,7 @@ class LyapunovRuns:
     runs : tuple of (str, LyapunovResult)
         The five orbits of the table and the figure, labelled: the integrable
         ``mu = 3`` and the recurrent figure ``mu = 1.667`` from rest at 90 deg,
-        :data:`sam.book.ledger.CHAOTIC_EXAMPLE` (over its own ``t_max``), and the
+        :data:`CHAOTIC_EXAMPLE` (over its own ``t_max``), and the
         figures ``paper-mu8.9`` and ``paper-mu10``.
     short : LyapunovResult
         ``mu = 3`` from rest at 90 deg over ``t_max / 4``.

@@ -2,24 +2,71 @@
 
 The notebook holds the parameters, the narrative and calls of these
 functions; the sections are :func:`sam.analysis.diagnostics.section_survey` at
-the mass ratios :data:`sam.book.ledger.SECTION_MUS`, summarised by
-:func:`sam.book.ledger.survey_summary` (the summary the claims ledger reads
-from :data:`sam.book.ledger.SURVEY_FILE`), and the chaos criterion is
+the mass ratios :data:`SECTION_MUS`, summarised by
+:func:`survey_summary` (the summary the claims ledger reads
+from :data:`SURVEY_FILE`), and the chaos criterion is
 :func:`sam.analysis.classify.chaos_verdict`.
 """
 from __future__ import annotations
 
 import inspect
+import json
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 from sam.analysis import classify as C
+from sam.analysis.classify import chaos_verdict
 from sam.analysis.diagnostics import SURVEY, poincare_section, section_survey
-from sam.book.ledger import SECTION_MUS, survey_summary
 from sam.book.report import fmt
+from sam.core import atomicio
 
-__all__ = ["SLOW_FRACTION", "Survey", "run_survey", "method_markdown", "survey_table", "chaos_note",
+__all__ = ["SECTION_MUS", "SURVEY_FILE", "survey_summary", "write_survey", "load_survey", "SLOW_FRACTION", "Survey", "run_survey", "method_markdown", "survey_table", "chaos_note",
            "sections_markdown", "conjecture_markdown"]
+
+#: The mass ratios of the Poincare-section chaos survey (claim wiki-10).
+SECTION_MUS = (1.5, 2.0, 3.0, 6.0, 15.0)
+
+SURVEY_FILE = "poincare.json"
+
+
+def survey_summary(sections) -> dict:
+    """Per section: ``mu``, orbits, chaotic orbits (:func:`sam.analysis.classify.chaos_verdict`),
+    crossings, largest energy error and the largest exponent among regular orbits."""
+    rows = []
+    for sec in sections:
+        verdicts = [chaos_verdict(res) for res in sec.lyapunov]
+        regular = [v[0] for v, st in zip(verdicts, sec.status) if not v[2] and st == "completed" and math.isfinite(v[0])]
+        rows.append({
+            "mu": float(sec.mu),
+            "energy": float(sec.energy),
+            "n_orbits": len(sec.lyapunov),
+            "n_chaotic": int(sum(v[2] for v in verdicts)),
+            "n_points": int(sec.n_points),
+            "energy_error": float(sec.energy_error),
+            "largest_regular_exponent": float(max(regular)) if regular else None,
+            "largest_exponent": float(max((v[0] for v in verdicts if math.isfinite(v[0])), default=math.nan)),
+        })
+    return {"survey": dict(SURVEY), "sections": rows}
+
+
+def write_survey(sections, outdir=".") -> Path:
+    """Write :func:`survey_summary` to ``<outdir>/poincare.json`` (the Poincare chapter does)."""
+    path = Path(outdir) / SURVEY_FILE
+    return atomicio.write_text(path, json.dumps(survey_summary(sections), indent=1) + "\n")
+
+
+def load_survey(outdir):
+    """The survey summary written by the Poincare chapter, or ``None`` if absent or stale."""
+    path = Path(outdir) / SURVEY_FILE
+    if not path.exists():
+        return None
+    data = json.loads(path.read_text(encoding="utf-8"))
+    mus = tuple(row["mu"] for row in data.get("sections", []))
+    if data.get("survey") != dict(SURVEY) or mus != tuple(float(m) for m in SECTION_MUS):
+        return None
+    return data
+
 
 #: Fraction of the energy bound below which the survey's step shrinks in proportion to ``r``
 #: (the default ``r_slow_fraction`` of :func:`sam.analysis.diagnostics.poincare_section`).
@@ -33,9 +80,9 @@ class Survey:
     Attributes
     ----------
     sections : list of sam.analysis.diagnostics.PoincareSection
-        One per ``mu`` of :data:`sam.book.ledger.SECTION_MUS`, in that order.
+        One per ``mu`` of :data:`SECTION_MUS`, in that order.
     summary : dict
-        ``{mu: row}``, the rows of :func:`sam.book.ledger.survey_summary`.
+        ``{mu: row}``, the rows of :func:`survey_summary`.
     """
 
     sections: list
@@ -43,17 +90,17 @@ class Survey:
 
     @classmethod
     def from_sections(cls, sections) -> "Survey":
-        """The survey of ``sections`` (one per ``mu`` of :data:`sam.book.ledger.SECTION_MUS`, in that order)."""
+        """The survey of ``sections`` (one per ``mu`` of :data:`SECTION_MUS`, in that order)."""
         sections = list(sections)
         return cls(sections=sections, summary={row["mu"]: row for row in survey_summary(sections)["sections"]})
 
     def section(self, mu: float):
-        """The section at ``mu`` (one of :data:`sam.book.ledger.SECTION_MUS`)."""
+        """The section at ``mu`` (one of :data:`SECTION_MUS`)."""
         return self.sections[SECTION_MUS.index(mu)]
 
 
 def run_survey() -> Survey:
-    """:func:`sam.analysis.diagnostics.section_survey` at every ``mu`` of :data:`sam.book.ledger.SECTION_MUS`."""
+    """:func:`sam.analysis.diagnostics.section_survey` at every ``mu`` of :data:`SECTION_MUS`."""
     return Survey.from_sections(section_survey(mu) for mu in SECTION_MUS)
 
 
