@@ -43,6 +43,7 @@ figures:
   # --- the paper's six Wikipedia comparisons --------------------------------
   - id: wiki-mu21
     group: "wikipedia-comparison"
+    roles: [paper-comparison, paper-first-set]
     title: "μ = 21, θ₀ = +90°"
     mu: 21.0
     theta0: 90.0
@@ -57,6 +58,7 @@ figures:
         - "The comparison images are almost exactly identical."
   - id: wiki-mu24
     group: "wikipedia-comparison"
+    roles: [paper-comparison, paper-first-set]
     title: "μ = 24, θ₀ = +90°"
     mu: 24.0
     theta0: 90.0
@@ -71,6 +73,7 @@ figures:
         - "The comparison images are almost exactly identical."
   - id: wiki-mu1.667
     group: "wikipedia-comparison"
+    roles: [paper-comparison, paper-first-set]
     title: "μ = 1.667, θ₀ = +90°"
     mu: 1.667
     theta0: 90.0
@@ -85,6 +88,7 @@ figures:
         - "The comparison images are almost exactly identical."
   - id: wiki-mu2.394
     group: "wikipedia-comparison"
+    roles: [paper-comparison, paper-first-set]
     title: "μ = 2.394, θ₀ = +90°"
     mu: 2.394
     theta0: 90.0
@@ -99,6 +103,7 @@ figures:
         - "The comparison images are almost exactly identical."
   - id: wiki-mu1.173
     group: "wikipedia-comparison"
+    roles: [paper-comparison, paper-latter-set]
     title: "μ = 1.173, θ₀ = −90°"
     mu: 1.173
     theta0: -90.0
@@ -110,6 +115,7 @@ figures:
         - "The comparison images are almost exactly identical."
   - id: wiki-mu1.555
     group: "wikipedia-comparison"
+    roles: [paper-comparison, paper-latter-set]
     title: "μ = 1.555, θ₀ = −90°"
     mu: 1.555
     theta0: -90.0
@@ -122,6 +128,7 @@ figures:
   # --- the paper's own six ----------------------------------------------------
   - id: paper-mu10
     group: "paper-own"
+    roles: [paper-own]
     title: "μ = 10, θ₀ = −90°"
     mu: 10.0
     theta0: -90.0
@@ -133,6 +140,7 @@ figures:
         - "The last images (non-comparisons) show that there exist trajectories that are markedly chaotic"
   - id: paper-mu25
     group: "paper-own"
+    roles: [paper-own]
     title: "μ = 25, θ₀ = −90°"
     mu: 25.0
     theta0: -90.0
@@ -144,6 +152,7 @@ figures:
         - "The last images (non-comparisons) show that there exist trajectories that are markedly chaotic"
   - id: paper-mu8.3
     group: "paper-own"
+    roles: [paper-own]
     title: "μ = 8.3, θ₀ = −90°"
     mu: 8.3
     theta0: -90.0
@@ -155,6 +164,7 @@ figures:
         - "The last images (non-comparisons) show that there exist trajectories that are markedly chaotic"
   - id: paper-mu8.6
     group: "paper-own"
+    roles: [paper-own]
     title: "μ = 8.6, θ₀ = −90°"
     mu: 8.6
     theta0: -90.0
@@ -166,6 +176,7 @@ figures:
         - "The last images (non-comparisons) show that there exist trajectories that are markedly chaotic"
   - id: paper-mu8.9
     group: "paper-own"
+    roles: [paper-own]
     title: "μ = 8.9, θ₀ = −90°"
     mu: 8.9
     theta0: -90.0
@@ -177,6 +188,7 @@ figures:
         - "The last images (non-comparisons) show that there exist trajectories that are markedly chaotic"
   - id: paper-mu0.9
     group: "paper-own"
+    roles: [paper-own]
     title: "μ = 0.9, θ₀ = −90°, tₘₐₓ = 20 s"
     mu: 0.9
     theta0: -90.0
@@ -189,12 +201,12 @@ figures:
         - "The last images (non-comparisons) show that there exist trajectories that are markedly chaotic"
         - "... and the last image is unbounded as well."
   # --- Wikipedia's non-singular gallery (parameters inferred) -----------------
-  - {id: gallery-mu2,  group: wikipedia-gallery, title: "μ = 2, θ₀ = +90°",  mu: 2.0,  theta0: 90.0}
-  - {id: gallery-mu3,  group: wikipedia-gallery, title: "μ = 3, θ₀ = +90°",  mu: 3.0,  theta0: 90.0}
-  - {id: gallery-mu5,  group: wikipedia-gallery, title: "μ = 5, θ₀ = +90°",  mu: 5.0,  theta0: 90.0}
-  - {id: gallery-mu6,  group: wikipedia-gallery, title: "μ = 6, θ₀ = +90°",  mu: 6.0,  theta0: 90.0}
-  - {id: gallery-mu16, group: wikipedia-gallery, title: "μ = 16, θ₀ = +90°", mu: 16.0, theta0: 90.0}
-  - {id: gallery-mu19, group: wikipedia-gallery, title: "μ = 19, θ₀ = +90°", mu: 19.0, theta0: 90.0}
+  - {id: gallery-mu2,  group: wikipedia-gallery, roles: [wikipedia-gallery, mechanics-sample], title: "μ = 2, θ₀ = +90°",  mu: 2.0,  theta0: 90.0}
+  - {id: gallery-mu3,  group: wikipedia-gallery, roles: [wikipedia-gallery], title: "μ = 3, θ₀ = +90°",  mu: 3.0,  theta0: 90.0}
+  - {id: gallery-mu5,  group: wikipedia-gallery, roles: [wikipedia-gallery], title: "μ = 5, θ₀ = +90°",  mu: 5.0,  theta0: 90.0}
+  - {id: gallery-mu6,  group: wikipedia-gallery, roles: [wikipedia-gallery], title: "μ = 6, θ₀ = +90°",  mu: 6.0,  theta0: 90.0}
+  - {id: gallery-mu16, group: wikipedia-gallery, roles: [wikipedia-gallery], title: "μ = 16, θ₀ = +90°", mu: 16.0, theta0: 90.0}
+  - {id: gallery-mu19, group: wikipedia-gallery, roles: [wikipedia-gallery], title: "μ = 19, θ₀ = +90°", mu: 19.0, theta0: 90.0}
   # --- launched from the pivot ------------------------------------------------
   # A trajectory through r = 0 cannot start at r = 0 (the equations divide by
   # r), so it starts at r0 = 0.01 m moving outward at rdot0 = 3 m/s with no
@@ -212,3 +224,7 @@ figures:
   # Rayleigh dissipation gamma rdot^2 / 2; the energy decays at dE/dt = -gamma rdot^2. Wikipedia's mu = 3 orbit
   # from rest at 90 deg (gallery-mu3), damped at gamma = 0.1 1/s: the same template and the same drift gate.
   - {id: damped-mu3, group: extensions, model: damped, gamma: 0.1, title: "μ = 3, θ₀ = +90°, linear damping on the string (γ = 0.1 1/s)", mu: 3.0, theta0: 90.0}
+  - {id: pivot-mu3-teardrop, group: pivot, roles: [pivot-launch, collision-launch], title: "μ = 3 collision orbit, teardrop (launch at 30°)", mu: 3.0, theta0: 30.0,  r0: 0.01, rdot0: 3.0, t_max: 3.0, dt: 0.0001, threshold: 0.5}
+  - {id: pivot-mu3-heart,    group: pivot, roles: [pivot-launch], title: "μ = 3 collision orbit, heart (launch at 120°)",   mu: 3.0, theta0: 120.0, r0: 0.01, rdot0: 3.0, t_max: 3.0, dt: 0.0001, threshold: 0.5}
+  - {id: pivot-mu2,          group: pivot, roles: [pivot-launch], title: "μ = 2 singular orbit from the pivot (launch at 45°)", mu: 2.0, theta0: 45.0, r0: 0.01, rdot0: 3.0, t_max: 5.0, dt: 0.0001, threshold: 0.5}
+  - {id: pivot-mu6,          group: pivot, roles: [pivot-launch], title: "μ = 6 singular orbit from the pivot (launch at 45°)", mu: 6.0, theta0: 45.0, r0: 0.01, rdot0: 3.0, t_max: 5.0, dt: 0.0001, threshold: 0.5}
