@@ -214,17 +214,13 @@ figures:
   # at most 4e-4 of a typical value at r ~ 1, so at mu = 3 it is a collision
   # orbit to that accuracy. dt = 1e-4 s resolves the fast passage near the
   # pivot; threshold 0.5 stops the run when it comes back within r0/2.
-  - {id: pivot-mu3-teardrop, group: pivot, title: "μ = 3 collision orbit, teardrop (launch at 30°)", mu: 3.0, theta0: 30.0,  r0: 0.01, rdot0: 3.0, t_max: 3.0, dt: 0.0001, threshold: 0.5}
-  - {id: pivot-mu3-heart,    group: pivot, title: "μ = 3 collision orbit, heart (launch at 120°)",   mu: 3.0, theta0: 120.0, r0: 0.01, rdot0: 3.0, t_max: 3.0, dt: 0.0001, threshold: 0.5}
-  - {id: pivot-mu2,          group: pivot, title: "μ = 2 singular orbit from the pivot (launch at 45°)", mu: 2.0, theta0: 45.0, r0: 0.01, rdot0: 3.0, t_max: 5.0, dt: 0.0001, threshold: 0.5}
-  - {id: pivot-mu6,          group: pivot, title: "μ = 6 singular orbit from the pivot (launch at 45°)", mu: 6.0, theta0: 45.0, r0: 0.01, rdot0: 3.0, t_max: 5.0, dt: 0.0001, threshold: 0.5}
+  - {id: pivot-mu3-teardrop, group: pivot, roles: [pivot-launch, collision-launch], title: "μ = 3 collision orbit, teardrop (launch at 30°)", mu: 3.0, theta0: 30.0,  r0: 0.01, rdot0: 3.0, t_max: 3.0, dt: 0.0001, threshold: 0.5}
+  - {id: pivot-mu3-heart,    group: pivot, roles: [pivot-launch], title: "μ = 3 collision orbit, heart (launch at 120°)",   mu: 3.0, theta0: 120.0, r0: 0.01, rdot0: 3.0, t_max: 3.0, dt: 0.0001, threshold: 0.5}
+  - {id: pivot-mu2,          group: pivot, roles: [pivot-launch], title: "μ = 2 singular orbit from the pivot (launch at 45°)", mu: 2.0, theta0: 45.0, r0: 0.01, rdot0: 3.0, t_max: 5.0, dt: 0.0001, threshold: 0.5}
+  - {id: pivot-mu6,          group: pivot, roles: [pivot-launch], title: "μ = 6 singular orbit from the pivot (launch at 45°)", mu: 6.0, theta0: 45.0, r0: 0.01, rdot0: 3.0, t_max: 5.0, dt: 0.0001, threshold: 0.5}
 
   # --- extensions of the machine (model: a model of sam.core.models.MU_MODELS other than the SAM) --------
   # The SAM with linear damping on the string (sam.core.damped): -gamma rdot in the radial equation, from a
   # Rayleigh dissipation gamma rdot^2 / 2; the energy decays at dE/dt = -gamma rdot^2. Wikipedia's mu = 3 orbit
   # from rest at 90 deg (gallery-mu3), damped at gamma = 0.1 1/s: the same template and the same drift gate.
-  - {id: damped-mu3, group: extensions, model: damped, gamma: 0.1, title: "μ = 3, θ₀ = +90°, linear damping on the string (γ = 0.1 1/s)", mu: 3.0, theta0: 90.0}
-  - {id: pivot-mu3-teardrop, group: pivot, roles: [pivot-launch, collision-launch], title: "μ = 3 collision orbit, teardrop (launch at 30°)", mu: 3.0, theta0: 30.0,  r0: 0.01, rdot0: 3.0, t_max: 3.0, dt: 0.0001, threshold: 0.5}
-  - {id: pivot-mu3-heart,    group: pivot, roles: [pivot-launch], title: "μ = 3 collision orbit, heart (launch at 120°)",   mu: 3.0, theta0: 120.0, r0: 0.01, rdot0: 3.0, t_max: 3.0, dt: 0.0001, threshold: 0.5}
-  - {id: pivot-mu2,          group: pivot, roles: [pivot-launch], title: "μ = 2 singular orbit from the pivot (launch at 45°)", mu: 2.0, theta0: 45.0, r0: 0.01, rdot0: 3.0, t_max: 5.0, dt: 0.0001, threshold: 0.5}
-  - {id: pivot-mu6,          group: pivot, roles: [pivot-launch], title: "μ = 6 singular orbit from the pivot (launch at 45°)", mu: 6.0, theta0: 45.0, r0: 0.01, rdot0: 3.0, t_max: 5.0, dt: 0.0001, threshold: 0.5}
+  - {id: damped-mu3, group: extensions, roles: [model-extension], model: damped, gamma: 0.1, title: "μ = 3, θ₀ = +90°, linear damping on the string (γ = 0.1 1/s)", mu: 3.0, theta0: 90.0}
