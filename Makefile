@@ -26,7 +26,7 @@ $(NODE_STAMP): package.json package-lock.json
 	@touch $(NODE_STAMP)
 
 book: $(STAMP) $(NODE_STAMP)
-	$(PY) -m sam.bookbuild
+	$(PY) -m sam book build
 
 test: book
 	SAM_REQUIRE_BUILD=1 $(PY) -m pytest
@@ -43,14 +43,14 @@ lint: $(STAMP)
 	$(PY) -m ruff check sam tests benchmarks
 
 baselines: book
-	$(PY) -m sam.drift --regenerate
+	$(PY) -m sam book gate --regenerate
 
 # the report as one PDF (_build/pdf/sam-report.pdf), printed offline by headless chromium
 pdf: book
-	$(PY) -m sam.pdf
+	$(PY) -m sam book pdf
 
 explore: $(STAMP)
-	$(PY) -m sam.explorer serve
+	$(PY) -m sam book explore
 
 lab: $(STAMP)
 	$(VENV)/bin/jupyter lab --ip=127.0.0.1 --no-browser $$([ "$$(id -u)" = 0 ] && echo --allow-root) notebooks/

@@ -1,5 +1,5 @@
 # Jupyter Book 1 configuration of the SAM reproducibility report.
-# Notebooks are executed by papermill (python -m sam.bookbuild), never by the book.
+# Notebooks are executed by papermill (python -m sam book build), never by the book.
 # Build: jupyter-book build . -W --keep-going (from a clean _build; make book does it).
 title: "The swinging Atwood's machine: a reproducibility report"
 author: The SAM team

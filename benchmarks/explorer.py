@@ -1,6 +1,6 @@
 """Time of one explorer update against the paper's approach, in one run.
 
-An update is what a slider move costs in the kernel: ``sam.book.explorer``
+An update is what a slider move costs in the kernel: ``sam.book.chapters.explorer``
 integrates with the compiled RK4, redraws the reused Agg figure with
 ``sam.core.figures.draw_paper_axes``, encodes the PNG and rewrites the readout
 (``Explorer.update``, triggered here by setting ``sliders["mu"].value``,
@@ -40,7 +40,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import sam  # noqa: E402
-from sam.book import explorer as ex  # noqa: E402
+from sam.book.chapters import explorer as ex  # noqa: E402
 from sam.core.figures import paper_figure  # noqa: E402
 from sam.core.integrate import build_run  # noqa: E402
 from sam.analysis.paper import program1  # noqa: E402

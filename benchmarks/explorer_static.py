@@ -2,7 +2,7 @@
 against one update of the Python explorer, measured in the same run.
 
 The static explorer (``book/_static/sam-explorer.js``) is loaded in headless Debian
-chromium from :func:`sam.book.explorer.standalone_page` (the markup of the book's page,
+chromium from :func:`sam.book.chapters.explorer.standalone_page` (the markup of the book's page,
 from disk, no book build). One update is what a slider move costs there: read the
 values, integrate with the paper's RK4, draw the polar figure on the canvas, rewrite
 the readout (``Explorer.update`` of the page), and then read one pixel back from the
@@ -11,7 +11,7 @@ alternates between nearby values so that every update is a real recompute. The
 budget is 30 ms at t_max = 80 s, dt = 0.001 s (80,000 grid points).
 
 The Python explorer's update (``sam.simulate`` + matplotlib redraw + PNG + readout,
-``sam.book.explorer.Explorer.update`` triggered by setting ``sliders["mu"].value``) is
+``sam.book.chapters.explorer.Explorer.update`` triggered by setting ``sliders["mu"].value``) is
 measured in this process as ``benchmarks/explorer.py`` does; numba's compilation and
 the first build of the widgets are excluded.
 
@@ -35,7 +35,7 @@ import time
 from pathlib import Path
 
 import sam
-from sam.book import explorer as ex
+from sam.book.chapters import explorer as ex
 
 BUDGET_MS = 30.0
 CHROMIUM = Path("/usr/bin/chromium")

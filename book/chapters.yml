@@ -1,5 +1,5 @@
 # The book's parts and chapters: the ONLY place the structure of the book lives.
-# sam/book/bookbuild.py reads this file and generates _toc.yml from it, the catalogue's groups
+# sam/book/build/bookbuild.py reads this file and generates _toc.yml from it, the catalogue's groups
 # (one "Figures: ..." part per group of book/figures.yml, after the intro part) and the chapter
 # templates present in notebooks/. A name is a chapter template notebooks/<name>.ipynb, a page
 # book/<name>.md, or "gallery" (generated); names that do not exist are skipped.

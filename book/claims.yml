@@ -1,5 +1,5 @@
 # The claims the ledger judges: the ONLY place their wording, source, reading and rule live.
-# sam/book/ledger.py reads this file (sam.ledger.load_claims), runs the check named by each claim's
+# sam/book/ledger/claims.py reads this file (sam.book.ledger.claims.load_claims), runs the check named by each claim's
 # `check` and writes the verdict into book/generated/ledger.json; the ledger page shows it all.
 #
 # Per claim:
@@ -16,8 +16,8 @@
 #                         (DOP853 at four tolerances agreeing before the predictability horizon)
 #               program   what the paper's program does: its RK4 at the figure's step, with its threshold
 #             (default: orbit); where the two answers differ the ledger shows a reading for each
-#   check     the name of the check function in sam/book/ledger.py (CHECKS)
-#   rule      how the verdict follows from the measured numbers (one of RULES in sam/book/ledger.py):
+#   check     the name of the check function in sam/book/ledger/claims.py (CHECKS)
+#   rule      how the verdict follows from the measured numbers (one of RULES in sam/book/ledger/claims.py):
 #               universal     "every X is P": reproduced if every case passes, refuted by one counterexample
 #               existential   "some X is P": reproduced if an instance is found; a finite search that finds
 #                             none cannot refute it (then: not testable by computation)
@@ -25,7 +25,7 @@
 #                             refuted if all are, otherwise partly (each part's verdict shown)
 #               untestable    not testable by computation (the reason is given)
 #
-# How the criteria came about, honestly: they are the named constants of sam/book/ledger.py,
+# How the criteria came about, honestly: they are the named constants of sam/book/ledger/claims.py,
 # sam/analysis/classify.py, sam/analysis/vocabulary.py and sam/analysis/robustness.py, each with its
 # reason. Most were set before the results were computed; some were revised after a first look (the
 # reading of paper-nice-4.177 as "periodic" was withdrawn, the Lyapunov decidability measure was

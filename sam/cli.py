@@ -670,6 +670,35 @@ COMMANDS = (_register_trajectory, _register_sweep, _register_pulleys, _register_
             _register_periodic)
 
 
+#: The book's commands, ``python -m sam book <name> ...``: ``{name: (module, help)}``; each module's
+#: ``main(argv, prog)`` parses its own options (one front door, one parser per program).
+BOOK_COMMANDS = {
+    "build": ("sam.book.build.bookbuild", "execute the chapter templates whose inputs changed, build the HTML"),
+    "gate": ("sam.book.gate.drift", "the figure-drift gate: compare the build with the baselines (--regenerate)"),
+    "pdf": ("sam.book.build.pdf", "print the built book to one PDF"),
+    "explore": ("sam.book.chapters.explorer", "serve the explorer (Voila) on 127.0.0.1"),
+}
+
+
+def _register_book(subparsers) -> None:
+    """``book``: listed in ``--help``; :func:`main` hands ``book <name> ...`` to the book's programs."""
+    p = subparsers.add_parser("book", help="the book: " + ", ".join(BOOK_COMMANDS),
+                              description="The book's commands: "
+                              + "; ".join(f"{k}: {h}" for k, (_, h) in BOOK_COMMANDS.items()))
+    p.add_argument("name", choices=list(BOOK_COMMANDS), metavar="{" + ",".join(BOOK_COMMANDS) + "}")
+
+
+def book_main(argv) -> int:
+    """``python -m sam book <name> [options]``: run the book program ``name`` with its own options."""
+    import importlib
+
+    if not argv or argv[0] not in BOOK_COMMANDS:
+        build_parser().parse_args(["book", *argv[:1]])  # one line naming the choices, exit 2
+        return 2  # pragma: no cover
+    module, _ = BOOK_COMMANDS[argv[0]]
+    return int(importlib.import_module(module).main(list(argv[1:]), prog=f"python -m sam book {argv[0]}") or 0)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = Parser(
         prog="python -m sam",
@@ -678,10 +707,14 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for register in COMMANDS:
         register(sub)
+    _register_book(sub)
     return parser
 
 
 def main(argv=None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["book"]:
+        return book_main(argv[1:])
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

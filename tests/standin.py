@@ -4,8 +4,8 @@ import shutil
 
 import yaml
 
-from sam.book import drift
-from sam.book.artifacts import write_artifacts
+from sam.book.gate import drift
+from sam.book.gate.artifacts import write_artifacts
 from sam.book.catalogue import CATALOGUE_PATH, load_catalogue
 
 

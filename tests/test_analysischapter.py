@@ -1,12 +1,12 @@
-"""The analysis chapter's tables and sentences (sam.book.analysischapter): the same numbers as sam.analysis.classify."""
+"""The analysis chapter's tables and sentences (sam.book.chapters.analysis): the same numbers as sam.analysis.classify."""
 import math
 
 import pytest
 
-from sam.book import analysischapter as A
+from sam.book.chapters import analysis as A
 from sam.analysis import classify as C
-from sam.book.periodicchapter import PRINTED_ROUNDING
-from sam.book.report import fmt, markdown_table
+from sam.book.chapters.periodic_orbits import PRINTED_ROUNDING
+from sam.book.pages.report import fmt, markdown_table
 
 
 @pytest.fixture(scope="module")

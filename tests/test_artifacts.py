@@ -1,4 +1,4 @@
-"""sam.book.artifacts: what a figure notebook leaves behind for the drift gate."""
+"""sam.book.gate.artifacts: what a figure notebook leaves behind for the drift gate."""
 import math
 
 import matplotlib
@@ -7,7 +7,7 @@ import pytest
 from PIL import Image
 
 import sam
-from sam.book.artifacts import DRIFT_DPI, DRIFT_FIGSIZE, artifact_paths, render_drift_png, write_artifacts
+from sam.book.gate.artifacts import DRIFT_DPI, DRIFT_FIGSIZE, artifact_paths, render_drift_png, write_artifacts
 from sam.core.trajectory import Trajectory
 
 

@@ -1,8 +1,8 @@
-"""The atlas chapter's numbers and sentences (sam.book.atlaschapter) on a small sweep."""
+"""The atlas chapter's numbers and sentences (sam.book.chapters.atlas) on a small sweep."""
 import numpy as np
 import pytest
 
-from sam.book import atlaschapter as A
+from sam.book.chapters import atlas as A
 from sam.analysis import sweeps
 from sam.analysis.classify import within_radius
 

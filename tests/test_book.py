@@ -1,6 +1,6 @@
 """The built HTML book (_build/html): pages, images, links, offline.
 
-These tests need the book built by ``make book`` (``python -m sam.bookbuild``).
+These tests need the book built by ``make book`` (``python -m sam book build``).
 Outside ``make test`` they skip when ``_build/html`` is absent; with ``CI`` or
 ``SAM_REQUIRE_BUILD=1`` in the environment (``make test`` sets it, after
 building the book) a missing build is a failure.
@@ -14,7 +14,7 @@ from urllib.parse import unquote, urlsplit
 
 import pytest
 
-from sam.book.bookbuild import CDN_RE, chapter_names
+from sam.book.build.bookbuild import CDN_RE, chapter_names
 from sam.book.catalogue import REPO_ROOT, load_catalogue
 
 pytestmark = pytest.mark.build

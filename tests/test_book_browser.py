@@ -105,7 +105,7 @@ def _panel_figures():
 
     import papermill
 
-    from sam.book.ledger import SECTION_MUS
+    from sam.book.ledger.claims import SECTION_MUS
 
     def defaults(name):
         nb = REPO_ROOT / "notebooks" / f"{name}.ipynb"
@@ -191,7 +191,7 @@ def test_atlas_orbit_browser_works_offline_without_a_kernel(phone, width):
     from selenium.webdriver.common.keys import Keys
 
     import sam
-    from sam.book import orbitbrowser as OB
+    from sam.book.pages import orbitbrowser as OB
     from sam.analysis.sweeps import SweepRow
 
     page = HTML / "book" / "generated" / "atlas.html"

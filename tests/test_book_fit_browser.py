@@ -6,7 +6,7 @@ own box (which ``tests/test_book_browser.py`` accepts as "not cut"). Here nothin
 may scroll: every display equation (``mjx-container[display]``, its typeset
 ``mjx-math``) and every table must be at most as wide as the column it sits in,
 at a phone's 420 px and at 1280 px (a 688 px column). Long equations are broken
-over aligned lines (``sam.book.mathdisplay``, ``\\begin{aligned}`` in the Markdown);
+over aligned lines (``sam.book.pages.mathdisplay``, ``\\begin{aligned}`` in the Markdown);
 wide tables wrap their cells and are set smaller (``book/_static/sam.css``).
 """
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""sam.book.bookbuild: planning, change detection, failures, the generated TOC and gallery."""
+"""sam.book.build.bookbuild: planning, change detection, failures, the generated TOC and gallery."""
 import json
 import re
 from pathlib import Path
@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from sam.book import bookbuild as bb
+from sam.book.build import bookbuild as bb
 from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT, load_catalogue, load_groups
 
 
@@ -23,9 +23,9 @@ def _catalogue_copy(tmp_path, edit=None, keep=None) -> Path:
 
 # -- table of contents ---------------------------------------------------------
 def test_committed_toc_is_the_generated_one():
-    """_toc.yml is generated from the catalogue (python -m sam.bookbuild --write-toc)."""
+    """_toc.yml is generated from the catalogue (python -m sam book build --write-toc)."""
     assert (REPO_ROOT / "_toc.yml").read_text() == bb.toc_yaml(), (
-        "_toc.yml is out of date: run `python -m sam.bookbuild --write-toc` and commit it")
+        "_toc.yml is out of date: run `python -m sam book build --write-toc` and commit it")
 
 
 def test_toc_lists_every_catalogue_entry_once_grouped():
@@ -351,7 +351,7 @@ def test_prune_forgets_notebooks_no_longer_planned(tmp_path):
 
 
 def test_the_structure_is_data_and_a_bad_file_names_the_entry(tmp_path):
-    from sam.book import bookbuild as B
+    from sam.book.build import bookbuild as B
 
     intro, parts = B.load_structure()
     assert intro[0] and "methods" in intro[1]

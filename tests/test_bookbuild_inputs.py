@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from sam.book import bookbuild as bb
+from sam.book.build import bookbuild as bb
 from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT, CatalogueError, load_catalogue
 
 
@@ -52,10 +52,10 @@ def test_the_build_refuses_a_reserved_id_with_one_line(tmp_path, capsys, monkeyp
 
 def test_reserved_names_are_the_files_the_chapters_write():
     from sam.analysis.collision import LIMITS_FILE
-    from sam.book.ledger import LEDGER_FILE, SURVEY_FILE
-    from sam.book.papercodechapter import REPORT_FILE
-    from sam.book.periodicchapter import ORBITS_CSV, SCAN_FILE
-    from sam.book.robustnesschapter import STUDIES_FILE
+    from sam.book.ledger.claims import LEDGER_FILE, SURVEY_FILE
+    from sam.book.chapters.paper_code import REPORT_FILE
+    from sam.book.chapters.periodic_orbits import ORBITS_CSV, SCAN_FILE
+    from sam.book.chapters.robustness import STUDIES_FILE
 
     written = {f for names in bb.CHAPTER_WRITES.values() for f in names}
     assert written == {LIMITS_FILE, STUDIES_FILE, LEDGER_FILE, SURVEY_FILE, REPORT_FILE, SCAN_FILE, ORBITS_CSV}

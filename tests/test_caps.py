@@ -51,7 +51,7 @@ def _claims_bomb(tmp_path) -> Path:
 
 
 def test_a_20kb_claims_file_of_nested_aliases_is_refused_within_a_second(tmp_path):
-    from sam.book.ledger import load_claims
+    from sam.book.ledger.claims import load_claims
 
     p = _claims_bomb(tmp_path)
     t0 = time.monotonic()
@@ -85,7 +85,7 @@ def test_a_figures_catalogue_of_nested_aliases_is_refused_within_a_second(tmp_pa
     cat.write_text(head + sep + first + nl + more)
     assert cat.stat().st_size < 20_000
     t0 = time.monotonic()
-    r = _run("-m", "sam.bookbuild", "--catalogue", cat, "--outdir", tmp_path / "gen", "--no-html", "--write-toc",
+    r = _run("-m", "sam", "book", "build", "--catalogue", cat, "--outdir", tmp_path / "gen", "--no-html", "--write-toc",
              timeout=30)
     # (the command's own start-up is most of it: the refusal itself is checked in-process below)
     _one_line(r, str(cat), "alias")
@@ -98,7 +98,7 @@ def test_a_figures_catalogue_of_nested_aliases_is_refused_within_a_second(tmp_pa
 
 
 def test_chapters_yml_over_budget_is_refused(tmp_path):
-    from sam.book.bookbuild import load_structure
+    from sam.book.build.bookbuild import load_structure
 
     p = tmp_path / "chapters.yml"
     p.write_text(_bomb() + (REPO / "book" / "chapters.yml").read_text(encoding="utf-8"))
@@ -251,7 +251,7 @@ def test_a_catalogue_that_is_not_a_regular_file_is_refused_without_reading(tmp_p
         os.mkfifo(path)  # reading it would block forever
     else:
         path = Path("/dev/zero") if kind == "device" else tmp_path  # reading /dev/zero would fill the memory
-    r = _run("-m", "sam.bookbuild", "--catalogue", path, "--outdir", tmp_path / "gen", "--no-html", timeout=30)
+    r = _run("-m", "sam", "book", "build", "--catalogue", path, "--outdir", tmp_path / "gen", "--no-html", timeout=30)
     # one line naming the file: "not a regular file" (the YAML budget) or, for a folder, "a directory" (the door)
     line = _one_line(r, str(path))
     assert "not a regular file" in line or "a directory" in line

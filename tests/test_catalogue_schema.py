@@ -1,6 +1,6 @@
 """The catalogue is validated against its declared schema (sam/book/figures.schema.json) before any work (issue 13, items 1, 4).
 
-Every bad catalogue: ``python -m sam.bookbuild`` exits 2 with one line naming the file, the figure id
+Every bad catalogue: ``python -m sam book build`` exits 2 with one line naming the file, the figure id
 (or ``defaults``), the key and the allowed values; no notebook is written anywhere.
 """
 import json
@@ -8,7 +8,7 @@ import json
 import pytest
 import yaml
 
-from sam.book import bookbuild as bb
+from sam.book.build import bookbuild as bb
 from sam.book.catalogue import CATALOGUE_PATH, SCHEMA_PATH, CatalogueError, load_catalogue
 
 from doors_helpers import assert_refused, run, tree
@@ -89,7 +89,7 @@ def test_bookbuild_refuses_before_any_notebook_runs(tmp_path, name, text, needle
     cat.write_text(text)
     outdir = tmp_path / "a" / "b"
     before = tree(tmp_path)
-    proc = run("-m", "sam.bookbuild", "--catalogue", str(cat), "--outdir", str(outdir), "--no-html",
+    proc = run("-m", "sam", "book", "build", "--catalogue", str(cat), "--outdir", str(outdir), "--no-html",
                "--no-chapters", cwd=tmp_path)
     assert_refused(proc, "cat.yml", *needles)
     assert tree(tmp_path) == before  # nothing written, in particular no ../../evil.ipynb

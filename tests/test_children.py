@@ -90,7 +90,7 @@ def _one_figure_catalogue(tmp_path) -> Path:
 def test_a_signalled_book_build_stops_its_workers_and_kernels(tmp_path, signum, group):
     cat = _one_figure_catalogue(tmp_path)
     out = tmp_path / "gen"
-    proc = subprocess.Popen([sys.executable, "-m", "sam.bookbuild", "--catalogue", str(cat), "--outdir", str(out),
+    proc = subprocess.Popen([sys.executable, "-m", "sam", "book", "build", "--catalogue", str(cat), "--outdir", str(out),
                              "--no-html", "--no-chapters", "--jobs", "1"], cwd=REPO, env=ENV,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
     kids = []
@@ -134,7 +134,7 @@ def _serving(port) -> bool:
 def test_the_explorer_leaves_nothing_serving_when_it_dies(tmp_path, signum):
     port = _free_port()
     log = open(tmp_path / "serve.out", "w+")
-    proc = subprocess.Popen([sys.executable, "-m", "sam.explorer", "serve", "--port", str(port)], cwd=REPO, env=ENV,
+    proc = subprocess.Popen([sys.executable, "-m", "sam", "book", "explore", "--port", str(port)], cwd=REPO, env=ENV,
                             stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
     kids = []
     try:

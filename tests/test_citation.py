@@ -8,7 +8,7 @@ from datetime import date
 import pytest
 import yaml
 
-from sam.book import citation
+from sam.book.build import citation
 from sam.book.catalogue import REPO_ROOT
 from sam.cli import build_parser
 

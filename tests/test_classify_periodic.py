@@ -173,7 +173,7 @@ def test_finder_reports_the_minimal_period(mu_printed, theta0_deg, max_period, m
 
 
 def test_smile_at_90_degrees_is_the_smile():
-    # the ledger's rule for the smile (sam.book.ledger.claim_periodic): 2 angular turning points per period
+    # the ledger's rule for the smile (sam.book.ledger.claims.claim_periodic): 2 angular turning points per period
     p = find_periodic_orbit(1.667, theta0=math.pi / 2, max_period=10.0)
     assert p.turning_points == 2 and p.period == pytest.approx(1.8438, abs=1e-4)
 
@@ -269,7 +269,7 @@ def test_scan_validates(kwargs, name):
 def test_scan_matches_the_printed_figures(small_scan, tmp_path):
     import json
 
-    from sam.book.periodicchapter import PRINTED_ROUNDING, match_printed, nearest_orbits, printed_figures, write_scan_summary
+    from sam.book.chapters.periodic_orbits import PRINTED_ROUNDING, match_printed, nearest_orbits, printed_figures, write_scan_summary
 
     figs = printed_figures(small_scan)
     ids = {e.id for e in figs}
@@ -292,7 +292,7 @@ def test_scan_matches_the_printed_figures(small_scan, tmp_path):
 def test_brake_orbits_figure(small_scan):
     import matplotlib.pyplot as plt
 
-    from sam.book.periodicfigures import brake_orbits_figure
+    from sam.book.pages.periodicfigures import brake_orbits_figure
 
     fig = brake_orbits_figure(small_scan.orbits[:5], ncols=3, labels=["a", "", "c", "", ""])
     assert len(fig.axes) == 5 and all(ax.name == "polar" for ax in fig.axes)

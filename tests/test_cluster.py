@@ -71,7 +71,7 @@ def test_cli_refuses_bad_cluster_options_with_status_2(tmp_path, capsys):
 
 
 def test_unreachable_scheduler_is_a_clear_error():
-    from sam.book.explorer import free_port
+    from sam.book.chapters.explorer import free_port
 
     port = free_port()
     with pytest.raises(ValueError, match="did not answer"):

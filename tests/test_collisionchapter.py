@@ -1,4 +1,4 @@
-"""The mu = 3 chapter's numbers, tables and sentences (sam.book.collisionchapter), with small parameters."""
+"""The mu = 3 chapter's numbers, tables and sentences (sam.book.chapters.collisions), with small parameters."""
 import ast
 import dataclasses
 import inspect
@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 from sam.analysis.collision import LIMITS_FILE, collision_limit, collision_return, first_order_return_time, read_limits
-from sam.book import collisionchapter as C
-from sam.book.ledger import COLLISION_ANGLES
+from sam.book.chapters import collisions as C
+from sam.book.ledger.claims import COLLISION_ANGLES
 
 NOTEBOOK = Path(__file__).resolve().parent.parent / "notebooks" / "collisions.ipynb"
 #: Small parameters: two speeds (one the catalogue launch's 3 m/s), three mass ratios, the shortest limit sequence

@@ -11,7 +11,7 @@ import pytest
 
 from buildkit import require
 from sam.analysis import robustness as R
-from sam.book import robustnesschapter as RC
+from sam.book.chapters import robustness as RC
 from sam.book.catalogue import REPO_ROOT, load_catalogue
 
 pytestmark = pytest.mark.build

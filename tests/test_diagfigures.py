@@ -9,7 +9,7 @@ import pytest
 from matplotlib.figure import Figure
 
 import sam
-from sam.book import diagfigures as F
+from sam.book.pages import diagfigures as F
 from sam.analysis import diagnostics as D
 from sam.analysis.collision import collision_peak, collision_return, invariant_drift, invariant_rate_at
 

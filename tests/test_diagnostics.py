@@ -7,7 +7,7 @@ import pytest
 import sam
 from sam.analysis import diagnostics as D
 from sam.analysis.classify import CHAOS_THRESHOLD, chaos_verdict
-from sam.book.ledger import CHAOTIC_EXAMPLE
+from sam.book.ledger.claims import CHAOTIC_EXAMPLE
 
 
 def test_rk4_step_is_bit_identical_to_the_paper_loop():

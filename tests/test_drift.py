@@ -1,10 +1,10 @@
-"""The figure-drift gate (sam.book.drift).
+"""The figure-drift gate (sam.book.gate.drift).
 
 ``test_real_build_passes_the_gate`` is the gate itself: ``make test`` builds the
 book first, then this checks ``book/generated`` against ``tests/baselines``.
 Without a build it skips, or fails when ``SAM_REQUIRE_BUILD=1`` or ``CI`` is
 set. The other tests exercise the gate on a small stand-in build made with
-:func:`sam.book.artifacts.write_artifacts` and a fabricated ledger.
+:func:`sam.book.gate.artifacts.write_artifacts` and a fabricated ledger.
 """
 import copy
 import json
@@ -21,10 +21,10 @@ import yaml
 
 import buildkit
 import sam
-import sam.book.artifacts
+import sam.book.gate.artifacts
 import sam.core.model
-from sam.book import drift
-from sam.book.artifacts import write_artifacts
+from sam.book.gate import drift
+from sam.book.gate.artifacts import write_artifacts
 from sam.book.catalogue import load_catalogue
 from sam.core.trajectory import Trajectory
 
@@ -73,7 +73,8 @@ def test_committed_baselines_cover_the_catalogue_with_its_parameters():
 
 
 def test_the_gate_reads_the_file_the_ledger_writes():
-    from sam.book import conclusionschapter, ledger
+    from sam.book.chapters import conclusions as conclusionschapter
+    from sam.book.ledger import claims as ledger
 
     assert drift.LEDGER_NAME == ledger.LEDGER_FILE == conclusionschapter.LEDGER_FILE == ledger.LEDGER_PATH.name
 
@@ -198,7 +199,7 @@ def test_pixels_fail_with_expected_actual_diff_images(build, catalogue, capsys):
     traj = entry.simulate()
     import matplotlib.pyplot as plt
 
-    from sam.book.artifacts import DRIFT_DPI, DRIFT_FIGSIZE
+    from sam.book.gate.artifacts import DRIFT_DPI, DRIFT_FIGSIZE
 
     # a render of the same arrays with the opposite sign convention
     fig = plt.figure(figsize=DRIFT_FIGSIZE, dpi=DRIFT_DPI)
@@ -427,9 +428,9 @@ def test_render_draws_the_predictable_span_only(pristine, catalogue, tmp_path):
         assert int(z["drift_render_index"]) == 1300
     a = tmp_path / "a.png"
     b = tmp_path / "b.png"
-    sam.book.artifacts.render_drift_png(traj, a, upto=1300)
+    sam.book.gate.artifacts.render_drift_png(traj, a, upto=1300)
     assert a.read_bytes() == (gen / "paper-mu10.drift.png").read_bytes()
-    sam.book.artifacts.render_drift_png(traj, b)
+    sam.book.gate.artifacts.render_drift_png(traj, b)
     assert a.read_bytes() != b.read_bytes()
 
 
@@ -490,7 +491,7 @@ def test_an_orbit_change_before_the_horizon_fails_in_arrays_and_pixels(build, ca
 
 
 def test_a_changed_part_verdict_fails_even_when_the_claim_verdict_does_not():
-    from sam.book.drift import compare_ledger
+    from sam.book.gate.drift import compare_ledger
 
     def ledger(part2):
         return {"claims": [{"id": "c", "verdict": "partly", "measured": {"n": 2},

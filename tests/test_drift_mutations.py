@@ -1,7 +1,7 @@
 """Proof by mutation: the drift gate fails on deliberately altered builds, naming the figure.
 
 Each altered build comes from the real generator path: ``python -m
-sam.book.bookbuild --only ID --outdir DIR --no-html --no-chapters`` executes
+sam.book.build.bookbuild --only ID --outdir DIR --no-html --no-chapters`` executes
 ``notebooks/trajectory.ipynb`` with papermill for the affected entry,
 
 * for a catalogue mutation with ``--catalogue`` pointing at an altered copy
@@ -55,14 +55,14 @@ import yaml
 
 import buildkit
 from sam.core import _jit
-from sam.book import drift
+from sam.book.gate import drift
 from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT, load_catalogue
 
 PY = sys.executable
 pytestmark = pytest.mark.build
 
 #: The baselines the gate compares with: tests/baselines, or SAM_DRIFT_BASELINES
-#: (a scratch folder made with `python -m sam.drift --regenerate --baselines DIR`).
+#: (a scratch folder made with `python -m sam book gate --regenerate --baselines DIR`).
 BASELINES = Path(os.environ.get("SAM_DRIFT_BASELINES") or drift.BASELINE_DIR)
 
 #: Catalogue mutations: name -> (figure, parameter, change(entry, defaults)); why this figure in the comment.
@@ -142,7 +142,7 @@ def require_build():
 
 
 def _bookbuild(ids, outdir, *, cwd, env=None, catalogue=None):
-    cmd = [PY, "-m", "sam.bookbuild", "--outdir", str(outdir), "--no-html", "--no-chapters", "--jobs", "1"]
+    cmd = [PY, "-m", "sam", "book", "build", "--outdir", str(outdir), "--no-html", "--no-chapters", "--jobs", "1"]
     for i in ids:
         cmd += ["--only", i]
     if catalogue is not None:

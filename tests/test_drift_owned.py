@@ -16,7 +16,7 @@ import pytest
 
 import standin
 
-from sam.book import drift
+from sam.book.gate import drift
 
 from doors_helpers import tree
 

@@ -11,7 +11,7 @@ import nbformat
 import pytest
 
 import sam
-from sam.book import explorer as ex
+from sam.book.chapters import explorer as ex
 from sam.book.catalogue import load_catalogue
 from sam.core.trajectory import paper_message
 

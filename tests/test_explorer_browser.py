@@ -1,7 +1,7 @@
 """The explorer as a Voila app, driven in a real (headless) chromium.
 
 Starts ``python -m voila`` exactly as ``make explore`` does (through
-``sam.book.explorer.start_voila``) on a free port of 127.0.0.1, opens the page,
+``sam.book.chapters.explorer.start_voila``) on a free port of 127.0.0.1, opens the page,
 moves the mu slider with the keyboard and checks that the kernel redrew the
 figure and rewrote the readout, and that both agree with a fresh
 ``sam.simulate`` of the new values computed in this process. Also checks that
@@ -28,7 +28,7 @@ import time
 import pytest
 
 import browserkit as bk
-from sam.book import explorer as ex
+from sam.book.chapters import explorer as ex
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow]
 

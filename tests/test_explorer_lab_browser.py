@@ -20,7 +20,7 @@ import time
 import pytest
 
 import browserkit as bk
-from sam.book import explorer as ex
+from sam.book.chapters import explorer as ex
 
 from test_explorer_browser import _image, _readout, assert_explorer_usable
 

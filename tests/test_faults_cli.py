@@ -117,7 +117,7 @@ def test_a_negative_initial_angle_with_a_space(tmp_path):
     (["serve", "--colour", "red"], ["unrecognized arguments: --colour red"]),
 ])
 def test_explorer_argparse_errors_are_one_line(tmp_path, argv, needles):
-    err = _refused(tmp_path, ["-m", "sam.explorer", *argv], "python -m sam.explorer", *needles)
+    err = _refused(tmp_path, ["-m", "sam", "book", "explore", *argv], "python -m sam book explore", *needles)
     assert "usage:" not in err
 
 
@@ -126,7 +126,7 @@ def test_explorer_refuses_a_taken_port(tmp_path):
         s.bind(("127.0.0.1", 0))
         s.listen()
         port = s.getsockname()[1]
-        proc = run("-m", "sam.explorer", "serve", "--port", str(port), cwd=tmp_path, timeout=60)
+        proc = run("-m", "sam", "book", "explore", "--port", str(port), cwd=tmp_path, timeout=60)
     assert_refused(proc, f"--port {port}", "taken")
     assert "running at" not in proc.stdout
 

@@ -1,4 +1,4 @@
-"""The figure page's paper-vs-here box (sam.book.figurebox) and the trust figure (sam.core.figures.trust_figure)."""
+"""The figure page's paper-vs-here box (sam.book.pages.figurebox) and the trust figure (sam.core.figures.trust_figure)."""
 import math
 
 import matplotlib
@@ -8,7 +8,7 @@ matplotlib.use("Agg")
 
 import sam
 from sam.analysis import robustness as R
-from sam.book import figurebox as FB
+from sam.book.pages import figurebox as FB
 from sam.book.catalogue import load_catalogue
 from sam.core.figures import FADED_ALPHA, OverflowTrajectoryError, trust_figure
 
@@ -41,7 +41,7 @@ def test_the_box_of_a_paper_figure():
     assert "The seed paper's image 4 of 12 (its reproductions of figures of the Wikipedia article, 4 of 6)." in box
     assert "\u201cSAM for μ = 2.394, r₀ = 1.000, θ₀ = 90.000°, t_max = 80.00\u201d" in box
     assert "\u201cFor bounded cases we see that the radius is equal to or less than one radius unit.\u201d" in box
-    from sam.book.ledgerpage import claim_ref
+    from sam.book.chapters.ledger import claim_ref
 
     assert f"{claim_ref('paper-radius')} (refuted; this figure is a counterexample)" in box
     assert f"{claim_ref('paper-first-few')} (reproduced)" in box

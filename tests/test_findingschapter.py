@@ -1,4 +1,4 @@
-"""The landing page's chapter module (sam.book.findingschapter) and the ledger's anchors (sam.book.ledgerpage)."""
+"""The landing page's chapter module (sam.book.chapters.findings) and the ledger's anchors (sam.book.chapters.ledger)."""
 from __future__ import annotations
 
 import json
@@ -7,9 +7,9 @@ from types import SimpleNamespace
 import pytest
 
 from sam.analysis import robustness as RB
-from sam.book import findingschapter as FC
-from sam.book import ledgerpage as P
-from sam.book.ledger import PARTLY, REFUTED, REPRODUCED, UNTESTABLE
+from sam.book.chapters import findings as FC
+from sam.book.chapters import ledger as P
+from sam.book.ledger.claims import PARTLY, REFUTED, REPRODUCED, UNTESTABLE
 
 
 def _claim(cid, verdict, source="seed", text=None, counterexample=""):

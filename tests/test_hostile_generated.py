@@ -1,7 +1,7 @@
 """Hostile cases generated from the parsers and the templates, not listed by hand (issue 22).
 
 Every option of every command line (``python -m sam`` and each sub-command, ``python -m
-sam.bookbuild``, ``sam.drift``, ``sam.explorer``, ``sam.pdf``: their argparse parsers, found by
+sam.book.build.bookbuild``, ``sam.book.gate.drift``, ``sam.book.chapters.explorer``, ``sam.book.build.pdf``: their argparse parsers, found by
 running each ``main`` up to its ``parse_args``) gets a family of bad values (numbers) or bad paths
 (path options), and every parameter a notebook template declares (the annotated names of its
 ``parameters`` cell) gets a bad value and a misspelt twin. A new option or parameter is tested the
@@ -20,7 +20,7 @@ a FIFO, symlinks, a missing folder) may be refused or accepted, never a tracebac
 
 A template case executes, in an in-process IPython shell, the template's parameters cell, the
 injected-parameters cell papermill would insert (its own translator) and the first code cell up
-to the shared check :func:`sam.book.report.check_parameters` (the figure template's whole first
+to the shared check :func:`sam.book.pages.report.check_parameters` (the figure template's whole first
 cell, whose checks are the run's); one real papermill run per template checks the injection path.
 The count of cases is printed by the last test.
 """
@@ -45,7 +45,9 @@ import pytest
 
 import sam
 import sam.cli
-from sam.book import bookbuild, drift, explorer, pdf
+from sam.book.build import bookbuild, pdf
+from sam.book.gate import drift
+from sam.book.chapters import explorer
 from sam.core import runspec
 
 REPO = Path(__file__).resolve().parent.parent
@@ -104,12 +106,12 @@ PROGRAMS = {
     "python -m sam": (sam.cli.main, [(sam.cli, n, None) for n in (
         "simulate", "find_periodic_orbit", "scan_brake_orbits", "simulate_pulleys", "simulate_twoswing")]
         + [(sam.cli, "run_to_directory", _sweep_run)]),
-    "python -m sam.bookbuild": (bookbuild.main, [(bookbuild, n, None) for n in ("run_jobs", "_prune",
+    "python -m sam book build": (bookbuild.main, [(bookbuild, n, None) for n in ("run_jobs", "_prune",
                                                                                   "_write_if_changed")]),
     # the drift gate's doors are inside check() and regenerate() (reading a few files is its whole work)
-    "python -m sam.drift": (drift.main, []),
-    "python -m sam.explorer": (explorer.main, [(explorer, "_serve", None)]),
-    "python -m sam.pdf": (pdf.main, [(pdf, "build_singlehtml", None)]),
+    "python -m sam book gate": (drift.main, []),
+    "python -m sam book explore": (explorer.main, [(explorer, "_serve", None)]),
+    "python -m sam book pdf": (pdf.main, [(pdf, "build_singlehtml", None)]),
 }
 WORK = {prog: work for prog, (_, work) in PROGRAMS.items()}
 
@@ -180,9 +182,9 @@ def _base_value(action, tmp):
 
 #: Options given to every case of a program so that its defaults write nothing into the repository
 #: (the build's and the gate's output folders): the cases run in a temporary folder.
-_OWN_PLACE = {"python -m sam.bookbuild": ["--outdir", "{tmp}/out", "--no-html"],
-              "python -m sam.drift": ["--report", "{tmp}/out"],
-              "python -m sam.pdf": ["--out", "{tmp}/out.pdf"]}
+_OWN_PLACE = {"python -m sam book build": ["--outdir", "{tmp}/out", "--no-html"],
+              "python -m sam book gate": ["--report", "{tmp}/out"],
+              "python -m sam book pdf": ["--out", "{tmp}/out.pdf"]}
 
 
 def _base_argv(sub, parser, tmp):
@@ -395,7 +397,7 @@ def _action(sub, parser_prog, flag):
 #: Cases whose fix belongs to another item of issue 22 (its helper's branch): xfail with the reason.
 ELSEWHERE = {
     # (program, subcommand, flag, value): reason
-    ("python -m sam.drift", None, "--generated", "dir"):
+    ("python -m sam book gate", None, "--generated", "dir"):
         "an empty build folder is reported as drift (exit 1, with the gate's report), not refused at the door",
 }
 
@@ -450,7 +452,7 @@ def test_the_base_command_reaches_its_work(prog, sub, tmp_path, monkeypatch):
     """The cases above can fail: the base command line of each is accepted and reaches its work."""
     parser = next(p for pr, s, p in COMMANDS if pr == prog and s == sub)
     argv = _base_argv(sub, parser, tmp_path)
-    if prog == "python -m sam.explorer":
+    if prog == "python -m sam book explore":
         argv = ["serve"] if sub is None else argv
     COUNTS[prog] += 1
     status, err, _, worked = _run(prog, argv, tmp_path, monkeypatch)

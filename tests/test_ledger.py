@@ -5,7 +5,7 @@ import math
 import pytest
 
 import sam
-from sam.book import ledger as L
+from sam.book.ledger import claims as L
 
 
 def test_universal_claim_with_one_counterexample_is_refuted_and_names_it():

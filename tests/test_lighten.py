@@ -1,5 +1,5 @@
 """The built book ships without source maps and without the images embedded in its notebook
-downloads (sam.book.bookbuild.lighten_html), while its pages keep every image."""
+downloads (sam.book.build.bookbuild.lighten_html), while its pages keep every image."""
 from __future__ import annotations
 
 import base64
@@ -8,7 +8,7 @@ import json
 import pytest
 
 import buildkit
-from sam.book import bookbuild as B
+from sam.book.build import bookbuild as B
 from sam.book.catalogue import REPO_ROOT
 
 PNG = base64.b64encode(b"\x89PNG\r\n\x1a\n" + b"x" * 5000).decode()

@@ -1,4 +1,4 @@
-"""The Lyapunov chapter's tables and sentences (sam.book.lyapunovchapter): the numbers of sam.analysis."""
+"""The Lyapunov chapter's tables and sentences (sam.book.chapters.lyapunov): the numbers of sam.analysis."""
 import dataclasses
 import math
 
@@ -6,9 +6,9 @@ import pytest
 
 from sam.analysis import classify as C
 from sam.analysis.diagnostics import lyapunov
-from sam.book import lyapunovchapter as L
-from sam.book.ledger import CHAOTIC_EXAMPLE
-from sam.book.report import markdown_table
+from sam.book.chapters import lyapunov as L
+from sam.book.ledger.claims import CHAOTIC_EXAMPLE
+from sam.book.pages.report import markdown_table
 
 T_MAX, DT, D0, RENORM = 40.0, 0.001, 1e-8, 0.1
 

@@ -1,4 +1,4 @@
-"""sam.book.mathdisplay: SymPy results as display equations broken over aligned lines."""
+"""sam.book.pages.mathdisplay: SymPy results as display equations broken over aligned lines."""
 from __future__ import annotations
 
 import re
@@ -8,7 +8,7 @@ import sympy as sp
 
 from sam.analysis import symbolic as S
 from sam.analysis import symbolic_extensions as X
-from sam.book import mathdisplay as D
+from sam.book.pages import mathdisplay as D
 
 
 def _lines(tex: str) -> list[str]:

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import sam
-from sam.book import drift
+from sam.book.gate import drift
 from sam.core import rk4
 from sam.core.integrate import SAM
 from sam.core.models import GRID_KEYWORDS, REQUIRED, SAM_KEYWORDS, Keywords, Model

@@ -1,4 +1,4 @@
-"""sam.book.orbitbrowser: the paper's Program 2 folder of images as a static, kernel-free slider."""
+"""sam.book.pages.orbitbrowser: the paper's Program 2 folder of images as a static, kernel-free slider."""
 from __future__ import annotations
 
 import base64
@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import sam
-from sam.book import orbitbrowser as OB
+from sam.book.pages import orbitbrowser as OB
 from sam.core.figures import PAPER_SIGN
 from sam.analysis.sweeps import MuGrid
 

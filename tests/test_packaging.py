@@ -217,12 +217,49 @@ def test_the_tree_is_the_layers():
 
     top = sorted(p.name for p in (REPO / "sam").iterdir() if p.name != "__pycache__")
     assert top == sorted([*sam.LAYERS, "__init__.py", "__main__.py", "cli.py"]), top
-    assert set(sam._homes()) == {m.split(".")[1] for m, _ in _package_modules() if m.split(".")[0] in sam.LAYERS
-                                 and "." in m}
+
+
+def test_every_module_has_one_name_its_real_path():
+    """No import hook: ``sam.<layer>.<module>`` is a module's only name, so static tools follow every import
+    and two layers may hold the same module name (``sam.analysis.robustness``, ``sam.book.chapters.robustness``)."""
+    import importlib.util
+
+    import sam
+
+    for short in ("bookbuild", "drift", "sweeps", "ledger", "report"):
+        assert importlib.util.find_spec(f"sam.{short}") is None, short
+        assert not hasattr(sam, short), short
+    unresolved = [f"{mod}: {name}" for mod, path in _package_modules() for name in _absolute_imports(path)
+                  if name != "sam" and not _resolves(name)]
+    assert not unresolved, "imports of names that are no module or package attribute: " + "; ".join(unresolved)
+
+
+def _resolves(name: str) -> bool:
+    """``name`` is a module, or ``package.attribute`` of one (``from sam.core import runspec`` is both)."""
+    import importlib.util
+
+    if importlib.util.find_spec(name) is not None:
+        return True
+    parent, _, leaf = name.rpartition(".")
+    if parent == "sam":
+        import sam
+
+        return leaf in sam.__all__ or leaf in ("LAYERS", "__version__", "cli")
+    return False
+
+
+#: The largest a module of the book layer may be (issue 23): a module over it holds more than one room.
+BOOK_MODULE_MAX_LINES = 700
+
+
+def test_no_module_of_the_book_layer_is_over_its_limit():
+    long = {str(p.relative_to(REPO)): n for p in (REPO / "sam" / "book").rglob("*.py")
+            if (n := len(p.read_text(encoding="utf-8").splitlines())) > BOOK_MODULE_MAX_LINES}
+    assert not long, f"book-layer modules over {BOOK_MODULE_MAX_LINES} lines: {long}"
 
 
 def test_every_module_is_in_a_layer_and_imports_none_above_it():
-    upward, short = [], []
+    upward = []
     import sam
 
     for mod, path in _package_modules():
@@ -232,8 +269,4 @@ def test_every_module_is_in_a_layer_and_imports_none_above_it():
         for other in imported:
             if _rank(other) > _rank(mod):
                 upward.append(f"{mod} imports {other}")
-        # inside the package, modules are imported by their real names, never by the short aliases
-        short += [f"{mod}: {name}" for name in _absolute_imports(path)
-                  if name.split(".")[:2][-1] in sam._homes() and name.split(".")[0] == "sam"]
     assert not upward, "imports of a higher layer: " + "; ".join(sorted(upward))
-    assert not short, "imports by a short name inside the package: " + "; ".join(short)

@@ -1,5 +1,5 @@
-"""The paper-code, conclusions and provenance pages' tables and sentences (sam.book.papercodechapter,
-sam.book.conclusionschapter, sam.book.provenancechapter), from small fake inputs built with the real types."""
+"""The paper-code, conclusions and provenance pages' tables and sentences (sam.book.chapters.paper_code,
+sam.book.chapters.conclusions, sam.book.chapters.provenance), from small fake inputs built with the real types."""
 import json
 import math
 from pathlib import Path
@@ -7,13 +7,13 @@ from pathlib import Path
 import pytest
 
 from sam.analysis import paper
-from sam.book import citation
-from sam.book import conclusionschapter as CC
-from sam.book import ledgerpage as P
-from sam.book import papercodechapter as PC
-from sam.book import provenancechapter as PV
+from sam.book.build import citation
+from sam.book.chapters import conclusions as CC
+from sam.book.chapters import ledger as P
+from sam.book.chapters import paper_code as PC
+from sam.book.chapters import provenance as PV
 from sam.book.catalogue import REPO_ROOT, get_entry, load_groups
-from sam.book.ledger import PARTLY, REFUTED, REPRODUCED, UNTESTABLE
+from sam.book.ledger.claims import PARTLY, REFUTED, REPRODUCED, UNTESTABLE
 
 NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
 

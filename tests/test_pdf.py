@@ -1,4 +1,4 @@
-"""``make pdf``: the PDF of the report (sam.book.pdf), opened and read back with pypdf.
+"""``make pdf``: the PDF of the report (sam.book.build.pdf), opened and read back with pypdf.
 
 Builds the PDF from the executed book into a temporary file (single-page HTML,
 printed by headless chromium) and checks: one page or more per chapter, the
@@ -19,7 +19,7 @@ import unicodedata
 import pytest
 
 import browserkit as bk
-from sam.book import pdf as P
+from sam.book.build import pdf as P
 from sam.book.catalogue import REPO_ROOT
 
 pytestmark = [pytest.mark.build, pytest.mark.browser, pytest.mark.slow]
@@ -69,7 +69,7 @@ def test_pdf_has_the_ledger_verdicts(report):
     out, state, reader, text = report
     path = REPO_ROOT / "book" / "generated" / "ledger.json"
     bk.require_file(path)
-    from sam.book.ledgerpage import VERDICT_MEANING
+    from sam.book.chapters.ledger import VERDICT_MEANING
 
     ledger = json.loads(path.read_text(encoding="utf-8"))
     for verdict, meaning in VERDICT_MEANING.items():

@@ -1,10 +1,10 @@
-"""``python -m sam.pdf --out``: checked before the build and the print (issue 22, items 1, 2, 8)."""
+"""``python -m sam book pdf --out``: checked before the build and the print (issue 22, items 1, 2, 8)."""
 import os
 import stat
 
 import pytest
 
-from sam.book import pdf as P
+from sam.book.build import pdf as P
 
 
 @pytest.fixture

@@ -1,4 +1,4 @@
-"""The periodic-orbits chapter's page (sam.book.periodicchapter, sam.book.periodicfigures): its paragraphs and
+"""The periodic-orbits chapter's page (sam.book.chapters.periodic_orbits, sam.book.pages.periodicfigures): its paragraphs and
 tables print the numbers of sam.analysis.periodic.scan_brake_orbits."""
 import dataclasses
 import math
@@ -6,9 +6,9 @@ import math
 import pytest
 
 from sam.analysis.periodic import MU_RESOLVED, PERIOD_TOL, scan_brake_orbits
-from sam.book import periodicchapter as P
-from sam.book.periodicfigures import scan_figures
-from sam.book.report import markdown_table
+from sam.book.chapters import periodic_orbits as P
+from sam.book.pages.periodicfigures import scan_figures
+from sam.book.pages.report import markdown_table
 
 # the notebook's parameters, over a small range: the smile (1.66534) and the printed 1.555 and 1.667
 RUN = dict(theta0_deg=90.0, r0=1.0, g=9.8, max_period=13.0, mu_step=0.001, dt=0.001, threshold=0.01)
@@ -105,7 +105,7 @@ def test_scan_figures_number_the_panels_as_the_table(page):
 @pytest.mark.parametrize("per_figure, ncols, name", [(0, 10, "per_figure"), (-1, 10, "per_figure"),
                                                      (60, 0, "ncols"), (60, 2.5, "ncols"), (True, 10, "per_figure")])
 def test_a_bad_figure_layout_is_named(per_figure, ncols, name):
-    from sam.book.periodicfigures import check_layout, scan_figures
+    from sam.book.pages.periodicfigures import check_layout, scan_figures
 
     with pytest.raises(ValueError, match=rf"^{name} must be an integer >= 1"):
         check_layout(per_figure, ncols)

@@ -1,13 +1,13 @@
-"""The Poincaré chapter's table and sentences (sam.book.poincarechapter): the numbers of the sections' summary."""
+"""The Poincaré chapter's table and sentences (sam.book.chapters.poincare): the numbers of the sections' summary."""
 import dataclasses
 
 import pytest
 
 from sam.analysis import classify as C
 from sam.analysis import diagnostics as D
-from sam.book import poincarechapter as P
-from sam.book.ledger import SECTION_MUS, survey_summary
-from sam.book.report import markdown_table
+from sam.book.chapters import poincare as P
+from sam.book.ledger.claims import SECTION_MUS, survey_summary
+from sam.book.pages.report import markdown_table
 
 
 @pytest.fixture(scope="module")

@@ -1,4 +1,4 @@
-"""The massive-pulleys chapter's computations (sam.book.pulleyreport)."""
+"""The massive-pulleys chapter's computations (sam.book.chapters.pulleys)."""
 import math
 
 import matplotlib
@@ -8,7 +8,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from sam.book import pulleyreport as PR  # noqa: E402
+from sam.book.chapters import pulleys as PR  # noqa: E402
 from sam.core.pulleys import reduced_energy, return_map, section_bounds  # noqa: E402
 
 # The chapter's apparatus, with short runs.

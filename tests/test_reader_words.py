@@ -50,7 +50,7 @@ def offences(text: str) -> list:
 
 
 def test_the_patterns_catch_what_they_should_and_not_more():
-    bad = ["computed by `sam.classify.within_radius`", "written to ledger.json", "each <id>.json",
+    bad = ["computed by `sam.analysis.classify.within_radius`", "written to ledger.json", "each <id>.json",
            "pasted with myst-nb glue", "data in `book/claims.yml`", "run by papermill", "an earlier edition of this book stated",
            "Nothing on this page is typed by hand", "still growing: True"]
     for s in bad:

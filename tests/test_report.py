@@ -1,4 +1,4 @@
-"""sam.book.report: the numbers of a figure page, the template's parameters, provenance helpers."""
+"""sam.book.pages.report: the numbers of a figure page, the template's parameters, provenance helpers."""
 import json
 import math
 
@@ -8,7 +8,7 @@ import pytest
 import yaml
 
 import sam
-from sam.book import report
+from sam.book.pages import report
 from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT, load_catalogue, load_groups
 from sam.core.params import InitialState, RunConfig, SAMParams
 from sam.core.trajectory import Trajectory
@@ -290,7 +290,7 @@ def test_png_image_is_one_draw_of_the_figure_at_its_size():
     matplotlib.use("agg")
     from matplotlib.figure import Figure
 
-    from sam.book.report import png_image
+    from sam.book.pages.report import png_image
 
     fig = Figure(figsize=(2.0, 1.0), dpi=50)
     fig.add_subplot(1, 1, 1).plot([0, 1], [0, 1])

@@ -250,7 +250,7 @@ def test_a_book_build_refuses_an_outdir_another_build_holds(tmp_path):
     shutil.copy(REPO / "book" / "figures.yml", cat)
     holder = _hold(outdir)
     try:
-        r = subprocess.run([sys.executable, "-m", "sam.bookbuild", "--outdir", str(outdir), "--no-html",
+        r = subprocess.run([sys.executable, "-m", "sam", "book", "build", "--outdir", str(outdir), "--no-html",
                             "--no-chapters", "--catalogue", str(cat), "--only", "__none__"],
                            cwd=REPO, env=ENV, capture_output=True, text=True, timeout=120)
     finally:

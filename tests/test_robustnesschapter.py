@@ -1,11 +1,11 @@
-"""The robustness chapter's file and tables (sam.book.robustnesschapter): one home for every figure's two answers."""
+"""The robustness chapter's file and tables (sam.book.chapters.robustness): one home for every figure's two answers."""
 import dataclasses
 import json
 
 import pytest
 
 from sam.analysis import robustness as R
-from sam.book import robustnesschapter as RC
+from sam.book.chapters import robustness as RC
 from sam.book.catalogue import get_entry
 from sam.core import _jit
 

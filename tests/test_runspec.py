@@ -9,7 +9,10 @@ import pytest
 import yaml
 
 import sam
-from sam.book import catalogue, drift, explorer, report
+from sam.book import catalogue
+from sam.book.gate import drift
+from sam.book.chapters import explorer
+from sam.book.pages import report
 from sam.core import runspec
 from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT, SCHEMA_PATH
 from sam.cli import build_parser

@@ -1,7 +1,7 @@
 """The static book's explorer (``book/_static/sam-explorer.js``) in a real headless chromium.
 
-No book build and no kernel: the page is :func:`sam.book.explorer.standalone_page`, the
-markup the book page shows (:func:`sam.book.explorer.static_explorer_html`) with the
+No book build and no kernel: the page is :func:`sam.book.chapters.explorer.standalone_page`, the
+markup the book page shows (:func:`sam.book.chapters.explorer.static_explorer_html`) with the
 book's ``sam-explorer.css`` and ``sam-explorer.js``, opened from disk. The test moves
 every slider with the keyboard, types values into the number boxes, and after each
 change compares what the page computed and drew (``window.samExplorer.last``: the
@@ -10,10 +10,10 @@ run here on the same values:
 
 * same outcome, same t_end, same number of points;
 * r and theta within :data:`TOL` (1e-9 m, 1e-9 rad) up to the predictability horizon
-  (:func:`sam.book.drift.horizon_between`: the first time the runs at dt and dt/2
+  (:func:`sam.book.gate.drift.horizon_between`: the first time the runs at dt and dt/2
   differ by 1e-6); beyond it the orbit is chaotic and round-off decides;
 * the readout, field for field, equal to the Python explorer's readout
-  (:func:`sam.book.explorer.readout_fields`) of the same arrays, and equal to the
+  (:func:`sam.book.chapters.explorer.readout_fields`) of the same arrays, and equal to the
   readout of ``sam.simulate`` itself in outcome, t_end, message and points;
 * the canvas pixels changed.
 
@@ -35,8 +35,8 @@ import pytest
 
 import browserkit as bk
 import sam
-from sam.book import explorer as ex
-from sam.book.drift import HORIZON_TOL, horizon_between
+from sam.book.chapters import explorer as ex
+from sam.book.gate.drift import HORIZON_TOL, horizon_between
 from sam.core import runspec
 from sam.core.integrate import EquilibriumWarning, build_run
 from sam.core.trajectory import Trajectory

@@ -374,7 +374,7 @@ def test_image_title_matches_paper_title_numbers():
 # -- the atlas helpers ----------------------------------------------------------------
 def test_catalogue_marks_select_matching_entries():
     from sam.book.catalogue import load_catalogue
-    from sam.book.atlaschapter import catalogue_marks
+    from sam.book.chapters.atlas import catalogue_marks
 
     run = dict(theta0=TH90, r0=1.0, rdot0=0.0, thetadot0=0.0, g=9.8, t_max=80.0, dt=0.001, threshold=0.01)
     entries = [e for e in load_catalogue() if e.mu in (1.667, 2.0, 21.0, 1.173)]

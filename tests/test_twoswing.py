@@ -1,4 +1,4 @@
-"""Two swinging masses (sam.core.twoswing), their chapter (sam.book.twoswingchapter) and their SymPy derivation."""
+"""Two swinging masses (sam.core.twoswing), their chapter (sam.book.chapters.two_masses) and their SymPy derivation."""
 import math
 
 import numpy as np
@@ -6,7 +6,7 @@ import pytest
 
 import sam
 from sam.analysis import symbolic_extensions as se
-from sam.book import twoswingchapter as C
+from sam.book.chapters import two_masses as C
 from sam.cli import main
 from sam.core import twoswing as W
 from sam.core.twoswing import (

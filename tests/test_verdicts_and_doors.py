@@ -148,7 +148,7 @@ def _structure(tmp_path, chapters):
 
 
 def test_a_chapter_listed_twice_is_refused():
-    from sam.book import bookbuild as B
+    from sam.book.build import bookbuild as B
 
     import tempfile
     with tempfile.TemporaryDirectory() as d:
@@ -157,7 +157,7 @@ def test_a_chapter_listed_twice_is_refused():
 
 
 def test_a_typo_in_a_chapter_name_is_refused_not_moved():
-    from sam.book import bookbuild as B
+    from sam.book.build import bookbuild as B
 
     import tempfile
     with tempfile.TemporaryDirectory() as d:
@@ -168,7 +168,7 @@ def test_a_typo_in_a_chapter_name_is_refused_not_moved():
 @pytest.mark.parametrize("entry", ["just a string", "[1, 2]", "{id: 3, source: s, where: w, wording: x, text: t, "
                                    "readings: [], check: c, rule: r}"])
 def test_a_claims_entry_of_the_wrong_shape_is_named(tmp_path, entry):
-    from sam.book import ledger as L
+    from sam.book.ledger import claims as L
 
     p = tmp_path / "claims.yml"
     p.write_text(f"sources: {{s: x}}\nclaims:\n  - {entry}\n")
@@ -178,7 +178,7 @@ def test_a_claims_entry_of_the_wrong_shape_is_named(tmp_path, entry):
 
 
 def test_the_explorer_names_an_unknown_start_figure():
-    from sam.book.explorer import Explorer
+    from sam.book.chapters.explorer import Explorer
 
     with pytest.raises(ValueError, match="start_figure: no figure 'nope'") as e:
         Explorer.from_figure("nope", parameter="start_figure")
@@ -186,7 +186,7 @@ def test_the_explorer_names_an_unknown_start_figure():
 
 
 def test_the_pdf_checks_chromium_and_out_before_the_build(tmp_path, monkeypatch):
-    from sam.book import pdf
+    from sam.book.build import pdf
 
     def build(*a, **k):
         raise AssertionError("the HTML build started")

@@ -147,7 +147,7 @@ def test_the_caches_are_keyed_on_their_inputs():
 
 
 def test_a_failing_run_keeps_the_drift_report():
-    from sam.book.drift import REPORT_DIR
+    from sam.book.gate.drift import REPORT_DIR
 
     upload = steps_using(load()["jobs"]["test"], "actions/upload-artifact")
     assert len(upload) == 1 and upload[0]["if"] == "failure()"
@@ -155,7 +155,7 @@ def test_a_failing_run_keeps_the_drift_report():
 
 
 def test_main_deploys_the_book_to_pages():
-    from sam.book.bookbuild import BUILD_DIR
+    from sam.book.build.bookbuild import BUILD_DIR
 
     data = load()
     on_main = "github.ref == 'refs/heads/main' && github.event_name == 'push'"

@@ -56,7 +56,7 @@ jobs:
           key: deps-${{ runner.os }}-py3.11-${{ hashFiles('requirements.txt', 'package-lock.json') }}
 
       # The book build hashes each notebook's inputs and re-executes only the notebooks whose inputs
-      # changed (sam.book.bookbuild), so an older generated tree restored here only saves time.
+      # changed (sam.book.build.bookbuild), so an older generated tree restored here only saves time.
       - name: Cache of the executed book (book/generated)
         uses: actions/cache@v6
         with:

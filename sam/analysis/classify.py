@@ -11,7 +11,7 @@ module constants below are their one home):
   ``mu > 1`` (``r0`` for ``mu <= 1``) is reported beside ``r_min`` as a
   measure of how close the orbit came, not as a criterion. Orbits launched
   from next to the pivot are recognised by integrating them backwards
-  (:func:`sam.book.ledger`'s check of Wikipedia's time-reversal claim), not here.
+  (:func:`sam.book.ledger.claims`'s check of Wikipedia's time-reversal claim), not here.
 * **within one radius unit** (the paper's "the radius is equal to or less
   than one radius unit"): :func:`within_radius`, ``r_max <= r0 (1 +
   RADIUS_SLACK)``, the one definition used by the ledger and the atlas;

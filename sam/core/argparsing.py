@@ -1,5 +1,5 @@
 """The argument parser of the package's command lines (``python -m sam``, ``python -m
-sam.explorer``, ``python -m sam.bookbuild``): one-line errors, negative numbers as values.
+sam.book.chapters.explorer``, ``python -m sam book build``): one-line errors, negative numbers as values.
 
 It imports nothing from ``sam``, so a module's own small command line can use it
 without importing the whole command line :mod:`sam.cli`.

@@ -28,7 +28,7 @@ stage arithmetic, overflow rule as :func:`sam.simulate`; :data:`TWOSWING`, a
 pulley). :func:`simulate_twoswing_reference` is the DOP853 cross-check.
 :func:`draw_twoswing`, :func:`main_figure` and :func:`main_panels` draw a run;
 the chapter (settings, comparison with the SAM, texts, gallery) is
-:mod:`sam.book.twoswingchapter`.
+:mod:`sam.book.chapters.two_masses`.
 """
 from __future__ import annotations
 

@@ -97,7 +97,7 @@ This package re-exports the public names of its parts:
 * :mod:`sam.analysis.sweeps.directory`: the resumable sweep to a directory (:func:`run_to_directory`);
 * :mod:`sam.analysis.sweeps.images`: the paper-style images of ``--images``.
 
-The book's atlas figures are in :mod:`sam.book.atlaschapter` (the book layer).
+The book's atlas figures are in :mod:`sam.book.chapters.atlas` (the book layer).
 """
 from __future__ import annotations
 

@@ -4,7 +4,7 @@ The notebook holds the narrative and calls these functions; the runs
 themselves are :mod:`sam.analysis.paper`'s (:func:`~sam.analysis.paper.check_figures`,
 :func:`~sam.analysis.paper.reader_today`). Each function here returns the
 ``(headers, rows)`` of one table of the page (shown with
-:func:`sam.book.report.show_table`) or one paragraph of Markdown, and
+:func:`sam.book.pages.report.show_table`) or one paragraph of Markdown, and
 :func:`write_report` writes :data:`REPORT_FILE`, the page's results as data
 (nothing else in the build reads it).
 """

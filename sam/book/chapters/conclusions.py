@@ -1,11 +1,11 @@
 """The conclusions chapter (``notebooks/conclusions.ipynb``): what this build found, from the files it wrote.
 
 The notebook holds the narrative and calls these functions. :func:`load`
-reads the figure pages' reports (``<id>.json``, :func:`sam.book.report.load_reports`)
+reads the figure pages' reports (``<id>.json``, :func:`sam.book.pages.report.load_reports`)
 and the claims ledger (``ledger.json``, absent from a build without the
-ledger); the claims are put in words by :mod:`sam.book.ledgerpage`, the same
+ledger); the claims are put in words by :mod:`sam.book.chapters.ledger`, the same
 words as the ledger page's, and each figure's two answers (the paper's program,
-the orbit) are the robustness study its page stored (:mod:`sam.book.robustnesschapter`).
+the orbit) are the robustness study its page stored (:mod:`sam.book.chapters.robustness`).
 Each function returns the Markdown of one paragraph or table; :func:`show_figures` and
 :func:`show_robustness` display a whole section and glue its counts under
 ``conclusions/<name>``.
@@ -16,10 +16,10 @@ import json
 from pathlib import Path
 from typing import NamedTuple
 
-from sam.book import ledgerpage as P
-from sam.book.ledger import LEDGER_FILE
+from sam.book.chapters import ledger as P
+from sam.book.ledger.claims import LEDGER_FILE
 from sam.book.catalogue import load_catalogue, load_groups
-from sam.book.report import group_summary, load_reports, markdown_table, outcome_rows, say
+from sam.book.pages.report import group_summary, load_reports, markdown_table, outcome_rows, say
 
 __all__ = ["LEDGER_FILE", "NO_LEDGER", "Inputs", "load", "read_ledger", "in_short",
            "wikipedia_sections", "published_and_own", "figures_table", "figure_counts", "integrator_sentence",
@@ -29,7 +29,7 @@ __all__ = ["LEDGER_FILE", "NO_LEDGER", "Inputs", "load", "read_ledger", "in_shor
 NO_LEDGER = ("The claims ledger is not part of this build, so no verdicts are "
              "summarised here.")
 #: The note printed when the Lyapunov chapter's scans could not be used and were computed on the page.
-#: The columns of the per-group table (:func:`figures_table`), one per value of :func:`sam.book.report.group_summary`.
+#: The columns of the per-group table (:func:`figures_table`), one per value of :func:`sam.book.pages.report.group_summary`.
 _GROUP_COLUMNS = ["group", "figures", "completed", "singular", "overflow", "same outcome with DOP853",
                   "agree throughout", "within energy bound"]
 
@@ -58,7 +58,7 @@ def read_ledger(outdir) -> dict | None:
 
 
 def _ledger(ledger, what="ledger") -> dict:
-    """``ledger`` if it has the form :func:`sam.book.ledger.write_ledger` writes, else ``ValueError``."""
+    """``ledger`` if it has the form :func:`sam.book.ledger.claims.write_ledger` writes, else ``ValueError``."""
     if not (isinstance(ledger, dict) and isinstance(ledger.get("claims"), list)
             and isinstance(ledger.get("sources"), dict)):
         raise ValueError(f"{what} must be a claims ledger: a dict with a 'claims' list and a 'sources' dict "
@@ -68,7 +68,7 @@ def _ledger(ledger, what="ledger") -> dict:
 
 def load(outdir, catalogue=None) -> Inputs:
     """The catalogue ``catalogue`` (the default one when ``None``), its groups, the outcome rows of its figures
-    (:func:`sam.book.report.outcome_rows` of the reports in ``outdir``) and the ledger (:func:`read_ledger`).
+    (:func:`sam.book.pages.report.outcome_rows` of the reports in ``outdir``) and the ledger (:func:`read_ledger`).
 
     Raises ``FileNotFoundError`` naming the first figure report missing from ``outdir``.
     """
@@ -94,14 +94,14 @@ def wikipedia_sections(ledger) -> list:
 
 
 def published_and_own(ledger, sources=("pujol2010", "project")) -> list:
-    """One paragraph per source of ``sources``: its claims' lists (:func:`sam.book.ledgerpage.right_and_wrong`),
+    """One paragraph per source of ``sources``: its claims' lists (:func:`sam.book.chapters.ledger.right_and_wrong`),
     the empty ones left out."""
     ledger = _ledger(ledger)
     return ["\n".join(x for x in P.right_and_wrong(ledger, src) if x != "- none") for src in sources]
 
 
 def figures_table(rows, groups) -> str:
-    """The per-group outcome counts (:func:`sam.book.report.group_summary`) as a Markdown table."""
+    """The per-group outcome counts (:func:`sam.book.pages.report.group_summary`) as a Markdown table."""
     return markdown_table(_GROUP_COLUMNS, group_summary(rows, groups))
 
 
@@ -151,9 +151,9 @@ def show_figures(rows, groups) -> None:
 
 def robustness_markdown(entries, studies) -> list:
     """The section "Robust or artefact": the verdict counts, one line per outcome that is not robust, and the
-    table of both answers for every figure (each figure page's study, :mod:`sam.book.robustnesschapter`)."""
+    table of both answers for every figure (each figure page's study, :mod:`sam.book.chapters.robustness`)."""
     from sam.analysis import robustness as RB
-    from sam.book import robustnesschapter as RP
+    from sam.book.chapters import robustness as RP
 
     counts = RP.verdict_counts(studies)
     n = len(entries)
@@ -173,7 +173,7 @@ def show_robustness(outdir, entries) -> None:
     """In the notebook: the section on robust outcomes and artefacts (read from the figure pages' reports), its
     counts glued as ``conclusions/n_robust``, ``conclusions/n_artefact``, ``conclusions/n_undecidable``."""
     from sam.analysis import robustness as RB
-    from sam.book import robustnesschapter as RP
+    from sam.book.chapters import robustness as RP
 
     studies = RP.studies_for(entries, outdir)
     for text in robustness_markdown(entries, studies):

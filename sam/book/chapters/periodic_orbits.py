@@ -7,7 +7,7 @@ them with the catalogue's figures that the paper or Wikipedia print
 (:data:`SCAN_FILE`) that the claims ledger reads. The notebook holds the
 parameters, the narrative and calls of :func:`run_scan` and of the functions
 returning its paragraphs and tables; its figures are
-:func:`sam.book.periodicfigures.scan_figures`.
+:func:`sam.book.pages.periodicfigures.scan_figures`.
 """
 from __future__ import annotations
 
@@ -313,6 +313,6 @@ def write_orbits_csv(page: ScanPage, outdir=".") -> Path:
 
 def collapsed_table(headers, rows, title: str) -> str:
     """A Markdown table folded in a dropdown titled ``title`` (open it to read; the print edition leaves it out)."""
-    from sam.book.report import markdown_table
+    from sam.book.pages.report import markdown_table
 
     return f":::{{dropdown}} {title}\n:class-container: sam-screen-only\n\n{markdown_table(headers, rows)}\n:::"

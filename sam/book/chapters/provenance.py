@@ -1,11 +1,11 @@
 """The provenance page (``notebooks/provenance.ipynb``): what produced this book.
 
 The notebook holds the narrative and calls these functions; the facts are
-gathered by :mod:`sam.book.report` (``git_state``, ``package_versions``,
-``npm_versions``, ``execution_rows``) and :mod:`sam.book.citation`, and the
+gathered by :mod:`sam.book.pages.report` (``git_state``, ``package_versions``,
+``npm_versions``, ``execution_rows``) and :mod:`sam.book.build.citation`, and the
 executions are those the build recorded in ``provenance.json``
-(:data:`sam.book.bookbuild.PROVENANCE`). Each function returns the
-``(headers, rows)`` of one table (shown with :func:`sam.book.report.show_table`)
+(:data:`sam.book.build.bookbuild.PROVENANCE`). Each function returns the
+``(headers, rows)`` of one table (shown with :func:`sam.book.pages.report.show_table`)
 or Markdown.
 """
 from __future__ import annotations
@@ -15,9 +15,9 @@ import platform
 import sys
 from pathlib import Path
 
-from sam.book import citation
-from sam.book.bookbuild import PROVENANCE
-from sam.book.report import execution_rows, npm_versions, package_versions
+from sam.book.build import citation
+from sam.book.build.bookbuild import PROVENANCE
+from sam.book.pages.report import execution_rows, npm_versions, package_versions
 from sam.core.paths import REPO_ROOT
 
 __all__ = ["read_provenance", "source_table", "citation_markdown", "software_table", "npm_table",
@@ -44,12 +44,12 @@ def source_table(git: dict, catalogue) -> tuple:
     Parameters
     ----------
     git : dict
-        ``{"commit", "dirty"}``, :func:`sam.book.report.git_state`.
+        ``{"commit", "dirty"}``, :func:`sam.book.pages.report.git_state`.
     catalogue : str or path
         The figure catalogue the build read (its file name is shown).
     """
     if not (isinstance(git, dict) and "commit" in git and "dirty" in git):
-        raise ValueError(f"git must be the dict of sam.book.report.git_state, with 'commit' and 'dirty' (got {git!r})")
+        raise ValueError(f"git must be the dict of sam.book.pages.report.git_state, with 'commit' and 'dirty' (got {git!r})")
     dirty = ", ".join(f"`{f}`" for f in git["dirty"]) or "none"
     return ["item", "value"], [
         ("git commit", f"`{git['commit']}`"),
@@ -60,7 +60,7 @@ def source_table(git: dict, catalogue) -> tuple:
 
 def citation_markdown(cff: dict, commit: str) -> list:
     """How to cite: the citation with the git ``commit``, the BibTeX entry, and the numbered references, read
-    from ``cff`` (:func:`sam.book.citation.load_citation`); three Markdown texts."""
+    from ``cff`` (:func:`sam.book.build.citation.load_citation`); three Markdown texts."""
     return [citation.citation_text(cff) + f" Git commit `{commit}`.",
             "BibTeX:\n\n```bibtex\n" + citation.bibtex(cff) + "\n```",
             "References (from `CITATION.cff`):\n\n"
@@ -69,7 +69,7 @@ def citation_markdown(cff: dict, commit: str) -> list:
 
 def software_table(executable=None, repo=REPO_ROOT) -> tuple:
     """``(headers, rows)``: Python, the platform, the kernel's executable (relative to ``repo`` when inside it;
-    ``sys.executable`` by default), then :func:`sam.book.report.package_versions`."""
+    ``sys.executable`` by default), then :func:`sam.book.pages.report.package_versions`."""
     exe = sys.executable if executable is None else executable
     shown = Path(exe).relative_to(repo) if Path(exe).is_relative_to(repo) else exe
     return ["item", "version"], [("Python", platform.python_version()), ("platform", platform.platform()),
@@ -83,7 +83,7 @@ def npm_table(lock_path) -> tuple:
 
 def executions_table(prov: dict) -> tuple:
     """``(headers, rows)``: one row per notebook execution recorded in ``prov`` (:func:`read_provenance`),
-    in the order of :func:`sam.book.report.execution_rows`."""
+    in the order of :func:`sam.book.pages.report.execution_rows`."""
     return (["notebook", "kind", "execution time (s)", "executed at (UTC)"],
             [(name, kind, f"{sec:.1f}", when) for name, kind, sec, when in execution_rows(_provenance(prov))])
 

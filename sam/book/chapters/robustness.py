@@ -14,7 +14,7 @@ from pathlib import Path
 
 from sam.analysis import exponents as X
 from sam.analysis import robustness as R
-from sam.book.report import fmt, markdown_table
+from sam.book.pages.report import fmt, markdown_table
 
 __all__ = ["STUDIES_FILE", "page_study", "compute_studies", "write_studies", "load_studies", "studies_for",
            "study_for_page", "outcome_words", "program_text", "orbit_text", "figure_rows", "figure_table",
@@ -271,7 +271,7 @@ def ladder_figures(entries, studies) -> list:
 
 def show_ladder_figure(entries, studies) -> None:
     """In the notebook: the ladder figures (:func:`ladder_figures`)."""
-    from sam.book.report import display_figures
+    from sam.book.pages.report import display_figures
 
     display_figures(ladder_figures(entries, studies))
 

@@ -3,8 +3,8 @@
 ``make test`` builds the book and then runs this gate (``tests/test_drift.py``);
 it is also a command::
 
-    python -m sam.drift [--generated DIR] [--baselines DIR] [--report DIR]
-    python -m sam.drift --regenerate [--baselines DIR]   # = make baselines
+    python -m sam book gate [--generated DIR] [--baselines DIR] [--report DIR]
+    python -m sam book gate --regenerate [--baselines DIR]   # = make baselines
 
 The gate must fail on real drift and only on real drift: a build on another
 machine (another CPU, compiler or libm), whose arithmetic differs from the
@@ -15,7 +15,7 @@ made, with an ensemble of round-off perturbations.
 What is read
 ------------
 What the executed figure notebooks left in ``book/generated/``
-(:func:`sam.book.artifacts.write_artifacts`: ``<id>.npz`` with the whole run, its
+(:func:`sam.book.gate.artifacts.write_artifacts`: ``<id>.npz`` with the whole run, its
 parameters and its render span, and ``<id>.drift.png``, a text-free render of
 the run *up to its predictability horizon*) and the claims ledger
 ``ledger.json``, never a recomputation, so a notebook that drifts from ``sam``
@@ -115,7 +115,7 @@ old one and swapped in whole (:func:`sam.core.atomicio.replace_dir`).
 
 Regenerating the baselines
 --------------------------
-``make baselines`` (``python -m sam.drift --regenerate``, after ``make
+``make baselines`` (``python -m sam book gate --regenerate``, after ``make
 book``) rewrites ``tests/baselines/`` from the current build: it checks that
 the build's parameters are the catalogue's and that its renders are what
 this checkout draws from them, measures each figure's horizon, runs the
@@ -223,14 +223,14 @@ ENERGY_ENVELOPE = 10.0
 GENERATED_DIR = REPO_ROOT / "book" / "generated"
 BASELINE_DIR = REPO_ROOT / "tests" / "baselines"
 REPORT_DIR = REPO_ROOT / "_build" / "drift-report"
-#: :data:`sam.book.ledger.LEDGER_FILE`, written again so that the gate does not import the ledger's
+#: :data:`sam.book.ledger.claims.LEDGER_FILE`, written again so that the gate does not import the ledger's
 #: analyses (a test checks the two agree).
 LEDGER_NAME = "ledger.json"
 MANIFEST_NAME = "manifest.json"
 #: The drift report's record of the files it wrote (JSON ``{"kind", "files"}``): the only files a
 #: later run deletes from the report folder.
 REPORT_MARKER = ".sam-drift-report.json"
-_REPORT_KIND = "sam.drift report"
+_REPORT_KIND = "sam.book.gate.drift report"
 FORMAT = 2
 
 #: The run parameters stored in a build npz (SI units, radians) and compared,
@@ -1221,7 +1221,7 @@ def _ensemble(entry, data: dict, meta: dict, baselines: Path, workdir: Path) -> 
     member with the baseline like a build and fills ``meta["robust"]``
     (per check: robust, spread) and ``meta["ensemble"]``.
     """
-    from sam.book.artifacts import write_artifacts
+    from sam.book.gate.artifacts import write_artifacts
 
     p = meta["params"]
     runs = [(run_member(p, m), run_member(p, m, dt=p["dt"] / 2)) for m in range(len(ENSEMBLE))]
@@ -1331,7 +1331,7 @@ def _baselines_owned(baselines: Path):
 
 def _regenerate_into(baselines: Path, generated: Path, entries, catalogue, log) -> dict:
     """:func:`regenerate`'s work, into the empty folder ``baselines`` (a staging folder), then validated."""
-    from sam.book.artifacts import render_drift_png
+    from sam.book.gate.artifacts import render_drift_png
 
     manifest = {
         "format": FORMAT,
@@ -1483,9 +1483,9 @@ def _check_paths(args) -> None:
         raise ValueError(f"--baselines {args.baselines}: no {MANIFEST_NAME} (run `make baselines` after `make book`)")
 
 
-def main(argv=None) -> int:
-    """``python -m sam.drift``: run the gate (exit 1 on drift) or ``--regenerate``."""
-    p = argparse.ArgumentParser(prog="python -m sam.drift", description=__doc__.split("\n")[0])
+def main(argv=None, prog: str = "python -m sam book gate") -> int:
+    """``python -m sam book gate``: run the gate (exit 1 on drift) or ``--regenerate``."""
+    p = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n")[0])
     p.add_argument("--generated", type=Path, metavar="DIR", default=GENERATED_DIR, help=f"build outputs (default {GENERATED_DIR})")
     p.add_argument("--baselines", type=Path, metavar="DIR", default=BASELINE_DIR, help=f"baselines (default {BASELINE_DIR})")
     p.add_argument("--catalogue", type=Path, default=CATALOGUE_PATH, help=f"figure catalogue (default {CATALOGUE_PATH})")

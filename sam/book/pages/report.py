@@ -6,7 +6,7 @@ entry twice, with the paper's RK4 (:func:`sam.simulate`) and with DOP853
 numbers it prints, glues and writes to ``<figure_id>.json``.
 
 >>> import sam
->>> from sam.book.report import trajectory_report
+>>> from sam.book.pages.report import trajectory_report
 >>> kw = dict(theta0=1.0, t_max=2.0)
 >>> rep = trajectory_report(sam.simulate(2.0, **kw), sam.simulate_reference(2.0, **kw))
 >>> rep["status"]
@@ -390,7 +390,7 @@ def validate_parameters(figure_id, mu, theta0, r0, rdot0, thetadot0, t_max, dt, 
     (``papermill -p mu True`` would otherwise run mu = 1) or a string
     (``-r mu 2.5``) is refused, as is a ``figure_id`` that is not a string.
     """
-    from sam.book.artifacts import artifact_paths
+    from sam.book.gate.artifacts import artifact_paths
 
     if not isinstance(figure_id, str):
         raise ValueError(f"figure_id must be a string (got {figure_id!r}, {type(figure_id).__name__})")
@@ -456,7 +456,7 @@ def report_path(figure_id: str, outdir):
     """``<outdir>/<figure_id>.json``, the path :func:`write_report` writes."""
     from pathlib import Path
 
-    from sam.book.artifacts import artifact_paths
+    from sam.book.gate.artifacts import artifact_paths
 
     artifact_paths(figure_id, outdir)  # validates the id
     return Path(outdir) / f"{figure_id}.json"
@@ -640,7 +640,7 @@ def png_image(fig):
 
     The inline backend draws a figure twice to crop it to its tight bounding
     box; a figure that sets its margins itself (like the thumbnail grids of
-    :mod:`sam.book.periodicfigures`) needs one draw only.
+    :mod:`sam.book.pages.periodicfigures`) needs one draw only.
     """
     import io
 

@@ -2,9 +2,9 @@
 
 The notebook holds the parameters, the narrative and calls of these
 functions; the sections are :func:`sam.analysis.diagnostics.section_survey` at
-the mass ratios :data:`sam.book.ledger.SECTION_MUS`, summarised by
-:func:`sam.book.ledger.survey_summary` (the summary the claims ledger reads
-from :data:`sam.book.ledger.SURVEY_FILE`), and the chaos criterion is
+the mass ratios :data:`sam.book.ledger.claims.SECTION_MUS`, summarised by
+:func:`sam.book.ledger.claims.survey_summary` (the summary the claims ledger reads
+from :data:`sam.book.ledger.claims.SURVEY_FILE`), and the chaos criterion is
 :func:`sam.analysis.classify.chaos_verdict`.
 """
 from __future__ import annotations
@@ -15,8 +15,8 @@ from dataclasses import dataclass
 
 from sam.analysis import classify as C
 from sam.analysis.diagnostics import SURVEY, poincare_section, section_survey
-from sam.book.ledger import SECTION_MUS, survey_summary
-from sam.book.report import fmt
+from sam.book.ledger.claims import SECTION_MUS, survey_summary
+from sam.book.pages.report import fmt
 
 __all__ = ["SLOW_FRACTION", "Survey", "run_survey", "method_markdown", "survey_table", "chaos_note",
            "sections_markdown", "conjecture_markdown"]
@@ -33,9 +33,9 @@ class Survey:
     Attributes
     ----------
     sections : list of sam.analysis.diagnostics.PoincareSection
-        One per ``mu`` of :data:`sam.book.ledger.SECTION_MUS`, in that order.
+        One per ``mu`` of :data:`sam.book.ledger.claims.SECTION_MUS`, in that order.
     summary : dict
-        ``{mu: row}``, the rows of :func:`sam.book.ledger.survey_summary`.
+        ``{mu: row}``, the rows of :func:`sam.book.ledger.claims.survey_summary`.
     """
 
     sections: list
@@ -43,17 +43,17 @@ class Survey:
 
     @classmethod
     def from_sections(cls, sections) -> "Survey":
-        """The survey of ``sections`` (one per ``mu`` of :data:`sam.book.ledger.SECTION_MUS`, in that order)."""
+        """The survey of ``sections`` (one per ``mu`` of :data:`sam.book.ledger.claims.SECTION_MUS`, in that order)."""
         sections = list(sections)
         return cls(sections=sections, summary={row["mu"]: row for row in survey_summary(sections)["sections"]})
 
     def section(self, mu: float):
-        """The section at ``mu`` (one of :data:`sam.book.ledger.SECTION_MUS`)."""
+        """The section at ``mu`` (one of :data:`sam.book.ledger.claims.SECTION_MUS`)."""
         return self.sections[SECTION_MUS.index(mu)]
 
 
 def run_survey() -> Survey:
-    """:func:`sam.analysis.diagnostics.section_survey` at every ``mu`` of :data:`sam.book.ledger.SECTION_MUS`."""
+    """:func:`sam.analysis.diagnostics.section_survey` at every ``mu`` of :data:`sam.book.ledger.claims.SECTION_MUS`."""
     return Survey.from_sections(section_survey(mu) for mu in SECTION_MUS)
 
 

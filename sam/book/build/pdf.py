@@ -1,6 +1,6 @@
 """``make pdf``: the report as one PDF, printed offline by headless Chromium.
 
-``python -m sam.pdf`` builds the single-page HTML edition of the book from the
+``python -m sam book pdf`` builds the single-page HTML edition of the book from the
 notebooks the last ``make book`` executed (``jupyter-book build . --builder
 singlehtml``, into ``_build/singlehtml``), opens it in Debian's headless
 chromium (through chromedriver, as the browser tests do; nothing is fetched:
@@ -511,23 +511,23 @@ def toc_titles(repo: Path = REPO_ROOT) -> list[str]:
     return titles
 
 
-def main(argv=None) -> int:
-    """``python -m sam.pdf [--out PATH]``: print the book to a PDF (after ``make book``)."""
+def main(argv=None, prog: str = "python -m sam book pdf") -> int:
+    """``python -m sam book pdf [--out PATH]``: print the book to a PDF (after ``make book``)."""
     from sam.core.argparsing import Parser  # one-line errors, exit status 2
 
-    p = Parser(prog="python -m sam.pdf", description=main.__doc__)
+    p = Parser(prog=prog, description=main.__doc__)
     p.add_argument("--out", type=Path, default=PDF_PATH, help=f"the PDF (default {PDF_PATH.relative_to(REPO_ROOT)})")
     args = p.parse_args(argv)
     try:
         if args.out != PDF_PATH:
             check_output_file(args.out, "--out")  # before the build and the print, not after them
     except ValueError as exc:
-        print(f"python -m sam.pdf: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        print(f"{prog}: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return 2
     try:
         build_pdf(out=args.out)
     except ValueError as exc:  # --out checked before the build
-        print(f"python -m sam.pdf: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        print(f"{prog}: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return 2
     except PdfError as exc:
         print(f"error: {exc}", file=sys.stderr)

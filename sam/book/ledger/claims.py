@@ -60,10 +60,10 @@ from sam.analysis.collision import collision_peak, invariant_drift
 from sam.analysis.diagnostics import SURVEY, integrate_to, lyapunov, section_survey
 from sam.core.integrate import EquilibriumWarning, simulate
 from sam.analysis.periodic import find_periodic_orbit, state_distance
-from sam.book.periodicchapter import SCAN_FILE
+from sam.book.chapters.periodic_orbits import SCAN_FILE
 from sam.analysis import robustness as RB
 from sam.analysis.vocabulary import PERIOD_CAP, PRINTED_ROUNDING, launched_from_pivot
-from sam.book.report import fmt
+from sam.book.pages.report import fmt
 
 __all__ = [
     "VERDICTS",
@@ -488,7 +488,7 @@ class LedgerContext:
         (read if present and made with the current :data:`sam.analysis.diagnostics.SURVEY`
         settings; otherwise the survey is computed here).
         """
-        from sam.book.robustnesschapter import studies_for
+        from sam.book.chapters.robustness import studies_for
 
         ctx = cls(entries=list(catalogue if catalogue is not None else load_catalogue()), outdir=outdir)
         for e in ctx.entries:
@@ -557,9 +557,9 @@ class LedgerContext:
         return self._collisions
 
     def pujol(self):
-        """The comparison with Pujol et al. (2010) (:func:`sam.book.pulleyreport.pujol_comparison`)."""
+        """The comparison with Pujol et al. (2010) (:func:`sam.book.chapters.pulleys.pujol_comparison`)."""
         if self._pujol is None:
-            from sam.book.pulleyreport import pujol_comparison
+            from sam.book.chapters.pulleys import pujol_comparison
 
             # the fixed points and the inertia need no long escape scan: one light setting
             self._pujol = pujol_comparison(escape_settings=((50, 1e-3),))
@@ -584,7 +584,7 @@ class Outcome:
 
 #: The brake-orbit scan the claims use (:func:`sam.analysis.periodic.scan_brake_orbits` keywords, the rest at
 #: their defaults): from rest at 90 deg, 1 < mu <= 25, periods up to PERIOD_CAP. The periodic-orbits
-#: chapter runs it with the same settings and writes sam.book.periodicchapter.SCAN_FILE, which the ledger reads
+#: chapter runs it with the same settings and writes sam.book.chapters.periodic_orbits.SCAN_FILE, which the ledger reads
 #: instead of scanning again.
 BRAKE_SCAN = {"mu_min": 1.0, "mu_max": 25.0, "theta0": math.pi / 2, "max_period": PERIOD_CAP}
 _ORBIT_FIELDS = ("mu", "period", "turning_points", "return_residual", "turns", "encircles")
@@ -609,7 +609,7 @@ def _brake_settings() -> dict:
 
 
 def load_brake_orbits(outdir):
-    """The orbits of the periodic-orbits chapter's scan file (:data:`sam.book.periodicchapter.SCAN_FILE` in ``outdir``),
+    """The orbits of the periodic-orbits chapter's scan file (:data:`sam.book.chapters.periodic_orbits.SCAN_FILE` in ``outdir``),
     or ``None`` if it is absent or was made with settings other than :data:`BRAKE_SCAN`."""
     path = Path(outdir) / SCAN_FILE
     if not path.exists():
@@ -770,7 +770,7 @@ def _questions(spec) -> list:
 
 def _orbit_case(ctx, e, kind):
     """``(ok, detail)`` of "singular" / "nonsingular" for the orbit: the converged answer of the figure's study."""
-    from sam.book.robustnesschapter import orbit_text, program_text
+    from sam.book.chapters.robustness import orbit_text, program_text
 
     d = ctx.studies[e.id]
     conv = d["converged"]
@@ -1277,7 +1277,7 @@ def check_pujol(ctx, spec):
 def check_pujol_inertia(ctx, spec):
     row = next(r for r in ctx.pujol() if r.quantity.startswith("relative uncertainty of I_p"))
     ip = next(r for r in ctx.pujol() if r.quantity.startswith("I_p from their"))
-    from sam.book.pulleyreport import fall_time_for, ip_from_fall
+    from sam.book.chapters.pulleys import fall_time_for, ip_from_fall
 
     fall = fall_time_for(float(ip.printed))
     printed_fall = inspect_default(ip_from_fall, "fall_time")

@@ -2,7 +2,7 @@
 
 The notebook holds the narrative and calls these functions; the criteria's
 constants come from :mod:`sam.analysis.classify` and the periodic-orbit checks from
-:data:`sam.book.ledger.PERIODIC_CHECKS`, so the page and the claims ledger judge
+:data:`sam.book.ledger.claims.PERIODIC_CHECKS`, so the page and the claims ledger judge
 with the same numbers.
 """
 from __future__ import annotations
@@ -11,10 +11,10 @@ import math
 
 from sam.analysis import classify as C
 from sam.analysis.diagnostics import LYAP_D0, LYAP_RENORM
-from sam.book.ledger import PERIODIC_CHECKS, LedgerContext
+from sam.book.ledger.claims import PERIODIC_CHECKS, LedgerContext
 from sam.analysis import vocabulary as V
 from sam.analysis.vocabulary import PERIOD_CAP, PRINTED_ROUNDING
-from sam.book.report import fmt
+from sam.book.pages.report import fmt
 
 __all__ = ["context", "criteria_markdown", "figures_table", "figures_summary", "periodic_table",
            "periodic_summary"]
@@ -66,7 +66,7 @@ def criteria_markdown(ctx: LedgerContext, lyap_horizon: float) -> str:
 
 def figures_table(ctx: LedgerContext) -> tuple:
     """``(headers, rows)``: one row per figure with its run, singular, bounded, exponent, return and motion."""
-    from sam.book.robustnesschapter import orbit_text
+    from sam.book.chapters.robustness import orbit_text
 
     headers = ["figure", "$\\mu$", "$\\theta_0$ (deg)", "the paper's program: run ($r_{min}/r_0$)",
                "the orbit (verdict)", "bounded ($r_{max}$ / bound, m)", "the paper's program: $\\lambda$ (1/s)", "closest return",
@@ -90,7 +90,7 @@ def figures_table(ctx: LedgerContext) -> tuple:
 def figures_summary(ctx: LedgerContext) -> str:
     """One sentence: how many figures are singular, bounded, and of each motion."""
     from sam.analysis import robustness as RB
-    from sam.book.robustnesschapter import verdict_counts
+    from sam.book.chapters.robustness import verdict_counts
 
     counts = {}
     for c in ctx.classes.values():
@@ -107,7 +107,7 @@ def figures_summary(ctx: LedgerContext) -> str:
 
 
 def periodic_table(ctx: LedgerContext) -> tuple:
-    """``(headers, rows)``: for each of :data:`sam.book.ledger.PERIODIC_CHECKS`, the nearest exactly periodic orbit."""
+    """``(headers, rows)``: for each of :data:`sam.book.ledger.claims.PERIODIC_CHECKS`, the nearest exactly periodic orbit."""
     headers = ["figure", "$\\mu$", "$\\theta_0$ (deg)", "closest return (80 s)", "$\\mu^*$", "$\\mu^* - \\mu$",
                "symmetry", "period $T$ (s)", "turning points", "residual"]
     rows = []
@@ -121,7 +121,7 @@ def periodic_table(ctx: LedgerContext) -> tuple:
 
 
 def periodic_summary(ctx: LedgerContext) -> str:
-    """Which printed ``mu`` lie within their rounding (:data:`sam.book.periodicchapter.PRINTED_ROUNDING`) of an exactly
+    """Which printed ``mu`` lie within their rounding (:data:`sam.book.chapters.periodic_orbits.PRINTED_ROUNDING`) of an exactly
     periodic orbit, and how far the others are."""
     found = [(key, ctx.periodic_orbit(key, spec)) for key, spec in PERIODIC_CHECKS]
 

@@ -1,9 +1,9 @@
 """The landing page (``notebooks/findings.ipynb``, the book's root): what this book found, on the first screen.
 
 The page runs with the conclusions, after the claims ledger, the robustness studies and the figure pages
-(:data:`sam.book.bookbuild.CHAPTER_WAVES`), and says in a few lines what they found: the verdict counts of
+(:data:`sam.book.build.bookbuild.CHAPTER_WAVES`), and says in a few lines what they found: the verdict counts of
 the ledger, every refuted claim in one line with its id and a link to its entry on the ledger page, the
-robustness verdicts of the figures (:mod:`sam.book.robustnesschapter`), one picture (the page image of a
+robustness verdicts of the figures (:mod:`sam.book.chapters.robustness`), one picture (the page image of a
 figure whose outcome is an artefact of the paper's step, pasted from its page) and the "start here" links.
 Every number is read from what the build wrote; :func:`load` reads it, the other functions return the
 Markdown of one block. Nothing here computes a study or a verdict.
@@ -14,9 +14,9 @@ import json
 from pathlib import Path
 from typing import NamedTuple
 
-from sam.book import ledgerpage as P
+from sam.book.chapters import ledger as P
 from sam.book.catalogue import load_catalogue
-from sam.book.ledger import (LEDGER_FILE, PARTLY, REFUTED, REFUTED_TESTABLE, REPRODUCED, REPRODUCED_TESTABLE,
+from sam.book.ledger.claims import (LEDGER_FILE, PARTLY, REFUTED, REFUTED_TESTABLE, REPRODUCED, REPRODUCED_TESTABLE,
                              UNTESTABLE)
 
 __all__ = ["Findings", "load", "claim_link", "verdict_sentence", "refuted_lines", "partly_line",
@@ -42,14 +42,14 @@ class Findings(NamedTuple):
 
 def load(outdir, catalogue=None) -> Findings:
     """The catalogue, ``<outdir>/ledger.json`` (``None`` when absent) and the studies of
-    :func:`sam.book.robustnesschapter.load_studies` (``{}`` when absent or stale).
+    :func:`sam.book.chapters.robustness.load_studies` (``{}`` when absent or stale).
 
     Raises
     ------
     ValueError
         If the ledger file exists but is not a claims ledger.
     """
-    from sam.book.robustnesschapter import load_studies
+    from sam.book.chapters.robustness import load_studies
 
     entries = load_catalogue(catalogue)
     path = Path(outdir) / LEDGER_FILE
@@ -62,7 +62,7 @@ def load(outdir, catalogue=None) -> Findings:
 
 
 def claim_link(claim_id: str) -> str:
-    """A reference to the claim's own entry on the ledger page (``ledger.html#<id>``, :func:`sam.book.ledgerpage.claim_ref`)."""
+    """A reference to the claim's own entry on the ledger page (``ledger.html#<id>``, :func:`sam.book.chapters.ledger.claim_ref`)."""
     return P.claim_ref(claim_id)
 
 
@@ -116,7 +116,7 @@ def partly_line(ledger: dict) -> str | None:
 def robustness_counts(entries, studies) -> dict | None:
     """``{"n", "robust", "artefact", "undecidable"}`` over the entries with a study; ``None`` when none has one."""
     from sam.analysis import robustness as RB
-    from sam.book.robustnesschapter import verdict_counts
+    from sam.book.chapters.robustness import verdict_counts
 
     have = {e.id: studies[e.id] for e in entries if e.id in studies}
     if not have:
@@ -158,7 +158,7 @@ def picture_choice(entries, studies) -> str:
 def picture_markdown(entries, studies, figure_id: str | None = None) -> str:
     """The figure page's own image (pasted from the page, ``glue:any``) in a box of class ``sam-landing-picture``
     (floated beside the findings), with a caption that says what it shows and links to the page."""
-    from sam.book.robustnesschapter import orbit_text, program_text
+    from sam.book.chapters.robustness import orbit_text, program_text
 
     fid = figure_id or picture_choice(entries, studies)
     entry = next(e for e in entries if e.id == fid)

@@ -1,6 +1,6 @@
 """Markdown for the claims ledger page and the conclusions chapter, from ``ledger.json``.
 
-Every function takes the JSON form written by :func:`sam.book.ledger.write_ledger`
+Every function takes the JSON form written by :func:`sam.book.ledger.claims.write_ledger`
 (``{"sources": ..., "claims": [...]}``), so the ledger page and the
 conclusions chapter say the same thing from the same file.
 """
@@ -9,8 +9,8 @@ from __future__ import annotations
 import math
 import re
 
-from sam.book.ledger import PARTLY, REFUTED, REFUTED_TESTABLE, REPRODUCED, REPRODUCED_TESTABLE, UNTESTABLE, VERDICTS
-from sam.book.report import markdown_table
+from sam.book.ledger.claims import PARTLY, REFUTED, REFUTED_TESTABLE, REPRODUCED, REPRODUCED_TESTABLE, UNTESTABLE, VERDICTS
+from sam.book.pages.report import markdown_table
 
 __all__ = ["claim_anchor", "claim_ref", "page_links", "by_source_summary", "verdict_counts_table", "verdict_list", "claim_markdown", "contradicted", "right_and_wrong",
            "sources_markdown", "claim_title", "contradicted_markdown", "VERDICT_MEANING"]

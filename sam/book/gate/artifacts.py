@@ -1,7 +1,7 @@
 """What an executed figure notebook leaves behind for the figure-drift gate.
 
 :func:`write_artifacts` is called by ``notebooks/trajectory.ipynb`` on the
-trajectory it plotted, so the gate (:mod:`sam.book.drift`) checks the *build
+trajectory it plotted, so the gate (:mod:`sam.book.gate.drift`) checks the *build
 outputs* rather than a separate recomputation::
 
     <outdir>/<figure_id>.npz        t, r, rdot, theta, thetadot, status, t_end,
@@ -13,8 +13,8 @@ outputs* rather than a separate recomputation::
 
 The render draws the trajectory up to its predictability horizon only
 (:func:`drift_span`): the first grid point where the run and the same run at
-``dt/2`` differ by more than 1e-6 (:func:`sam.book.drift.horizon_between`), rounded
-down to a multiple of :data:`sam.book.drift.RENDER_QUANTUM`; the whole run when
+``dt/2`` differ by more than 1e-6 (:func:`sam.book.gate.drift.horizon_between`), rounded
+down to a multiple of :data:`sam.book.gate.drift.RENDER_QUANTUM`; the whole run when
 they never do. Past that point a chaotic orbit is round-off noise, so drawing
 it would make the pixels depend on the machine; what is drawn depends on the
 orbit and the figure layer only. Finding the horizon costs one more run at
@@ -166,11 +166,11 @@ def drift_span(traj, half=None) -> dict:
     Returns
     -------
     dict
-        ``drift_horizon_index`` (:func:`sam.book.drift.horizon_between`),
+        ``drift_horizon_index`` (:func:`sam.book.gate.drift.horizon_between`),
         ``drift_horizon_full`` and ``drift_render_index``
-        (:func:`sam.book.drift.render_index`): the render draws points ``0..drift_render_index``.
+        (:func:`sam.book.gate.drift.render_index`): the render draws points ``0..drift_render_index``.
     """
-    from sam.book.drift import horizon_between, render_index
+    from sam.book.gate.drift import horizon_between, render_index
 
     if half is None:
         from sam.core.integrate import simulate

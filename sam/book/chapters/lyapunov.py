@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from sam.analysis import classify as C
 from sam.analysis.diagnostics import LyapunovResult, lyapunov
 from sam.book.catalogue import get_entry
-from sam.book.ledger import CHAOTIC_EXAMPLE
+from sam.book.ledger.claims import CHAOTIC_EXAMPLE
 from sam.core.runspec import check_positive
 
 __all__ = ["LyapunovRuns", "lyapunov_runs", "parameters_markdown", "runs_table", "convergence_summary",
@@ -33,7 +33,7 @@ class LyapunovRuns:
     runs : tuple of (str, LyapunovResult)
         The five orbits of the table and the figure, labelled: the integrable
         ``mu = 3`` and the recurrent figure ``mu = 1.667`` from rest at 90 deg,
-        :data:`sam.book.ledger.CHAOTIC_EXAMPLE` (over its own ``t_max``), and the
+        :data:`sam.book.ledger.claims.CHAOTIC_EXAMPLE` (over its own ``t_max``), and the
         figures ``paper-mu8.9`` and ``paper-mu10``.
     short : LyapunovResult
         ``mu = 3`` from rest at 90 deg over ``t_max / 4``.

@@ -92,7 +92,7 @@ def scan_figures(matches, *, per_figure: int, ncols: int, threshold: float = THR
     """The figures of the chapter (``notebooks/periodic_orbits.ipynb``): :func:`brake_orbits_figure` of
     ``per_figure`` orbits at a time, yielded one by one (the caller closes each).
 
-    ``matches`` are :class:`sam.book.periodicchapter.PrintedMatch`, one per orbit in the scan's order;
+    ``matches`` are :class:`sam.book.chapters.periodic_orbits.PrintedMatch`, one per orbit in the scan's order;
     each panel is labelled with its number (from 1, as in the chapter's table) and, for an orbit within rounding
     of a printed figure, that figure's id.
     """
@@ -107,7 +107,7 @@ def periods_figure(matches, printed, *, figsize=(8.0, 4.6), dpi=100) -> Figure:
     """Every orbit of the scan as a point (``mu*``, minimal period), marked by its kind (a pendulum-like smile:
     two turning points per period; loops: more), with the printed figures' ``mu`` as vertical lines.
 
-    ``matches``: :class:`sam.book.periodicchapter.PrintedMatch` per orbit; ``printed``: ``(FigureEntry, orbit,
+    ``matches``: :class:`sam.book.chapters.periodic_orbits.PrintedMatch` per orbit; ``printed``: ``(FigureEntry, orbit,
     distance)`` per printed figure.
     """
     fig, ax = plt.subplots(figsize=figsize, dpi=dpi, layout="constrained")

@@ -2,7 +2,7 @@
 
 The notebook holds the parameters, the narrative and calls of these
 functions; the sweep is :func:`sam.sweep` (the compiled RK4 of every figure),
-the radius criterion :func:`sam.classify.within_radius` (the claims ledger's).
+the radius criterion :func:`sam.analysis.classify.within_radius` (the claims ledger's).
 """
 from __future__ import annotations
 
@@ -15,13 +15,13 @@ import numpy as np
 from sam.analysis import sweeps
 from sam.analysis.classify import RADIUS_SLACK, within_radius
 from sam.core.params import check_finite
-from sam.book.report import markdown_table
+from sam.book.pages.report import markdown_table
 from sam.analysis.sweeps import SweepRow, as_columns
 from sam.core.trajectory import STATUSES
 
 
 def _claim_ref(claim_id: str) -> str:
-    from sam.book.ledgerpage import claim_ref
+    from sam.book.chapters.ledger import claim_ref
 
     return claim_ref(claim_id)
 

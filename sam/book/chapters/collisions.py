@@ -5,7 +5,7 @@ functions: :func:`compute` measures everything the page prints or draws
 (with :mod:`sam.analysis.collision`), one function per paragraph or table
 returns its Markdown, and :func:`write_ledger_limits` stores the limits the
 claims ledger reads (:data:`sam.analysis.collision.LIMITS_FILE`). The launch
-angles are the ledger's :data:`sam.book.ledger.COLLISION_ANGLES`, so the page
+angles are the ledger's :data:`sam.book.ledger.claims.COLLISION_ANGLES`, so the page
 and the ledger judge the same launches.
 """
 from __future__ import annotations
@@ -20,8 +20,8 @@ from sam.analysis.collision import (LIMITS_FILE, check_limit_settings, collision
                                     collision_return, first_order_return_time, invariant_drift, invariant_rate_at,
                                     write_limits)
 from sam.book.catalogue import FigureEntry, get_entry
-from sam.book.ledger import COLLISION_ANGLES
-from sam.book.report import markdown_table
+from sam.book.ledger.claims import COLLISION_ANGLES
+from sam.book.pages.report import markdown_table
 from sam.core.integrate import simulate
 from sam.core.runspec import DT, T_MAX, check_finite, check_positive
 

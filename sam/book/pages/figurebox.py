@@ -4,14 +4,14 @@ For one catalogue entry: its place among the paper's images and its caption as p
 (``paper:`` in ``book/figures.yml``), what the paper says about it (quoted), every claim of the
 ledger that uses the figure as a case, with the claim's verdict and whether this figure is a
 counterexample, and the rebuilt figure's two answers (the paper's program, the orbit) with the
-robustness verdict (:mod:`sam.book.robustnesschapter`).
+robustness verdict (:mod:`sam.book.chapters.robustness`).
 """
 from __future__ import annotations
 
 import json
 from pathlib import Path
 
-from sam.book.robustnesschapter import orbit_text, program_text
+from sam.book.chapters.robustness import orbit_text, program_text
 
 __all__ = ["ARTICLE_URL", "claims_using", "paper_box", "load_ledger", "page_box"]
 
@@ -73,7 +73,7 @@ def paper_box(entry, entries, study: dict | None, ledger: dict | None) -> str:
     if ledger is not None:
         used = claims_using(ledger, entry.id)
         if used:
-            from sam.book.ledgerpage import claim_ref
+            from sam.book.chapters.ledger import claim_ref
 
             items = [f"{claim_ref(cid)} ({verdict}{'; this figure is a counterexample' if counter else ''})"
                      for cid, verdict, counter in used]

@@ -4,7 +4,7 @@ All of the explorer's logic lives here; ``notebooks/explorer.ipynb`` only
 builds an :class:`Explorer` and displays it. The same notebook runs
 
 * in JupyterLab (``make lab``), with a live kernel;
-* as a Voila web app (``make explore``, i.e. ``python -m sam.explorer serve``);
+* as a Voila web app (``make explore``, i.e. ``python -m sam book explore``);
 * in the static book, where no kernel runs: there the book's stylesheet hides
   these widgets and shows the browser's own explorer instead
   (:func:`static_explorer_html`, the markup, and ``book/_static/sam-explorer.js``,
@@ -86,7 +86,7 @@ DEFAULT_PORT = 8866
 #: Our Voila template: the "lab" template minus its two CDN stylesheet links.
 VOILA_TEMPLATE = "sam-offline"
 #: Data directory holding ``voila/templates/sam-offline`` (put on ``JUPYTER_PATH``).
-VOILA_DATA_DIR = Path(__file__).resolve().parent / "jupyter"
+VOILA_DATA_DIR = Path(__file__).resolve().parent.parent / "jupyter"
 
 #: The steps offered for ``dt`` (s): a SelectionSlider over 1e-4 .. 1e-2.
 DT_OPTIONS = (1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2)
@@ -710,7 +710,7 @@ def _serve(args) -> int:
     port = free_port(wanted)
     if port != wanted:
         if args.port is not None:  # the user asked for this port: do not move silently
-            print(f"python -m sam.explorer serve: error: --port {wanted} is taken (another server listens "
+            print(f"python -m sam book explore: error: --port {wanted} is taken (another server listens "
                   f"there); stop it, choose another --port, or omit --port to use a free one", file=sys.stderr)
             return 2
         print(f"port {wanted} is taken; using {port}", file=sys.stderr)
@@ -734,14 +734,15 @@ def _serve(args) -> int:
         stop_process(proc)
 
 
-def main(argv=None) -> int:
-    """``python -m sam.explorer serve [--port N]``: the explorer as a Voila app on 127.0.0.1."""
+def main(argv=None, prog: str = "python -m sam book explore") -> int:
+    """``python -m sam book explore [--port N]``: the explorer as a Voila app on 127.0.0.1."""
     from sam.core.argparsing import Parser
 
-    p = Parser(prog="python -m sam.explorer", description=main.__doc__)  # one-line errors, no usage block
-    sub = p.add_subparsers(dest="command", required=True)
-    s = sub.add_parser("serve", help="start Voila on 127.0.0.1 with notebooks/explorer.ipynb and print its URL")
-    s.add_argument(
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["serve"]:  # the module's own command line: ``python -m sam book explore``
+        argv = argv[1:]
+    p = Parser(prog=prog, description=main.__doc__)  # one-line errors, no usage block
+    p.add_argument(
         "--port",
         type=int,
         default=None,
