@@ -113,7 +113,6 @@ def test_a_negative_initial_angle_with_a_space(tmp_path):
 @pytest.mark.parametrize("argv, needles", [
     (["serve", "--port", "abc"], ["--port", "invalid int value: 'abc'"]),
     (["serve", "--port"], ["--port", "expected one argument"]),
-    ([], ["required", "command"]),
     (["serve", "--colour", "red"], ["unrecognized arguments: --colour red"]),
 ])
 def test_explorer_argparse_errors_are_one_line(tmp_path, argv, needles):

@@ -122,6 +122,8 @@ def _commands():
     for prog, (main, _) in PROGRAMS.items():
         parser = sam.cli.build_parser() if main is sam.cli.main else _parser_of(main)
         subs = _subcommands(parser)
+        if main is sam.cli.main:  # ``python -m sam book NAME`` hands over to the book's programs, walked below
+            subs.pop("book", None)
         if subs:
             out += [(prog, name, p) for name, p in subs.items()]
         else:
@@ -460,6 +462,22 @@ def test_the_base_command_reaches_its_work(prog, sub, tmp_path, monkeypatch):
         assert status in (0, 1, 2) and "Traceback" not in err, (argv, status, err)
         return
     assert worked, (argv, status, err)
+
+
+@pytest.mark.parametrize("name", sorted(sam.cli.BOOK_COMMANDS))
+def test_the_front_door_hands_each_book_program_its_options(name, capsys):
+    """``python -m sam book NAME ARGS`` is ``NAME``'s own ``main(ARGS)``, its errors named by the front door."""
+    status = _exit_status(lambda: sam.cli.main(["book", name, "--no-such-option"]))
+    err = capsys.readouterr().err
+    assert status == 2 and err.count("\n") == 1 and "--no-such-option" in err, err
+    assert err.startswith(f"python -m sam book {name}") or err.startswith("error:"), err
+
+
+def _exit_status(fn) -> int:
+    try:
+        return int(fn() or 0)
+    except SystemExit as exc:
+        return int(exc.code or 0)
 
 
 # --------------------------------------------------------------------------

@@ -135,7 +135,6 @@ whose report says round-off cannot explain it is drift, not a new machine.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import os
@@ -1485,7 +1484,9 @@ def _check_paths(args) -> None:
 
 def main(argv=None, prog: str = "python -m sam book gate") -> int:
     """``python -m sam book gate``: run the gate (exit 1 on drift) or ``--regenerate``."""
-    p = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n")[0])
+    from sam.core.argparsing import Parser  # one-line errors, exit status 2
+
+    p = Parser(prog=prog, description=__doc__.split("\n")[0])
     p.add_argument("--generated", type=Path, metavar="DIR", default=GENERATED_DIR, help=f"build outputs (default {GENERATED_DIR})")
     p.add_argument("--baselines", type=Path, metavar="DIR", default=BASELINE_DIR, help=f"baselines (default {BASELINE_DIR})")
     p.add_argument("--catalogue", type=Path, default=CATALOGUE_PATH, help=f"figure catalogue (default {CATALOGUE_PATH})")
