@@ -1,4 +1,4 @@
-"""The massive-pulleys chapter's computations (sam.book.chapters.pulleys)."""
+"""The massive-pulleys chapter (sam.book.chapters.pulleys) and its comparison with Pujol et al. (sam.analysis.pujol)."""
 import math
 
 import matplotlib
@@ -8,6 +8,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
+from sam.analysis import pujol as PJ  # noqa: E402
 from sam.book.chapters import pulleys as PR  # noqa: E402
 from sam.core.pulleys import reduced_energy, return_map, section_bounds  # noqa: E402
 
@@ -121,8 +122,8 @@ def test_mirror_verdicts_follow_the_gaps():
 def test_digit_change_is_the_distance_to_the_nearest_refined_point():
     f = dict(r=0.5, p_r=0.1)
     fine = [dict(r=0.9, p_r=0.1), dict(r=0.5 + 2e-7, p_r=0.1 - 3e-7)]
-    assert PR.digit_change(f, fine) == pytest.approx(3e-7)
-    assert math.isnan(PR.digit_change(f, []))
+    assert PJ.digit_change(f, fine) == pytest.approx(3e-7)
+    assert math.isnan(PJ.digit_change(f, []))
 
 
 def test_symmetry_mismatch_measures_the_missing_mirror_partner():
@@ -280,12 +281,12 @@ def test_section_panels_are_the_panels_of_the_figures(study_R0):
 @pytest.mark.parametrize("printed, n", [("0.554330", 6), ("-0.620020", 6), ("0.008848", 4), ("0.125", 3),
                                         ("64.032", 5), ("6.85e-6", 3), ("0.01", 1), ("1.723", 4)])
 def test_significant_digits_count_the_printed_digits(printed, n):
-    assert PR.significant_digits(printed) == n
+    assert PJ.significant_digits(printed) == n
 
 
 def test_significant_digits_rejects_text():
     with pytest.raises(ValueError):
-        PR.significant_digits("about 3")
+        PJ.significant_digits("about 3")
 
 
 @pytest.mark.parametrize("printed, ours, k", [
@@ -297,13 +298,13 @@ def test_significant_digits_rejects_text():
     ("-0.620020", 0.620020, 0),      # the sign counts
 ])
 def test_matching_digits_is_the_largest_agreeing_rounding(printed, ours, k):
-    assert PR.matching_digits(printed, ours) == k
+    assert PJ.matching_digits(printed, ours) == k
 
 
 @pytest.fixture(scope="module")
 def pujol():
     # a short escape computation; the rest is what the chapter computes
-    return PR.pujol_study(escape_settings=((20, 1e-3), (40, 1e-3)), escape_tol=1e-5)
+    return PJ.pujol_study(escape_settings=((20, 1e-3), (40, 1e-3)), escape_tol=1e-5)
 
 
 def _row(study, case, start):
@@ -337,7 +338,7 @@ def test_pujol_values_are_the_numbers_the_text_quotes(pujol):
     assert v["worst_ref"] == max(f.reference_residual for f in pujol.fixed.values()) < 1e-9
     assert v["n_rows"] == len(pujol.rows) and 0 < v["n_num_ok"] <= v["n_num"] <= v["n_rows"]
     assert v["th0_digits"] == _row(pujol, "M = 350 g", "rest point of that periodic orbit: theta0").digits
-    assert (v["E350"], v["E180"]) == (PR.PUJOL_CASES[0].energy, PR.PUJOL_CASES[1].energy)
+    assert (v["E350"], v["E180"]) == (PJ.PUJOL_CASES[0].energy, PJ.PUJOL_CASES[1].energy)
 
 
 def test_rest_points_of_the_periodic_orbits(pujol):
@@ -365,7 +366,7 @@ def test_orbit_from_the_published_rest_point_crosses_near_the_fixed_point(pujol)
 
 
 def test_only_our_reading_of_the_signs_matches_the_published_fixed_point():
-    readings = PR.convention_readings()
+    readings = PJ.convention_readings()
     assert readings[0].theta_sign == 1 and readings[0].p_sign == 1
     assert readings[0].residual < 1e-6  # the published point rounded to 6 decimals
     assert all(c.residual > 1e-2 for c in readings[1:])
@@ -375,54 +376,54 @@ def test_only_our_reading_of_the_signs_matches_the_published_fixed_point():
 
 def test_ip_from_the_published_fall():
     # I_p = R^2 ((M - m) g dt^2 / (2 h) - (M + m)) with the printed data: 6.555e-6, not 6.85e-6
-    ip, rel, a = PR.ip_from_fall()
+    ip, rel, a = PJ.ip_from_fall()
     assert a == pytest.approx(0.012 * 9.81 * 2.70**2 / 3.32)
     assert ip == pytest.approx(0.025**2 * (0.012 * 9.81 * 2.70**2 / 3.32 - 0.248))
     assert ip == pytest.approx(6.5547e-6, rel=1e-4)
     assert rel == pytest.approx(0.18257, rel=1e-3)
-    assert PR.pujol_row("x", "I_p", "6.85e-6", ip, "s").digits == 1
+    assert PJ.pujol_row("x", "I_p", "6.85e-6", ip, "s").digits == 1
 
 
 def test_escape_threshold_is_bracketed_and_checked(pujol):
-    c = PR.PUJOL_CASES[0]
+    c = PJ.PUJOL_CASES[0]
     f = pujol.fixed[("M = 350 g", 0)]
     assert 0.1435 < pujol.escape < 0.1445
-    assert not PR.survives(c.params, c.energy, f.r, 0.13, 20, 1e-3)
-    assert PR.survives(c.params, c.energy, f.r, 0.30, 20, 1e-3)
+    assert not PJ.survives(c.params, c.energy, f.r, 0.13, 20, 1e-3)
+    assert PJ.survives(c.params, c.energy, f.r, 0.30, 20, 1e-3)
     with pytest.raises(ValueError, match="bracket"):
-        PR.escape_threshold(c.params, c.energy, f.r, (0.2, 0.3), n_iterates=20, dt=1e-3)
+        PJ.escape_threshold(c.params, c.energy, f.r, (0.2, 0.3), n_iterates=20, dt=1e-3)
 
 
 def test_pujol_rows_and_table(pujol):
-    rows = PR.pujol_comparison(escape_settings=((20, 1e-3), (40, 1e-3)), escape_tol=1e-5)
+    rows = PJ.pujol_comparison(escape_settings=((20, 1e-3), (40, 1e-3)), escape_tol=1e-5)
     assert [(w.case, w.quantity, w.printed) for w in rows] == [(w.case, w.quantity, w.printed) for w in pujol.rows]
     for w in rows:
         assert w.published == float(w.printed)
         if "escape" in w.quantity:  # the digits every escape setting agrees on
             assert w.ours == pujol.escape_scan[-1][2]
-            assert w.digits == min(PR.matching_digits(w.printed, x[2]) for x in pujol.escape_scan)
+            assert w.digits == min(PJ.matching_digits(w.printed, x[2]) for x in pujol.escape_scan)
         else:
-            assert w.digits == PR.matching_digits(w.printed, w.ours)
+            assert w.digits == PJ.matching_digits(w.printed, w.ours)
         assert w.kind in ("numerical", "derived", "measured")
     table = PR.pujol_table(rows).splitlines()
     assert len(table) == 2 + len(rows)
     assert "| M = 350 g | fixed point r* (p_r > 0) (m) | 0.332814 | 0.3328141035 | 6 of 6 |" in table[3]
     for bad in ([], [(0, 1e-3)], [(20, 0.0)], [(2.5, 1e-3)], [20]):
         with pytest.raises(ValueError, match="escape_settings"):
-            PR.pujol_study(escape_settings=bad)
+            PJ.pujol_study(escape_settings=bad)
 
 
 def test_fall_time_for_inverts_the_inertia_formula():
-    t = PR.fall_time_for(6.85e-6)
-    assert PR.ip_from_fall(fall_time=t)[0] == pytest.approx(6.85e-6, rel=1e-12)
+    t = PJ.fall_time_for(6.85e-6)
+    assert PJ.ip_from_fall(fall_time=t)[0] == pytest.approx(6.85e-6, rel=1e-12)
     assert 2.70 < t < 2.71  # within the stated 0.01 s of the printed 2.70 s
     with pytest.raises(ValueError, match="ip"):
-        PR.fall_time_for(0.0)
+        PJ.fall_time_for(0.0)
 
 
 def test_shortfalls_and_escape_table_text():
-    good = PR.pujol_row("c", "q", "0.125", 0.125, "s")
-    bad = PR.pujol_row("c", "q2", "0.751", 0.787, "Fig. 10", kind="measured")
+    good = PJ.pujol_row("c", "q", "0.125", 0.125, "s")
+    bad = PJ.pujol_row("c", "q2", "0.751", 0.787, "Fig. 10", kind="measured")
     assert PR.pujol_shortfalls([good]).startswith("- none")
     assert PR.pujol_shortfalls([good, bad]) == (
         "- c, q2: published 0.751, ours 0.787 (1 of 3 digits; measured, Fig. 10).")

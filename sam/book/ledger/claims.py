@@ -557,9 +557,9 @@ class LedgerContext:
         return self._collisions
 
     def pujol(self):
-        """The comparison with Pujol et al. (2010) (:func:`sam.book.chapters.pulleys.pujol_comparison`)."""
+        """The comparison with Pujol et al. (2010) (:func:`sam.analysis.pujol.pujol_comparison`)."""
         if self._pujol is None:
-            from sam.book.chapters.pulleys import pujol_comparison
+            from sam.analysis.pujol import pujol_comparison
 
             # the fixed points and the inertia need no long escape scan: one light setting
             self._pujol = pujol_comparison(escape_settings=((50, 1e-3),))
@@ -1277,7 +1277,7 @@ def check_pujol(ctx, spec):
 def check_pujol_inertia(ctx, spec):
     row = next(r for r in ctx.pujol() if r.quantity.startswith("relative uncertainty of I_p"))
     ip = next(r for r in ctx.pujol() if r.quantity.startswith("I_p from their"))
-    from sam.book.chapters.pulleys import fall_time_for, ip_from_fall
+    from sam.analysis.pujol import fall_time_for, ip_from_fall
 
     fall = fall_time_for(float(ip.printed))
     printed_fall = inspect_default(ip_from_fall, "fall_time")
