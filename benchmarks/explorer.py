@@ -41,6 +41,7 @@ import numpy as np  # noqa: E402
 
 import sam  # noqa: E402
 from sam.book.chapters import explorer as ex  # noqa: E402
+from sam.book.pages import staticexplorer as SE  # noqa: E402
 from sam.core.figures import paper_figure  # noqa: E402
 from sam.core.integrate import build_run  # noqa: E402
 from sam.analysis.paper import program1  # noqa: E402
@@ -83,7 +84,7 @@ def main(argv=None):
     sam.simulate(2.0, theta0=1.0, t_max=0.0025, dt=0.001)
     compile_s = time.perf_counter() - t0
     t0 = time.perf_counter()
-    e = ex.Explorer.from_figure(ex.DEFAULT_FIGURE, t_max=80.0, dt=0.001)
+    e = ex.Explorer.from_figure(SE.DEFAULT_FIGURE, t_max=80.0, dt=0.001)
     first_s = time.perf_counter() - t0
     v0 = e.values()
 

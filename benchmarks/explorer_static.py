@@ -2,7 +2,7 @@
 against one update of the Python explorer, measured in the same run.
 
 The static explorer (``book/_static/sam-explorer.js``) is loaded in headless Debian
-chromium from :func:`sam.book.chapters.explorer.standalone_page` (the markup of the book's page,
+chromium from :func:`sam.book.pages.staticexplorer.standalone_page` (the markup of the book's page,
 from disk, no book build). One update is what a slider move costs there: read the
 values, integrate with the paper's RK4, draw the polar figure on the canvas, rewrite
 the readout (``Explorer.update`` of the page), and then read one pixel back from the
@@ -36,6 +36,7 @@ from pathlib import Path
 
 import sam
 from sam.book.chapters import explorer as ex
+from sam.book.pages import staticexplorer as SE
 
 BUDGET_MS = 30.0
 CHROMIUM = Path("/usr/bin/chromium")
@@ -99,7 +100,7 @@ def _process_time(driver) -> float:
 def python_update_times(repeat: int, mus):
     """Median wall and CPU time (s) of the Python explorer's update at the same values."""
     sam.simulate(2.0, theta0=1.0, t_max=0.0025, dt=0.001)  # compile (or load numba's cache)
-    e = ex.Explorer.from_figure(ex.DEFAULT_FIGURE, t_max=80.0, dt=0.001)
+    e = ex.Explorer.from_figure(SE.DEFAULT_FIGURE, t_max=80.0, dt=0.001)
     wall, cpu = [], []
     for i in range(repeat):
         t0, c0 = time.perf_counter(), time.process_time()
@@ -119,11 +120,11 @@ def main(argv=None):
     if not (os.access(CHROMIUM, os.X_OK) and os.access(CHROMEDRIVER, os.X_OK)):
         ap.exit(2, f"error: needs {CHROMIUM} and {CHROMEDRIVER} (apt-get install chromium chromium-driver)\n")
 
-    values = ex.Explorer.from_figure(ex.DEFAULT_FIGURE, t_max=80.0, dt=0.001).values()
+    values = ex.Explorer.from_figure(SE.DEFAULT_FIGURE, t_max=80.0, dt=0.001).values()
     mus = [round(values["mu"] + 0.001 * k, 6) for k in (1, 2, 3, 4, 5, 6, 7, 8)]
     with tempfile.TemporaryDirectory(prefix="sam-bench-static-") as tmp:
         page = Path(tmp) / "explorer.html"
-        page.write_text(ex.standalone_page(values), encoding="utf-8")
+        page.write_text(SE.standalone_page(values), encoding="utf-8")
         driver = start_chromium(Path(tmp) / "profile")
         try:
             driver.set_window_size(1280, 1000)

@@ -12,6 +12,7 @@ import pytest
 
 import sam
 from sam.book.chapters import explorer as ex
+from sam.book.pages import staticexplorer as SE
 from sam.book.catalogue import load_catalogue
 from sam.core.trajectory import paper_message
 
@@ -20,7 +21,7 @@ OVERFLOW = dict(mu=6.0, theta0=30.0, threshold=0.0)
 
 
 def _values(**kw):
-    return {**ex.Explorer.from_figure(ex.DEFAULT_FIGURE).values(), **kw}
+    return {**ex.Explorer.from_figure(SE.DEFAULT_FIGURE).values(), **kw}
 
 
 def _simulate(v):
@@ -49,18 +50,18 @@ def _field(readout: str, name: str) -> str:
 
 def test_every_catalogue_figure_fits_the_sliders():
     for entry in load_catalogue():
-        for spec in ex.SLIDERS:
+        for spec in SE.SLIDERS:
             spec.check(getattr(entry, spec.name))
 
 
 def test_slider_range_check_names_the_parameter():
-    spec = {s.name: s for s in ex.SLIDERS}
+    spec = {s.name: s for s in SE.SLIDERS}
     with pytest.raises(ValueError, match="mu must be in"):
         spec["mu"].check(1000.0)
     with pytest.raises(ValueError, match="dt must be one of"):
         spec["dt"].check(0.003)
     with pytest.raises(ValueError, match="theta0"):
-        ex.Explorer.from_figure(ex.DEFAULT_FIGURE, theta0=400.0)
+        ex.Explorer.from_figure(SE.DEFAULT_FIGURE, theta0=400.0)
 
 
 def test_compute_agrees_with_simulate():
@@ -130,7 +131,7 @@ def test_reused_figure_draws_the_same_bytes_as_a_fresh_one():
 
 
 def test_widget_update_in_process():
-    e = ex.Explorer.from_figure(ex.DEFAULT_FIGURE)
+    e = ex.Explorer.from_figure(SE.DEFAULT_FIGURE)
     assert e.updates == 1
     png0, html0 = e.png(), e.readout.value
     e.sliders["dt"].value = 0.002
@@ -262,7 +263,7 @@ def test_book_copy_embeds_the_widget_state_of_the_default_figure():
     assert len(images) == 1
     (buf,) = images[0]["buffers"]
     assert buf["path"] == ["value"] and buf["encoding"] == "base64"
-    start = ex.compute(ex.Explorer.from_figure(ex.DEFAULT_FIGURE).values())
+    start = ex.compute(ex.Explorer.from_figure(SE.DEFAULT_FIGURE).values())
     assert base64.b64decode(buf["data"]) == ex.FigureRenderer().render(start)
     assert ex.readout_html(start) in htmls
     views = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])
@@ -275,7 +276,7 @@ def test_layout_wraps_and_carries_its_styles():
     column at least 360 px (or the whole width), the figure at most its native 640 px;
     the narrow-column styles travel inside the widget, so they are saved with its state.
     No "needs a kernel" note: the static book hides these widgets (next test)."""
-    e = ex.Explorer.from_figure(ex.DEFAULT_FIGURE)
+    e = ex.Explorer.from_figure(SE.DEFAULT_FIGURE)
     caption, body, readout = e.widget.children
     controls, figure = body.children
     assert body.layout.display == "flex" and body.layout.flex_flow == "row wrap"
@@ -291,17 +292,17 @@ def test_static_markup_is_hidden_where_the_kernel_runs_and_swapped_in_the_book()
     shows it and hides the kernel's widgets, so a static page never shows sliders that
     cannot move the figure. Its sliders are the kernel's (same names, ranges, steps) and
     start at the catalogue figure's values."""
-    v = ex.Explorer.from_figure(ex.DEFAULT_FIGURE).values()
-    markup = ex.static_explorer(ex.DEFAULT_FIGURE).data
+    v = ex.Explorer.from_figure(SE.DEFAULT_FIGURE).values()
+    markup = ex.static_explorer(SE.DEFAULT_FIGURE).data
     assert markup.startswith('<div class="sam-static-explorer" hidden style="display:none"')
-    css = ex.STATIC_CSS.read_text(encoding="utf-8")
+    css = SE.STATIC_CSS.read_text(encoding="utf-8")
     assert re.search(r"^\.sam-static-explorer\s*\{\s*display:\s*block\s*!important", css, re.M)
     assert re.search(r"^\.sam-explorer\s*\{\s*display:\s*none\s*!important", css, re.M)
     config = ex.REPO_ROOT.joinpath("_config.yml").read_text(encoding="utf-8")
-    assert ex.STATIC_CSS.name in config and ex.STATIC_JS.name in config and ex.STATIC_JS.exists()
+    assert SE.STATIC_CSS.name in config and SE.STATIC_JS.name in config and SE.STATIC_JS.exists()
     cfg = json.loads(html.unescape(re.search(r'data-sam-explorer="([^"]*)"', markup).group(1)))
-    assert [s["name"] for s in cfg["sliders"]] == [s.name for s in ex.SLIDERS]
-    for s, spec in zip(cfg["sliders"], ex.SLIDERS):
+    assert [s["name"] for s in cfg["sliders"]] == [s.name for s in SE.SLIDERS]
+    for s, spec in zip(cfg["sliders"], SE.SLIDERS):
         assert s["value"] == v[spec.name]
         if spec.options:
             assert s["options"] == list(spec.options)
@@ -310,12 +311,12 @@ def test_static_markup_is_hidden_where_the_kernel_runs_and_swapped_in_the_book()
         assert f'type="range" id="sam-js-{spec.name}"' in markup and f'id="sam-js-{spec.name}-value"' in markup
     assert cfg["g"] == v["g"]
     # a sensible arrow step: mu from 2.4 to 10 in fewer than 1,000 presses
-    assert (10 - 2.4) / {s.name: s for s in ex.SLIDERS}["mu"].step < 1000
+    assert (10 - 2.4) / {s.name: s for s in SE.SLIDERS}["mu"].step < 1000
     with pytest.raises(ValueError, match="mu must be in"):
-        ex.static_explorer_html({**v, "mu": 1000.0})
+        SE.static_explorer_html({**v, "mu": 1000.0})
 
 
 def test_no_page_of_the_explorer_tells_its_reader_to_clone_the_repository():
     nb = nbformat.read(ex.NOTEBOOK, as_version=4)
-    text = "\n".join(c.source for c in nb.cells) + ex.static_explorer(ex.DEFAULT_FIGURE).data
+    text = "\n".join(c.source for c in nb.cells) + ex.static_explorer(SE.DEFAULT_FIGURE).data
     assert "clone" not in text.lower()

@@ -29,6 +29,7 @@ import pytest
 
 import browserkit as bk
 from sam.book.chapters import explorer as ex
+from sam.book.pages import staticexplorer as SE
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow]
 
@@ -84,7 +85,7 @@ def _usability_problems(driver, width):
     from selenium.webdriver.common.by import By
 
     problems = []
-    for spec in ex.SLIDERS:
+    for spec in SE.SLIDERS:
         root = driver.find_element(By.CSS_SELECTOR, f".sam-slider-{spec.name}")
         for part, sel in (("handle", ".noUi-handle"), ("value", ".widget-readout"), ("label", ".widget-label")):
             v = bk.visibility(driver, root.find_element(By.CSS_SELECTOR, sel))
@@ -149,7 +150,7 @@ def test_slider_moves_redraw_figure_and_readout_in_voila(voila_server, browser):
     before_readout = _readout(driver)
 
     # The page shows what a fresh run of the starting values gives.
-    start = ex.Explorer.from_figure(ex.DEFAULT_FIGURE).values()
+    start = ex.Explorer.from_figure(SE.DEFAULT_FIGURE).values()
     expected0 = ex.compute(start)
     assert before_readout == {k: t for k, (_, t) in ex.readout_fields(expected0).items()}
     assert before_img[1] == ex.FigureRenderer().render(expected0)
@@ -214,7 +215,7 @@ def test_static_book_page_shows_the_browser_explorer_not_the_kernel_widgets(brow
     driver.get(PAGE.as_uri())
     got = _poll(lambda: driver.execute_script("return window.samExplorer && window.samExplorer.last"),
                 what="the browser explorer's first drawing")
-    start = ex.compute(ex.Explorer.from_figure(ex.DEFAULT_FIGURE).values())
+    start = ex.compute(ex.Explorer.from_figure(SE.DEFAULT_FIGURE).values())
     assert got["readout"]["status"] == start.trajectory.status
     assert got["readout"]["t_end"] == ex.readout_fields(start)["t_end"][1]
     assert driver.find_element(By.CSS_SELECTOR, ".sam-static-explorer").is_displayed()

@@ -21,6 +21,7 @@ import pytest
 
 import browserkit as bk
 from sam.book.chapters import explorer as ex
+from sam.book.pages import staticexplorer as SE
 
 from test_explorer_browser import _image, _readout, assert_explorer_usable
 
@@ -85,7 +86,7 @@ def test_explorer_runs_in_jupyterlab_sliders_visible_and_live(lab_server, browse
     bk.poll(lambda: driver.find_elements(By.CSS_SELECTOR, "table.sam-readout"), what="the explorer widgets")
     before_img = bk.poll(lambda: _image(driver), what="the figure")
     before_readout = _readout(driver)
-    start = ex.Explorer.from_figure(ex.DEFAULT_FIGURE).values()
+    start = ex.Explorer.from_figure(SE.DEFAULT_FIGURE).values()
     assert before_readout == {k: t for k, (_, t) in ex.readout_fields(ex.compute(start)).items()}
 
     # as a reader on a small screen would: close the side panels (file browser etc.)

@@ -11,7 +11,7 @@ import yaml
 import sam
 from sam.book import catalogue
 from sam.book.gate import drift
-from sam.book.chapters import explorer
+from sam.book.pages import staticexplorer
 from sam.book.pages import report
 from sam.core import runspec
 from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT, SCHEMA_PATH
@@ -145,8 +145,8 @@ def test_cli_run_kwargs_convert_degrees_once():
 
 
 def test_the_explorer_sliders_use_the_schema():
-    assert explorer.PARAMETERS == runspec.TEMPLATE_ORDER
-    for s in explorer.SLIDERS:
+    assert staticexplorer.PARAMETERS == runspec.TEMPLATE_ORDER
+    for s in staticexplorer.SLIDERS:
         p = runspec.parameter(s.name)
         assert s.unit == ("" if p.name in ("mu", "threshold") else p.display_unit)
         values = s.options or (s.min, s.max)

@@ -1,7 +1,7 @@
 """The static book's explorer (``book/_static/sam-explorer.js``) in a real headless chromium.
 
-No book build and no kernel: the page is :func:`sam.book.chapters.explorer.standalone_page`, the
-markup the book page shows (:func:`sam.book.chapters.explorer.static_explorer_html`) with the
+No book build and no kernel: the page is :func:`sam.book.pages.staticexplorer.standalone_page`, the
+markup the book page shows (:func:`sam.book.pages.staticexplorer.static_explorer_html`) with the
 book's ``sam-explorer.css`` and ``sam-explorer.js``, opened from disk. The test moves
 every slider with the keyboard, types values into the number boxes, and after each
 change compares what the page computed and drew (``window.samExplorer.last``: the
@@ -36,6 +36,7 @@ import pytest
 import browserkit as bk
 import sam
 from sam.book.chapters import explorer as ex
+from sam.book.pages import staticexplorer as SE
 from sam.book.gate.drift import HORIZON_TOL, horizon_between
 from sam.core import runspec
 from sam.core.integrate import EquilibriumWarning, build_run
@@ -77,7 +78,7 @@ def page(browser, tmp_path):
     from selenium.webdriver.common.by import By
 
     path = tmp_path / "explorer.html"
-    path.write_text(ex.standalone_page(caption="Starting values: the figure wiki-mu2.394"), encoding="utf-8")
+    path.write_text(SE.standalone_page(caption="Starting values: the figure wiki-mu2.394"), encoding="utf-8")
     driver = browser
     log = bk.NetworkLog(driver)
     bk.set_viewport(driver, 1280)
@@ -163,7 +164,7 @@ def _type(driver, name, text):
 def test_starting_figure_is_sam_simulate_of_the_catalogue_values(page):
     driver, _ = page
     got = _last(driver)
-    start = ex.Explorer.from_figure(ex.DEFAULT_FIGURE).values()
+    start = ex.Explorer.from_figure(SE.DEFAULT_FIGURE).values()
     assert got["values"] == start
     check_against_simulate(got)
     # the readout table shows what window.samExplorer.last holds
@@ -178,7 +179,7 @@ def test_each_slider_moves_the_orbit_and_the_readout_as_sam_simulate(page):
 
     driver, _ = page
     got = _last(driver)
-    for spec in ex.SLIDERS:
+    for spec in SE.SLIDERS:
         before_px = driver.execute_script(_PIXELS)
         before = got
         rng = _range(driver, spec.name)
@@ -279,7 +280,7 @@ def test_canvas_and_every_slider_are_visible_and_nothing_is_wider_than_the_viewp
             or v["top"] < 0 or v["bottom"] > v["vh"]:
         problems.append(f"canvas: {v['why'] or 'not whole'} ({v['left']:.0f}..{v['right']:.0f} x "
                         f"{v['top']:.0f}..{v['bottom']:.0f})")
-    for spec in ex.SLIDERS:
+    for spec in SE.SLIDERS:
         for part, el in (("slider", _range(driver, spec.name)), ("box", _box(driver, spec.name))):
             v = bk.visibility(driver, el)
             if v["why"] or v["left"] < 0 or v["right"] > width:

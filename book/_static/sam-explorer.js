@@ -2,7 +2,7 @@
  *
  * No kernel, no network, no library: this file is the whole program. It finds every
  * element of class "sam-static-explorer" (markup written by
- * sam.book.explorer.static_explorer_html, its configuration as JSON in the attribute
+ * sam.book.pages.staticexplorer.static_explorer_html, its configuration as JSON in the attribute
  * data-sam-explorer), wires its sliders and number boxes, and on each change
  *
  *   1. integrates the swinging Atwood's machine with the paper's fixed-step RK4, in
@@ -14,7 +14,7 @@
  *   2. draws the paper's polar figure on the canvas (the angle plotted as -theta,
  *      zero at the bottom, counter-clockwise; the radius in m);
  *   3. writes the readout with the same fields and number formats as the Python
- *      explorer's (sam.book.explorer.readout_fields).
+ *      explorer's (sam.book.chapters.explorer.readout_fields).
  *
  * The last run is window.samExplorer.last (arrays r, rdot, theta, thetadot; status,
  * t_end, readout), so that a test can compare it with sam.simulate.
