@@ -628,7 +628,8 @@ def periodic_panels(studies) -> list:
 
 
 def pujol_values(pujol: PujolStudy) -> dict:
-    """The numbers the chapter's text quotes from :func:`sam.analysis.pujol.pujol_study`, ``{name: value}`` in page order.
+    """The numbers the chapter's text quotes from :func:`sam.analysis.pujol.pujol_study`, ``{name: value}``
+    in page order.
 
     The notebook glues each as ``pulleys/pujol_<name>``: the fixed points and
     periods of both cases, the worst reference residual and tolerance change,
@@ -672,7 +673,8 @@ def pujol_table(rows) -> str:
 
 
 def convention_table(readings) -> str:
-    """Markdown table of :func:`sam.analysis.pujol.convention_readings`: reading, energy, residual at the published point."""
+    """Markdown table of :func:`sam.analysis.pujol.convention_readings`: reading, energy, residual at the
+    published point."""
     lines = ["| reading of the signs | energy of the level (J) | residual of the return map at the published point |",
              "|---|---|---|"]
     for c in readings:
