@@ -1,6 +1,6 @@
 """Time of one explorer update against the paper's approach, in one run.
 
-An update is what a slider move costs in the kernel: ``sam.book.explorer``
+An update is what a slider move costs in the kernel: ``sam.book.chapters.explorer``
 integrates with the compiled RK4, redraws the reused Agg figure with
 ``sam.core.figures.draw_paper_axes``, encodes the PNG and rewrites the readout
 (``Explorer.update``, triggered here by setting ``sliders["mu"].value``,
@@ -40,7 +40,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import sam  # noqa: E402
-from sam.book import explorer as ex  # noqa: E402
+from sam.book.chapters import explorer as ex  # noqa: E402
+from sam.book.pages import staticexplorer as SE  # noqa: E402
 from sam.core.figures import paper_figure  # noqa: E402
 from sam.core.integrate import build_run  # noqa: E402
 from sam.analysis.paper import program1  # noqa: E402
@@ -83,7 +84,7 @@ def main(argv=None):
     sam.simulate(2.0, theta0=1.0, t_max=0.0025, dt=0.001)
     compile_s = time.perf_counter() - t0
     t0 = time.perf_counter()
-    e = ex.Explorer.from_figure(ex.DEFAULT_FIGURE, t_max=80.0, dt=0.001)
+    e = ex.Explorer.from_figure(SE.DEFAULT_FIGURE, t_max=80.0, dt=0.001)
     first_s = time.perf_counter() - t0
     v0 = e.values()
 

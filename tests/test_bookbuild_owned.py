@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from sam.book import bookbuild
+from sam.book.build import bookbuild
 
 
 def _node_modules(tmp: Path, version: str = "1") -> Path:
@@ -104,7 +104,7 @@ def test_the_html_build_refuses_a_folder_holding_a_file_it_did_not_write(tmp_pat
 
 @pytest.mark.parametrize("folder", ["vendor", "html"])
 def test_the_command_line_refuses_a_folder_not_its_own_at_the_door(folder, tmp_path, monkeypatch):
-    """``python -m sam.bookbuild`` (which builds the HTML): exit 2, one line, before any notebook runs."""
+    """``python -m sam book build`` (which builds the HTML): exit 2, one line, before any notebook runs."""
     vendor, build = tmp_path / "vendor", tmp_path / "_build"
     target = vendor if folder == "vendor" else build / "html"
     target.mkdir(parents=True)

@@ -1,7 +1,7 @@
 """Hostile cases generated from the parsers and the templates, not listed by hand (issue 22).
 
 Every option of every command line (``python -m sam`` and each sub-command, ``python -m
-sam.bookbuild``, ``sam.drift``, ``sam.explorer``, ``sam.pdf``: their argparse parsers, found by
+sam.book.build.bookbuild``, ``sam.book.gate.drift``, ``sam.book.chapters.explorer``, ``sam.book.build.pdf``: their argparse parsers, found by
 running each ``main`` up to its ``parse_args``) gets a family of bad values (numbers) or bad paths
 (path options), and every parameter a notebook template declares (the annotated names of its
 ``parameters`` cell) gets a bad value and a misspelt twin. A new option or parameter is tested the
@@ -20,7 +20,7 @@ a FIFO, symlinks, a missing folder) may be refused or accepted, never a tracebac
 
 A template case executes, in an in-process IPython shell, the template's parameters cell, the
 injected-parameters cell papermill would insert (its own translator) and the first code cell up
-to the shared check :func:`sam.book.report.check_parameters` (the figure template's whole first
+to the shared check :func:`sam.book.pages.report.check_parameters` (the figure template's whole first
 cell, whose checks are the run's); one real papermill run per template checks the injection path.
 The count of cases is printed by the last test.
 
@@ -55,7 +55,9 @@ import pytest
 
 import sam
 import sam.cli
-from sam.book import bookbuild, drift, explorer, pdf
+from sam.book.build import bookbuild, pdf
+from sam.book.gate import drift
+from sam.book.chapters import explorer
 from sam.core import runspec
 
 REPO = Path(__file__).resolve().parent.parent
@@ -114,12 +116,12 @@ PROGRAMS = {
     "python -m sam": (sam.cli.main, [(sam.cli, n, None) for n in (
         "simulate", "find_periodic_orbit", "scan_brake_orbits", "simulate_pulleys", "simulate_twoswing")]
         + [(sam.cli, "run_to_directory", _sweep_run)]),
-    "python -m sam.bookbuild": (bookbuild.main, [(bookbuild, n, None) for n in ("run_jobs", "_prune",
+    "python -m sam book build": (bookbuild.main, [(bookbuild, n, None) for n in ("run_jobs", "_prune",
                                                                                   "_write_if_changed")]),
     # the drift gate's doors are inside check() and regenerate() (reading a few files is its whole work)
-    "python -m sam.drift": (drift.main, []),
-    "python -m sam.explorer": (explorer.main, [(explorer, "_serve", None)]),
-    "python -m sam.pdf": (pdf.main, [(pdf, "build_singlehtml", None)]),
+    "python -m sam book gate": (drift.main, []),
+    "python -m sam book explore": (explorer.main, [(explorer, "_serve", None)]),
+    "python -m sam book pdf": (pdf.main, [(pdf, "build_singlehtml", None)]),
 }
 WORK = {prog: work for prog, (_, work) in PROGRAMS.items()}
 
@@ -130,6 +132,8 @@ def _commands():
     for prog, (main, _) in PROGRAMS.items():
         parser = sam.cli.build_parser() if main is sam.cli.main else _parser_of(main)
         subs = _subcommands(parser)
+        if main is sam.cli.main:  # ``python -m sam book NAME`` hands over to the book's programs, walked below
+            subs.pop("book", None)
         if subs:
             out += [(prog, name, p) for name, p in subs.items()]
         else:
@@ -138,7 +142,7 @@ def _commands():
 
 
 COMMANDS = _commands()
-_GATE_PARSER = next(p for prog, _, p in COMMANDS if prog == "python -m sam.drift")
+_GATE_PARSER = next(p for prog, _, p in COMMANDS if prog == "python -m sam book gate")
 
 
 def _options(parser):
@@ -191,9 +195,9 @@ def _base_value(action, tmp):
 
 #: Options given to every case of a program so that its defaults write nothing into the repository
 #: (the build's and the gate's output folders): the cases run in a temporary folder.
-_OWN_PLACE = {"python -m sam.bookbuild": ["--outdir", "{tmp}/out", "--no-html"],
-              "python -m sam.drift": ["--report", "{tmp}/out", "--generated", "{tmp}/build"],
-              "python -m sam.pdf": ["--out", "{tmp}/out.pdf"]}
+_OWN_PLACE = {"python -m sam book build": ["--outdir", "{tmp}/out", "--no-html"],
+              "python -m sam book gate": ["--report", "{tmp}/out", "--generated", "{tmp}/build"],
+              "python -m sam book pdf": ["--out", "{tmp}/out.pdf"]}
 
 
 def _stub_build(tmp):
@@ -535,7 +539,7 @@ REAL_WRITERS = {
                                            "--csv", "{p}"]),
     "sweep --out": ("python -m sam", ["sweep", "--mu-start", "2", "--mu-stop", "2", "--mu-step", "1", "--theta0",
                                       "90", "--t-max", "0.05", "--workers", "1", "-q", "--out", "{p}"]),
-    "drift --report": ("python -m sam.drift", ["--generated", "{tmp}/build", "--report", "{p}"]),
+    "drift --report": ("python -m sam book gate", ["--generated", "{tmp}/build", "--report", "{p}"]),
 }
 
 
@@ -592,7 +596,7 @@ def test_the_base_command_reaches_its_work(prog, sub, tmp_path, monkeypatch):
     """The cases above can fail: the base command line of each is accepted and reaches its work."""
     parser = next(p for pr, s, p in COMMANDS if pr == prog and s == sub)
     argv = _base_argv(sub, parser, tmp_path)
-    if prog == "python -m sam.explorer":
+    if prog == "python -m sam book explore":
         argv = ["serve"] if sub is None else argv
     COUNTS[prog] += 1
     status, err, _, worked = _run(prog, argv, tmp_path, monkeypatch)
@@ -600,6 +604,22 @@ def test_the_base_command_reaches_its_work(prog, sub, tmp_path, monkeypatch):
         assert status in (0, 1, 2) and "Traceback" not in err, (argv, status, err)
         return
     assert worked, (argv, status, err)
+
+
+@pytest.mark.parametrize("name", sorted(sam.cli.BOOK_COMMANDS))
+def test_the_front_door_hands_each_book_program_its_options(name, capsys):
+    """``python -m sam book NAME ARGS`` is ``NAME``'s own ``main(ARGS)``, its errors named by the front door."""
+    status = _exit_status(lambda: sam.cli.main(["book", name, "--no-such-option"]))
+    err = capsys.readouterr().err
+    assert status == 2 and err.count("\n") == 1 and "--no-such-option" in err, err
+    assert err.startswith(f"python -m sam book {name}") or err.startswith("error:"), err
+
+
+def _exit_status(fn) -> int:
+    try:
+        return int(fn() or 0)
+    except SystemExit as exc:
+        return int(exc.code or 0)
 
 
 # --------------------------------------------------------------------------

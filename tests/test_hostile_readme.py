@@ -5,7 +5,7 @@
   non-empty folder without the build's record is refused at the door.
 * A corrupt build output (an npz cut short, not a zip, empty) ended the drift gate in a ``BadZipFile``
   traceback: it is a failure of the build, named, like a missing one.
-* ``sam.pdf`` on an empty or half-made ``book/generated`` ran Sphinx and printed its traceback: the
+* ``sam.book.build.pdf`` on an empty or half-made ``book/generated`` ran Sphinx and printed its traceback: the
   build's root page is checked first, in one line.
 """
 from __future__ import annotations
@@ -19,7 +19,8 @@ import pytest
 
 import standin
 
-from sam.book import bookbuild, drift, pdf
+from sam.book.build import bookbuild, pdf
+from sam.book.gate import drift
 
 
 # -- the book build's --outdir ---------------------------------------------------------------

@@ -71,7 +71,7 @@ def test_the_readme_row_for_a_model_names_exactly_the_files_the_damped_model_tou
     named = set(re.findall(r"`([\w./<>-]+\.(?:py|yml|json|ipynb))`", row))
     touched = {p.replace("damped", "<model>") for p in (
         "sam/core/damped.py", "sam/core/models.py", "tests/test_damped.py", "book/figures.yml",
-        "sam/book/figures.schema.json", "notebooks/trajectory.ipynb", "sam/book/report.py", "_toc.yml")}
+        "sam/book/figures.schema.json", "notebooks/trajectory.ipynb", "sam/book/pages/report.py", "_toc.yml")}
     examples = {"sam/core/damped.py", "notebooks/two_masses.ipynb", "sam/cli.py"}  # examples and options named
     assert named - examples == touched, named
     for p in touched:
@@ -82,8 +82,8 @@ def test_the_readme_row_for_a_model_names_exactly_the_files_the_damped_model_tou
 
 
 def test_the_drift_artifacts_cut_any_models_state_and_record_its_extra_parameters(tmp_path):
-    from sam.book.artifacts import _head, write_artifacts
-    from sam.book.drift import entry_params, run_member
+    from sam.book.gate.artifacts import _head, write_artifacts
+    from sam.book.gate.drift import entry_params, run_member
     from sam.core.twoswing import simulate_twoswing
 
     two = simulate_twoswing(1.0, 2.0, theta1_0=0.5, theta2_0=0.3, t_max=0.1)  # other state names than r, rdot, theta, thetadot

@@ -5,8 +5,8 @@ import pytest
 import yaml
 
 from sam.book import catalogue as CAT
-from sam.book import ledger as L
-from sam.book import papercodechapter as PC
+from sam.book.ledger import claims as L
+from sam.book.chapters import paper_code as PC
 
 
 def _catalogue(tmp_path, change):

@@ -9,7 +9,10 @@ import pytest
 import yaml
 
 import sam
-from sam.book import catalogue, drift, explorer, report
+from sam.book import catalogue
+from sam.book.gate import drift
+from sam.book.pages import staticexplorer
+from sam.book.pages import report
 from sam.core import runspec
 from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT, SCHEMA_PATH
 from sam.cli import build_parser
@@ -57,7 +60,7 @@ def test_the_notebook_parameters_cell_agrees_with_the_schema():
     for node in tree.body:
         assert isinstance(node, ast.AnnAssign), ast.dump(node)
         cell[node.target.id] = (node.annotation.id, ast.literal_eval(node.value))
-    model = [n for n, _, _ in report.MODEL_DOC]  # the model parameters (sam.book.report.MODEL_DOC), after the run's
+    model = [n for n, _, _ in report.MODEL_DOC]  # the model parameters (sam.book.pages.report.MODEL_DOC), after the run's
     names = [n for n in cell if n not in ("figure_id", "outdir", *model)]
     assert tuple(names) == runspec.TEMPLATE_ORDER
     assert [n for n in cell if n in model] == model
@@ -145,8 +148,8 @@ def test_cli_run_kwargs_convert_degrees_once():
 
 
 def test_the_explorer_sliders_use_the_schema():
-    assert explorer.PARAMETERS == runspec.TEMPLATE_ORDER
-    for s in explorer.SLIDERS:
+    assert staticexplorer.PARAMETERS == runspec.TEMPLATE_ORDER
+    for s in staticexplorer.SLIDERS:
         p = runspec.parameter(s.name)
         assert s.unit == ("" if p.name in ("mu", "threshold") else p.display_unit)
         values = s.options or (s.min, s.max)

@@ -4,7 +4,7 @@ Independent of :mod:`sam.core.model`'s formulas: the stated Lagrangian and
 Hamiltonian per unit swinging mass (as Wikipedia and the notes state them) are
 differentiated by fourth-order central differences and compared with ``sam``'s
 velocity field (:func:`sam.core.model.accel`) along computed states. The
-claims ledger (:mod:`sam.book.ledger`, claims wiki-1, wiki-2 and
+claims ledger (:mod:`sam.book.ledger.claims`, claims wiki-1, wiki-2 and
 paper-equations) judges these residuals; the symbolic derivation is
 :mod:`sam.analysis.symbolic`.
 """

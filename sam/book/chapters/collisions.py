@@ -20,7 +20,7 @@ from sam.analysis.collision import (LIMITS_FILE, check_limit_settings, collision
                                     collision_return, first_order_return_time, invariant_drift, invariant_rate_at,
                                     write_limits)
 from sam.book.catalogue import FigureEntry, get_entry
-from sam.book.report import markdown_table
+from sam.book.pages.report import markdown_table
 from sam.core.integrate import simulate
 from sam.core.runspec import DT, T_MAX, check_finite, check_positive
 

@@ -18,7 +18,7 @@ from pathlib import Path
 from sam.analysis import classify as C
 from sam.analysis.classify import chaos_verdict
 from sam.analysis.diagnostics import SURVEY, poincare_section, section_survey
-from sam.book.report import fmt
+from sam.book.pages.report import fmt
 from sam.core import atomicio
 
 __all__ = ["SECTION_MUS", "SURVEY_FILE", "survey_summary", "write_survey", "load_survey", "SLOW_FRACTION", "Survey", "run_survey", "method_markdown", "survey_table", "chaos_note",
