@@ -640,26 +640,29 @@ def limit_settings(**kw) -> dict:
 def write_limits(path, limits: dict, settings: dict) -> None:
     """Store ``{launch angle in degrees: CollisionLimit}`` computed with ``settings`` (whole or not at all)."""
     from sam.core.atomicio import write_text
+    from sam.core.imports import module_hash
 
-    from sam.core._jit import SOURCE_HASH
+    stamp = module_hash(__name__)
 
-    data = {"sources": SOURCE_HASH, "settings": limit_settings(**settings),
+    data = {"sources": stamp, "settings": limit_settings(**settings),
             "limits": [{"angle_deg": a, **L.as_dict()} for a, L in limits.items()]}
     write_text(path, json.dumps(data, indent=1, sort_keys=True) + "\n")
 
 
 def read_limits(path, settings: dict, angles) -> dict | None:
-    """The limits :func:`write_limits` stored, if this package's code (:data:`sam.core._jit.SOURCE_HASH`)
-    computed them with ``settings`` for every one of ``angles`` (degrees); else None (absent,
+    """The limits :func:`write_limits` stored, if the code this module imports (its stamp,
+    :func:`sam.core.imports.module_hash`) computed them with ``settings`` for every one of ``angles`` (degrees); else None (absent,
     unreadable, other code or other settings: the caller computes them)."""
     from pathlib import Path
 
-    from sam.core._jit import SOURCE_HASH
+    from sam.core.imports import module_hash
+
+    stamp = module_hash(__name__)
 
     want = json.loads(json.dumps(limit_settings(**settings)))
     try:
         data = json.loads(Path(path).read_text(encoding="utf-8"))
-        if data.get("sources") != SOURCE_HASH or data.get("settings") != want:
+        if data.get("sources") != stamp or data.get("settings") != want:
             return None
         stored = {row["angle_deg"]: row for row in data["limits"]}
         if any(a not in stored for a in angles):

@@ -39,7 +39,9 @@ declares (:meth:`Job.declared`: for a figure ``<id>.ipynb``, ``<id>.json``,
 ``<id>.npz``, ``<id>.drift.png``; for a chapter its notebook and
 :data:`CHAPTER_WRITES`) is as that execution left it (same sha256, or still
 absent): a deleted or edited output re-executes its notebook. The inputs are:
-all ``sam/*.py`` sources and ``requirements.txt``; for a figure, its
+the sources of the package's modules its code cells import, recursively (its
+import closure, :func:`code_inputs`; every ``sam/**/*.py`` when an import
+cannot be resolved) and ``requirements.txt``; for a figure, its
 parameters and the template; for a chapter, its notebook, the catalogue, the
 repository files it reads (:data:`REPO_INPUTS`: ``book/claims.yml`` for the
 ledger), for later waves the notebooks of earlier waves, and the *content* of
@@ -117,6 +119,7 @@ __all__ = [
     "Job",
     "BuildError",
     "common_inputs",
+    "code_inputs",
     "figure_jobs",
     "chapter_jobs",
     "final_jobs",
@@ -344,19 +347,43 @@ EXECUTION_VERSION = "2"
 
 
 def common_inputs(repo: Path = REPO_ROOT) -> str:
-    """Hash of what every notebook depends on: the package's sources (``sam/**/*.py``, except this
-    module, see :data:`EXECUTION_VERSION`) and ``requirements.txt``."""
-    from sam.core._jit import package_sources
-
+    """Hash of what every notebook depends on besides the modules it imports (:func:`code_inputs`):
+    :data:`EXECUTION_VERSION` and ``requirements.txt``."""
     parts = ["execution-version", EXECUTION_VERSION]
-    pkg = repo / "sam"
-    for p in package_sources(pkg):
-        if p == pkg / "book" / "bookbuild.py":
-            continue
-        parts += [p.relative_to(pkg).as_posix(), p.read_bytes()]
-    req = repo / "requirements.txt"
+    req = Path(repo) / "requirements.txt"
     parts += ["requirements.txt", req.read_bytes() if req.exists() else b""]
     return _sha(*parts)
+
+
+def _code_cells(path: Path) -> list[str]:
+    data = json.loads(Path(path).read_text(encoding="utf-8"))
+    return ["".join(c.get("source", "")) for c in data.get("cells", []) if c.get("cell_type") == "code"]
+
+
+def code_inputs(template: Path, repo: Path = REPO_ROOT, index=None) -> str:
+    """Hash of the package's sources that the notebook ``template`` imports: the import closure of its
+    code cells (:func:`sam.core.imports.closure_of_sources`: followed through the package's modules,
+    relative imports, the lazy names and short names of ``sam/__init__.py`` included), or every source
+    of the package (``sam/**/*.py``) when an import cannot be resolved. This module is left out (see
+    :data:`EXECUTION_VERSION`). ``index``: a :class:`sam.core.imports.PackageIndex` of ``repo/sam``,
+    shared by the notebooks of one plan."""
+    from sam.core.imports import PackageIndex, closure_of_sources, sources_hash
+
+    pkg = Path(repo) / "sam"
+    index = index if index is not None else PackageIndex(pkg)
+    modules = closure_of_sources(_code_cells(template), index)
+    from sam.core.paths import PACKAGE
+
+    own = Path(__file__).resolve().relative_to(PACKAGE)
+    skip = {n for n, f in index.files.items() if f.relative_to(pkg) == own}
+    closure = set(index.files if modules is None else modules) - skip
+    return _sha("modules", "all" if modules is None else "closure", sources_hash(closure, index))
+
+
+def _code_index(repo: Path | None = None):
+    from sam.core.imports import PackageIndex
+
+    return PackageIndex(Path(REPO_ROOT if repo is None else repo) / "sam")
 
 
 def _nb_source(path: Path) -> bytes:
@@ -374,10 +401,12 @@ def figure_jobs(catalogue=None, outdir: Path = DEFAULT_OUTDIR, common: str | Non
 
     common = common if common is not None else common_inputs()
     template = _nb_source(TEMPLATE)
+    code = code_inputs(TEMPLATE, REPO_ROOT, _code_index())
     jobs = []
     for e in load_catalogue(catalogue):
         params = {**e.parameters(), "outdir": "."}
-        h = _sha("figure", common, template, json.dumps(params, sort_keys=True), e.title)  # the title is the page's
+        # the title is the page's
+        h = _sha("figure", common, code, template, json.dumps(params, sort_keys=True), e.title)
         jobs.append(Job(e.id, "figure", TEMPLATE, output_path(outdir, e.id), params, h,
                         title=e.title, wave=FIGURE_WAVE,
                         outputs=tuple(f"{e.id}{x}" for x in FIGURE_OUTPUTS), reads=FIGURE_READS))
@@ -405,6 +434,7 @@ def chapter_jobs(catalogue=None, outdir: Path = DEFAULT_OUTDIR, common: str | No
     cat = Path(catalogue or CATALOGUE_PATH).read_bytes()
     reports = None
     names = sorted(chapter_names(notebooks), key=lambda n: (_wave(n), n))
+    index = _code_index()
     jobs = []
     for name in names:
         w = _wave(name)
@@ -412,7 +442,8 @@ def chapter_jobs(catalogue=None, outdir: Path = DEFAULT_OUTDIR, common: str | No
         if w > FIGURE_WAVE:  # it reads the figure pages
             earlier.append(_nb_source(TEMPLATE))
         repo_files = [x for p in REPO_INPUTS.get(name, ()) for x in (str(p.name), _read_or_missing(p))]
-        h = _sha("chapter", common, cat, _nb_source(notebooks / f"{name}.ipynb"), *earlier, *repo_files)
+        code = code_inputs(notebooks / f"{name}.ipynb", REPO_ROOT, index)
+        h = _sha("chapter", common, code, cat, _nb_source(notebooks / f"{name}.ipynb"), *earlier, *repo_files)
         reads = []
         for r in CHAPTER_READS.get(name, ()):
             if r == FIGURE_REPORTS:
@@ -477,7 +508,8 @@ def final_jobs(outdir: Path = DEFAULT_OUTDIR, common: str | None = None, noteboo
         prov = _load_json(Path(outdir) / PROVENANCE)
         others = {k: v for k, v in prov.get("notebooks", {}).items() if k not in FINAL}
         prov_bytes = json.dumps(others, sort_keys=True)
-        h = _sha("final", common, _nb_source(src), prov_bytes, _git_commit())
+        code = code_inputs(src, REPO_ROOT, _code_index())
+        h = _sha("final", common, code, _nb_source(src), prov_bytes, _git_commit())
         jobs.append(Job(name, "final", src, output_path(outdir, name), {}, h, wave=len(CHAPTER_WAVES) + 1))
     return jobs
 

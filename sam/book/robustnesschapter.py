@@ -139,12 +139,15 @@ def compute_studies(entries, log=None) -> dict:
 
 
 def write_studies(studies: dict, outdir) -> Path:
-    """Write ``studies`` to ``<outdir>/robustness.json`` (whole or not at all), with the package's source hash."""
-    from sam.core._jit import SOURCE_HASH
+    """Write ``studies`` to ``<outdir>/robustness.json`` (whole or not at all), stamped with the hash of the
+    sources this module imports (:func:`sam.core.imports.module_hash`)."""
     from sam.core.atomicio import write_text
+    from sam.core.imports import module_hash
+
+    stamp = module_hash(__name__)
 
     path = Path(outdir) / STUDIES_FILE
-    write_text(path, json.dumps({"sources": SOURCE_HASH, "studies": studies}, indent=1, sort_keys=True,
+    write_text(path, json.dumps({"sources": stamp, "studies": studies}, indent=1, sort_keys=True,
                                 allow_nan=False) + "\n")
     return path
 
@@ -152,11 +155,13 @@ def write_studies(studies: dict, outdir) -> Path:
 def load_studies(outdir, entries) -> dict:
     """``{figure_id: study}`` from ``<outdir>/robustness.json`` for the entries whose study it holds for their
     current inputs; ``{}`` when the file is absent, unreadable or written by other code."""
-    from sam.core._jit import SOURCE_HASH
+    from sam.core.imports import module_hash
+
+    stamp = module_hash(__name__)
 
     try:
         data = json.loads((Path(outdir) / STUDIES_FILE).read_text(encoding="utf-8"))
-        if data.get("sources") != SOURCE_HASH:
+        if data.get("sources") != stamp:
             return {}
         stored = data["studies"]
         return {e.id: stored[e.id] for e in entries
