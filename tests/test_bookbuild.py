@@ -116,22 +116,31 @@ def test_needs_run(tmp_path):
     assert bb.needs_run(job, {"a": rec})  # an output that is gone
 
 
-def test_common_inputs_cover_the_package_and_the_pins(tmp_path):
+def test_common_inputs_cover_the_pins_and_code_inputs_the_imported_modules(tmp_path):
     assert bb.common_inputs() == bb.common_inputs()
     (tmp_path / "sam" / "book").mkdir(parents=True)
+    (tmp_path / "sam" / "__init__.py").write_text("")
+    (tmp_path / "sam" / "book" / "__init__.py").write_text("")
     (tmp_path / "sam" / "model.py").write_text("a = 1\n")
     (tmp_path / "sam" / "book" / "bookbuild.py").write_text("# the build script\n")
     (tmp_path / "requirements.txt").write_text("numpy==1\n")
-    h0 = bb.common_inputs(tmp_path)
+    nb = tmp_path / "page.ipynb"
+    nb.write_text(json.dumps({"cells": [{"cell_type": "code", "source": "from sam import model\n"
+                                                                      "from sam.book import bookbuild\n"}]}))
+    c0, h0 = bb.common_inputs(tmp_path), bb.code_inputs(nb, tmp_path)
     (tmp_path / "sam" / "book" / "bookbuild.py").write_text("# edited build script\n")
-    assert bb.common_inputs(tmp_path) == h0  # see EXECUTION_VERSION
+    assert bb.code_inputs(nb, tmp_path) == h0  # see EXECUTION_VERSION
     (tmp_path / "sam" / "model.py").write_text("a = 2\n")
-    h1 = bb.common_inputs(tmp_path)
-    assert h1 != h0
+    h1 = bb.code_inputs(nb, tmp_path)
+    assert h1 != h0 and bb.common_inputs(tmp_path) == c0  # an imported module: its notebooks, not all
     (tmp_path / "requirements.txt").write_text("numpy==2\n")
-    assert bb.common_inputs(tmp_path) != h1
+    assert bb.common_inputs(tmp_path) != c0
     (tmp_path / "sam" / "new.py").write_text("")
-    assert bb.common_inputs(tmp_path) not in (h0, h1)
+    assert bb.code_inputs(nb, tmp_path) == h1  # a module the page does not import
+    nb.write_text(json.dumps({"cells": [{"cell_type": "code", "source": "import sam.nowhere\n"}]}))
+    h2 = bb.code_inputs(nb, tmp_path)  # an import that cannot be resolved: the whole package
+    (tmp_path / "sam" / "new.py").write_text("b = 1\n")
+    assert bb.code_inputs(nb, tmp_path) != h2
 
 
 def test_chapters_exclude_the_template_and_the_final_ones():

@@ -165,14 +165,18 @@ def test_limits_round_trip_through_the_book_file(tmp_path):
 
 
 def test_stale_or_broken_limit_files_are_refused(tmp_path, monkeypatch):
-    from sam.core import _jit
+    import json
+
+    from sam.analysis import collision
     from sam.analysis.collision import collision_limit, read_limits, write_limits
+    from sam.core import imports
 
     settings = dict(speed=3.0, eps0=0.01, threshold=0.5, n_halvings=3)
     path = tmp_path / "limits.json"
     write_limits(path, {30.0: collision_limit(math.radians(30.0), **settings)}, settings)
     assert read_limits(path, settings, (30.0,)) is not None
-    monkeypatch.setattr(_jit, "SOURCE_HASH", "other")
+    assert json.loads(path.read_text())["sources"] == imports.module_hash(collision.__name__)
+    monkeypatch.setitem(imports._MODULE_HASHES, collision.__name__, "other")
     assert read_limits(path, settings, (30.0,)) is None  # written by other code
     monkeypatch.undo()
     for text in ("{not json", '{"settings": 1}', "[]"):

@@ -29,6 +29,7 @@ from __future__ import annotations
 import argparse
 import ast
 import contextlib
+import gc
 import io
 import json
 import math
@@ -526,7 +527,13 @@ def _execute(shell, name, params: dict, tmp_path):
     from papermill.translators import translate_parameters
 
     params_src, first = _cells(REPO / "notebooks" / f"{name}.ipynb")
-    shell.reset(new_session=False)
+    # IPython's reset ends with gc.collect() over the whole test session's objects: seconds per case in a long
+    # run, for nothing this test needs (the namespace is emptied all the same)
+    collect, gc.collect = gc.collect, lambda *a, **k: 0
+    try:
+        shell.reset(new_session=False)
+    finally:
+        gc.collect = collect
     shell.user_ns.pop("__annotations__", None)
     injected = translate_parameters("python3", "python", params, "Parameters") if params else ""
     with contextlib.chdir(tmp_path):
@@ -590,7 +597,13 @@ def test_the_figure_templates_run_parameters_follow_the_runspec(shell, parameter
         assert not (tmp_path / "o").exists()
 
 
-@pytest.mark.parametrize("name", TEMPLATES)
+#: Run through papermill in the fast tier (``make check``): the figure template and one chapter; the others
+#: are marked ``slow`` (``make test`` runs them all), each being a kernel started.
+PAPERMILL_FAST = ("trajectory", "ledger")
+
+
+@pytest.mark.parametrize("name", [n if n in PAPERMILL_FAST else pytest.param(n, marks=pytest.mark.slow)
+                                  for n in TEMPLATES])
 def test_papermill_itself_refuses_an_undeclared_parameter(name, tmp_path):
     """Through papermill (its injected-parameters cell): a notebook of the template's parameters cell and
     first code cell up to the shared check fails there, naming the parameter, in one line."""

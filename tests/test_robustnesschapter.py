@@ -7,7 +7,8 @@ import pytest
 from sam.analysis import robustness as R
 from sam.book import robustnesschapter as RC
 from sam.book.catalogue import get_entry
-from sam.core import _jit
+from sam.core import imports
+from sam.core.imports import module_hash
 
 
 @pytest.fixture(scope="module")
@@ -30,10 +31,12 @@ def test_round_trip_and_stale_files_are_not_used(tmp_path, short, studies, monke
     moved = dataclasses.replace(short[0], mu=10.5)
     assert RC.load_studies(tmp_path, [moved, short[1]]).keys() == {short[1].id}
     # written by other code
-    monkeypatch.setattr(_jit, "SOURCE_HASH", "other")
+    stamp = json.loads(path.read_text())["sources"]
+    assert stamp == module_hash(RC.__name__)  # the code it imports, not the whole package
+    monkeypatch.setitem(imports._MODULE_HASHES, RC.__name__, "other")
     assert RC.load_studies(tmp_path, short) == {}
     monkeypatch.undo()
-    for text in ("{not json", '{"a": 1}', '{"sources": "x"}', "[]", '{"sources": "%s", "studies": []}' % _jit.SOURCE_HASH):
+    for text in ("{not json", '{"a": 1}', '{"sources": "x"}', "[]", '{"sources": "%s", "studies": []}' % stamp):
         path.write_text(text)
         assert RC.load_studies(tmp_path, short) == {}
     assert RC.load_studies(tmp_path / "missing", short) == {}
