@@ -200,3 +200,32 @@ def test_kill_9_of_a_local_cluster_sweep_leaves_nothing_outside_out(tmp_path):
     assert r.returncode == 0, r.stderr
     assert sorted(p.name for p in out2.iterdir()) == ["chunks", "summary.csv", "sweep.json"]
     assert not list(tmp.iterdir())
+
+
+# -- the mechanism, in a second (the fast tier's representative of this module) ---------------------------
+_PARENT = r"""
+import subprocess, sys, time
+from sam.core.children import preexec
+child = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"], preexec_fn=preexec())
+print(child.pid, flush=True)
+time.sleep(60)
+"""
+
+
+@pytest.mark.parametrize("with_preexec", [True, False])
+def test_a_child_started_with_preexec_dies_with_its_killed_parent(with_preexec):
+    """``kill -9`` of a parent: the child it started with :func:`sam.core.children.preexec` ends; without it
+    (the control) the child outlives its parent, so the test can fail."""
+    code = _PARENT if with_preexec else _PARENT.replace("preexec_fn=preexec()", "")
+    parent = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True, env=ENV,
+                              start_new_session=True)
+    try:
+        child = psutil.Process(int(parent.stdout.readline()))
+        parent.kill()
+        parent.wait(timeout=10)
+        left = _wait_gone([child], timeout=5.0 if with_preexec else 1.0)
+        assert (left == []) is with_preexec, (with_preexec, left)
+    finally:
+        _kill_all([p for p in (locals().get("child"),) if p is not None])
+        parent.kill()
+        parent.stdout.close()

@@ -45,7 +45,19 @@ pytestmark = [pytest.mark.browser]
 
 #: Largest |r| (m) and |theta| (rad) difference allowed up to the horizon.
 TOL = 1e-9
-browser = bk.browser  # the fixture: headless chromium
+
+
+@pytest.fixture(scope="module")
+def browser(tmp_path_factory):
+    """One headless chromium for the module's pages (each test loads its own page, :func:`page`)."""
+    mp = pytest.MonkeyPatch()
+    driver = bk.start_chromium(tmp_path_factory.mktemp("chromium-profile"), mp)
+    try:
+        yield driver
+    finally:
+        driver.quit()
+        mp.undo()
+
 
 #: What the test measured, for its summary line (printed with ``pytest -s``).
 WORST = {"r": 0.0, "theta": 0.0, "cases": 0}
@@ -173,6 +185,7 @@ def test_starting_figure_is_sam_simulate_of_the_catalogue_values(page):
     assert {r.get_attribute("data-field"): r.find_element(By.CSS_SELECTOR, "td").text for r in rows} == got["readout"]
 
 
+@pytest.mark.slow
 def test_each_slider_moves_the_orbit_and_the_readout_as_sam_simulate(page):
     from selenium.webdriver.common.keys import Keys
 
@@ -207,6 +220,7 @@ def test_each_slider_moves_the_orbit_and_the_readout_as_sam_simulate(page):
           f"max |dr| = {WORST['r']:.3g} m, max |dtheta| = {WORST['theta']:.3g} rad")
 
 
+@pytest.mark.slow
 def test_typed_values_and_every_outcome(page):
     driver, _ = page
     got = _type(driver, "mu", "3.3")
