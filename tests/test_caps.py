@@ -180,6 +180,7 @@ def test_a_port_out_of_range_is_refused_by_the_address_check(address):
         cluster.check_cluster_options(scheduler=address)
 
 
+@pytest.mark.slow  # make test only: seconds of its own (issue 23, the fast tier)
 def test_a_scheduler_that_does_not_answer_fails_within_5_s(tmp_path):
     pytest.importorskip("distributed")
     from sam.analysis import cluster

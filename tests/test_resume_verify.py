@@ -176,6 +176,7 @@ def _wait_for(cond, proc, timeout=60):
         time.sleep(0.02)
 
 
+@pytest.mark.slow  # make test only: seconds of its own (issue 23, the fast tier)
 def test_a_second_sweep_on_a_busy_out_stops_at_once_naming_the_holder(tmp_path):
     out = tmp_path / "run"
     first = _start(out)

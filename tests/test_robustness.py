@@ -109,6 +109,7 @@ def test_artefact_figure_mu89():
     assert s.steps[1].margin > 0  # r_min of the paper's run stays above the threshold radius
 
 
+@pytest.mark.slow  # make test only: seconds of its own (issue 23, the fast tier)
 def test_undecidable_figure_mu86():
     """paper-mu8.6: the DOP853 tolerances give different outcomes: not decidable at this precision."""
     s = R.study_entry(_entry("paper-mu8.6"))
@@ -130,6 +131,7 @@ def test_robust_nonsingular_figure_and_repeatability():
     assert d["horizon"] is None and d["exit_text"] == "n/a" and d["orbit_answer"] == R.NONSINGULAR
 
 
+@pytest.mark.slow  # make test only: seconds of its own (issue 23, the fast tier)
 def test_scipy_engine_gives_the_same_verdicts():
     for fid in ("paper-mu10", "paper-mu8.9", "paper-mu8.6"):
         a, b = R.study_entry(_entry(fid)), R.study_entry(_entry(fid), engine="scipy")

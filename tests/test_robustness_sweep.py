@@ -16,6 +16,7 @@ from sam.cli import main as cli_main
 RUN = dict(t_max=80.0)
 
 
+@pytest.mark.slow  # make test only: seconds of its own (issue 23, the fast tier)
 def test_rows_equal_the_figure_studies_at_the_catalogues_mass_ratios():
     """Every catalogue figure released from rest at +-90 deg with the paper's run: the sweep's orbit and
     verdict are the figure study's (its four tolerances against the sweep's two)."""

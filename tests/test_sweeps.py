@@ -387,6 +387,7 @@ def test_catalogue_marks_select_matching_entries():
         assert _as_dict(row) == _expected(e.mu, **run)
 
 
+@pytest.mark.slow  # make test only: seconds of its own (issue 23, the fast tier)
 def test_memory_is_flat_in_the_number_of_mu(tmp_path):
     """Rows are streamed to disk: ten times the values, the same peak of traced memory."""
     import tracemalloc

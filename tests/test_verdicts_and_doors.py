@@ -99,6 +99,7 @@ def test_the_api_refuses_bools_and_strings_naming_the_parameter(call, needle):
     assert isinstance(e.value, ValueError)  # every door's `except ValueError` sees it (one line, exit 2)
 
 
+@pytest.mark.slow  # make test only: seconds of its own (issue 23, the fast tier)
 def test_papermill_refuses_an_undeclared_parameter(tmp_path):
     proc = run("-m", "papermill", "notebooks/trajectory.ipynb", str(tmp_path / "o.ipynb"), "-p", "mu_typo", "3.3",
                "-p", "outdir", str(tmp_path), cwd=sam.book.catalogue.REPO_ROOT)
