@@ -30,6 +30,7 @@ import ast
 import hashlib
 import re
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 from sam.core.paths import PACKAGE
@@ -101,6 +102,12 @@ class PackageIndex:
             for p in sorted(folder.iterdir()):
                 if (p.suffix == ".py" and p.stem != "__init__") or (p / "__init__.py").is_file():
                     self.short[p.stem] = f"{top}.{layer}.{p.stem}"
+
+    @cached_property
+    def signature(self) -> tuple:
+        """What the reading of a module depends on besides its text: the package's modules and names."""
+        lazy = None if self.lazy is None else tuple(sorted(self.lazy.items()))
+        return (str(self.pkg), tuple(sorted(self.files)), lazy, tuple(sorted(self.short.items())))
 
     @property
     def top(self) -> str:
@@ -292,9 +299,18 @@ def _closure(index: PackageIndex, start: set, dynamic: bool, strings: set) -> fr
     return frozenset(done)
 
 
+#: ``(index's names, module, sha256 of its source) -> what _direct found``: shared by the indexes of one
+#: process (a build plans with several), so that an unchanged module is read once.
+_FOUND: dict = {}
+
+
 def _module_imports(index: PackageIndex, m: str) -> tuple[set, bool, set]:
-    """:func:`_direct` of the module ``m``, once per index."""
+    """:func:`_direct` of the module ``m``, once per source text and package layout."""
     if m not in index._found:
+        key = (index.signature, m, hashlib.sha256(index.files[m].read_bytes()).hexdigest())
+        if key in _FOUND:
+            index._found[m] = _FOUND[key]
+            return _module_imports(index, m)
         try:
             if m == index.top and index.lazy is not None:
                 # its dynamic imports are the lazy names and the hook, followed where they are used;
@@ -305,6 +321,7 @@ def _module_imports(index: PackageIndex, m: str) -> tuple[set, bool, set]:
                 index._found[m] = _direct(index, index.tree(m), m)
         except Unresolved as exc:
             index._found[m] = exc
+        _FOUND[key] = index._found[m]
     got = index._found[m]
     if isinstance(got, Unresolved):
         raise got
