@@ -198,6 +198,7 @@ def test_a_scheduler_that_does_not_answer_fails_within_5_s(tmp_path):
 
 
 # -- every scan states its size and time, and refuses one over the cap unless asked ----------
+@pytest.mark.slow  # make test only: seconds of its own (issue 23, the fast tier)
 def test_a_brake_scan_of_hours_is_refused_at_once_unless_asked():
     t0 = time.monotonic()
     r = _run("-m", "sam", "brake-scan", "--mu-step", "1e-6", timeout=60)  # 24 million grid points

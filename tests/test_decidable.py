@@ -20,6 +20,7 @@ def _rule_holds(s):
     assert ("not decidable at this precision" in s.statement) == (not s.decidable)
 
 
+@pytest.mark.slow  # make test only: seconds of its own (issue 23, the fast tier)
 def test_regular_orbit_is_decidable_and_completes():
     s = outcome_scan(2.394, theta0=math.radians(90.0), t_max=80.0)
     _rule_holds(s)
@@ -37,6 +38,7 @@ def test_fast_singular_orbit_is_decidable():
     assert max(s.t_ends) - min(s.t_ends) < 1e-6 and s.t_ends[0] < 2.0
 
 
+@pytest.mark.slow  # make test only: seconds of its own (issue 23, the fast tier)
 def test_paper_mu8_6_is_past_its_horizon():
     s = outcome_scan(8.6, **PAPER)
     _rule_holds(s)

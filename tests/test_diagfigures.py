@@ -20,6 +20,7 @@ def _section(mu=2.0):
     return D.poincare_section(mu, e, D.section_grid(e, p, n_r=2, n_p=1), t_max=20.0)
 
 
+@pytest.mark.slow  # make test only: seconds of its own (issue 23, the fast tier)
 def test_section_is_bit_identical_on_rerun():
     a, b = _section(), _section()
     assert all(np.array_equal(x, y) for x, y in zip(a.r + a.p_r, b.r + b.p_r))

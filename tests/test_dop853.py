@@ -156,7 +156,12 @@ def test_the_catalogue_has_every_figure():
     assert len(ENTRIES) >= 22
 
 
-@pytest.mark.parametrize("figure_id", sorted(ENTRIES))
+#: The fast tier's sample of the catalogue (every eighth figure); ``make test`` compares every figure.
+FAST_SAMPLE = frozenset(sorted(ENTRIES)[::8])
+
+
+@pytest.mark.parametrize("figure_id", [f if f in FAST_SAMPLE else pytest.param(f, marks=pytest.mark.slow)
+                                       for f in sorted(ENTRIES)])
 def test_agrees_with_scipy_on_the_catalogue(figure_id, catalogue_runs):
     scipy12, scipy13, ours = catalogue_runs(figure_id)
     assert ours.method == "dop853-compiled" and scipy12.method == "dop853"
