@@ -19,6 +19,7 @@ def test_fmt_is_the_one_number_formatter():
     assert fmt(1.23456) == "1.235" and fmt(1.23456, ".2f") == "1.23" and fmt(3) == "3"
 
 
+@pytest.mark.slow  # the context simulates and classifies every figure (tens of seconds)
 def test_figures_table_has_one_row_per_figure_with_its_class(ctx):
     headers, rows = A.figures_table(ctx)
     assert len(rows) == len(ctx.entries) and all(len(r) == len(headers) for r in rows)
@@ -35,6 +36,7 @@ def test_figures_table_has_one_row_per_figure_with_its_class(ctx):
     assert markdown_table(headers, rows).count("\n") == len(rows) + 1
 
 
+@pytest.mark.slow  # the context simulates and classifies every figure (tens of seconds)
 def test_summary_counts_add_up(ctx):
     s = A.figures_summary(ctx)
     n = len(ctx.entries)
@@ -45,6 +47,7 @@ def test_summary_counts_add_up(ctx):
         assert f"{motions.count(m)} {m}" in s
 
 
+@pytest.mark.slow  # the context simulates and classifies every figure (tens of seconds)
 def test_criteria_state_the_constants(ctx):
     text = A.criteria_markdown(ctx, 200.0)
     for value in (C.CHAOS_THRESHOLD, C.CHAOS_RATIO, C.LYAP_MIN_TIME, C.PERIODIC_TOL):
@@ -52,6 +55,7 @@ def test_criteria_state_the_constants(ctx):
     assert "over 200 s" in text
 
 
+@pytest.mark.slow  # the context simulates and classifies every figure (tens of seconds)
 def test_periodic_summary_uses_the_printed_rounding(ctx):
     headers, rows = A.periodic_table(ctx)
     assert len(headers) == 10 and rows
