@@ -118,17 +118,18 @@ def test_needs_run(tmp_path):
 
 def test_common_inputs_cover_the_pins_and_code_inputs_the_imported_modules(tmp_path):
     assert bb.common_inputs() == bb.common_inputs()
-    (tmp_path / "sam" / "book").mkdir(parents=True)
+    (tmp_path / "sam" / "book" / "build").mkdir(parents=True)
     (tmp_path / "sam" / "__init__.py").write_text("")
     (tmp_path / "sam" / "book" / "__init__.py").write_text("")
+    (tmp_path / "sam" / "book" / "build" / "__init__.py").write_text("")
     (tmp_path / "sam" / "model.py").write_text("a = 1\n")
-    (tmp_path / "sam" / "book" / "bookbuild.py").write_text("# the build script\n")
+    (tmp_path / "sam" / "book" / "build" / "bookbuild.py").write_text("# the build script\n")
     (tmp_path / "requirements.txt").write_text("numpy==1\n")
     nb = tmp_path / "page.ipynb"
     nb.write_text(json.dumps({"cells": [{"cell_type": "code", "source": "from sam import model\n"
-                                                                      "from sam.book import bookbuild\n"}]}))
+                                                                      "from sam.book.build import bookbuild\n"}]}))
     c0, h0 = bb.common_inputs(tmp_path), bb.code_inputs(nb, tmp_path)
-    (tmp_path / "sam" / "book" / "bookbuild.py").write_text("# edited build script\n")
+    (tmp_path / "sam" / "book" / "build" / "bookbuild.py").write_text("# edited build script\n")
     assert bb.code_inputs(nb, tmp_path) == h0  # see EXECUTION_VERSION
     (tmp_path / "sam" / "model.py").write_text("a = 2\n")
     h1 = bb.code_inputs(nb, tmp_path)

@@ -1,7 +1,7 @@
 """Each notebook's hash covers the modules it imports (its import closure), not the whole package (issue 23, item 5).
 
 The closure is read from the code (:mod:`sam.core.imports`): imports anywhere in a module, relative
-imports, the lazy names and short names of ``sam/__init__.py``, dynamic imports of named modules. An
+imports, the lazy names of ``sam/__init__.py``, dynamic imports of named modules. An
 import it cannot resolve makes the notebook depend on the whole package, never less.
 """
 from __future__ import annotations
@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from sam.book import bookbuild as bb
+from sam.book.build import bookbuild as bb
 from sam.core import imports as I
 
 REPO = Path(__file__).resolve().parent.parent
@@ -26,7 +26,7 @@ TEMPLATES = sorted(p.stem for p in (REPO / "notebooks").glob("*.ipynb"))
 # -- the reading, on a small package of its own -------------------------------------------------------------
 def _package(tmp_path: Path, files: dict) -> I.PackageIndex:
     """A package ``sam`` in ``tmp_path`` with ``files`` (relative path: source) and an ``__init__`` like the
-    real one's (a ``_LAZY`` map, ``LAYERS`` for the short names, a ``__getattr__``)."""
+    real one's (a ``_LAZY`` map, ``LAYERS``, a ``__getattr__``)."""
     init = '''
         from sam.core import params
         _LAZY = {"simulate": "sam.core.integrate"}
@@ -54,9 +54,6 @@ BASE = {"sam", "sam.core", "sam.core.params"}  # what ``import sam`` (anything o
     ("import sam.book.page as P", BASE | {"sam.book", "sam.book.page"}),
     ("import sam\nsam.simulate(1)", BASE | {"sam.core.integrate", "sam.core.rk4"}),  # lazy name, relative import
     ("from sam import simulate", BASE | {"sam.core.integrate", "sam.core.rk4"}),
-    ("from sam import page", BASE | {"sam.book", "sam.book.page"}),  # the hook's short name
-    ("import sam.page", BASE | {"sam.book", "sam.book.page"}),
-    ("import sam\nsam.page.f()", BASE | {"sam.book", "sam.book.page"}),
     ("def f():\n    from sam.book import other\n", BASE | {"sam.book", "sam.book.other"}),  # inside a function
     ("%matplotlib inline\nfrom sam.book import page", BASE | {"sam.book", "sam.book.page"}),
 ])
@@ -75,7 +72,8 @@ def test_a_dynamic_import_follows_the_module_names_in_the_closure(tmp_path):
 
 @pytest.mark.parametrize("cell", [
     "import sam.nowhere",                   # no such module
-    "from sam import nowhere_at_all",       # neither a lazy name nor a short name nor a module: an attribute...
+    "import sam.page",                      # no short names: sam.book.page is only sam.book.page
+    "from sam import nowhere_at_all",       # neither a lazy name nor a module: an attribute...
     "import sam\nx = getattr(sam, 'simulate')",  # the package as a value: any lazy name
     "import importlib\nimportlib.import_module(name)",  # computed name, no module named anywhere
     "%run other.py",                        # a magic that runs code
@@ -97,7 +95,7 @@ def test_a_module_that_does_not_parse_means_the_whole_package(tmp_path):
     assert I.closure_of_sources(["from sam.book import page"], index) is None
 
 
-def test_a_short_name_follows_the_folders_not_a_list(tmp_path):
+def test_a_module_is_followed_into_its_folder_not_a_list(tmp_path):
     """A module moved into a sub-package is followed there: the closure reads the folders and the imports."""
     index = _package(tmp_path, {"book/chapters/__init__.py": "", "book/chapters/ledger.py": "from ..page import x\n"})
     got = I.closure_of_sources(["from sam.book.chapters import ledger"], index)
@@ -134,7 +132,7 @@ def _append(path: Path, text: str) -> None:
 def test_an_edit_reaches_exactly_the_notebooks_that_import_it(tmp_path):
     repo = _copy(tmp_path)
     h0 = _hashes(repo)
-    _append(repo / "sam" / "book" / "ledger.py", "\n# an edit\n")
+    _append(repo / "sam" / "book" / "ledger" / "claims.py", "\n# an edit\n")
     h1 = _hashes(repo)
     changed = {n for n in TEMPLATES if h1[n] != h0[n]}
     assert {"ledger", "conclusions", "trajectory"} <= changed  # the ledger, the pages that import it
@@ -142,18 +140,18 @@ def test_an_edit_reaches_exactly_the_notebooks_that_import_it(tmp_path):
     _append(repo / "sam" / "core" / "rk4.py", "\n# an edit\n")
     h2 = _hashes(repo)
     assert all(h2[n] != h1[n] for n in TEMPLATES)  # the integrator: every notebook
-    _append(repo / "sam" / "book" / "bookbuild.py", "\n# an edit\n")  # the build itself: EXECUTION_VERSION
+    _append(repo / "sam" / "book" / "build" / "bookbuild.py", "\n# an edit\n")  # the build itself: EXECUTION_VERSION
     assert _hashes(repo) == h2
 
 
 def test_an_unresolvable_import_hashes_the_whole_package(tmp_path):
     repo = _copy(tmp_path)
     h0 = _hashes(repo)
-    _append(repo / "sam" / "book" / "mathdisplay.py", "\n\ndef _later():\n    import sam.book.not_a_module  # noqa\n")
+    _append(repo / "sam" / "book" / "pages" / "mathdisplay.py", "\n\ndef _later():\n    import sam.book.not_a_module  # noqa\n")
     h1 = _hashes(repo)
     assert h1["derivation"] != h0["derivation"]
     # the derivation now depends on every module: an edit the derivation never imports reaches it
-    _append(repo / "sam" / "book" / "pdf.py", "\n# an edit\n")
+    _append(repo / "sam" / "book" / "build" / "pdf.py", "\n# an edit\n")
     h2 = _hashes(repo)
     assert h2["derivation"] != h1["derivation"] and h2["ledger"] == h1["ledger"]
 
@@ -163,7 +161,7 @@ def test_the_plan_re_executes_only_what_an_edit_reaches(tmp_path, monkeypatch):
     repo = _copy(tmp_path)
     monkeypatch.setattr(bb, "REPO_ROOT", repo)
     before = {j.name: j.input_hash for j in bb.plan(outdir=tmp_path / "gen")}
-    _append(repo / "sam" / "book" / "ledger.py", "\n# an edit\n")
+    _append(repo / "sam" / "book" / "ledger" / "claims.py", "\n# an edit\n")
     after = {j.name: j.input_hash for j in bb.plan(outdir=tmp_path / "gen")}
     changed = {n for n in before if before[n] != after[n]}
     assert "ledger" in changed and "derivation" not in changed and "paper_code" not in changed

@@ -1,6 +1,6 @@
 """The modules of the package that a piece of code imports: its import closure, found by reading it.
 
-A notebook's hash (:mod:`sam.book.bookbuild`) and a stored result's stamp (``robustness.json``,
+A notebook's hash (:mod:`sam.book.build.bookbuild`) and a stored result's stamp (``robustness.json``,
 ``collisions.json``) cover the sources of the modules the code actually imports, not the whole
 package: an edit of a module the code does not reach does not invalidate it.
 
@@ -11,15 +11,15 @@ folders are called:
   every package ``__init__`` on the way (importing ``a.b.c`` executes ``a`` and ``a.b``);
 * relative imports (``from . import x``, ``from ..y import z``);
 * the names ``sam/__init__.py`` resolves on first use: its ``_LAZY`` map (``from sam import simulate``,
-  ``sam.simulate``) and the short names of its import hook (``sam.<module>`` for
-  ``sam.<layer>.<module>``, the layers of its ``LAYERS``), both read from that file's literals;
+  ``sam.simulate``), read from that file's literals (a module has one name, its real path: there is no
+  import hook and no short name);
 * a dynamic import (``importlib.import_module(x)``, ``__import__(x)``) whose argument is a string
   constant; with any other argument, every module named by a string constant of the closure
   (``"sam.core.figures"`` or ``"sam.core.figures:paper_figure"``, the form a model's ``draw`` takes).
 
 It is conservative: the answer is ``None`` ("the whole package") when an import of the package cannot
-be resolved (a ``sam.`` name that is no module, an attribute of the package the lazy map and the
-hook do not know, the package itself used as a value, ``from sam import *`` of unknown names, a
+be resolved (a ``sam.`` name that is no module, an attribute of the package the lazy map does not
+know, the package itself used as a value, ``from sam import *`` of unknown names, a
 dynamic import with nothing to resolve it, a line magic or shell escape of IPython other than
 :data:`HARMLESS_MAGICS`, code that does not parse), and when the closure imports a name in
 :data:`WHOLE_PACKAGE_NAMES` (a value computed from every source, such as numba's cache key).
@@ -55,12 +55,11 @@ class Unresolved(Exception):
 @dataclass
 class PackageIndex:
     """The modules of the package folder ``pkg``: ``{dotted name: file}``, and the names its ``__init__``
-    resolves on first use (``_LAZY``, the hook's short names)."""
+    resolves on first use (``_LAZY``)."""
 
     pkg: Path = PACKAGE
     files: dict = field(default_factory=dict)
     lazy: dict = field(default_factory=dict)
-    short: dict = field(default_factory=dict)
     _trees: dict = field(default_factory=dict, repr=False)
     _found: dict = field(default_factory=dict, repr=False)  # module -> what _direct found, or its Unresolved
 
@@ -76,7 +75,7 @@ class PackageIndex:
             self.files[".".join((top, *parts))] = p
         init = self.pkg / "__init__.py"
         tree = self.tree(f"{top}") if init.is_file() else ast.Module(body=[], type_ignores=[])
-        lazy, layers = None, ()
+        lazy = None
         for node in tree.body:
             if isinstance(node, (ast.Assign, ast.AnnAssign)):
                 targets = node.targets if isinstance(node, ast.Assign) else [node.target]
@@ -87,27 +86,17 @@ class PackageIndex:
                     value = None
                 if "_LAZY" in names:
                     lazy = value
-                if "LAYERS" in names:
-                    layers = value
         has_getattr = any(isinstance(n, ast.FunctionDef) and n.name == "__getattr__" for n in tree.body)
         if has_getattr and not isinstance(lazy, dict):
             self.lazy = None  # a lazy attribute the reading cannot list: any attribute is unresolvable
         else:
             self.lazy = dict(lazy or {})
-        # the hook's rule (sam/__init__.py, _homes): each module and subpackage directly in a layer folder
-        for layer in layers if isinstance(layers, tuple) else ():
-            folder = self.pkg / layer
-            if not folder.is_dir():
-                continue
-            for p in sorted(folder.iterdir()):
-                if (p.suffix == ".py" and p.stem != "__init__") or (p / "__init__.py").is_file():
-                    self.short[p.stem] = f"{top}.{layer}.{p.stem}"
 
     @cached_property
     def signature(self) -> tuple:
         """What the reading of a module depends on besides its text: the package's modules and names."""
         lazy = None if self.lazy is None else tuple(sorted(self.lazy.items()))
-        return (str(self.pkg), tuple(sorted(self.files)), lazy, tuple(sorted(self.short.items())))
+        return (str(self.pkg), tuple(sorted(self.files)), lazy)
 
     @property
     def top(self) -> str:
@@ -123,13 +112,10 @@ class PackageIndex:
         return self._trees[name]
 
     def real(self, name: str) -> str:
-        """The module file's dotted name for ``name`` (a short name of the hook rewritten); ``Unresolved``
-        for a name of the package that is no module."""
+        """``name`` when it is a module file's dotted name; ``Unresolved`` for a name of the package that is
+        no module."""
         if name in self.files:
             return name
-        head, _, tail = name[len(self.top) + 1:].partition(".")
-        if name.startswith(self.top + ".") and head in self.short:
-            return self.real(".".join(filter(None, (self.short[head], tail))))
         raise Unresolved(f"no module {name!r} in {self.pkg}")
 
     def ours(self, name: str) -> bool:
@@ -170,14 +156,14 @@ def _direct(index: PackageIndex, tree: ast.AST, module: str | None) -> tuple[set
             found.add(m)
 
     def from_top(attr):
-        """``sam.<attr>``: a lazy name, a short name, a subpackage or a name of ``__init__``."""
+        """``sam.<attr>``: a lazy name, a subpackage or a name of ``__init__``."""
         if index.lazy is None:
             raise Unresolved(f"{index.top}.{attr}: the package's lazy names cannot be read")
         if attr in index.lazy:
             add(index.lazy[attr])
             return index.real(index.lazy[attr])
         sub = f"{index.top}.{attr}"
-        if sub in index.files or attr in index.short:
+        if sub in index.files:
             add(sub)
             return index.real(sub)
         return None
@@ -239,7 +225,7 @@ def _direct(index: PackageIndex, tree: ast.AST, module: str | None) -> tuple[set
             name = node.value.partition(":")[0]
             if index.ours(name) and name != index.top:
                 strings.add(name)
-    # attributes of the bound modules: sam.simulate, sam.report, W.sub.x
+    # attributes of the bound modules: sam.simulate, sam.book.pages.report, W.sub.x
     uses_as_base = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.Attribute):
@@ -372,7 +358,7 @@ def closure_of_sources(sources, index: PackageIndex | None = None) -> frozenset 
 
 
 def closure_of_modules(names, index: PackageIndex | None = None) -> frozenset | None:
-    """The closure of the modules ``names`` (dotted; short names of the hook allowed), or ``None``."""
+    """The closure of the modules ``names`` (dotted), or ``None``."""
     index = index if index is not None else PackageIndex()
     try:
         start = {m for n in names for m in index.with_parents(index.real(n))}

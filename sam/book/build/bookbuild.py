@@ -364,7 +364,7 @@ def _code_cells(path: Path) -> list[str]:
 def code_inputs(template: Path, repo: Path = REPO_ROOT, index=None) -> str:
     """Hash of the package's sources that the notebook ``template`` imports: the import closure of its
     code cells (:func:`sam.core.imports.closure_of_sources`: followed through the package's modules,
-    relative imports, the lazy names and short names of ``sam/__init__.py`` included), or every source
+    relative imports and the lazy names of ``sam/__init__.py`` included), or every source
     of the package (``sam/**/*.py``) when an import cannot be resolved. This module is left out (see
     :data:`EXECUTION_VERSION`). ``index``: a :class:`sam.core.imports.PackageIndex` of ``repo/sam``,
     shared by the notebooks of one plan."""
