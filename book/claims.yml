@@ -38,8 +38,7 @@ sources:
     cite: >-
       "An Analysis of Wikipedia Accuracy: The Swinging Atwood's Machine", an undated student
       report (the copy used names no author); its Program 1 is published as the public GitHub
-      repository jrcasso/swinging-atwood-rk4 (main.py), kept in this repository under
-      tests/reference/.
+      repository jrcasso/swinging-atwood-rk4, kept byte for byte with this book's sources.
     short: the seed paper
   wikipedia:
     cite: >-
@@ -61,7 +60,7 @@ sources:
     short: Tufillaro (1986)
   project:
     cite: >-
-      This book: a statement of an earlier edition of the collisions chapter, re-examined here.
+      This book: a law its collisions chapter states, re-examined here.
     short: this book
 
 claims:
@@ -72,7 +71,7 @@ claims:
     wording: summary
     text: Two coupled second-order ordinary differential equations govern the motion; the Lagrangian and the Hamiltonian derivations agree.
     readings:
-      - reading: The stated Lagrangian L = 1/2 (M+m) r'^2 + 1/2 m r^2 theta'^2 - g r (M - m cos theta) gives, by Euler-Lagrange, the two stated equations.
+      - reading: The stated Lagrangian $L = \tfrac12 (M+m)\dot r^2 + \tfrac12 m r^2 \dot\theta^2 - g r (M - m\cos\theta)$ gives, by Euler-Lagrange, the two stated equations.
         reason: The claim is about the equations and their derivation.
     check: equations
     rule: conjunction
@@ -80,9 +79,9 @@ claims:
     source: wikipedia
     where: "Hamiltonian formulation"
     wording: summary
-    text: "The canonical momenta are p_r = (M+m) r' and p_theta = m r^2 theta', the Hamiltonian H = p_r^2/(2(M+m)) + p_theta^2/(2 m r^2) + g r (M - m cos theta), with four first-order Hamilton equations."
+    text: 'The canonical momenta are $p_r = (M+m)\dot r$ and $p_\theta = m r^2 \dot\theta$, the Hamiltonian $H = p_r^2/(2(M+m)) + p_\theta^2/(2 m r^2) + g r (M - m\cos\theta)$, with four first-order Hamilton equations.'
     readings:
-      - reading: The stated momenta are dL/dq', the stated H is the Legendre transform of L, and its Hamilton equations are the flow of the two equations of motion.
+      - reading: The stated momenta are $\partial L/\partial\dot q$, the stated $H$ is the Legendre transform of $L$, and its Hamilton equations are the flow of the two equations of motion.
         reason: Each statement is a formula; each is checked against the Lagrangian of wiki-1.
     check: hamiltonian
     rule: conjunction
@@ -90,9 +89,9 @@ claims:
     source: wikipedia
     where: "Introduction (rebuilt wording: reconstructed from secondary sources, unconfirmed against the article)"
     wording: summary
-    text: With theta = theta' = 0 the system is the ordinary Atwood machine, which runs away unless M = m.
+    text: With $\theta = \dot\theta = 0$ the system is the ordinary Atwood machine, which runs away unless $M = m$.
     readings:
-      - reading: From theta = theta' = 0 the swinging mass stays on the vertical and r accelerates at the Atwood value -g (mu - 1)/(mu + 1), zero only at mu = 1.
+      - reading: From $\theta = \dot\theta = 0$ the swinging mass stays on the vertical and $r$ accelerates at the Atwood value $-g(\mu - 1)/(\mu + 1)$, zero only at $\mu = 1$.
         reason: The ordinary Atwood machine is defined by that constant acceleration.
     check: atwood
     rule: universal
@@ -100,13 +99,13 @@ claims:
     source: wikipedia
     where: "Motion (the article's list of kinds of motion)"
     wording: summary
-    text: The SAM with M > m has motions that are terminating or non-terminating, periodic, quasiperiodic or chaotic, bounded or unbounded, singular or non-singular.
+    text: The SAM with $M > m$ has motions that are terminating or non-terminating, periodic, quasiperiodic or chaotic, bounded or unbounded, singular or non-singular.
     readings:
-      - reading: Every kind in the list occurs for M > m.
-        reason: The summary attaches "with M > m" to the whole list; it describes the motion, so the orbit's answers are judged.
+      - reading: Every kind in the list occurs for $M > m$.
+        reason: The summary attaches "with $M > m$" to the whole list; it describes the motion, so the orbit's answers are judged.
         question: orbit
-      - reading: Every kind occurs for the SAM, the unbounded kind for M <= m.
-        reason: The article may mean the list for the SAM in general; energy confines every orbit with M > m (an unbounded orbit needs M <= m).
+      - reading: Every kind occurs for the SAM, the unbounded kind for $M \le m$.
+        reason: The article may mean the list for the SAM in general; energy confines every orbit with $M > m$ (an unbounded orbit needs $M \le m$).
         question: orbit
     check: motion_types
     rule: conjunction
@@ -116,7 +115,7 @@ claims:
     wording: summary
     text: "Non-singular orbits exist: the mass never reaches the pulley."
     readings:
-      - reading: There are orbits with M > m that never come within the paper's threshold of the pulley over the whole run, by the converged orbit; an orbit launched from the pivot is not one.
+      - reading: There are orbits with $M > m$ that never come within the paper's threshold of the pulley over the whole run, by the converged orbit; an orbit launched from the pivot is not one.
         reason: '"Complex harmonic motion", the article''s description of them, names no checkable property; their existence is checkable, and the article speaks of the motion.'
         question: orbit
       - reading: The same, by the paper's program (its RK4 at the figure's step).
@@ -131,14 +130,14 @@ claims:
     text: Periodic orbits exist; the simplest is the pendulum-like "smile" (Tufillaro's Type A); orbits with various loops are periodic too.
     readings:
       - reading: There is an exactly periodic smile (two angular turning points per period) and there are exactly periodic orbits with loops (more than two turning points per period).
-        reason: Periodic means r(t + T) = r(t), theta(t + T) = theta(t); both kinds are named.
+        reason: Periodic means $r(t + T) = r(t)$, $\theta(t + T) = \theta(t)$; both kinds are named.
     check: periodic_kinds
     rule: conjunction
   - id: wiki-7
     source: wikipedia
     where: "Singular orbits"
     wording: summary
-    text: Singular orbits pass through r = 0; by time reversal they can be launched from the pivot.
+    text: Singular orbits pass through $r = 0$; by time reversal they can be launched from the pivot.
     readings:
       - reading: A singular orbit run backwards retraces itself, and orbits launched outward from next to the pivot continue backwards into the pivot.
         reason: Both halves of the sentence are checkable by integration.
@@ -148,10 +147,10 @@ claims:
     source: wikipedia
     where: "Collision orbits"
     wording: summary
-    text: "At mu = 3 orbits ejected from the pivot return symmetrically to it (Type B collision orbits: teardrop, heart, rabbit-ear)."
+    text: "At $\\mu = 3$ orbits ejected from the pivot return symmetrically to it (Type B collision orbits: teardrop, heart, rabbit-ear)."
     readings:
-      - reading: For every launch angle, a mu = 3 orbit launched from the pivot returns to it at minus its launch angle, in the limit of a launch from r = 0.
-        reason: A launch exactly at r = 0 cannot be integrated; the claim is about that limit.
+      - reading: For every launch angle, a $\mu = 3$ orbit launched from the pivot returns to it at minus its launch angle, in the limit of a launch from $r = 0$.
+        reason: A launch exactly at $r = 0$ cannot be integrated; the claim is about that limit.
     check: collision_symmetric
     rule: universal
   - id: wiki-9
@@ -161,17 +160,17 @@ claims:
     text: At a collision the string tension becomes infinite.
     readings:
       - reading: The peak tension on the return to the pivot grows without bound as the orbit's closest approach shrinks.
-        reason: The tension at r = 0 itself is not computable; its growth towards it is.
+        reason: The tension at $r = 0$ itself is not computable; its growth towards it is.
     check: tension
     rule: universal
   - id: wiki-10
     source: wikipedia
     where: "Integrability (rebuilt wording: reconstructed from secondary sources, unconfirmed against the article)"
     wording: summary
-    text: The SAM is integrable at mu = 3 (Tufillaro's second integral) and non-integrable for every other mu.
+    text: The SAM is integrable at $\mu = 3$ (Tufillaro's second integral) and non-integrable for every other $\mu$.
     readings:
-      - reading: At mu = 3 Tufillaro's quantity is conserved along orbits; for every other mu no second integral exists.
-        reason: Two separable statements; the second is a theorem over a continuum of mu (Casasayas, Nunes and Tufillaro 1990; Pujol et al. 2010, Theorem 7.6), which no finite computation can prove or refute.
+      - reading: At $\mu = 3$ Tufillaro's quantity is conserved along orbits; for every other $\mu$ no second integral exists.
+        reason: Two separable statements; the second is a theorem over a continuum of $\mu$ (Casasayas, Nunes and Tufillaro 1990; Pujol et al. 2010, Theorem 7.6), which no finite computation can prove or refute.
     check: integrable
     rule: conjunction
 
@@ -195,7 +194,7 @@ claims:
       - reading: Each of the six kinds occurs among the paper's twelve figures, singular and non-singular by the converged orbit.
         reason: '"Our results" are the paper''s figures; each kind is a separable part; the sentence asks what "the system" exhibits, so the orbit''s answer is judged.'
         question: orbit
-      - reading: The same, singular and non-singular as the paper's program ran them (its RK4 at dt = 1 ms).
+      - reading: The same, singular and non-singular as the paper's program ran them (its RK4 at $\Delta t$ = 1 ms).
         reason: The paper judged its own program's figures; shown beside the orbit's answer.
         question: program
     check: paper_types
@@ -206,8 +205,8 @@ claims:
     wording: quotation
     text: "The first set of comparison images exhibit non-singular, bounded and periodic motion."
     readings:
-      - reading: The four comparison images released at +90 deg (mu = 21, 24, 1.667, 2.394) are each non-singular, bounded and periodic, periodic meaning an exactly periodic orbit at the printed precision (within the rounding of the printed mu, period at most 15 s so that it repeats at least five times in the 80-s figure).
-        reason: 'The paper''s comparison images are its six reproductions of Wikipedia''s figures; its analysis divides them into a "first set" and a "latter set". The captions mark no division themselves; splitting the six by release angle (four at +90 deg, then two at -90 deg, in the paper''s order) is this ledger''s reading, the only one the captions support. "Non-singular" is the paper''s own definition (the run is not stopped at r <= 0.01 r0), asked of the converged orbit; "periodic" in its mathematical sense, exactly periodic within the printed rounding with a period of at most 15 s.'
+      - reading: The four comparison images released at +90° ($\mu$ = 21, 24, 1.667, 2.394) are each non-singular, bounded and periodic, periodic meaning an exactly periodic orbit at the printed precision (within the rounding of the printed $\mu$, period at most 15 s so that it repeats at least five times in the 80-s figure).
+        reason: 'The paper''s comparison images are its six reproductions of Wikipedia''s figures; its analysis divides them into a "first set" and a "latter set". The captions mark no division themselves; splitting the six by release angle (four at +90°, then two at −90°, in the paper''s order) is this ledger''s reading, the only one the captions support. "Non-singular" is the paper''s own definition (the run is not stopped at $r \le 0.01\,r_0$), asked of the converged orbit; "periodic" in its mathematical sense, exactly periodic within the printed rounding with a period of at most 15 s.'
         question: orbit
       - reading: The same four images are each non-singular, bounded and recurrent (the run comes back close to its start within the figure), recurrent taken for periodic.
         reason: 'The paper''s own evidence is visual: "The periodicity is evident by the repetitive motion of the object."'
@@ -220,7 +219,7 @@ claims:
     wording: quotation
     text: "Furthermore, the trajectories are certainly non-singular for the first few cases."
     readings:
-      - reading: The first set of comparison images (mu = 21, 24, 1.667, 2.394 at +90 deg) is non-singular, by the converged orbit.
+      - reading: The first set of comparison images ($\mu$ = 21, 24, 1.667, 2.394 at +90°) is non-singular, by the converged orbit.
         reason: The sentence closes the paragraph on the first set; "trajectories" are the motion.
         question: orbit
     check: first_few
@@ -242,9 +241,9 @@ claims:
     wording: quotation
     text: "For bounded cases we see that the radius is equal to or less than one radius unit."
     readings:
-      - reading: In the first set of comparison images (mu = 21, 24, 1.667, 2.394 at +90 deg), r never exceeds r0.
+      - reading: In the first set of comparison images ($\mu$ = 21, 24, 1.667, 2.394 at +90°), $r$ never exceeds $r_0$.
         reason: The sentence stands in the paragraph on the first set.
-      - reading: In every bounded figure of the paper, r never exceeds r0.
+      - reading: In every bounded figure of the paper, $r$ never exceeds $r_0$.
         reason: The sentence's own words ("for bounded cases") name no set.
     check: radius
     rule: universal
@@ -254,13 +253,13 @@ claims:
     wording: quotation
     text: "The latter set of comparison images exhibit singular motion. This is evidenced by the path leading to the center of the system (i.e. where r = 0), where the program then exits prematurely."
     readings:
-      - reading: The two comparison images released at -90 deg (mu = 1.173, 1.555) are singular by the paper's definition, i.e. the program stops before t_max because r <= 0.01 r0.
+      - reading: The two comparison images released at −90° ($\mu$ = 1.173, 1.555) are singular by the paper's definition, i.e. the program stops before $t_{\max}$ because $r \le 0.01\,r_0$.
         reason: The "latter set" of the comparison images, after the first set (see paper-first-set); the second sentence gives the paper's own test, the premature exit of its program.
         question: program
-      - reading: The images that follow the first set in the paper's order of figures that stop early, mu = 10 and 25 at -90 deg, are singular by the same test.
+      - reading: The images that follow the first set in the paper's order of figures that stop early, $\mu$ = 10 and 25 at −90°, are singular by the same test.
         reason: 'Read loosely, "comparison images" could take in the next figures; but the paper itself calls those "the last images (non-comparisons)", so this reading is shown for completeness, not preferred.'
         question: program
-      - reading: The two comparison images released at -90 deg are singular motion of the machine, by the converged orbit.
+      - reading: The two comparison images released at −90° are singular motion of the machine, by the converged orbit.
         reason: The first sentence speaks of the motion ("exhibit singular motion"); judged on the orbit beside the program's test.
         question: orbit
     check: latter_singular
@@ -271,7 +270,7 @@ claims:
     wording: quotation
     text: "Moreover, there appear to be some very chaotic trajectories, as evidenced by some of the images at the end. ... The last images (non-comparisons) show that there exist trajectories that are markedly chaotic"
     readings:
-      - reading: At least one of the paper's own six figures (mu = 10, 25, 8.3, 8.6, 8.9, 0.9 at -90 deg) is chaotic, by the orbit's exponent before its threshold crossing with its spread over the method's settings.
+      - reading: At least one of the paper's own six figures ($\mu$ = 10, 25, 8.3, 8.6, 8.9, 0.9 at −90°) is chaotic, by the orbit's exponent before its threshold crossing with its spread over the method's settings.
         reason: '"The last images (non-comparisons)" are the paper''s own six figures; "there exist" is existential; "trajectories that are markedly chaotic" speaks of the motion.'
         question: orbit
       - reading: The same, by the exponent the paper's program gives (its RK4 at 1 ms, continued past the orbit's crossing while the program's run is not stopped).
@@ -285,8 +284,8 @@ claims:
     wording: quotation
     text: "... and the last image is unbounded as well."
     readings:
-      - reading: The paper's last figure (mu = 0.9 at -90 deg, t_max = 20 s) escapes.
-        reason: The last image of the paper is mu = 0.9.
+      - reading: The paper's last figure ($\mu$ = 0.9 at −90°, $t_{\max}$ = 20 s) escapes.
+        reason: The last image of the paper is $\mu$ = 0.9.
     check: last_unbounded
     rule: universal
   - id: paper-images
@@ -317,8 +316,8 @@ claims:
     wording: quotation
     text: "mu        = 0.9#4.177 is a nice one."
     readings:
-      - reading: The orbit at mu = 4.177 (from rest at -90 deg, the code's default release) is in some sense nice.
-        reason: '"Nice" names no property; an earlier edition of this ledger read it as "periodic", which the text does not say.'
+      - reading: The orbit at $\mu = 4.177$ (from rest at −90°, the code's default release) is in some sense nice.
+        reason: '"Nice" names no property; reading it as "periodic" would add what the text does not say.'
     check: nice
     rule: untestable
 
@@ -327,29 +326,29 @@ claims:
     source: pujol2010
     where: "Sections on the numerical study with massive pulleys (Poincare section theta = 0, theta' > 0, in (r, p_r)); pages as in the pulleys chapter"
     wording: summary
-    text: "For m = 118 g, R = 2.5 cm, I_p = 6.85e-6 kg m^2, g = 9.81 m/s^2 the Poincare map has the fixed points they print: for M = 350 g (release from rest at r0 = 0.61316 m, theta0 = 64.032 deg) (r*, p_r*) = (0.332814 m, 0.554330 kg m/s) and (0.383367 m, -0.620020 kg m/s); for M = 180 g (release at 0.53313 m, 78.596 deg) (0.356386 m, 0.008848 kg m/s); without pulleys at mu = 3, (0.125 m, 0.369587 kg m/s)."
+    text: 'For $m$ = 118 g, $R$ = 2.5 cm, $I_p = 6.85 \times 10^{-6}$ kg m$^2$, $g$ = 9.81 m/s$^2$ the Poincaré map has the fixed points they print: for $M$ = 350 g (release from rest at $r_0$ = 0.61316 m, $\theta_0$ = 64.032°) $(r^*, p_r^*)$ = (0.332814 m, 0.554330 kg m/s) and (0.383367 m, −0.620020 kg m/s); for $M$ = 180 g (release at 0.53313 m, 78.596°) (0.356386 m, 0.008848 kg m/s); without pulleys at $\mu = 3$, (0.125 m, 0.369587 kg m/s).'
     readings:
-      - reading: At the energy of each release the section map of the massive-pulley equations has fixed points that agree with the printed ones within 5e-6 (m, kg m/s).
-        reason: "A fixed point is computable by root finding on the section map; the printed releases (five decimals in r0) set the energy, so agreement is required within 5e-6 (half a unit of the fifth decimal), not to every printed digit."
+      - reading: At the energy of each release the section map of the massive-pulley equations has fixed points that agree with the printed ones within $5 \times 10^{-6}$ (m, kg m/s).
+        reason: "A fixed point is computable by root finding on the section map; the printed releases (five decimals in $r_0$) set the energy, so agreement is required within $5 \\times 10^{-6}$ (half a unit of the fifth decimal), not to every printed digit."
     check: pujol
     rule: universal
   - id: pujol-inertia-uncertainty
     source: pujol2010
     where: "Section 5.1 (the pulleys' moment of inertia from a fall time), as read in the arXiv preprint 0912.5168v1"
     wording: summary
-    text: "The pulleys' moment of inertia, from the fall of a known mass, is I_p = 6.85e-6 kg m^2 with a relative uncertainty of about 1 %."
+    text: 'The pulleys'' moment of inertia, from the fall of a known mass, is $I_p = 6.85 \times 10^{-6}$ kg m$^2$ with a relative uncertainty of about 1 %.'
     readings:
-      - reading: The uncertainty of I_p that their own formula and stated timing error (0.01 s) imply is about 1 %, i.e. at most twice that.
+      - reading: The uncertainty of $I_p$ that their own formula and stated timing error (0.01 s) imply is about 1 %, i.e. at most twice that.
         reason: '"About 1 %" is a statement about the propagated error; the formula and the data are printed.'
     check: pujol_inertia
     rule: universal
   - id: collision-return-time
     source: project
-    where: "collisions chapter, earlier edition: return time x g / v between 4.003 and 4.058"
+    where: "collisions chapter: the return time times g / v, measured between 4.003 and 4.058 at a finite launch radius"
     wording: summary
-    text: At mu = 3 a collision orbit launched from the pivot at speed v returns to it after T = 4 v / g, whatever the launch angle.
+    text: At $\mu = 3$ a collision orbit launched from the pivot at speed $v$ returns to it after $T = 4 v / g$, whatever the launch angle.
     readings:
-      - reading: The return time T g / v, extrapolated to a launch from r = 0 with the energy of a launch from the pivot at speed v, equals 4 to four digits at every launch angle checked.
-        reason: The earlier edition measured T g / v at a finite launch radius only; the law is a statement about the limit.
+      - reading: The return time $T g / v$, extrapolated to a launch from $r = 0$ with the energy of a launch from the pivot at speed $v$, equals 4 to four digits at every launch angle checked.
+        reason: 'A launch at a finite radius gives $T g / v$ between 4.003 and 4.058 only; the law is a statement about the limit.'
     check: collision_time
     rule: universal

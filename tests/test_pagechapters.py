@@ -42,7 +42,8 @@ def test_file_table_names_the_published_blob_and_the_copy():
     items = dict(rows)
     assert headers == ["item", "value"] and len(rows) == 7
     assert items["git blob id, published"] == items["git blob id of the copy read here"] == f"`{paper.LISTING_BLOB}`"
-    assert items["copy in this repository"] == "`tests/reference/swinging-atwood-rk4/main.py`"
+    assert items["copy in this book's repository"].startswith("kept byte for byte")
+    assert items["file"].endswith("/blob/" + paper.LISTING_COMMIT + "/main.py)")
     assert items["lines"] == len(text.splitlines()) > 0
 
 
@@ -119,8 +120,8 @@ def test_write_report_and_the_closing_sentence(tmp_path):
     doc = json.loads(path.read_text())
     assert doc["reproduces_program1"] is False and [f["figure_id"] for f in doc["figures"]] == ["paper-mu10",
                                                                                               "wiki-mu2.394"]
-    assert PC.closing_sentence(path, 12.4) == ("The results of this page are saved in `paper_code.json` (its "
-                                               "checks and findings as data). This page took 12 s.")
+    assert PC.closing_sentence(path, 12.4) == ("The checks and findings of this page are also saved as data, for "
+                                               "other programs to read. This page took 12 s.")
     for bad in (-1.0, math.nan, True, "3"):
         with pytest.raises(ValueError, match="seconds"):
             PC.closing_sentence(path, bad)

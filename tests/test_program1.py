@@ -164,7 +164,7 @@ def test_what_a_reader_meets_today():
     assert f["numpy2-math"].confirmed and "NameError: name 'math' is not defined" in f["numpy2-math"].observed
     assert "at line 50 (theta0 = - math.pi / 2)" in f["numpy2-math"].observed
     assert f["singular-format"].confirmed and "unsupported format character ' '" in f["singular-format"].observed
-    assert "'%.2 f' 1 time(s), at line 15" in f["singular-format"].observed and "arrays saved: False" in f["singular-format"].observed
+    assert "'%.2 f' 1 time(s), at line 15" in f["singular-format"].observed and "no arrays are saved" in f["singular-format"].observed
     assert f["singular-then-success"].confirmed
     assert f["percentage"].confirmed and "prints '(0.5000% of r0)'" in f["percentage"].observed
     assert "50% of r0" in f["percentage"].observed

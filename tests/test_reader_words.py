@@ -27,17 +27,21 @@ PATTERNS = (
     ("a tool name", r"\bmyst-nb\b|\bpapermill\b|\bglue\b|\bnbclient\b"),
     ("the book's history", r"earlier edition|typed (?:in|by hand)|earlier version of this book"),
     ("a raw boolean", r":\s*(?:True|False)\b"),
+    # maths outside MathJax (the built pages' typeset maths is left out of the prose, see _Prose)
+    ("an ASCII formula", r"<=|>=|!=|[\w')\]]\^[-+\d({]|\bkg m\^"),
+    ("a number in e-notation", r"(?<![\w.])[+-]?\d+(?:\.\d+)?e[+-]?\d+(?![\w.])"),
 )
-RX = [(what, re.compile(p, re.I if what != "a raw boolean" else 0)) for what, p in PATTERNS]
+CASE_SENSITIVE = {"a raw boolean"}
+RX = [(what, re.compile(p, 0 if what in CASE_SENSITIVE else re.I)) for what, p in PATTERNS]
 
 #: Pages that may name code (book-relative stems).
 EXEMPT = {"methods", "derivation", "derivation_extensions", "provenance"}
 #: Pages whose prose another change of issue 21 rewrites (the figure pages' template and the robustness
 #: chapter): checked, but expected to fail until then.
 PENDING: set = set()  # none left: the figure pages and the robustness chapter now pass
-#: Pages whose prose still names code, left open (issue 21): the ledger's criteria and the paper-code page's
-#: verdict lines. Checked, expected to fail until rewritten.
-LEFT = {"ledger", "paper_code"}
+#: Pages whose prose still names code, left open: none (the ledger's criteria and the paper-code page's lines
+#: were rewritten).
+LEFT: set = set()
 
 
 def offences(text: str) -> list:
@@ -52,11 +56,14 @@ def offences(text: str) -> list:
 def test_the_patterns_catch_what_they_should_and_not_more():
     bad = ["computed by `sam.classify.within_radius`", "written to ledger.json", "each <id>.json",
            "pasted with myst-nb glue", "data in `book/claims.yml`", "run by papermill", "an earlier edition of this book stated",
-           "Nothing on this page is typed by hand", "still growing: True"]
+           "Nothing on this page is typed by hand", "still growing: True",
+           "r (mu - cos theta) <= r0 (mu - cos theta0)", "I_p = 6.85e-6 kg m^2", "agree to 1e-09", "mu != 1",
+           "r theta'^2", "residual 7.83E-09"]
     for s in bad:
         assert offences(s), s
     good = ["The mass reaches the pulley at 1.353 s.", "μ = 21, θ₀ = +90°", "Pujol et al. (2010)",
-            "the seed paper's Program 1", "r_max = 1.021 r0", "True to its word, the orbit returns."]
+            "the seed paper's Program 1", "r_max = 1.021 r0", "True to its word, the orbit returns.",
+            "6.85 × 10⁻⁶ kg m²", "wiki-mu1.173", "commit 12e45ab", "up to 1.5e", "the 2e edition"]
     for s in good:
         assert not offences(s), (s, offences(s))
 
@@ -66,8 +73,12 @@ class _Prose(HTMLParser):
 
     SKIP_TAGS = {"pre", "script", "style", "mjx-assistive-mml"}
     SKIP_CLASSES = ("cell_input", "highlight", "sd-tab-set", "toggle-details")
+    #: Whole class names left out: MathJax's maths (typeset, so never an ASCII formula) and a page's collapsed
+    #: "how this page was made" block (``sam-made``), which may name code like the methods appendix.
+    SKIP_TOKENS = {"math", "sam-made"}
 
-    def __init__(self):
+    def __init__(self, math: bool = False):
+        self.keep_math = math
         super().__init__(convert_charrefs=True)
         self.stack = []  # (tag, skipping)
         self.in_article = 0
@@ -78,8 +89,9 @@ class _Prose(HTMLParser):
             return
         a = dict(attrs)
         cls = a.get("class") or ""
+        tokens = set(cls.split()) - ({"math"} if self.keep_math else set())
         skipping = bool(self.stack and self.stack[-1][1]) or tag in self.SKIP_TAGS or any(
-            c in cls for c in self.SKIP_CLASSES)
+            c in cls for c in self.SKIP_CLASSES) or bool(tokens & self.SKIP_TOKENS)
         self.stack.append((tag, skipping))
         if tag == "article":
             self.in_article += 1
@@ -97,8 +109,9 @@ class _Prose(HTMLParser):
             self.parts.append(data)
 
 
-def html_prose(path) -> str:
-    p = _Prose()
+def html_prose(path, math: bool = False) -> str:
+    """The prose of a built page; its maths left out, or kept as its TeX source when ``math``."""
+    p = _Prose(math)
     p.feed(path.read_text(encoding="utf-8"))
     return " ".join(" ".join(p.parts).split())
 
@@ -153,3 +166,70 @@ def test_chapter_markdown_names_no_code(nb):
 def test_the_intro_page_names_no_code():
     found = offences(_markdown_prose((REPO_ROOT / "book" / "intro.md").read_text(encoding="utf-8")))
     assert found == [], found
+
+
+# -- sentences built from parts read as sentences ---------------------------------------------------------------
+#: Seams of text joined from parts: (what it is, pattern), found in the prose of every built page (maths kept).
+SEAMS = (
+    ("a colon after a sentence's end", r"[.;,]\s*:(?![/\d])"),
+    ("a chain of labels", r":\s*verdict\s*:|:\s*(?:yes|no)\s*:"),
+    ("an empty slot", r":\s*:(?!:)"),
+)
+SEAM_RX = [(what, re.compile(p, re.I)) for what, p in SEAMS]
+#: A paragraph or list item that stops short: ends in an ellipsis outside a quotation.
+SHORT_RX = re.compile(r"(?:\.\.\.|\u2026)\s*$")
+
+
+def seams(text: str) -> list:
+    return [(what, m.group(0), text[max(0, m.start() - 50): m.end() + 30])
+            for what, rx in SEAM_RX for m in rx.finditer(text)]
+
+
+def stopped_short(html: str) -> list:
+    """The paragraphs and list items of ``html`` (table cells left out) whose text ends in an ellipsis (not a
+    quotation's)."""
+    import html as H
+
+    out = []
+    # a summary table's cell may shorten a claim (its full words are one link away, in the claim's entry)
+    html = re.sub(r"<td\b.*?</td>", " ", html, flags=re.S)
+    blocks = re.findall(r"<p\b[^>]*>(.*?)</p>", html, re.S)
+    blocks += [b for b in re.findall(r"<li\b[^>]*>(.*?)</li>", html, re.S) if not re.search(r"<(?:p|li|ul|ol)\b", b)]
+    for body in blocks:
+        text = " ".join(H.unescape(re.sub(r"<[^>]+>", " ", body)).split())
+        if SHORT_RX.search(text):
+            out.append(text[-100:])
+    return out
+
+
+def test_the_seam_patterns_catch_what_they_should_and_not_more():
+    bad = ["the derivation of these formulas.: paper-equations: verdict: reproduced", "yes: wiki-1: verdict: x",
+           "singular or non-singular.: partly", "the value: : is"]
+    for s in bad:
+        assert seams(s), s
+    good = ["paper-equations (reproduced): the radial equation holds.", "see https://example.org", "at 10:30",
+            "the claim’s own verdict reproduced", "“Nice.”: a quotation ends here"]
+    for s in good:
+        assert not seams(s), (s, seams(s))
+    assert stopped_short("<p>the paper's curves change (a change of step size cannot …</p>")
+    assert not stopped_short("<p>“The comparison images are almost exactly identical …”</p><li>done.</li>")
+
+
+def _all_pages():
+    return [p for p in buildkit_pages()] if (HTML / "index.html").exists() else []
+
+
+def buildkit_pages():
+    skip = {"genindex.html", "search.html"}
+    return sorted(p for p in HTML.rglob("*.html")
+                  if p.name not in skip and "_static" not in p.parts and "_sources" not in p.parts)
+
+
+@pytest.mark.build
+@pytest.mark.parametrize("page", [pytest.param(p, id=p.relative_to(HTML).with_suffix("").as_posix())
+                                  for p in _all_pages()])
+def test_built_page_has_no_text_seams(page):
+    found = seams(html_prose(page, math=True))
+    short = stopped_short(page.read_text(encoding="utf-8"))
+    assert found == [] and short == [], (f"{page.name}: " + "; ".join(f"{w} {m!r} in ...{c}..." for w, m, c in found[:6])
+                                         + "".join(f"; stops short: ...{t}" for t in short[:4]))

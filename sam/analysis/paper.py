@@ -576,7 +576,7 @@ def reader_today(*, timeout: float = 600.0) -> tuple:
             "numpy2-math",
             "with numpy 2, 'from numpy import *' no longer provides math, which the file uses "
             "(math.pi, math.cos, math.sin)",
-            f"numpy {np.__version__} (numpy.math exists: {has_math}); the unchanged file exits with status "
+            f"numpy {np.__version__} ({'still has' if has_math else 'has no'} numpy.math); the unchanged file exits with status "
             f"{pub.returncode} at line {pub.error_line[0]} ({pub.error_line[1]}): {pub.error or 'no error'}",
             pub.returncode != 0 and "NameError: name 'math' is not defined" in pub.error,
         )
@@ -591,7 +591,7 @@ def reader_today(*, timeout: float = 600.0) -> tuple:
             "the singular-exit message's format '%.2 f' raises on every singular run",
             f"the file contains '%.2 f' {published.count('%.2 f')} time(s), at line {fmt_line}; mu = 10, "
             f"theta0 = -90 deg exits with status {run.returncode} in that line: {run.error or 'no error'}; "
-            f"arrays saved: {run.variables is not None}",
+            ("the arrays are saved" if run.variables is not None else "no arrays are saved"),
             run.returncode != 0
             and "ValueError: unsupported format character ' '" in run.error
             and "%.2 f" in run.error_line[1],

@@ -700,8 +700,8 @@ def check_equations(ctx, spec):
     parts = [
         universal(stmt, crit, [Case(f"{n} states of the mu = 2 orbit, evaluated at mu = {mu:g}", r[k] < TOL_RESIDUAL,
                                     f"residual {r[k]:.2e}", page) for mu, r in res.items()])
-        for k, stmt in enumerate(("the radial equation (1 + mu) r'' = r theta'^2 + g cos(theta) - mu g",
-                                  "the angular equation r theta'' = -g sin(theta) - 2 r' theta'"))]
+        for k, stmt in enumerate(("the radial equation $(1 + \\mu)\\ddot r = r\\dot\\theta^2 + g\\cos\\theta - \\mu g$",
+                                  "the angular equation $r\\ddot\\theta = -g\\sin\\theta - 2\\dot r\\dot\\theta$"))]
     if spec["id"].startswith("wiki-"):  # the article's claim names the Hamiltonian derivation too
         ham = {mu: hamilton_residual(states, mu, g)["hamilton"] for mu in IDENTITY_MUS}
         parts.append(universal("the Hamiltonian derivation gives the same motion (Hamilton's equations of H are "
@@ -746,11 +746,11 @@ def check_atwood(ctx, spec):
         key = f"mu{mu:g}"
         measured.update({f"accel_{key}": float(a_meas), f"accel_closed_{key}": float(a_closed)})
         cases.append(Case(f"mu = {mu:g}", err < 1e-9 and theta_max == 0.0,
-                          f"r'' = {a_meas + 0.0:.10g} m/s^2 against {a_closed + 0.0:.10g} (error {err:.1e}); theta stays {theta_max + 0.0:g}"))
-    part = universal("from theta = theta' = 0 at rest, r accelerates at -g (mu - 1)/(mu + 1) and theta stays 0",
-                     "agreement below 1e-9 (relative for mu != 1), theta exactly 0", cases)
-    return Outcome("The measured constant acceleration 2 (r(t) - r0)/t^2 over 0.2 s from rest on the vertical for "
-                   "mu = 0.5, 1, 2: zero only at mu = 1, so the machine runs away unless M = m.",
+                          f"$\\ddot r$ = {a_meas + 0.0:.10g} m/s$^2$ against {a_closed + 0.0:.10g} (error {err:.1e}); $\\theta$ stays {theta_max + 0.0:g}"))
+    part = universal("from $\\theta = \\dot\\theta = 0$ at rest, $r$ accelerates at $-g(\\mu - 1)/(\\mu + 1)$ and $\\theta$ stays 0",
+                     "agreement below $10^{-9}$ (relative for $\\mu \\ne 1$), $\\theta$ exactly 0", cases)
+    return Outcome("The measured constant acceleration $2 (r(t) - r_0)/t^2$ over 0.2 s from rest on the vertical for "
+                   "$\\mu$ = 0.5, 1, 2: zero only at $\\mu = 1$, so the machine runs away unless $M = m$.",
                    ((part,),), measured, "ledger")
 
 
@@ -858,14 +858,14 @@ def _types_parts(ctx, entries, kinds, *, unbounded_excluded=False, question=RB.P
     asked = ("the paper's program: its run at the figure's step" if question == RB.PROGRAM else
              "the orbit: the converged answer of DOP853 at four tolerances (robustness study)")
     crit = {
-        "singular": f"{asked} stops at r <= threshold r0 (the paper's definition, with each figure's threshold); an "
+        "singular": f"{asked} stops at $r \\le$ threshold $\\cdot\\, r_0$ (the paper's definition, with each figure's threshold); an "
                     "orbit launched from the pivot is singular by construction",
-        "nonsingular": f"{asked} reaches t_max without r <= threshold r0 (the paper's definition, each figure's "
+        "nonsingular": f"{asked} reaches $t_{{\\max}}$ without $r \\le$ threshold $\\cdot\\, r_0$ (the paper's definition, each figure's "
                        "threshold); orbits launched from the pivot are not instances",
-        "bounded": "mu > 1 and r_max within the energy bound r0 (mu - cos theta0)/(mu - 1)",
-        "unbounded": "r_max above 10 r0 and r still growing over the last tenth of the run",
-        "periodic": f"closest return below {PERIODIC_TOL:g} and an exactly periodic orbit (period <= {PERIOD_CAP:g} s) "
-                    f"within {MU_ROUNDING:g} of the printed mu",
+        "bounded": "$\\mu > 1$ and $r_{\\max}$ within the energy bound $r_0 (\\mu - \\cos\\theta_0)/(\\mu - 1)$",
+        "unbounded": "$r_{\\max}$ above $10\\, r_0$ and $r$ still growing over the last tenth of the run",
+        "periodic": f"closest return below {PERIODIC_TOL:g} and an exactly periodic orbit (period at most {PERIOD_CAP:g} s) "
+                    f"within {MU_ROUNDING:g} of the printed $\\mu$",
         "quasiperiodic": f"completed, not chaotic by an exponent measured over at least {LYAP_MIN_TIME:g} s, closest "
                          "return above the periodic tolerance",
         "chaotic": (f"Lyapunov exponent above {CHAOS_THRESHOLD:g} 1/s, not decaying, over at least {LYAP_MIN_TIME:g} s"
@@ -877,8 +877,8 @@ def _types_parts(ctx, entries, kinds, *, unbounded_excluded=False, question=RB.P
     for k in kinds:
         excl = ""
         if k == "unbounded" and unbounded_excluded:
-            excl = ("energy bounds every orbit with M > m: E >= g r (mu - 1) gives r <= E / (g (mu - 1)), and every "
-                    "computed orbit with mu > 1 stays inside its bound (analysis and atlas chapters)")
+            excl = ("energy bounds every orbit with $M > m$: $E \\ge g r (\\mu - 1)$ gives $r \\le E / (g (\\mu - 1))$, and every "
+                    "computed orbit with $\\mu > 1$ stays inside its bound (analysis and atlas chapters)")
         parts.append(existential(f"{k} motion occurs", crit[k], _kind_cases(ctx, entries, k, question),
                                  excluded_by=excl))
     return parts
@@ -897,7 +897,7 @@ def check_motion_types(ctx, spec):
         for p in _types_parts(ctx, above, ("singular", "nonsingular", "quasiperiodic", "bounded"), question=question):
             ps.append(p)
         ps.append(existential("periodic motion occurs", "an exactly periodic orbit from rest (brake-orbit scan at 90 deg, "
-                              f"1 < mu <= 25, periods up to {PERIOD_CAP:g} s) that returns to its start",
+                              f"$1 < \\mu \\le 25$, periods up to {PERIOD_CAP:g} s) that returns to its start",
                               [Case(f"mu* = {o.mu:.6f}", o.return_residual < TOL_RETURN,
                                     f"period {o.period:.4f} s, residual {o.return_residual:.1e}", "periodic_orbits")
                                for o in orbits]))
@@ -975,7 +975,7 @@ def check_singular_reversal(ctx, spec):
             b = simulate(e.mu, theta0=math.radians(e.theta0), r0=e.r0, rdot0=-e.rdot0,
                          thetadot0=-math.radians(e.thetadot0), g=e.g, t_max=horizon, dt=horizon / 20000, threshold=0.01)
         piv.append(Case(e.id, b.status == "singular",
-                        f"run backwards from r0 = {e.r0:g} m it reaches r <= 0.01 r0 after {b.t_end * 1e3:.3f} ms "
+                        f"run backwards from $r_0$ = {e.r0:g} m it reaches $r \\le 0.01\\, r_0$ after {b.t_end * 1e3:.3f} ms "
                         f"({b.status})", e.id))
         measured[f"backward_time_ms_{e.id}"] = float(b.t_end * 1e3)
     parts = (
@@ -983,8 +983,8 @@ def check_singular_reversal(ctx, spec):
                   "(a numerical check of the equations' reversibility along the orbit)",
                   f"back at the start within {TOL_RETURN:g} (dimensionless state distance)", rev),
         universal("an orbit launched outward from next to the pivot continues backwards into the pivot (so it is "
-                  "the time reverse of an orbit that reaches r = 0)",
-                  "the time-reversed run reaches r <= 0.01 r0 within 2 r0 / |rdot0|", piv),
+                  "the time reverse of an orbit that reaches $r = 0$)",
+                  "the time-reversed run reaches $r \\le 0.01\\, r_0$ within $2 r_0 / |\\dot r_0|$", piv),
     )
     return Outcome("Reverse the velocities of the paper's two shortest singular orbits at the threshold and integrate "
                    "back; run every catalogue orbit launched from the pivot backwards.", (parts,), measured, "paper-mu10")
@@ -993,26 +993,26 @@ def check_singular_reversal(ctx, spec):
 def check_collision_symmetric(ctx, spec):
     lims = ctx.collision_limits()
     cases = [Case(f"launch at {a:g} deg", all(L.returned) and abs(L.asymmetry_limit) + L.asymmetry_error <= TOL_SYMMETRY,
-                  f"return angle + launch angle extrapolated to eps -> 0: {L.asymmetry_limit:+.2e} rad "
-                  f"(error estimate {L.asymmetry_error:.1e}; at eps = {L.eps[0]:g} m: {L.asymmetry[0]:+.2e} rad)",
+                  f"return angle + launch angle extrapolated to $\\varepsilon \\to 0$: {L.asymmetry_limit:+.2e} rad "
+                  f"(error estimate {L.asymmetry_error:.1e}; at $\\varepsilon$ = {L.eps[0]:g} m: {L.asymmetry[0]:+.2e} rad)",
                   "collisions") for a, L in lims.items()]
     part = universal("the orbit returns to the pivot at minus its launch angle",
-                     f"every launch of the halving sequence returns, and |extrapolated return angle + launch angle| "
-                     f"+ its error estimate <= {TOL_SYMMETRY:g} rad", cases)
-    return Outcome("Launch at mu = 3 from r = eps with the energy of a launch from the pivot, halve eps repeatedly and "
-                   "extrapolate the return angle to eps -> 0 (Richardson).", ((part,),),
+                     f"every launch of the halving sequence returns, and the extrapolated return angle plus the launch angle, "
+                     f"in absolute value, plus its error estimate is at most {TOL_SYMMETRY:g} rad", cases)
+    return Outcome("Launch at $\\mu = 3$ from $r = \\varepsilon$ with the energy of a launch from the pivot, halve $\\varepsilon$ "
+                   "repeatedly and extrapolate the return angle to $\\varepsilon \\to 0$ (Richardson).", ((part,),),
                    {"n_launches": len(lims), "n_returned_all": sum(all(L.returned) for L in lims.values())}, "collisions")
 
 
 def check_collision_time(ctx, spec):
     lims = ctx.collision_limits()
     cases = [Case(f"launch at {a:g} deg", all(L.returned) and abs(L.tg_over_v_limit - 4.0) + L.tg_over_v_error <= TOL_LAW,
-                  f"T g / v extrapolated to eps -> 0: {L.tg_over_v_limit:.7f} (error estimate {L.tg_over_v_error:.1e}, "
-                  f"observed order {L.order_time:.3f}; at eps = {L.eps[0]:g} m: {L.tg_over_v[0]:.6f})", "collisions")
+                  f"$T g / v$ extrapolated to $\\varepsilon \\to 0$: {L.tg_over_v_limit:.7f} (error estimate {L.tg_over_v_error:.1e}, "
+                  f"observed order {L.order_time:.3f}; at $\\varepsilon$ = {L.eps[0]:g} m: {L.tg_over_v[0]:.6f})", "collisions")
              for a, L in lims.items()]
-    part = universal("T g / v = 4 in the limit of a launch from the pivot",
-                     f"|extrapolated T g / v - 4| + its error estimate <= {TOL_LAW:g}", cases)
-    return Outcome("The same launches as wiki-8: return time over v / g, extrapolated to eps -> 0.", ((part,),),
+    part = universal("$T g / v = 4$ in the limit of a launch from the pivot",
+                     f"$|T g / v - 4|$ extrapolated, plus its error estimate, at most {TOL_LAW:g}", cases)
+    return Outcome("The same launches as wiki-8: return time over $v / g$, extrapolated to $\\varepsilon \\to 0$.", ((part,),),
                    {f"tg_over_v_limit_{a:g}deg": L.tg_over_v_limit for a, L in lims.items()}, "collisions")
 
 
@@ -1108,9 +1108,9 @@ def check_first_few(ctx, spec):
 
 def _radius_part(ctx, es):
     cases = [Case(_label(e), bool(within_radius(ctx.classes[e.id].r_max, e.r0)),
-                  f"r_max = {ctx.classes[e.id].r_max / e.r0:.4f} r0 (energy bound {ctx.classes[e.id].energy_bound / e.r0:.4f} r0)",
+                  f"$r_{{\\max}}$ = {ctx.classes[e.id].r_max / e.r0:.4f} $r_0$ (energy bound {ctx.classes[e.id].energy_bound / e.r0:.4f} $r_0$)",
                   e.id) for e in es]
-    return universal("r_max <= r0", "r_max <= r0 (1 + 1e-9): a slack for round-off only", cases)
+    return universal("$r_{\\max} \\le r_0$", "$r_{\\max} \\le r_0 (1 + 10^{-9})$: a slack for round-off only", cases)
 
 
 def check_radius(ctx, spec):
@@ -1193,7 +1193,7 @@ def inspect_default(fn, name):
 def _claims_as_parts(claims):
     parts = []
     for c in claims:
-        case = Case(c.id, c.verdict == REPRODUCED, f"verdict: {c.verdict}", "ledger")
+        case = Case(c.id, c.verdict == REPRODUCED, f"its own verdict is {c.verdict}", "ledger")
         if c.verdict in (REPRODUCED, REFUTED):
             parts.append(universal(f"{c.id}: {c.claim}", "the claim's own verdict", [case]))
         elif c.verdict == UNTESTABLE:
@@ -1264,7 +1264,7 @@ def check_pujol(ctx, spec):
     rows = [r for r in ctx.pujol() if r.quantity.startswith("fixed point")]
     cases = [Case(f"{r.case}: {r.quantity}", abs(r.ours - r.published) <= TOL_PUJOL,
                   f"published {r.published:.6f}, ours {r.ours:.6f} ({r.digits} digits agree)", "pulleys") for r in rows]
-    part = universal("the fixed point agrees with the published value", f"|ours - published| <= {TOL_PUJOL:g} in the "
+    part = universal("the fixed point agrees with the published value", f"$|$ours $-$ published$|$ at most {TOL_PUJOL:g} in the "
                      "published unit", cases)
     measured = {}
     for i, r in enumerate(rows):
@@ -1287,7 +1287,7 @@ def check_pujol_inertia(ctx, spec):
                                              f"{row.ours:.3f} ({row.ours:.1%}), against the stated {row.published:.0%}; "
                                              f"(context, not the criterion: I_p itself is consistent, since a fall time of "
                                              f"{fall:.3f} s, {abs(fall - printed_fall):.3f} s from their "
-                                             f"{printed_fall:g} s, gives the printed {ip.printed} kg m^2)",
+                                             f"{printed_fall:g} s, gives the printed {ip.printed} kg m$^2$)",
                                              "pulleys")])
     return Outcome("Their fall-time formula with their data and its stated timing error, propagated.", ((part,),),
                    {"relative_uncertainty": row.ours, "stated": row.published, "inertia": ip.ours}, "pulleys")

@@ -10,7 +10,7 @@ import math
 import re
 
 from sam.book.ledger import PARTLY, REFUTED, REFUTED_TESTABLE, REPRODUCED, REPRODUCED_TESTABLE, UNTESTABLE, VERDICTS
-from sam.book.report import markdown_table
+from sam.book.report import cut, markdown_table
 
 __all__ = ["claim_anchor", "claim_ref", "page_links", "by_source_summary", "verdict_counts_table", "verdict_list", "claim_markdown", "contradicted", "right_and_wrong",
            "sources_markdown", "claim_title", "contradicted_markdown", "VERDICT_MEANING"]
@@ -82,7 +82,7 @@ def verdict_list(ledger: dict) -> str:
     """One line per claim: id, verdict, the claim (shortened)."""
     rows = []
     for c in ledger["claims"]:
-        text = c["claim"] if len(c["claim"]) <= 110 else c["claim"][:107].rsplit(" ", 1)[0] + " ..."
+        text = cut(c["claim"], 110)
         rows.append((claim_ref(c["id"]), f"**{c['verdict']}**", text))
     return markdown_table(["claim", "verdict", "what it says"], rows)
 
@@ -101,17 +101,15 @@ def _cases_markdown(parts):
     for p in parts:
         if not p["cases"]:
             continue
-        lines.append(f"*{p['statement']}*:")
-        lines += [f"  - {'yes' if cs['ok'] else 'no'}: {cs['name']}: {cs['detail']} ({_link(cs['evidence'])})"
+        lines.append(f"*{p['statement'].rstrip('. ')}*:")
+        lines += [f"  - **{'yes' if cs['ok'] else 'no'}**, {cs['name']}: {cs['detail']} ({_link(cs['evidence'])})"
                   for cs in p["cases"]]
     return page_links("\n".join(lines))
 
 
 def claim_title(claim: dict, width: int = 90) -> str:
     """The one-line title of a claim's entry: id, verdict and its words shortened to about ``width`` characters."""
-    text = " ".join(claim["claim"].split())
-    if len(text) > width:
-        text = text[: width - 1].rsplit(" ", 1)[0].rstrip(",;:") + "\u2026"
+    text = cut(" ".join(claim["claim"].split()), width, "\u2026")
     return f"**{claim['id']}** \u00b7 *{claim['verdict']}* \u00b7 {text}"
 
 
@@ -122,7 +120,7 @@ def claim_markdown(claim: dict, sources: dict) -> str:
     kind = "quotation" if claim["wording"] == "quotation" else "the project's summary of the source, not a quotation"
     out = [f"> {claim['claim']}", "",
            f"*{kind}*; source: {claim['cite']}, {claim['where']} (citation under Sources).", "",
-           f"Rule: **{claim['rule']}**. Check: {claim['check']}", ""]
+           f"Rule: **{claim['rule']}**.", ""]
     multi = len(claim["readings"]) > 1
     for i, r in enumerate(claim["readings"], 1):
         head = f"Reading {i}{' (the one the text supports best; the claim takes its verdict)' if multi and i == 1 else ''}"
@@ -153,7 +151,24 @@ def contradicted(ledger: dict) -> list[dict]:
 
 
 def _short(text, n=140):
-    return text if len(text) <= n else text[: n - 3].rsplit(" ", 1)[0] + " ..."
+    return cut(text, n)
+
+
+def _sentences(text: str, n: int = 300) -> str:
+    """``text`` cut after its last whole sentence (or clause) within about ``n`` characters, ending with a full
+    stop: never a sentence that stops short (a single over-long sentence is cut at a word, with "...")."""
+    text = " ".join(str(text).split())
+    if len(text) > n:
+        head = text[:n]
+        end = max(head.rfind(". "), head.rfind("; "))
+        text = head[:end] if end > n // 3 else cut(text, n)
+    return finish(text)
+
+
+def finish(text: str) -> str:
+    """``text`` ending with a full stop (or its own ``.``, ``!``, ``?``, ``...``)."""
+    text = str(text).rstrip()
+    return text if not text or text.endswith((".", "!", "?", "\u2026")) else text + "."
 
 
 def right_and_wrong(ledger: dict, source: str) -> tuple[str, str, str]:
@@ -205,8 +220,8 @@ def right_and_wrong(ledger: dict, source: str) -> tuple[str, str, str]:
                     why = p["counterexample"] or p["reason"]
                 else:
                     why = p["reason"]
-                label = p["statement"] if len(use) > 1 else ""
-                subs.append(f"  - {label + ': ' if label else ''}{page_links(_short(why, 300))}")
+                label = p["statement"].rstrip(". ") if len(use) > 1 else ""
+                subs.append(f"  - {label + ': ' if label else ''}{page_links(_sentences(why, 300))}")
             items.append("\n".join([head_k, *subs]))
     return tuple("\n".join(lists[v]) or "- none" for v in (REPRODUCED, REFUTED, UNTESTABLE))
 
@@ -228,5 +243,5 @@ def by_source_summary(ledger: dict) -> str:
 
 def contradicted_markdown(ledger: dict) -> str:
     """The list of every refuted statement with its counterexample, each claim linked to its entry."""
-    return "\n".join(f"- **{claim_ref(x['id'])}** ({x['statement']}): {page_links(x['counterexample'])}"
+    return "\n".join(f"- **{claim_ref(x['id'])}** ({x['statement'].rstrip('. ')}): {page_links(finish(x['counterexample']))}"
                      for x in contradicted(ledger)) or "Nothing was refuted."

@@ -46,11 +46,12 @@ def file_table(text: str) -> tuple:
     """
     return ["item", "value"], [
         ("repository", paper.LISTING_REPOSITORY),
-        ("file", "`main.py`"),
+        ("file", f"[the repository's program file]({paper.LISTING_REPOSITORY.rstrip('/')}/blob/{paper.LISTING_COMMIT}/"
+                 f"{paper.LISTING_PATH.name})"),
         ("commit that last changed it", f"`{paper.LISTING_COMMIT}`"),
         ("git blob id, published", f"`{paper.LISTING_BLOB}`"),
         ("git blob id of the copy read here", f"`{paper.git_blob_id(paper.LISTING_PATH.read_bytes())}`"),
-        ("copy in this repository", f"`{paper.LISTING_PATH.relative_to(REPO_ROOT).as_posix()}`"),
+        ("copy in this book's repository", "kept byte for byte beside the book's tests, with a note of its source"),
         ("lines", len(text.splitlines())),
     ]
 
@@ -171,5 +172,5 @@ def closing_sentence(path, seconds: float) -> str:
     """Where the page's results are saved, and how long the page took (``seconds``, >= 0)."""
     if isinstance(seconds, bool) or not isinstance(seconds, (int, float)) or not seconds >= 0:
         raise ValueError(f"seconds must be a number >= 0 (got {seconds!r})")
-    return (f"The results of this page are saved in `{Path(path).name}` (its checks and findings as data). "
+    return (f"The checks and findings of this page are also saved as data, for other programs to read. "
             f"This page took {seconds:.0f} s.")

@@ -28,6 +28,7 @@ figure drawn once). The provenance and conclusions pages:
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 
 import numpy as np
@@ -651,11 +652,57 @@ def png_image(fig):
     return Image(data=buf.getvalue(), format="png")
 
 
+#: A number in e-notation as Python prints it: ``1e-09``, ``6.555e-06``, ``+2.1e+03`` (a sign or a decimal point
+#: required, so that a commit id such as ``12e45`` is never read as one).
+_E_NUMBER = re.compile(r"(?<![\w.])([+-]?\d+(?:\.\d+)?)e([+-]\d+|\d+(?=\b))(?![\w.])")
+#: What :func:`typeset_numbers` leaves alone: inline code, link targets, maths already typeset.
+_PROTECTED = re.compile(r"(`+)[^`]*?\1|\]\([^)]*\)|\$\$.*?\$\$|\$[^$]+\$", re.S)
+
+
+def _power(m, in_math: bool) -> str:
+    mant, exp = m.group(1), int(m.group(2))
+    sign = "-" if mant.startswith("-") else ""
+    mant = mant.lstrip("+-")
+    tex = f"10^{{{exp}}}" if float(mant) == 1.0 else f"{mant} \\times 10^{{{exp}}}"
+    tex = sign + tex
+    return tex if in_math else f"${tex}$"
+
+
+def typeset_numbers(text: str) -> str:
+    """``text`` (Markdown) with every number in e-notation written ``m × 10^n`` in MathJax (``1e-09`` is
+    ``$10^{-9}$``, ``6.555e-06`` is ``$6.555 \\times 10^{-6}$``), inside maths too; code spans and link
+    targets are left as they are.
+
+    >>> print(typeset_numbers("residual 7.83e-09, `1e-3`, $r (1 + 1e-09)$"))
+    residual $7.83 \\times 10^{-9}$, `1e-3`, $r (1 + 10^{-9})$
+    """
+    out, pos = [], 0
+    for m in _PROTECTED.finditer(text):
+        out.append(_E_NUMBER.sub(lambda n: _power(n, False), text[pos:m.start()]))
+        seg = m.group(0)
+        out.append(_E_NUMBER.sub(lambda n: _power(n, True), seg) if seg.startswith("$") else seg)
+        pos = m.end()
+    out.append(_E_NUMBER.sub(lambda n: _power(n, False), text[pos:]))
+    return "".join(out)
+
+
+def cut(text: str, n: int, tail: str = " ...") -> str:
+    """``text`` shortened at a word to at most about ``n`` characters plus ``tail``, never inside a ``$...$``
+    formula (the cut moves back before an unclosed one)."""
+    if len(text) <= n:
+        return text
+    kept = text[: max(1, n - len(tail))].rsplit(" ", 1)[0]
+    if kept.count("$") % 2:
+        kept = kept[: kept.rfind("$")].rstrip()
+    return kept.rstrip(",;:") + tail
+
+
 def say(text) -> None:
-    """Display ``text`` as Markdown in a notebook (the chapters' one way to print prose)."""
+    """Display ``text`` as Markdown in a notebook (the chapters' one way to print prose), its e-notation numbers
+    typeset (:func:`typeset_numbers`)."""
     from IPython.display import Markdown, display
 
-    display(Markdown(text))
+    display(Markdown(typeset_numbers(text) if isinstance(text, str) else text))
 
 
 def display_figures(figs) -> None:
