@@ -111,3 +111,14 @@ def test_a_bad_figure_layout_is_named(per_figure, ncols, name):
         check_layout(per_figure, ncols)
     with pytest.raises(ValueError, match=rf"^{name} must be an integer >= 1"):
         next(scan_figures([], per_figure=per_figure, ncols=ncols))  # also where the figures are drawn
+
+
+def test_findings_paragraph_opens_with_the_counts_and_the_printed_figures(page):
+    text = P.findings_markdown(page)
+    n = len(page.scan.orbits)
+    smiles = sum(b.orbit.turning_points == 2 for b in page.scan.orbits)
+    assert f"**{n}** exactly periodic orbits" in text and f"**{smiles}** pendulum-like smiles" in text
+    assert f"**{n - smiles}** orbits with loops" in text
+    for m in page.shown:
+        assert f"[{m.figure_id}]({m.figure_id}.ipynb)" in text
+    assert text.count("$") % 2 == 0 and text.endswith(".")

@@ -21,7 +21,7 @@ from sam.analysis.periodic import MU_RESOLVED, PERIOD_TOL, BrakeOrbit, BrakeOrbi
 from sam.book.catalogue import load_catalogue, load_groups
 from sam.analysis.vocabulary import PRINTED_ROUNDING  # half a unit of the captions' third decimal
 
-__all__ = ["ORBITS_CSV", "CSV_COLUMNS", "orbits_csv", "write_orbits_csv", "collapsed_table",
+__all__ = ["findings_markdown", "ORBITS_CSV", "CSV_COLUMNS", "orbits_csv", "write_orbits_csv", "collapsed_table",
            "PRINTED_GROUPS", "PRINTED_ROUNDING", "printed_figures", "PrintedMatch", "match_printed",
            "nearest_orbits", "SCAN_FILE", "scan_summary", "write_scan_summary", "ScanPage", "run_scan",
            "glue_values", "scan_markdown", "unresolved_note", "printed_table", "orbits_table", "shown_markdown"]
@@ -256,6 +256,23 @@ def orbits_table(page: ScanPage) -> tuple:
                      f"{b.mu_shift:+.1e}{'' if b.resolved else ' (not resolved)'}",
                      f"{m.figure_id} ({m.figure_mu:g})", f"{m.distance:.5f}", "**yes**" if m.shown else "no"))
     return headers, rows
+
+
+def findings_markdown(page: ScanPage) -> str:
+    """The page's result in a few sentences: how many exactly periodic orbits from rest the scan finds, of which
+    kinds, and which of them a printed figure shows (the page opens with it; the method follows)."""
+    scan, shown = page.scan, page.shown
+    n = len(scan.orbits)
+    smiles = sum(b.orbit.turning_points == 2 for b in scan.orbits)
+    figs = ", ".join(f"[{m.figure_id}]({m.figure_id}.ipynb) ($\\mu^*$ = {m.orbit.mu:.6f}, period {m.orbit.period:.3f} s)"
+                     for m in shown)
+    which = (f"**{len(shown)}** of them {'is' if len(shown) == 1 else 'are'} drawn by a printed figure within the "
+             f"rounding of its $\\mu$: {figs}." if shown else "**none** of them is drawn by a printed figure within the "
+             "rounding of its $\\mu$.")
+    return (f"From rest at $\\theta_0$ = {page.theta0_deg:+g}° and ${scan.mu_min:g} < \\mu \\le {scan.mu_max:g}$, this scan finds "
+            f"**{n}** exactly periodic orbits with a minimal period of at most {scan.max_period:g} s: **{smiles}** "
+            f"pendulum-like smiles and **{n - smiles}** orbits with loops ({len(page.resolved)} of the {n} resolved by "
+            f"the step). {which} The figure shows them all; how they were found follows below.")
 
 
 def shown_markdown(page: ScanPage) -> str:
