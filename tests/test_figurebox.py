@@ -57,6 +57,24 @@ def test_the_box_of_a_gallery_figure_says_inferred_and_a_page_run_by_hand_has_no
     assert "No claim of the ledger uses it" in FB.paper_box(g, entries, None, {"claims": []})
 
 
+def test_the_gallery_table_has_the_paper_s_twelve_images_in_order_from_the_box_s_homes():
+    entries = load_catalogue()
+    papers = sorted((e for e in entries if e.paper is not None), key=lambda e: e.paper["position"])
+    studies = {e.id: STUDY for e in papers}
+    headers, rows = FB.gallery_table(entries, studies, LEDGER)
+    assert tuple(headers) == FB.GALLERY_HEADERS and len(rows) == len(papers) == 12
+    for k, (e, row) in enumerate(zip(papers, rows), 1):
+        where, caption, claims, here, verdict, wiki = row
+        assert where.startswith(f"{k} of 12 (") and caption == f"\u201c{e.paper['caption']}\u201d"
+        assert here.startswith(f"[{e.id}]({e.id}.ipynb): the paper's program: ") and verdict == f"**{R.ROBUST}**"
+        assert (wiki == f"[search Commons]({FB.commons_url(e)})") == (e.group == "wikipedia-comparison")
+    row = rows[[e.id for e in papers].index("wiki-mu2.394")]
+    assert "{ref}`paper-radius <paper-radius>` (refuted, this figure a counterexample)" in row[2]
+    assert rows[[e.id for e in papers].index("paper-mu10")][2] == "none"
+    assert FB.gallery_table(entries, {}, None)[1][0][2:5] == ("the ledger is not part of this build",
+                                                              "[wiki-mu21](wiki-mu21.ipynb)", "not computed")
+
+
 def test_trust_figure_fades_after_the_agreement_time_and_draws_the_bound():
     traj = sam.simulate(8.9, theta0=math.radians(-90.0), t_max=20.0)
     fig = trust_figure(traj, solid_until=8.96)

@@ -957,15 +957,29 @@ def _launch_table(members, catalogue=None) -> list[str]:
             "|---|---|---|---|", *rows, ""]
 
 
-def gallery_markdown(catalogue=None) -> str:
-    """The gallery page: every catalogue figure, grouped, glued from its page."""
+def gallery_markdown(catalogue=None, outdir: Path = DEFAULT_OUTDIR) -> str:
+    """The gallery page: the paper's twelve images against this book's (one table, from the homes the figure pages
+    read: :func:`sam.book.figurebox.gallery_table`), then every catalogue figure, grouped, glued from its page."""
+    from sam.book import figurebox
     from sam.book.catalogue import load_catalogue, load_groups
+    from sam.book.report import markdown_table
+    from sam.book.robustnesschapter import load_studies
     from sam.core.figures import paper_title
 
     groups = load_groups(catalogue)
     entries = load_catalogue(catalogue)
+    table = markdown_table(*figurebox.gallery_table(entries, load_studies(outdir, entries),
+                                                    figurebox.load_ledger(outdir)))
     out = [
         "# Gallery",
+        "",
+        "## The paper's twelve images, paper vs here",
+        "",
+        "Each of the seed paper's images in its order (its six reproductions of the Wikipedia article's figures, then "
+        "its six own trajectories): its caption as printed, the claims of the ledger that use it with their verdicts, "
+        "and what this book's rebuilt figure shows, with the robustness verdict of its outcome.",
+        "",
+        table,
         "",
         "Every figure of the book, shown as on its own page, grouped as in the catalogue of figures.",
         "Under each figure: the caption the paper's program puts",
@@ -1327,7 +1341,7 @@ def _build_locked(args, outdir, catalogue, jobs, t_start) -> int:
                                  counter=counter, total=total)
         print(f"notebooks: {len(executed)} executed, {total - len(executed)} skipped (unchanged)")
         if html:
-            _write_if_changed(outdir / "gallery.md", gallery_markdown(catalogue))
+            _write_if_changed(outdir / "gallery.md", gallery_markdown(catalogue, outdir))
             # the chapters this build executed (or found up to date): a
             # template that appeared while it ran waits for the next build
             present = {j.name for j in jobs if j.kind == "chapter" and j.output.exists()}

@@ -13,10 +13,14 @@ from pathlib import Path
 
 from sam.book.robustnesschapter import orbit_text, program_text
 
-__all__ = ["ARTICLE_URL", "claims_using", "paper_box", "load_ledger", "page_box"]
+__all__ = ["ARTICLE_URL", "COMMONS_SEARCH", "commons_url", "claims_using", "paper_box", "load_ledger", "page_box",
+           "gallery_table", "GALLERY_HEADERS"]
 
 #: The Wikipedia article the seed paper checks (its reference [4]); the build cannot see it.
 ARTICLE_URL = "https://en.wikipedia.org/wiki/Swinging_Atwood%27s_machine"
+#: Wikimedia Commons' search, where the article's images are kept (the build cannot see Commons, so it links a search
+#: for the article's figure by its printed mass ratio, not a file name it could not check).
+COMMONS_SEARCH = "https://commons.wikimedia.org/w/index.php?search="
 #: Ids of the groups that name where a figure comes from (the catalogue's groups).
 _WIKI_COMPARISON, _PAPER_OWN, _GALLERY = "wikipedia-comparison", "paper-own", "wikipedia-gallery"
 
@@ -56,14 +60,61 @@ def _where(entry, entries) -> str:
     return f"Not one of the paper's images: {entry.source}."
 
 
+def commons_url(entry) -> str | None:
+    """The Wikimedia Commons search for the Wikipedia image a comparison figure reproduces (None for the others)."""
+    if entry.group != _WIKI_COMPARISON:
+        return None
+    from urllib.parse import quote_plus
+
+    return COMMONS_SEARCH + quote_plus(f"Swinging Atwood's machine mu {entry.mu:g}")
+
+
+def _claims_text(ledger: dict | None, figure_id: str) -> str:
+    if ledger is None:
+        return "the ledger is not part of this build"
+    used = claims_using(ledger, figure_id)
+    if not used:
+        return "none"
+    from sam.book.ledgerpage import claim_ref
+
+    return "; ".join(f"{claim_ref(cid)} ({verdict}{', this figure a counterexample' if counter else ''})"
+                     for cid, verdict, counter in used)
+
+
+#: The columns of the gallery's paper-vs-here table (:func:`gallery_table`).
+GALLERY_HEADERS = ("the paper's image", "its caption", "claims of the ledger that use it", "rebuilt here",
+                   "robust or artefact", "Wikipedia's image")
+
+
+def gallery_table(entries, studies: dict, ledger: dict | None) -> tuple:
+    """``(headers, rows)``: one row per image of the paper (the entries with ``paper:``, in the paper's order), from
+    the same homes as each figure page's box: its place and caption (the catalogue), the ledger's claims that use it
+    with their verdicts, linked to their entries, the rebuilt figure's two answers and its robustness verdict (the
+    robustness study), and for the Wikipedia comparisons a Commons search for the article's image."""
+    entries = list(entries)
+    papers = sorted((e for e in entries if e.paper is not None), key=lambda e: e.paper["position"])
+    rows = []
+    for e in papers:
+        where = _where(e, entries).removeprefix("The seed paper's image ").rstrip(".")
+        d = studies.get(e.id)
+        here = (f"[{e.id}]({e.id}.ipynb): the paper's program: {program_text(d)}; the orbit: {orbit_text(d)}"
+                if d is not None else f"[{e.id}]({e.id}.ipynb)")
+        url = commons_url(e)
+        rows.append((where, f"\u201c{e.paper['caption']}\u201d", _claims_text(ledger, e.id), here,
+                     f"**{d['verdict']}**" if d is not None else "not computed",
+                     f"[search Commons]({url})" if url else "not a comparison"))
+    return list(GALLERY_HEADERS), rows
+
+
 def paper_box(entry, entries, study: dict | None, ledger: dict | None) -> str:
     """The box (MyST Markdown) of ``entry``'s page; ``entries`` the whole catalogue (for the counts)."""
     lines = [_where(entry, entries)]
     if entry.paper is not None:
         lines.append(f"Its caption: \u201c{entry.paper['caption']}\u201d.")
         if entry.group == _WIKI_COMPARISON:
-            lines.append(f"Wikipedia's image is in the [article]({ARTICLE_URL}); this build cannot see it, so the two "
-                         "pictures are not compared here (the ledger's claim paper-images).")
+            lines.append(f"Wikipedia's image is in the [article]({ARTICLE_URL}) ([search Commons]({commons_url(entry)}) "
+                         "for its file); this build cannot see it, so the two pictures are not compared here (the "
+                         "ledger's claim paper-images).")
         says = entry.paper.get("says") or []
         if says:
             lines.append("What the paper says about it:\n\n" + "\n".join(f"> \u201c{q}\u201d\n>" for q in says).rstrip(">\n"))
