@@ -170,3 +170,16 @@ def test_long_tables_are_left_out_with_a_note(report):
         assert int(head.split()[0]) > P.LONG_TABLE_ROWS
     if state["long_tables"]:
         assert text.count("is left out of print") >= state["long_tables"]
+
+
+def test_the_explorer_is_printed_as_a_still_image(report):
+    out, state, reader, text = report
+    chapters = state["chapters"]
+    k = next(i for i, c in enumerate(chapters) if _norm(c["title"]) == "Interactive explorer")
+    first = chapters[k]["page"]
+    last = chapters[k + 1]["page"] - 1 if k + 1 < len(chapters) else len(reader.pages)
+    pages = range(first - 1, last)
+    assert sum(len(reader.pages[i].images) for i in pages) >= 1, f"no image on the explorer's pages {first}-{last}"
+    words = _norm(" ".join(reader.pages[i].extract_text() for i in pages))
+    assert "The explorer's figure for its starting values" in words
+    assert "Drag a slider" not in words  # the screen's instructions are not printed

@@ -545,6 +545,39 @@ def static_explorer_html(values: Mapping, caption: str = "") -> str:
     )
 
 
+def print_still_html(png: bytes, caption: str = "") -> str:
+    """The explorer in print: its figure for the starting values as a still image (``png``, the kernel's figure),
+    with ``caption``. Hidden on screen everywhere (its inline style and the ``hidden`` attribute: JupyterLab and
+    Voila load no book style sheet); the book's print style sheet (``sam-print.css``) shows it, since neither the
+    sliders nor the canvas of the static explorer mean anything on paper."""
+    if not isinstance(png, (bytes, bytearray)) or not bytes(png).startswith(b"\x89PNG"):
+        raise ValueError("png must be the bytes of a PNG image")
+    data = base64.b64encode(bytes(png)).decode("ascii")
+    cap = (f"<p>{html.escape(caption)}</p>" if caption else "")
+    return (
+        '<div class="sam-print-only sam-explorer-still" hidden style="display:none">'
+        f'<img src="data:image/png;base64,{data}" alt="The explorer\'s figure for its starting values" '
+        'style="max-width:100%;height:auto">'
+        f"{cap}<p>In the web edition of this book every value can be changed and the orbit is drawn again.</p></div>"
+    )
+
+
+def print_still(explorer: "Explorer", figure_id: str = DEFAULT_FIGURE, *, parameter: str = "figure_id"):
+    """The explorer's still image for print (:func:`print_still_html`) as an ``IPython.display.HTML``: the
+    figure ``explorer`` draws for the starting values of catalogue figure ``figure_id``."""
+    from IPython.display import HTML
+
+    from sam.book.catalogue import get_entry
+
+    from PIL import Image
+
+    entry = get_entry(figure_id, name=parameter)
+    buf = io.BytesIO()  # the widget's PNG, in 64 colours: a line drawing, a quarter of the bytes
+    Image.open(io.BytesIO(explorer.png())).convert("RGB").quantize(colors=64).save(buf, format="PNG", optimize=True)
+    return HTML(print_still_html(buf.getvalue(), caption=f"The explorer's figure for its starting values, those of "
+                                                         f"the figure {entry.title}."))
+
+
 def static_explorer(figure_id: str = DEFAULT_FIGURE, *, parameter: str = "figure_id", **overrides):
     """The static explorer for catalogue figure ``figure_id``, as an ``IPython.display.HTML``.
 
