@@ -591,7 +591,7 @@ def reader_today(*, timeout: float = 600.0) -> tuple:
             "the singular-exit message's format '%.2 f' raises on every singular run",
             f"the file contains '%.2 f' {published.count('%.2 f')} time(s), at line {fmt_line}; mu = 10, "
             f"theta0 = -90 deg exits with status {run.returncode} in that line: {run.error or 'no error'}; "
-            ("the arrays are saved" if run.variables is not None else "no arrays are saved"),
+            f"{'the arrays are saved' if run.variables is not None else 'no arrays are saved'}",
             run.returncode != 0
             and "ValueError: unsupported format character ' '" in run.error
             and "%.2 f" in run.error_line[1],
