@@ -15,7 +15,6 @@ from pathlib import Path
 
 from sam.analysis import paper
 from sam.book.catalogue import get_entry, load_catalogue
-from sam.core.paths import REPO_ROOT
 
 __all__ = ["REPORT_FILE", "file_table", "parameters_sentence", "listing_markdown", "patches_table", "diff_example",
            "paper_entries", "checks_table", "checks_summary", "messages_table", "findings_table", "pivot_message",
