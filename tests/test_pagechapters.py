@@ -110,7 +110,7 @@ def test_findings_table_and_the_pivot_message():
     with pytest.raises(ValueError, match="ListingFinding"):
         PC.findings_table([("a", "claim", "seen", True)])
     e = get_entry("pivot-mu3-teardrop")
-    assert PC.pivot_message(e.id) == f"`{e.id}` ({e.title}): *{e.simulate().message}*"
+    assert PC.pivot_message(e.id) == f"`{e.id}` ({e.title}) prints:\n\n```text\n{e.simulate().message}\n```"
 
 
 def test_write_report_and_the_closing_sentence(tmp_path):

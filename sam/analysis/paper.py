@@ -614,8 +614,8 @@ def reader_today(*, timeout: float = 600.0) -> tuple:
     out.append(
         ListingFinding(
             "percentage",
-            "the singular message's percentage is threshold * r0 * 100, not a percentage of r0 when r0 != 1",
-            f"r0 = {p.r0:g} m, threshold = {p.threshold:g} (r <= {p.threshold * p.r0:g} m, "
+            "the singular message's percentage is threshold × r0 × 100, not a percentage of r0 when r0 ≠ 1",
+            f"r0 = {p.r0:g} m, threshold = {p.threshold:g} (r ≤ {p.threshold * p.r0:g} m, "
             f"{p.threshold * 100:g}% of r0): the listing prints '{m.group(0) if m else 'no percentage'}'",
             m is not None and printed == round(p.threshold * p.r0 * 100, 4) and printed != p.threshold * 100,
         )

@@ -44,19 +44,20 @@ PIVOT_BACKWARD_FACTOR = 2.0
 #: ... where "reaches the pulley" is ``r <= PIVOT_FRACTION * r0``.
 PIVOT_FRACTION = 0.01
 
+#: The definitions as the book prints them (Markdown, maths in MathJax).
 TERMS = {
     "singular": "the run stops because the swinging mass comes within the singularity threshold of the pulley "
-                "(r <= threshold r0, the paper's definition; threshold 0.01 for the paper's figures)",
-    "non-singular": "the run reaches its t_max without coming within the threshold of the pulley; an orbit launched "
+                "($r \\le$ threshold $\\cdot\\, r_0$, the paper's definition; threshold 0.01 for the paper's figures)",
+    "non-singular": "the run reaches its $t_{\\max}$ without coming within the threshold of the pulley; an orbit launched "
                     "from the pivot is never a non-singular instance",
-    "bounded": "mu > 1 and r stays within the energy bound r0 (mu - cos theta0)/(mu - 1)",
-    "periodic": f"an exactly periodic orbit (r and theta repeat after a period T) lies within {PRINTED_ROUNDING:g} of "
-                f"the printed mu, with T at most {PERIOD_CAP:g} s (at least five repetitions in an 80-s figure)",
+    "bounded": "$\\mu > 1$ and $r$ stays within the energy bound $r_0 (\\mu - \\cos\\theta_0)/(\\mu - 1)$",
+    "periodic": f"an exactly periodic orbit ($r$ and $\\theta$ repeat after a period $T$) lies within {PRINTED_ROUNDING:g} "
+                f"of the printed $\\mu$, with $T$ at most {PERIOD_CAP:g} s (at least five repetitions in an 80-s figure)",
     "recurrent": f"the run comes back within {PERIODIC_TOL:g} of its start (dimensionless state distance) during the "
                  "run: the figure repeats itself, which does not make the orbit periodic",
     "chaotic": "the largest Lyapunov exponent is positive and not decaying (the criteria of the analysis chapter)",
     "launched from the pivot": "the run starts next to the pulley moving away from it: run backwards, it reaches "
-                               f"r <= {PIVOT_FRACTION:g} r0 within {PIVOT_BACKWARD_FACTOR:g} r0 / rdot0; it is "
+                               f"$r \\le {PIVOT_FRACTION:g}\\, r_0$ within ${PIVOT_BACKWARD_FACTOR:g}\\, r_0 / \\dot r_0$; it is "
                                "singular by construction",
 }
 

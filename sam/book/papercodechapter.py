@@ -154,9 +154,10 @@ def findings_table(findings) -> tuple:
 
 
 def pivot_message(figure_id: str) -> str:
-    """The message ``sam`` prints for a catalogue figure, after its id and title."""
+    """The message ``sam`` prints for a catalogue figure, after its id and title, as a literal block (what a
+    program prints is shown as printed, not as prose)."""
     e = get_entry(figure_id)
-    return f"`{e.id}` ({e.title}): *{e.simulate().message}*"
+    return f"`{e.id}` ({e.title}) prints:\n\n```text\n{e.simulate().message}\n```"
 
 
 def write_report(outdir, checks, findings) -> Path:
