@@ -44,12 +44,18 @@ PENDING: set = set()  # none left: the figure pages and the robustness chapter n
 LEFT: set = set()
 
 
-def offences(text: str) -> list:
-    """``[(what, match, context)]`` of every pattern found in ``text``."""
+#: Patterns about maths, not applied inside code (an expression quoted from a program is code, not a formula).
+MATH_PATTERNS = {"an ASCII formula", "a number in e-notation"}
+
+
+def offences(text: str, code_free: str | None = None) -> list:
+    """``[(what, match, context)]`` of every pattern found in ``text``; the maths patterns in ``code_free`` (the
+    same text without its code) when given."""
     out = []
     for what, rx in RX:
-        for m in rx.finditer(text):
-            out.append((what, m.group(0), text[max(0, m.start() - 40): m.end() + 40].replace("\n", " ")))
+        searched = code_free if code_free is not None and what in MATH_PATTERNS else text
+        for m in rx.finditer(searched):
+            out.append((what, m.group(0), searched[max(0, m.start() - 40): m.end() + 40].replace("\n", " ")))
     return out
 
 
@@ -77,26 +83,41 @@ class _Prose(HTMLParser):
     #: "how this page was made" block (``sam-made``), which may name code like the methods appendix.
     SKIP_TOKENS = {"math", "sam-made"}
 
-    def __init__(self, math: bool = False):
+    def __init__(self, math: bool = False, code: bool = True):
         self.keep_math = math
+        self.keep_code = code
         super().__init__(convert_charrefs=True)
         self.stack = []  # (tag, skipping)
         self.in_article = 0
         self.parts = []
 
+    VOID = {"br", "img", "hr", "meta", "link", "input", "wbr", "source", "col", "area", "base", "embed", "param",
+            "track"}
+
+    def handle_startendtag(self, tag, attrs):
+        # ``<img ... />``: a start tag only (HTMLParser's default also calls handle_endtag, which would unwind the
+        # stack to the article and leave the rest of the page unread)
+        self.handle_starttag(tag, attrs)
+
     def handle_starttag(self, tag, attrs):
-        if tag in ("br", "img", "hr", "meta", "link", "input", "wbr"):
+        if tag in self.VOID:
             return
         a = dict(attrs)
         cls = a.get("class") or ""
-        tokens = set(cls.split()) - ({"math"} if self.keep_math else set())
-        skipping = bool(self.stack and self.stack[-1][1]) or tag in self.SKIP_TAGS or any(
-            c in cls for c in self.SKIP_CLASSES) or bool(tokens & self.SKIP_TOKENS)
+        tokens = set(cls.split())
+        inherited = bool(self.stack and self.stack[-1][1])
+        if self.keep_math and "math" in tokens:  # (its "nohighlight" would match "highlight" below)
+            skipping = inherited
+        else:
+            skipping = inherited or tag in self.SKIP_TAGS or any(c in cls for c in self.SKIP_CLASSES) or bool(
+                tokens & self.SKIP_TOKENS) or (tag == "code" and not self.keep_code)
         self.stack.append((tag, skipping))
         if tag == "article":
             self.in_article += 1
 
     def handle_endtag(self, tag):
+        if tag in self.VOID or all(t != tag for t, _ in self.stack):
+            return  # a void element's or a stray end tag: nothing was opened
         while self.stack:
             t, _ = self.stack.pop()
             if t == "article":
@@ -109,9 +130,10 @@ class _Prose(HTMLParser):
             self.parts.append(data)
 
 
-def html_prose(path, math: bool = False) -> str:
-    """The prose of a built page; its maths left out, or kept as its TeX source when ``math``."""
-    p = _Prose(math)
+def html_prose(path, math: bool = False, code: bool = True) -> str:
+    """The prose of a built page; its maths left out, or kept as its TeX source when ``math``; its inline code
+    left out unless ``code``."""
+    p = _Prose(math, code)
     p.feed(path.read_text(encoding="utf-8"))
     return " ".join(" ".join(p.parts).split())
 
@@ -134,8 +156,15 @@ def _mark(stem):
 def test_built_page_prose_names_no_code(page):
     text = html_prose(page)
     assert len(text) > 50, f"{page.name}: no prose found"
-    found = offences(text)
+    found = offences(text, html_prose(page, code=False))
     assert found == [], f"{page.name}: " + "; ".join(f"{w} {m!r} in ...{c}..." for w, m, c in found[:8])
+
+
+def test_the_prose_parser_reads_past_self_closed_images():
+    p = _Prose()
+    p.feed('<article><p>before <img src="a.png" /> after</p><br/><p>the end, <span class="math">x^2</span>.</p>'
+           '</p></article>')
+    assert " ".join(" ".join(p.parts).split()) == "before after the end, ."
 
 
 def test_built_book_has_pages_to_check():
@@ -145,6 +174,7 @@ def test_built_book_has_pages_to_check():
 
 def _markdown_prose(src: str) -> str:
     src = re.sub(r"```.*?```", " ", src, flags=re.S)            # fenced blocks (directives' options, code)
+    src = re.sub(r"\$\$.*?\$\$|\$[^$]+\$", " ", src, flags=re.S)  # maths (MathJax typesets it)
     src = re.sub(r"\]\([^)]*\)", "]", src)                        # link targets
     src = re.sub(r"\{[\w:-]+\}`[^`]*`", " ", src)                 # MyST roles (glue, ref, doc)
     src = re.sub(r"^\([\w-]+\)=\s*$", " ", src, flags=re.M)       # targets
@@ -159,7 +189,7 @@ def _templates():
 def test_chapter_markdown_names_no_code(nb):
     cells = json.loads(nb.read_text(encoding="utf-8"))["cells"]
     text = "\n\n".join(_markdown_prose("".join(c["source"])) for c in cells if c["cell_type"] == "markdown")
-    found = offences(text)
+    found = offences(text, re.sub(r"(`+).*?\1", " ", text, flags=re.S))
     assert found == [], f"{nb.name}: " + "; ".join(f"{w} {m!r} in ...{c}..." for w, m, c in found[:8])
 
 

@@ -245,7 +245,7 @@ def test_reduction_to_the_sam():
     assert red.gap_early <= red.gap < 1e-12
     assert red.sam_run.params.mu == pytest.approx(1.0)
     text = C.reduction_text(red)
-    assert "**True**" in text and "over the first 1 s" in text
+    assert "**yes**" in text and "over the first 1 s" in text
     # equal masses from 90 deg: mass 2 reaches its pulley first, so the endings differ and the text says why
     assert red.two.status != red.sam_run.status and "runs end differently" in text
     # a case where both complete: no such remark

@@ -38,7 +38,7 @@ RENORM_ALTERNATIVE = 2 * LYAP_RENORM
 
 CHAOTIC, REGULAR, NOT_DECIDABLE, TOO_SHORT, ESCAPING = ("chaotic", "regular", "not decidable at this precision",
                                                         "too short for an exponent",
-                                                        "not measured: mu <= 1, the orbit escapes")
+                                                        "not measured: \u03bc \u2264 1, the orbit escapes")
 
 
 @dataclass(frozen=True)

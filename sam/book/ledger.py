@@ -1025,7 +1025,7 @@ def check_tension(ctx, spec):
     part = universal("the peak tension grows without bound as the closest approach shrinks",
                      "grows monotonically as eps halves, faster than 1/eps (log-log slope below -1)",
                      [Case("mu = 3 launches at 30 deg, eps = 4, 2, 1, 0.5 x 0.01 m", monotone and slope < -1.0,
-                           f"peak tension {peaks[0]:.4g} -> {peaks[-1]:.4g} (per unit mass, m/s^2), slope {slope:.2f}",
+                           f"peak tension {peaks[0]:.4g} → {peaks[-1]:.4g} (per unit mass, m/s$^2$), slope {slope:.2f}",
                            "collisions")])
     return Outcome("Follow mu = 3 launches from r = eps through the near-collision on return (DOP853, closest approach by "
                    "an event).", ((part,),),

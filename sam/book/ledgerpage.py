@@ -90,8 +90,8 @@ def verdict_list(ledger: dict) -> str:
 def _part_rows(parts):
     rows = []
     for p in parts:
-        why = p["counterexample"] or p["reason"] or "; ".join(f"{cs['name']}: {cs['detail']}" for cs in p["cases"]
-                                                              if cs["ok"])[:400]
+        why = p["counterexample"] or p["reason"] or cut("; ".join(f"{cs['name']}: {cs['detail']}" for cs in p["cases"]
+                                                                  if cs["ok"]), 400)
         rows.append((p["statement"], p["criterion"] or "n/a", f"**{p['verdict']}**", why or "n/a"))
     return rows
 

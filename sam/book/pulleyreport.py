@@ -1050,7 +1050,7 @@ def pujol_study(*, dt=1e-3, escape_settings=ESCAPE_SETTINGS, escape_tol=1e-6) ->
         rows.append(pujol_row(case.name, "energy at release (J): their fit E_m(0) to measured energies; ours from rest",
                               printed, case.energy, fig, kind="measured"))
     ip, ip_rel, _ = ip_from_fall()
-    rows.append(pujol_row("pulley inertia", "I_p from their fall formula and data (kg m^2)", "6.85e-6", ip,
+    rows.append(pujol_row("pulley inertia", "I_p from their fall formula and data (kg m$^2$)", "6.85e-6", ip,
                           "Sec. 5.1, p. 11-12", kind="derived"))
     rows.append(pujol_row("pulley inertia", "relative uncertainty of I_p from the 0.01 s timing error", "0.01",
                           ip_rel, "Sec. 5.1, p. 12", kind="derived"))

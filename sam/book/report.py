@@ -320,7 +320,9 @@ def parameter_rows(params: dict) -> list[tuple]:
     unknown = sorted(set(params) - known)
     if unknown:
         raise ValueError(f"unknown parameters {unknown}; allowed: {[n for n, _, _ in PARAMETER_DOC]}")
-    return [(name, params[name], unit, meaning) for name, unit, meaning in PARAMETER_DOC if name in params]
+    shown = {"m/s^2": "m/s\u00b2"}  # the unit as printed (the command line's help writes m/s^2)
+    return [(name, params[name], shown.get(unit, unit), meaning) for name, unit, meaning in PARAMETER_DOC
+            if name in params]
 
 
 #: Names an IPython kernel puts in a notebook's namespace itself: not parameters.
@@ -656,7 +658,7 @@ def png_image(fig):
 #: required, so that a commit id such as ``12e45`` is never read as one).
 _E_NUMBER = re.compile(r"(?<![\w.])([+-]?\d+(?:\.\d+)?)e([+-]\d+|\d+(?=\b))(?![\w.])")
 #: What :func:`typeset_numbers` leaves alone: inline code, link targets, maths already typeset.
-_PROTECTED = re.compile(r"(`+)[^`]*?\1|\]\([^)]*\)|\$\$.*?\$\$|\$[^$]+\$", re.S)
+_PROTECTED = re.compile(r"(`+)[^`]*?\1|\]\([^)]*\)|\$\$.*?\$\$|\$[^$\n]+\$", re.S)
 
 
 def _power(m, in_math: bool) -> str:

@@ -134,7 +134,7 @@ def reduction_text(red: Reduction) -> str:
     """Markdown list of the :class:`Reduction` verdicts."""
     a, b = red.two, red.sam_run
     return (
-        f"- mass 2 stays exactly vertical: **{red.still}**\n"
+        f"- mass 2 stays exactly vertical: **{'yes' if red.still else 'no'}**\n"
         f"- outcomes: two-mass model **{a.status}** at t = {a.t_end:.3f} s, SAM **{b.status}** at t = {b.t_end:.3f} s\n"
         f"- largest $|r_1 - r|$: **{red.gap_early:.1e} m** over the first {red.early:g} s, **{red.gap:.1e} m** over "
         "the common run (the two codes order the arithmetic differently, so they agree to rounding, not bit for bit)"
