@@ -127,7 +127,7 @@ def test_page_section_of_an_undefined_energy_drift_says_so():
 def test_page_sections_of_an_unbounded_run_and_a_bad_name():
     traj, ref = sam.simulate(0.9, **KW), sam.simulate_reference(0.9, **KW)
     glued, table = report.page_section("radius", report.trajectory_report(traj, ref), 0.001)
-    assert glued["energy_bound"].data.startswith("none (mu <= 1")
+    assert glued["energy_bound"].data.startswith("none ($\\mu \\le 1$")
     assert "| largest r within the bound | not applicable |" in table
     with pytest.raises(ValueError, match="section must be one of outcome, radius, energy, agreement"):
         report.page_section("summary", {}, 0.001)
@@ -301,3 +301,16 @@ def test_png_image_is_one_draw_of_the_figure_at_its_size():
     from PIL import Image
 
     assert Image.open(io.BytesIO(img.data)).size == (100, 50)  # the figure's own size: no cropping
+
+
+def test_typeset_numbers_and_sci_md_write_e_notation_as_powers_of_ten():
+    from sam.book.report import cut, sci_md, typeset_numbers
+
+    text = ("a 1e-09 `2e-05` [x](p1e-05.ipynb) $r (1 + 1e-09)$ commit 12e45ab\n```{dropdown} cases\n- residual 7.83e-09\n```\n"
+            "```python\nx = 1e-09\n```\nend -3.5e-10")
+    assert typeset_numbers(text) == (
+        "a $10^{-9}$ `2e-05` [x](p1e-05.ipynb) $r (1 + 10^{-9})$ commit 12e45ab\n```{dropdown} cases\n"
+        "- residual $7.83 \\times 10^{-9}$\n```\n```python\nx = 1e-09\n```\nend $-3.5 \\times 10^{-10}$")
+    assert sci_md(6.555e-6, 3).data == "$6.555 \\times 10^{-6}$"
+    assert cut("is $I_p = 6.85 \\times 10^{-6}$ kg m$^2$ with", 20, "\u2026") == "is\u2026"
+    assert cut("short", 20) == "short"

@@ -91,7 +91,9 @@ _SOURCE_NAMES = {"seed": "the paper", "wikipedia": "Wikipedia", "pujol2010": "Pu
 
 
 def _short(text: str, n: int) -> str:
-    return text if len(text) <= n else text[: n - 1].rsplit(" ", 1)[0].rstrip(",;:") + "\u2026"
+    from sam.book.report import cut
+
+    return cut(text, n, "\u2026")  # never inside a formula
 
 
 def refuted_lines(ledger: dict, width: int = 90) -> list:

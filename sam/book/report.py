@@ -269,10 +269,10 @@ def page_section(section: str, rep: dict, dt: float) -> tuple[dict, str]:
                 markdown_table(["quantity", "value"],
                                [("status", f"`{rep['status']}`"), ("time reached t_end", f"{rep['t_end']:.3f} s"),
                                 ("grid points computed", f"{rep['n_points']:,}"),
-                                ("the paper's message", rep["message"])]))
+                                ("the paper's message (as printed)", f"`{rep['message']}`")]))
     if section == "radius":
         bound_txt = (f"{rep['energy_bound']:.6g} m" if rep["energy_bounded"]
-                     else "none (mu <= 1: energy does not bound r)")
+                     else "none ($\\mu \\le 1$: energy does not bound $r$)")
         within_txt = {True: "yes", False: "**no**", None: "not applicable"}[rep["within_bound"]]
         return ({"r_min": rep["r_min"], "r_max": rep["r_max"], "energy_bound": Markdown(bound_txt)},
                 markdown_table(["quantity", "value"],
@@ -657,8 +657,10 @@ def png_image(fig):
 #: A number in e-notation as Python prints it: ``1e-09``, ``6.555e-06``, ``+2.1e+03`` (a sign or a decimal point
 #: required, so that a commit id such as ``12e45`` is never read as one).
 _E_NUMBER = re.compile(r"(?<![\w.])([+-]?\d+(?:\.\d+)?)e([+-]\d+|\d+(?=\b))(?![\w.])")
-#: What :func:`typeset_numbers` leaves alone: inline code, link targets, maths already typeset.
-_PROTECTED = re.compile(r"(`+)[^`]*?\1|\]\([^)]*\)|\$\$.*?\$\$|\$[^$\n]+\$", re.S)
+#: What :func:`typeset_numbers` leaves alone: code blocks (not a directive's fence, whose content is prose), inline
+#: code, link targets, maths already typeset.
+_PROTECTED = re.compile(r"^(`{3,}|~{3,})(?!\{)[^\n]*\n.*?^\1[ \t]*$|(`+)[^`\n]+?\2|\]\([^)]*\)|\$\$.*?\$\$"
+                        r"|\$[^$\n]+\$", re.S | re.M)
 
 
 def _power(m, in_math: bool) -> str:
@@ -686,6 +688,14 @@ def typeset_numbers(text: str) -> str:
         pos = m.end()
     out.append(_E_NUMBER.sub(lambda n: _power(n, False), text[pos:]))
     return "".join(out)
+
+
+def sci_md(x: float, digits: int = 1):
+    """``x`` in e-notation with ``digits`` decimals, typeset (:func:`typeset_numbers`), as an
+    ``IPython.display.Markdown`` to glue and paste with ``{glue:md}`key:myst```."""
+    from IPython.display import Markdown
+
+    return Markdown(typeset_numbers(f"{float(x):.{digits}e}"))
 
 
 def cut(text: str, n: int, tail: str = " ...") -> str:
