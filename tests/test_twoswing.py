@@ -245,7 +245,7 @@ def test_reduction_to_the_sam():
     assert red.gap_early <= red.gap < 1e-12
     assert red.sam_run.params.mu == pytest.approx(1.0)
     text = C.reduction_text(red)
-    assert "**True**" in text and "over the first 1 s" in text
+    assert "**yes**" in text and "over the first 1 s" in text
     # equal masses from 90 deg: mass 2 reaches its pulley first, so the endings differ and the text says why
     assert red.two.status != red.sam_run.status and "runs end differently" in text
     # a case where both complete: no such remark
@@ -267,7 +267,7 @@ def test_reduction_reports_a_mass_2_that_moves(monkeypatch):
 
     monkeypatch.setattr(C, "simulate_twoswing", tilted)
     red = C.reduction(_chapter(t_max=0.5))
-    assert not red.still and "**False**" in C.reduction_text(red)
+    assert not red.still and "stays exactly vertical: **no**" in C.reduction_text(red)
 
 
 def test_gallery_table_and_figures():

@@ -15,7 +15,6 @@ from pathlib import Path
 
 from sam.analysis import paper
 from sam.book.catalogue import get_entry, load_catalogue, paper_figures
-from sam.core.paths import REPO_ROOT
 
 __all__ = ["REPORT_FILE", "file_table", "parameters_sentence", "listing_markdown", "patches_table", "diff_example",
            "paper_entries", "checks_table", "checks_summary", "messages_table", "findings_table", "pivot_message",
@@ -46,11 +45,12 @@ def file_table(text: str) -> tuple:
     """
     return ["item", "value"], [
         ("repository", paper.LISTING_REPOSITORY),
-        ("file", "`main.py`"),
+        ("file", f"[the repository's program file]({paper.LISTING_REPOSITORY.rstrip('/')}/blob/{paper.LISTING_COMMIT}/"
+                 f"{paper.LISTING_PATH.name})"),
         ("commit that last changed it", f"`{paper.LISTING_COMMIT}`"),
         ("git blob id, published", f"`{paper.LISTING_BLOB}`"),
         ("git blob id of the copy read here", f"`{paper.git_blob_id(paper.LISTING_PATH.read_bytes())}`"),
-        ("copy in this repository", f"`{paper.LISTING_PATH.relative_to(REPO_ROOT).as_posix()}`"),
+        ("copy in this book's repository", "kept byte for byte beside the book's tests, with a note of its source"),
         ("lines", len(text.splitlines())),
     ]
 
@@ -154,9 +154,10 @@ def findings_table(findings) -> tuple:
 
 
 def pivot_message(figure_id: str) -> str:
-    """The message ``sam`` prints for a catalogue figure, after its id and title."""
+    """The message ``sam`` prints for a catalogue figure, after its id and title, as a literal block (what a
+    program prints is shown as printed, not as prose)."""
     e = get_entry(figure_id)
-    return f"`{e.id}` ({e.title}): *{e.simulate().message}*"
+    return f"`{e.id}` ({e.title}) prints:\n\n```text\n{e.simulate().message}\n```"
 
 
 def write_report(outdir, checks, findings) -> Path:
@@ -171,5 +172,5 @@ def closing_sentence(path, seconds: float) -> str:
     """Where the page's results are saved, and how long the page took (``seconds``, >= 0)."""
     if isinstance(seconds, bool) or not isinstance(seconds, (int, float)) or not seconds >= 0:
         raise ValueError(f"seconds must be a number >= 0 (got {seconds!r})")
-    return (f"The results of this page are saved in `{Path(path).name}` (its checks and findings as data). "
+    return (f"The checks and findings of this page are also saved as data, for other programs to read. "
             f"This page took {seconds:.0f} s.")
