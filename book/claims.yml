@@ -16,8 +16,8 @@
 #                         (DOP853 at four tolerances agreeing before the predictability horizon)
 #               program   what the paper's program does: its RK4 at the figure's step, with its threshold
 #             (default: orbit); where the two answers differ the ledger shows a reading for each
-#   check     the name of the check function in sam/book/ledger/claims.py (CHECKS)
-#   rule      how the verdict follows from the measured numbers (one of RULES in sam/book/ledger/claims.py):
+#   check     the name of the check function in sam/book/ledger/checks.py (CHECKS)
+#   rule      how the verdict follows from the measured numbers (one of RULES in sam/book/ledger/rules.py):
 #               universal     "every X is P": reproduced if every case passes, refuted by one counterexample
 #               existential   "some X is P": reproduced if an instance is found; a finite search that finds
 #                             none cannot refute it (then: not testable by computation)

@@ -6,6 +6,8 @@ import yaml
 
 from sam.book import catalogue as CAT
 from sam.book.ledger import claims as L
+from sam.book.ledger import checks as LC
+from sam.book.ledger import rules as LR
 from sam.book.chapters import paper_code as PC
 
 
@@ -73,9 +75,9 @@ def test_a_figure_added_with_role_paper_own_changes_the_computed_count(tmp_path,
 
     # the ledger's sentence of paper-types counts the figures its selector picks (no simulation: parts stubbed)
     part = L.existential("singular motion occurs", "c", [L.Case("x", True, "d")])
-    monkeypatch.setattr(L, "_types_parts", lambda ctx, es, kinds, question=None: [part])
+    monkeypatch.setattr(LC, "_types_parts", lambda ctx, es, kinds, question=None: [part])
     spec = next(c for c in L.load_claims()["claims"] if c["check"] == "paper_types")
-    words = [L.check_paper_types(L.LedgerContext(entries=es), spec).check for es in (base, more)]
+    words = [LC.check_paper_types(L.LedgerContext(entries=es), spec).check for es in (base, more)]
     assert "the paper's twelve figures" in words[0] and "the paper's thirteen figures" in words[1]
     # the last figure of the paper is found by its place, not its id
     last = next(c for c in L.load_claims()["claims"] if c["check"] == "last_unbounded")
@@ -92,7 +94,7 @@ def test_a_claim_named_wiki_11_of_another_source_does_not_enter_paper_wikipedia_
     done = {c.id: c for c in (_claim("wiki-1", "wikipedia"), _claim("paper-equations", "seed"),
                               _claim("paper-types", "seed"), _claim("paper-images", "seed"),
                               _claim("wiki-11", "seed"), _claim("an-article-claim", "wikipedia"))}
-    out = L.check_wikipedia_accurate(SimpleNamespace(done=done), spec)
+    out = LC.check_wikipedia_accurate(SimpleNamespace(done=done), spec)
     own, article = out.readings
     assert [p.statement.split(":")[0] for p in own] == ["paper-equations", "paper-types", "paper-images"]
     # by its declared source, not its id: wiki-11 (seed) is out, a Wikipedia claim of any name is in
@@ -103,7 +105,43 @@ def test_a_claim_named_wiki_11_of_another_source_does_not_enter_paper_wikipedia_
 def test_no_claim_check_selects_figures_by_id_group_or_prefix():
     import inspect
 
-    src = inspect.getsource(L)
+    src = "".join(inspect.getsource(m) for m in (L, LC, LR))
     for needle in ('startswith("wiki', ".group(", "e.group", 'entry("', "wikipedia-comparison", '"paper-mu',
                    '"gallery-mu', '"pivot-mu'):
         assert needle not in src, needle
+
+
+def _imports(path):
+    import ast
+
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    out = set()
+    for node in ast.walk(tree):  # lazy imports inside functions count too
+        if isinstance(node, ast.ImportFrom) and node.module:
+            out.add(node.module)
+            out.update(f"{node.module}.{a.name}" for a in node.names)
+        elif isinstance(node, ast.Import):
+            out.update(a.name for a in node.names)
+    return out
+
+
+def _path(module: str):
+    """The file of a module of the package, from its dotted name."""
+    return CAT.REPO_ROOT.joinpath(*module.split(".")).with_suffix(".py")
+
+
+def test_the_ledger_reads_chapters_data_and_no_chapter_it_reads_imports_it_back():
+    ledger_modules = {"sam.book.ledger.claims", "sam.book.ledger.rules", "sam.book.ledger.checks"}
+    read = set()
+    for m in ledger_modules:
+        read |= {i for i in _imports(_path(m))
+                 if i.startswith("sam.book.") and i not in ledger_modules and _path(i).exists()}
+    assert {"sam.book.chapters.poincare", "sam.book.chapters.collisions", "sam.book.chapters.lyapunov"} <= read
+    for m in read:
+        back = _imports(_path(m)) & ledger_modules
+        assert not back, f"{m} imports {back}"
+    # the checks do not import the front, the rules import neither
+    assert not _imports(_path("sam.book.ledger.checks")) & {"sam.book.ledger.claims"}
+    assert not _imports(_path("sam.book.ledger.rules")) & {"sam.book.ledger.claims", "sam.book.ledger.checks"}
+    for m in ledger_modules:
+        assert len(_path(m).read_text(encoding="utf-8").splitlines()) < 700, m
