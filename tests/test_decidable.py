@@ -1,70 +1,73 @@
-"""Outcomes beyond the predictability horizon are not facts (issue 11, item 7)."""
+"""Outcomes beyond the predictability horizon are not facts (issue 11, item 7).
+
+The rule is :func:`sam.analysis.robustness.orbit_answer`'s (the one place it is written); these tests run it on the
+full tolerance ladder of :data:`sam.analysis.decidable.DEFAULT_RTOLS` and check the definitions it measures with.
+"""
 import math
 
+import numpy as np
 import pytest
 
-from sam.analysis.decidable import AGREEMENT_FRACTION, outcome_scan
+import sam
+from sam.analysis import robustness as R
+from sam.analysis.decidable import DEFAULT_RTOLS, first_parting, position_distance
 
 PAPER = dict(theta0=math.radians(-90.0), t_max=80.0)  # the paper's own figures: from rest at -90 deg, 80 s
 
 
-def _rule_holds(s):
+def _answer(mu, **kw):
+    return R.orbit_answer(mu, **{"rtols": DEFAULT_RTOLS, **kw})
+
+
+def _rule_holds(a):
     # the rule, restated: same outcome at every tolerance and decided before the horizon of the best pair
-    same = len(set(s.statuses)) == 1
-    assert s.same_outcome == same
-    assert s.horizon == s.pair_horizons[-1]
-    assert s.decided_at == max(s.t_ends)
-    assert s.decidable == (same and s.decided_at < s.horizon)
-    assert (s.outcome == s.statuses[0]) if s.decidable else (s.outcome is None)
-    assert ("a fact at this precision" in s.statement) == s.decidable
-    assert ("not decidable at this precision" in s.statement) == (not s.decidable)
+    statuses = {r.status for r in a.accurate}
+    decided = len(statuses) == 1 and max(r.t_end for r in a.accurate) < a.horizon and "overflow" not in statuses
+    assert (a.converged is not None) == decided
+    if decided:
+        assert a.converged == R.outcome_class(a.accurate[-1].status)
+    assert (a.exit_time is not None) == (a.converged == R.SINGULAR)
 
 
 def test_regular_orbit_is_decidable_and_completes():
-    s = outcome_scan(2.394, theta0=math.radians(90.0), t_max=80.0)
-    _rule_holds(s)
-    assert s.statuses == ("completed",) * 4
-    assert s.decidable and s.outcome == "completed"
-    assert s.horizon == math.inf and s.pair_max_distance[-1] < 1e-6
-    rows = s.rows()
-    assert [r[0] for r in rows] == list(s.rtols) and math.isnan(rows[-1][5])
+    a = _answer(2.394, theta0=math.radians(90.0), t_max=80.0)
+    _rule_holds(a)
+    assert [r.status for r in a.accurate] == ["completed"] * 4 and [r.rtol for r in a.accurate] == list(DEFAULT_RTOLS)
+    assert a.converged == R.NONSINGULAR and a.horizon == math.inf and a.exit_time is None
 
 
 def test_fast_singular_orbit_is_decidable():
-    s = outcome_scan(10.0, **PAPER)
-    _rule_holds(s)
-    assert s.decidable and s.outcome == "singular"
-    assert max(s.t_ends) - min(s.t_ends) < 1e-6 and s.t_ends[0] < 2.0
+    a = _answer(10.0, **PAPER)
+    _rule_holds(a)
+    ends = [r.t_end for r in a.accurate]
+    assert a.converged == R.SINGULAR and max(ends) - min(ends) < 1e-6 and ends[0] < 2.0
+    assert a.exit_time == ends[-1] and a.exit_decimals is not None
 
 
 def test_paper_mu8_6_is_past_its_horizon():
-    s = outcome_scan(8.6, **PAPER)
-    _rule_holds(s)
+    a = _answer(8.6, **PAPER)
+    _rule_holds(a)
     # chaotic: the two most accurate runs part well before the 80 s the question is about
-    assert s.horizon < 80.0
+    assert a.horizon < 80.0 and a.converged is None
     # looser tolerances part earlier: the horizon is a property of the precision, not of the orbit
-    assert s.pair_horizons[0] < s.pair_horizons[-1]
-    assert not s.decidable
-    if len(set(s.statuses)) > 1:
-        assert not s.same_outcome and "not decidable" in s.statement
+    assert _answer(8.6, **PAPER, rtols=DEFAULT_RTOLS[:2]).horizon < a.horizon
 
 
-def test_same_outcome_after_the_horizon_is_still_not_decidable():
-    # with an agreement amount far below the integration error, the best runs "part" before the event
-    s = outcome_scan(8.3, **PAPER, agreement_tol=1e-12)
-    _rule_holds(s)
-    assert s.horizon < s.decided_at
-    assert not s.decidable
-    if s.same_outcome:
-        assert "same outcome" in s.statement
+def test_answer_is_reproducible():
+    assert _answer(10.0, **PAPER) == _answer(10.0, **PAPER)
 
 
-def test_scan_is_reproducible_and_defaults_to_one_percent_of_the_threshold():
-    a, b = outcome_scan(10.0, **PAPER), outcome_scan(10.0, **PAPER)
-    assert a == b and a.as_dict() == b.as_dict()
-    assert a.agreement_tol == pytest.approx(AGREEMENT_FRACTION * 0.01 * 1.0)
-    c = outcome_scan(10.0, **PAPER, r0=2.0, threshold=0.02)
-    assert c.agreement_tol == pytest.approx(AGREEMENT_FRACTION * 0.02 * 2.0)
+def test_distance_and_parting():
+    a = sam.simulate_reference(2.394, theta0=math.radians(90.0), t_max=2.0, rtol=1e-10, atol=1e-10)
+    b = sam.simulate_reference(2.394, theta0=math.radians(90.0), t_max=2.0, rtol=1e-13, atol=1e-13)
+    d = position_distance(a, b)
+    assert d.shape == (min(len(a.t), len(b.t)),) and np.all(d >= 0) and np.all(position_distance(a, a) == 0)
+    assert first_parting(a, b, 1.0) == math.inf
+    tol = float(np.max(d)) / 2  # the runs are farther apart than this somewhere: the first such grid time
+    assert first_parting(a, b, tol) == float(a.t[np.flatnonzero(d > tol)[0]])
+    c = sam.simulate_reference(2.394, theta0=math.radians(90.0), t_max=2.0, dt=0.002)
+    with pytest.raises(ValueError, match="time grid"):
+        position_distance(a, c)
 
 
 @pytest.mark.parametrize("kw, name", [
@@ -73,16 +76,13 @@ def test_scan_is_reproducible_and_defaults_to_one_percent_of_the_threshold():
     (dict(rtols=(1e-10, 0.0)), "rtols"),
     (dict(rtols=(1e-13, 1e-15)), "rtols"),
     (dict(rtols="abc"), "rtols"),
-    (dict(atol=2.0), "atol"),
-    (dict(agreement_tol=-1.0), "agreement_tol"),
-    (dict(threshold=0.0), "agreement_tol"),
     (dict(t_max=-1.0), "t_max"),
 ])
 def test_bad_input_is_rejected(kw, name):
     with pytest.raises(ValueError, match=name):
-        outcome_scan(10.0, **{**PAPER, **kw})
+        R.orbit_answer(10.0, **{**PAPER, **kw})
 
 
 def test_bad_mass_ratio_is_rejected():
     with pytest.raises(ValueError, match="mu"):
-        outcome_scan(-1.0, **PAPER)
+        R.orbit_answer(-1.0, **PAPER)

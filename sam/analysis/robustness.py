@@ -27,7 +27,7 @@ by it:
 
 * the orbit's answer is **converged** when every DOP853 tolerance gives the
   same outcome and the latest of them is decided before the predictability
-  horizon (:attr:`sam.analysis.decidable.OutcomeScan.decidable`);
+  horizon (:func:`orbit_answer`, the one place of this rule);
 * **robust** (:data:`ROBUST`): converged, and the paper's program at its step
   gives the same outcome: a property of the orbit;
 * **artefact of the paper's step** (:data:`ARTEFACT`): converged, and the
@@ -269,12 +269,6 @@ def _margin(r_min: float, threshold: float, r0: float) -> float:
     return r_min / stop - 1.0 if stop > 0 else math.inf
 
 
-def _first_parting(a, b, tol: float) -> float:
-    d = decidable.position_distance(a, b)
-    bad = np.flatnonzero(~(d <= tol))
-    return float(a.t[bad[0]]) if len(bad) else math.inf
-
-
 #: The DOP853 the study uses: the package's compiled one (:mod:`sam.core.dop853`, scipy's algorithm, agreeing
 #: with scipy's to round-off and about a hundred times faster); ``"scipy"`` runs scipy's own.
 ENGINE = "compiled"
@@ -328,7 +322,7 @@ def _orbit_answer(mu, run: dict, dt: float, rtols, engine: str, agreement_tol: f
                                  r_max=float(np.max(t.r)) if len(t.r) else math.nan,
                                  margin=_margin(closest(t), thr, r0))
                      for rt, t in zip(rtols, acc))
-    horizon = _first_parting(acc[-2], acc[-1], agreement_tol)
+    horizon = decidable.first_parting(acc[-2], acc[-1], agreement_tol)
     same = len({a.status for a in accurate}) == 1
     decided_at = max(a.t_end for a in accurate)
     converged = (outcome_class(accurate[-1].status)
@@ -352,7 +346,7 @@ def orbit_answer(mu, *, theta0, r0=1.0, rdot0=0.0, thetadot0=0.0, g=G, t_max, dt
     """
     from sam.core.models import check_engine
 
-    rtols, _ = decidable._validated_tolerances(rtols, None)
+    rtols = decidable.validated_tolerances(rtols)
     check_engine(engine)
     params, initial, config = build_run(mu, theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold)
     run = dict(theta0=initial.theta0, r0=initial.r0, rdot0=initial.rdot0, thetadot0=initial.thetadot0, g=params.g,
@@ -395,7 +389,7 @@ def robustness_study(mu, *, theta0, r0=1.0, rdot0=0.0, thetadot0=0.0, g=G, t_max
     if any(isinstance(f, bool) or not isinstance(f, (int, float)) or not (math.isfinite(f) and f > 0)
            for f in factors) or 1.0 not in factors:
         raise ValueError(f"step_factors must be positive numbers including 1 (the paper's step) (got {step_factors!r})")
-    rtols, _ = decidable._validated_tolerances(rtols, None)
+    rtols = decidable.validated_tolerances(rtols)
     params, initial, config = build_run(mu, theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold)
     the_model.params(params.mu, params.g, **(extra or {}))  # the extra parameters checked before any work
     extra = dict(extra or {})
@@ -428,7 +422,7 @@ def robustness_study(mu, *, theta0, r0=1.0, rdot0=0.0, thetadot0=0.0, g=G, t_max
                   for f, t in rk.items())
     ans, best = _orbit_answer(params.mu, run, config.dt, rtols, engine, agreement_tol, the_model, extra)
     paper = rk[1.0]
-    program_agreement = _first_parting(paper, best, agreement_tol)
+    program_agreement = decidable.first_parting(paper, best, agreement_tol)
     program = outcome_class(paper.status)
     verdict = outcome_verdict(program, ans.converged)
     events = [a.t_end for a in ans.accurate] if ans.converged == SINGULAR else []
