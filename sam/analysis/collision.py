@@ -29,7 +29,7 @@ import numpy as np
 
 from sam.core.integrate import build_run, simulate
 from sam.core.model import rhs, string_tension, tufillaro_invariant, tufillaro_invariant_rate
-from sam.core.params import SAMParams, check_finite
+from sam.core.params import SAMParams, check_finite, forwarded
 from sam.core.runspec import DT, G, T_MAX
 
 __all__ = [
@@ -383,17 +383,13 @@ class CollisionLimit:
     integration_error_time: float
     integration_error_asymmetry: float
 
-    @property
-    def tg_over_v_limit(self) -> float:
-        return self.time.limit
+    tg_over_v_limit = forwarded("time", "limit")
 
     @property
     def tg_over_v_error(self) -> float:
         return self.time.error + self.integration_error_time
 
-    @property
-    def asymmetry_limit(self) -> float:
-        return self.asym.limit
+    asymmetry_limit = forwarded("asym", "limit")
 
     @property
     def asymmetry_error(self) -> float:
@@ -410,13 +406,8 @@ class CollisionLimit:
         """
         return (self.tg_over_v[-1] - self.tg_over_v_limit) / (self.g * self.eps[-1] / self.speed**2)
 
-    @property
-    def order_time(self) -> float:
-        return self.time.order
-
-    @property
-    def order_asymmetry(self) -> float:
-        return self.asym.order
+    order_time = forwarded("time", "order")
+    order_asymmetry = forwarded("asym", "order")
 
     def as_dict(self) -> dict:
         """The fields as JSON-ready data (tuples as lists; :meth:`from_dict` reads it back exactly)."""

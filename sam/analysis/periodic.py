@@ -40,7 +40,7 @@ import numpy as np
 
 from sam.analysis.diagnostics import EVENT_AXIS, EVENT_TURN, symmetry_events, integrate_to
 from sam.core.integrate import build_run
-from sam.core.params import check_finite
+from sam.core.params import check_finite, forwarded
 from sam.core.runspec import DT, G, THRESHOLD
 
 __all__ = [
@@ -605,13 +605,8 @@ class BrakeOrbit:
     encircles: bool
     mu_fine: float
 
-    @property
-    def mu(self) -> float:
-        return self.orbit.mu
-
-    @property
-    def period(self) -> float:
-        return self.orbit.period
+    mu = forwarded("orbit", "mu")
+    period = forwarded("orbit", "period")
 
     @property
     def mu_shift(self) -> float:

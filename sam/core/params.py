@@ -22,6 +22,8 @@ __all__ = [
     "check_finite",
     "check_positive",
     "check_angle",
+    "check_fields",
+    "forwarded",
 ]
 
 #: Largest time grid (number of points) a single run may allocate. Five float64
@@ -49,6 +51,21 @@ def check_angle(name: str, value) -> float:
             f"the angle is not reduced modulo 360 degrees: give the equivalent angle in that range"
         )
     return x
+
+
+def check_fields(obj, check, names) -> None:
+    """Validate the fields ``names`` of the frozen dataclass ``obj`` in place (from its ``__post_init__``).
+
+    Each field becomes ``check(name, value)`` (:func:`check_finite`, :func:`check_positive`, ...), in the order
+    given; the first bad one raises its ``ValueError``, naming the field.
+    """
+    for name in names:
+        object.__setattr__(obj, name, check(name, getattr(obj, name)))
+
+
+def forwarded(owner: str, name: str) -> property:
+    """A read-only property that returns ``self.<owner>.<name>`` (a result's view of a field of what it holds)."""
+    return property(lambda self: getattr(getattr(self, owner), name), doc=f"``{owner}.{name}``.")
 
 
 def _checked(name: str, value) -> float:

@@ -10,7 +10,7 @@ import numpy as np
 from sam.core import model
 from sam.core.atomicio import atomic_open
 from sam.core.csvfile import write_csv
-from sam.core.params import InitialState, RunConfig, SAMParams
+from sam.core.params import InitialState, RunConfig, SAMParams, forwarded
 from sam.core.rk4 import STATUSES  # the outcomes of a run (one home: sam.core.rk4)
 
 __all__ = ["GridTrajectory", "PolarTrajectory", "Trajectory", "STATUSES", "paper_message"]
@@ -98,13 +98,8 @@ class GridTrajectory:
     def _default_message(self) -> str:  # pragma: no cover - every model defines it
         raise NotImplementedError
 
-    @property
-    def mu(self) -> float:
-        return self.params.mu
-
-    @property
-    def g(self) -> float:
-        return self.params.g
+    mu = forwarded("params", "mu")
+    g = forwarded("params", "g")
 
     @property
     def state(self) -> np.ndarray:
