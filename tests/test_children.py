@@ -21,32 +21,10 @@ import psutil
 import pytest
 import yaml
 
+from proctools import kill_all, wait_gone
+
 REPO = Path(__file__).resolve().parent.parent
 ENV = dict(os.environ, PYTHONPATH=str(REPO) + os.pathsep + os.environ.get("PYTHONPATH", ""))
-
-
-def _alive(p: psutil.Process) -> bool:
-    try:
-        return p.is_running() and p.status() != psutil.STATUS_ZOMBIE
-    except psutil.NoSuchProcess:
-        return False
-
-
-def _wait_gone(procs, timeout=15.0) -> list:
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < timeout:
-        if not any(_alive(p) for p in procs):
-            return []
-        time.sleep(0.1)
-    return [p for p in procs if _alive(p)]
-
-
-def _kill_all(procs):
-    for p in procs:  # only what this test started
-        try:
-            p.kill()
-        except psutil.NoSuchProcess:
-            pass
 
 
 def _descendants(pid) -> list:
@@ -101,7 +79,7 @@ def test_a_signalled_book_build_stops_its_workers_and_kernels(tmp_path, signum, 
         else:  # the build alone (as a service manager or a closed terminal does)
             os.kill(proc.pid, signum)
         _, err = proc.communicate(timeout=30)
-        survivors = _wait_gone(kids)
+        survivors = wait_gone(kids)
         assert not survivors, [(p.pid, p.cmdline()[:4]) for p in survivors]
         lines = err.strip().splitlines()
         assert proc.returncode == 128 + signum, (proc.returncode, err)
@@ -113,7 +91,7 @@ def test_a_signalled_book_build_stops_its_workers_and_kernels(tmp_path, signum, 
         if proc.poll() is None:
             proc.kill()
             proc.communicate()
-        _kill_all(kids)
+        kill_all(kids)
 
 
 # -- the explorer ---------------------------------------------------------------------------
@@ -153,14 +131,14 @@ def test_the_explorer_leaves_nothing_serving_when_it_dies(tmp_path, signum):
         kids = _wait_for_kernel(proc)
         os.kill(proc.pid, signum)
         proc.wait(timeout=30)
-        survivors = _wait_gone(kids, timeout=20)
+        survivors = wait_gone(kids, timeout=20)
         assert not survivors, [(p.pid, p.cmdline()[:4]) for p in survivors]
         assert not _serving(port)
     finally:
         if proc.poll() is None:
             proc.kill()
             proc.wait()
-        _kill_all(kids)
+        kill_all(kids)
         log.close()
 
 
@@ -185,13 +163,13 @@ def test_kill_9_of_a_local_cluster_sweep_leaves_nothing_outside_out(tmp_path):
         assert not list(tmp.iterdir()), list(tmp.iterdir())  # the scheduler's and workers' folders are not there
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait(timeout=30)
-        assert not _wait_gone(kids, timeout=30)
+        assert not wait_gone(kids, timeout=30)
         assert not list(tmp.iterdir()), list(tmp.iterdir())
     finally:
         if proc.poll() is None:
             proc.kill()
             proc.wait()
-        _kill_all(kids)
+        kill_all(kids)
     # an uninterrupted run removes its scratch folder: nothing left in --out or the temporary folder
     out2 = tmp_path / "out2"
     r = subprocess.run([*argv[:5], "2", "--mu-stop", "2.2", "--mu-step", "0.1", "--theta0", "90", "--t-max", "5",

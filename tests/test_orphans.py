@@ -14,6 +14,8 @@ from pathlib import Path
 import psutil
 import pytest
 
+from proctools import kill_all, wait_gone
+
 REPO = Path(__file__).resolve().parent.parent
 # long enough (t_max 80 s, 2000 values) that the workers are busy when killed
 ARGS = ["--mu-start", 1, "--mu-stop", 20.99, "--mu-step", 0.01, "--theta0", 90, "--t-max", 80,
@@ -43,31 +45,6 @@ def _workers(proc, n=2, timeout=120):
     pytest.fail("timeout waiting for the workers")
 
 
-def _alive(p: psutil.Process) -> bool:
-    try:
-        return p.is_running() and p.status() != psutil.STATUS_ZOMBIE
-    except psutil.NoSuchProcess:
-        return False
-
-
-def _wait_gone(procs, timeout=15.0) -> list:
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < timeout:
-        alive = [p for p in procs if _alive(p)]
-        if not alive:
-            return []
-        time.sleep(0.05)
-    return [p for p in procs if _alive(p)]
-
-
-def _cleanup(procs):
-    for p in procs:  # only the processes this test started
-        try:
-            p.kill()
-        except psutil.NoSuchProcess:
-            pass
-
-
 @pytest.mark.slow
 def test_kill_9_of_the_sweep_leaves_no_worker_alive(tmp_path):
     proc = _start(tmp_path / "run")
@@ -75,10 +52,10 @@ def test_kill_9_of_the_sweep_leaves_no_worker_alive(tmp_path):
     try:
         os.kill(proc.pid, signal.SIGKILL)  # the parent only: no clean-up code runs
         proc.wait(timeout=30)
-        survivors = _wait_gone(workers)
+        survivors = wait_gone(workers)
         assert not survivors, f"workers still alive 15 s after kill -9 of the sweep: {[p.pid for p in survivors]}"
     finally:
-        _cleanup(workers)
+        kill_all(workers)
 
 
 @pytest.mark.slow
@@ -87,18 +64,18 @@ def test_a_worker_dies_on_sigterm_and_the_sweep_says_so_in_one_line(tmp_path):
     workers = _workers(proc)
     try:
         workers[0].send_signal(signal.SIGTERM)
-        assert not _wait_gone(workers[:1]), "a worker ignored SIGTERM"
+        assert not wait_gone(workers[:1]), "a worker ignored SIGTERM"
         proc.wait(timeout=120)
         err = (tmp_path / "stderr.txt").read_text()
         assert proc.returncode == 1, err
         assert "Traceback" not in err
         lines = [ln for ln in err.strip().splitlines() if ln.strip()]
         assert len(lines) == 1 and "worker process died" in lines[0] and "--resume" in lines[0], err
-        assert not _wait_gone(workers)  # the pool's other worker ends too
+        assert not wait_gone(workers)  # the pool's other worker ends too
         assert not (tmp_path / "run" / "summary.csv").exists()
         assert not list((tmp_path / "run").rglob("*.tmp"))
     finally:
-        _cleanup(workers)
+        kill_all(workers)
         if proc.poll() is None:
             proc.kill()
 
