@@ -16,19 +16,18 @@ event time within 1e-9 s).
 
     python benchmarks/dop853.py [--repeat N]
 """
-import argparse
 import math
 import os
 import statistics
 import sys
 import tempfile
-import time
 
 os.environ["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="sam-bench-numba-")  # true compile time
 
 import numpy as np  # noqa: E402
 
 import sam  # noqa: E402
+from _timing import BASELINE, interleaved, repeat_options, timed, verdict  # noqa: E402
 from sam.core.integrate import reference_summary  # noqa: E402
 
 CASES = ((2.394, 90.0), (8.9, -90.0))
@@ -36,14 +35,10 @@ T_MAX, TOL = 80.0, 1e-12
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeat", type=int, default=20, help="timed runs of each compiled call per case")
-    ap.add_argument("--baseline-repeat", type=int, default=3, help="timed runs of scipy's DOP853 per case")
-    args = ap.parse_args(argv)
-
-    t0 = time.perf_counter()
-    sam.simulate_reference(2.394, theta0=math.pi / 2, t_max=0.0035, engine="compiled")  # triggers compilation
-    compile_s = time.perf_counter() - t0
+    args = repeat_options(__doc__, argv, ("--repeat", 20, "timed runs of each compiled call per case"),
+                          ("--baseline-repeat", 3, "timed runs of scipy's DOP853 per case"))
+    # triggers compilation
+    _, compile_s = timed(lambda: sam.simulate_reference(2.394, theta0=math.pi / 2, t_max=0.0035, engine="compiled"))
 
     ok = True
     for mu, theta0_deg in CASES:
@@ -51,19 +46,12 @@ def main(argv=None):
         # Interleave them so that other load on the machine hits all alike.
         sam.simulate_reference(mu, engine="compiled", **kw)  # warm: first-call costs out of the timings
         reference_summary(mu, **kw)
-        slow, grid, summ = [], [], []
-        per_round = max(1, args.repeat // args.baseline_repeat)
-        for _ in range(args.baseline_repeat):
-            for _ in range(per_round):
-                t0 = time.perf_counter()
-                ours = sam.simulate_reference(mu, engine="compiled", **kw)
-                grid.append(time.perf_counter() - t0)
-                t0 = time.perf_counter()
-                s = reference_summary(mu, **kw)
-                summ.append(time.perf_counter() - t0)
-            t0 = time.perf_counter()
-            ref = sam.simulate_reference(mu, engine="scipy", **kw)
-            slow.append(time.perf_counter() - t0)
+        times, last = interleaved({"grid": lambda: sam.simulate_reference(mu, engine="compiled", **kw),
+                                   "summary": lambda: reference_summary(mu, **kw)},
+                                  lambda: sam.simulate_reference(mu, engine="scipy", **kw),
+                                  args.repeat, args.baseline_repeat)
+        slow, grid, summ = times[BASELINE], times["grid"], times["summary"]
+        ours, s, ref = last["grid"], last["summary"], last[BASELINE]
         n = min(len(ours), len(ref))
         dmax = float(np.max(np.abs(ours.state[:, :n] - ref.state[:, :n])))
         agree = ours.status == ref.status == s.status and abs(ours.t_end - ref.t_end) <= 1e-9 and len(ours) == len(ref)
@@ -83,9 +71,7 @@ def main(argv=None):
               f"{abs(ours.t_end - ref.t_end):.2e} s, max state difference over the run = {dmax:.2e}"
               + (" (a chaotic orbit: round-off grows past its predictability horizon)" if dmax > 1e-6 else ""))
     print(f"load average (1 min) at the end: {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs")
-    print(f"compile time (fresh cache, excluded above): {compile_s:.2f} s")
-    print(f"engines agree: {ok}")
-    return 0 if ok else 1
+    return verdict(compile_s, "engines agree", ok)
 
 
 if __name__ == "__main__":

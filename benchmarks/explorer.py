@@ -22,14 +22,12 @@ and the update's CPU time (``time.process_time``, this process only) as well.
 Exit status 1 if the median CPU time of an update exceeds the budget, or the
 two approaches disagree on the trajectory; the wall-clock verdict is printed.
 """
-import argparse
 import io
 import math
 import os
 import statistics
 import sys
 import tempfile
-import time
 
 os.environ["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="sam-bench-numba-")  # true compile time
 
@@ -39,6 +37,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from _timing import repeat_options, timed, timed_cpu  # noqa: E402
 import sam  # noqa: E402
 from sam.book.chapters import explorer as ex  # noqa: E402
 from sam.book.pages import staticexplorer as SE  # noqa: E402
@@ -73,39 +72,27 @@ def baseline_update(v):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeat", type=int, default=30, help="timed explorer updates (median reported)")
-    ap.add_argument("--baseline-repeat", type=int, default=3, help="timed baseline updates")
-    args = ap.parse_args(argv)
-    if args.repeat < 1 or args.baseline_repeat < 1:
-        ap.exit(2, "error: --repeat and --baseline-repeat must be >= 1\n")
+    args = repeat_options(__doc__, argv, ("--repeat", 30, "timed explorer updates (median reported)"),
+                          ("--baseline-repeat", 3, "timed baseline updates"))
 
-    t0 = time.perf_counter()
-    sam.simulate(2.0, theta0=1.0, t_max=0.0025, dt=0.001)
-    compile_s = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    e = ex.Explorer.from_figure(SE.DEFAULT_FIGURE, t_max=80.0, dt=0.001)
-    first_s = time.perf_counter() - t0
+    _, compile_s = timed(lambda: sam.simulate(2.0, theta0=1.0, t_max=0.0025, dt=0.001))
+    e, first_s = timed(lambda: ex.Explorer.from_figure(SE.DEFAULT_FIGURE, t_max=80.0, dt=0.001))
     v0 = e.values()
 
     # Alternate between nearby mu values so that every update is a real recompute.
     mus = [v0["mu"] + 0.001 * k for k in (1, 2, 3, 4, 5, 6, 7, 8)]
     times, cpu_times, sim_times = [], [], []
     for i in range(args.repeat):
-        t0, c0 = time.perf_counter(), time.process_time()
-        e.sliders["mu"].value = mus[i % len(mus)]
-        times.append(time.perf_counter() - t0)
-        cpu_times.append(time.process_time() - c0)
-        t0 = time.perf_counter()
-        ex.compute(e.values())
-        sim_times.append(time.perf_counter() - t0)
+        wall, cpu = timed_cpu(lambda: setattr(e.sliders["mu"], "value", mus[i % len(mus)]))
+        times.append(wall)
+        cpu_times.append(cpu)
+        sim_times.append(timed(lambda: ex.compute(e.values()))[1])
     assert e.updates == args.repeat + 1
 
     base = []
     for _ in range(args.baseline_repeat):
-        t0 = time.perf_counter()
-        traj_b, _ = baseline_update(e.values())
-        base.append(time.perf_counter() - t0)
+        (traj_b, _), dt = timed(lambda: baseline_update(e.values()))
+        base.append(dt)
     same = np.array_equal(traj_b.state, e.outcome.trajectory.state) and traj_b.status == e.outcome.trajectory.status
 
     t_up, t_base = statistics.median(times), statistics.median(base)

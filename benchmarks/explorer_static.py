@@ -26,7 +26,6 @@ if the mean CPU time of an update exceeds the budget or the page's run disagrees
 with ``sam.simulate`` in outcome, t_end or points (the wall-clock verdict is printed);
 2 for bad arguments or no chromium.
 """
-import argparse
 import os
 import statistics
 import sys
@@ -34,6 +33,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from _timing import repeat_options, timed_cpu
 import sam
 from sam.book.chapters import explorer as ex
 from sam.book.pages import staticexplorer as SE
@@ -101,24 +101,16 @@ def python_update_times(repeat: int, mus):
     """Median wall and CPU time (s) of the Python explorer's update at the same values."""
     sam.simulate(2.0, theta0=1.0, t_max=0.0025, dt=0.001)  # compile (or load numba's cache)
     e = ex.Explorer.from_figure(SE.DEFAULT_FIGURE, t_max=80.0, dt=0.001)
-    wall, cpu = [], []
-    for i in range(repeat):
-        t0, c0 = time.perf_counter(), time.process_time()
-        e.sliders["mu"].value = mus[i % len(mus)]
-        wall.append(time.perf_counter() - t0)
-        cpu.append(time.process_time() - c0)
+    wall, cpu = zip(*(timed_cpu(lambda: setattr(e.sliders["mu"], "value", mus[i % len(mus)])) for i in range(repeat)))
     return statistics.median(wall), statistics.median(cpu)
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeat", type=int, default=50, help="timed updates of the static explorer (median)")
-    ap.add_argument("--python-repeat", type=int, default=15, help="timed updates of the Python explorer (median)")
-    args = ap.parse_args(argv)
-    if args.repeat < 1 or args.python_repeat < 1:
-        ap.exit(2, "error: --repeat and --python-repeat must be >= 1\n")
+    args = repeat_options(__doc__, argv, ("--repeat", 50, "timed updates of the static explorer (median)"),
+                          ("--python-repeat", 15, "timed updates of the Python explorer (median)"))
     if not (os.access(CHROMIUM, os.X_OK) and os.access(CHROMEDRIVER, os.X_OK)):
-        ap.exit(2, f"error: needs {CHROMIUM} and {CHROMEDRIVER} (apt-get install chromium chromium-driver)\n")
+        print(f"error: needs {CHROMIUM} and {CHROMEDRIVER} (apt-get install chromium chromium-driver)", file=sys.stderr)
+        return 2
 
     values = ex.Explorer.from_figure(SE.DEFAULT_FIGURE, t_max=80.0, dt=0.001).values()
     mus = [round(values["mu"] + 0.001 * k, 6) for k in (1, 2, 3, 4, 5, 6, 7, 8)]

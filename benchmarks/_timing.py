@@ -1,0 +1,67 @@
+"""The timing loops the benchmarks share: their repeat options, one timed call, and interleaved runs.
+
+A benchmark script imports it as ``from _timing import ...`` (a script's own folder is first on ``sys.path``).
+"""
+from __future__ import annotations
+
+import argparse
+import time
+
+#: Key of the baseline's times and last result in :func:`interleaved`'s answer.
+BASELINE = "baseline"
+
+
+def repeat_options(doc: str, argv, *options) -> argparse.Namespace:
+    """Parse ``argv`` for the integer options ``(flag, default, help)`` of a benchmark, each ``>= 1``.
+
+    The parser's description is the first line of ``doc``; a value below 1 exits with status 2 and a one-line
+    error naming every option.
+    """
+    ap = argparse.ArgumentParser(description=doc.splitlines()[0])
+    for flag, default, text in options:
+        ap.add_argument(flag, type=int, default=default, help=text)
+    args = ap.parse_args(argv)
+    if any(v < 1 for v in vars(args).values()):
+        ap.exit(2, f"error: {' and '.join(flag for flag, _, _ in options)} must be >= 1\n")
+    return args
+
+
+def timed(fn):
+    """``(fn(), wall-clock seconds it took)``."""
+    t0 = time.perf_counter()
+    out = fn()
+    return out, time.perf_counter() - t0
+
+
+def timed_cpu(fn) -> tuple:
+    """``(wall-clock seconds, CPU seconds of this process)`` of one call of ``fn``."""
+    t0, c0 = time.perf_counter(), time.process_time()
+    fn()
+    return time.perf_counter() - t0, time.process_time() - c0
+
+
+def interleaved(contenders: dict, baseline, repeat: int, baseline_repeat: int) -> tuple:
+    """Time the calls ``contenders`` (name -> function) and ``baseline``, interleaved so that other load on the
+    machine hits all alike: ``baseline_repeat`` rounds of ``max(1, repeat // baseline_repeat)`` calls of each
+    contender and one of the baseline.
+
+    Returns ``(times, last)``: name (and :data:`BASELINE`) -> the list of seconds, and -> the last result.
+    """
+    times = {name: [] for name in (*contenders, BASELINE)}
+    last = {}
+    per_round = max(1, repeat // baseline_repeat)
+    for _ in range(baseline_repeat):
+        for _ in range(per_round):
+            for name, fn in contenders.items():
+                last[name], dt = timed(fn)
+                times[name].append(dt)
+        last[BASELINE], dt = timed(baseline)
+        times[BASELINE].append(dt)
+    return times, last
+
+
+def verdict(compile_s: float, what: str, ok: bool) -> int:
+    """Print the compile time (measured apart) and ``what: ok``; the exit status, 0 if ``ok`` else 1."""
+    print(f"compile time (fresh cache, excluded above): {compile_s:.2f} s")
+    print(f"{what}: {ok}")
+    return 0 if ok else 1
