@@ -8,7 +8,8 @@ What several modules built for themselves, once:
 * :func:`trimmed_catalogue` -- a copy of the catalogue holding only the figures a test names (the
   stand-in builds of ``test_drift.py`` and ``test_drift_owned.py``);
 * :func:`run_python` -- ``python ARGV`` in a child process with this tree's package first on the path;
-* :func:`run_papermill` -- a notebook template of ``notebooks/`` executed by papermill in a child process.
+* :func:`run_papermill` -- a notebook template of ``notebooks/`` executed by papermill in a child process;
+* :func:`cli_error` -- a door's ``main(argv)`` refusing bad input: exit 2, no traceback, its stderr returned.
 
 The ``sam`` imports are inside the fixtures, so that a module moved by a refactoring breaks the tests
 that use the fixture, not the collection of the whole suite.
@@ -106,5 +107,18 @@ def run_papermill():
         out = Path(out)
         cwd = Path(cwd) if cwd is not None else out.parent
         return python("-m", "papermill", str(template), str(out), *args, "--cwd", str(cwd), cwd=cwd, timeout=timeout)
+
+    return run
+
+
+@pytest.fixture
+def cli_error(capsys):
+    """``cli_error(main, argv)``: ``main(argv)`` must exit 2 without a traceback; returns what it wrote to stderr."""
+
+    def run(main, argv) -> str:
+        assert main(argv) == 2
+        err = capsys.readouterr().err
+        assert "Traceback" not in err, err
+        return err
 
     return run

@@ -258,10 +258,8 @@ def test_cli_runs_and_writes(tmp_path, capsys):
         (["--m", "0.1", "--M", "0.35", "--theta0", "90", "--dt", "0"], "--dt: dt"),
     ],
 )
-def test_cli_bad_input_exits_2_naming_the_parameter(argv, name, capsys):
-    assert main(["pulleys", *argv]) == 2
-    err = capsys.readouterr().err
-    assert f"error: {name} must" in err and "Traceback" not in err
+def test_cli_bad_input_exits_2_naming_the_parameter(argv, name, cli_error):
+    assert f"error: {name} must" in cli_error(main, ["pulleys", *argv])
 
 
 @pytest.mark.parametrize(

@@ -208,6 +208,17 @@ def test_each_slider_moves_the_orbit_and_the_readout_as_sam_simulate(page):
           f"max |dr| = {WORST['r']:.3g} m, max |dtheta| = {WORST['theta']:.3g} rad")
 
 
+def _type_new_outcome(driver, name, value, status):
+    """Type ``value`` for ``name``: the run must end ``status``, agree with :func:`sam.simulate`, and redraw the
+    canvas (another outcome, another picture)."""
+    px = driver.execute_script(_PIXELS)
+    got = _type(driver, name, value)
+    assert got["status"] == status
+    check_against_simulate(got)
+    assert driver.execute_script(_PIXELS) != px
+    return got
+
+
 def test_typed_values_and_every_outcome(page):
     driver, _ = page
     got = _type(driver, "mu", "3.3")
@@ -216,11 +227,7 @@ def test_typed_values_and_every_outcome(page):
     assert float(_range(driver, "mu").get_attribute("value")) == pytest.approx(3.3)
 
     # a larger threshold ends the run earlier: another outcome, another picture
-    px = driver.execute_script(_PIXELS)
-    got = _type(driver, "threshold", "0.5")
-    assert got["status"] == "singular"
-    check_against_simulate(got)
-    assert driver.execute_script(_PIXELS) != px
+    _type_new_outcome(driver, "threshold", "0.5", "singular")
     _type(driver, "threshold", "0.01")
 
     # singular: mu = 1.5 from 45 degrees reaches the threshold
@@ -234,11 +241,7 @@ def test_typed_values_and_every_outcome(page):
     _type(driver, "mu", "6")
     _type(driver, "theta0", "30")
     _type(driver, "t_max", "80")
-    px = driver.execute_script(_PIXELS)
-    got = _type(driver, "threshold", "0")
-    assert got["status"] == "overflow"
-    check_against_simulate(got)
-    assert driver.execute_script(_PIXELS) != px
+    _type_new_outcome(driver, "threshold", "0", "overflow")
 
     # the paper's equilibrium warning
     _type(driver, "threshold", "0.01")

@@ -161,11 +161,9 @@ def test_cli_refuses_at_the_door_before_the_run(tmp_path, argv, needles):
         (["--m1", "0.1", "--m2", "0.2", "--theta1", "90", "--threshold", "1.5"], "--threshold: threshold"),
     ],
 )
-def test_cli_bad_input_exits_2(argv, name, capsys):
+def test_cli_bad_input_exits_2(argv, name, cli_error):
     """The message is led by the option as typed, then the library's own words (issue 22, item 8)."""
-    assert main(["twoswing", *argv]) == 2
-    err = capsys.readouterr().err
-    assert f"error: {name} must" in err and "Traceback" not in err
+    assert f"error: {name} must" in cli_error(main, ["twoswing", *argv])
 
 
 def test_symbolic_reduction_is_the_seed_papers_equations():
