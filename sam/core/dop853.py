@@ -79,7 +79,7 @@ import numba
 import numpy as np
 from numba.cpython.unsafe.tuple import tuple_setitem
 
-from sam.core.rk4 import STATUSES
+from sam.core.rk4 import STATUSES, all_finite
 
 __all__ = [
     "N_STAGES",
@@ -711,11 +711,7 @@ def dop853_loop(f, lengths, y0, p, n, dt, stops, rtol, atol, store, times):
         if failed:
             code = 2
             break
-        finite = True
-        for j in range(k):
-            if not math.isfinite(y_new[j]):
-                finite = False
-        if not finite:
+        if not all_finite(y_new, k):
             code = 2
             break
         counts[0] += 1

@@ -55,6 +55,7 @@ __all__ = [
     "rk4_step",
     "rk4_loop",
     "first_length",
+    "all_finite",
 ]
 
 #: Outcomes of a run, indexed by the code a compiled loop returns (0, 1, 2).
@@ -133,6 +134,16 @@ def rk4_step(f, y, p, dt):
 
 
 @numba.njit(inline="always")
+def all_finite(z, k) -> bool:
+    """The first ``k`` components of the state ``z`` are all finite (a step that overflowed, divided by zero or
+    did an invalid operation has an inf or nan there): the check of every compiled loop's step."""
+    for j in range(k):
+        if not math.isfinite(z[j]):
+            return False
+    return True
+
+
+@numba.njit(inline="always")
 def first_length(y, p):
     """``lengths`` of a model whose threshold applies to its first coordinate alone (``r``)."""
     return (y[0],)
@@ -195,11 +206,7 @@ def rk4_loop(f, lengths, y0, p, dt, n, stops, reverse=False, noise_seed=0):
         # Any overflow, division by zero or invalid operation in the step
         # reaches the update as inf or nan: that is the paper's
         # FloatingPointError, and the failed step is not stored.
-        finite = True
-        for j in range(k):
-            if not math.isfinite(z[j]):
-                finite = False
-        if not finite:
+        if not all_finite(z, k):
             code = 2
             m = i + 1
             break
