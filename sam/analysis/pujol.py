@@ -145,6 +145,7 @@ class PujolRow:
     Attributes
     ----------
     case : str
+        Name of the :class:`PujolCase` the number belongs to.
     quantity : str
         What the number is, with its unit.
     published : float

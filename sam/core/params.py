@@ -23,6 +23,7 @@ __all__ = [
     "check_positive",
     "check_angle",
     "check_fields",
+    "check_sequence",
     "forwarded",
 ]
 
@@ -61,6 +62,31 @@ def check_fields(obj, check, names) -> None:
     """
     for name in names:
         object.__setattr__(obj, name, check(name, getattr(obj, name)))
+
+
+def check_sequence(name: str, values, check, items: str, item: str, allowed: str = "") -> tuple:
+    """``values`` as a non-empty tuple, each element ``check(name, value)``; else ``ValueError`` naming ``name``.
+
+    Parameters
+    ----------
+    name : str
+        The parameter as the user typed it.
+    values : iterable
+        Its value.
+    check : callable
+        ``check(name, value)`` of one element (:func:`check_finite`, ...).
+    items, item : str
+        What the elements are, in the plural (``"angles in deg"``) and in the singular (``"angle"``).
+    allowed : str, default ""
+        Appended to the message of an empty sequence (``"; allowed range: [0, inf)"``).
+    """
+    try:
+        seq = tuple(values)
+    except TypeError:
+        raise ValueError(f"{name} must be a sequence of {items} (got {values!r})") from None
+    if not seq:
+        raise ValueError(f"{name} must hold at least one {item} (got an empty sequence){allowed}")
+    return tuple(check(name, v) for v in seq)
 
 
 def forwarded(owner: str, name: str) -> property:

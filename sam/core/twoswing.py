@@ -40,7 +40,7 @@ import numpy as np
 
 from sam.core.dop853 import dop853_loop
 from sam.core.models import GRID_KEYWORDS, REQUIRED, Keywords, Model, dataclass_defaults
-from sam.core.params import RunConfig, check_angle, check_finite, check_positive
+from sam.core.params import RunConfig, check_angle, check_fields, check_finite, check_positive
 from sam.core.rk4 import rk4_loop
 from sam.core.runspec import G, R0
 from sam.core.trajectory import GridTrajectory
@@ -82,8 +82,7 @@ class TwoSwingParams:
     g: float = G
 
     def __post_init__(self):
-        for name in ("m1", "m2", "ell", "g"):
-            object.__setattr__(self, name, check_positive(name, getattr(self, name)))
+        check_fields(self, check_positive, ("m1", "m2", "ell", "g"))
 
     @property
     def mu(self) -> float:
@@ -108,10 +107,8 @@ class TwoSwingInitial:
     thetadot2_0: float = 0.0
 
     def __post_init__(self):
-        for name in ("r1_0", "r2_0"):
-            object.__setattr__(self, name, check_positive(name, getattr(self, name)))
-        for name in ("r1dot0", "theta1_0", "thetadot1_0", "theta2_0", "thetadot2_0"):
-            object.__setattr__(self, name, check_finite(name, getattr(self, name)))
+        check_fields(self, check_positive, ("r1_0", "r2_0"))
+        check_fields(self, check_finite, ("r1dot0", "theta1_0", "thetadot1_0", "theta2_0", "thetadot2_0"))
         for name in ("theta1_0", "theta2_0"):  # integrated as given, as the SAM's theta0: the same bound
             check_angle(name, getattr(self, name))
 

@@ -155,6 +155,7 @@ class ScanPage:
     Attributes
     ----------
     scan : BrakeOrbitScan
+        The scan (:func:`sam.analysis.periodic.scan_brake_orbits`).
     theta0_deg : float
         The release angle, deg (the notebook's parameter).
     seconds : float

@@ -32,7 +32,7 @@ from matplotlib.patches import Circle
 
 from sam.analysis.pujol import PUJOL_CASES, PujolStudy, _count, digit_change
 from sam.core import pulleys as P
-from sam.core.params import check_finite, check_positive
+from sam.core.params import check_fields, check_finite, check_positive, check_sequence
 from sam.core.runspec import DT, R0, T_MAX, THRESHOLD, check_nonnegative
 
 #: A fixed point's printed digits (six decimals) count as stable when the
@@ -103,21 +103,15 @@ class PulleyChapter:
     n_seeds: int = 24
 
     def __post_init__(self):
-        for name in ("m", "M", "g", "r0", "t_max", "reference_t_max", "dt", "mirror_window", "section_budget"):
-            object.__setattr__(self, name, check_positive(name, getattr(self, name)))
-        for name in ("I_p", "threshold", "ring_step"):
-            object.__setattr__(self, name, check_nonnegative(name, getattr(self, name)))
+        check_fields(self, check_positive,
+                     ("m", "M", "g", "r0", "t_max", "reference_t_max", "dt", "mirror_window", "section_budget"))
+        check_fields(self, check_nonnegative, ("I_p", "threshold", "ring_step"))
         object.__setattr__(self, "theta0_deg", check_finite("theta0_deg", self.theta0_deg))
         for name, low in (("section_orbits", 0), ("ring_orbits", 0), ("section_points", 1), ("scan_n", 1),
                           ("n_seeds", 1)):
             object.__setattr__(self, name, _count(name, getattr(self, name), low))
-        try:
-            radii = tuple(self.radii)
-        except TypeError:
-            raise ValueError(f"radii must be a sequence of radii in m, each >= 0 (got {self.radii!r})") from None
-        if not radii:
-            raise ValueError("radii must hold at least one radius (got an empty sequence); allowed range: [0, inf)")
-        object.__setattr__(self, "radii", tuple(check_nonnegative("radii", R) for R in radii))
+        object.__setattr__(self, "radii", check_sequence("radii", self.radii, check_nonnegative, "radii in m, each >= 0",
+                                                         "radius", "; allowed range: [0, inf)"))
 
     @property
     def theta0(self) -> float:
@@ -386,6 +380,7 @@ class SectionStudy:
     Attributes
     ----------
     params : PulleyParams
+        The machine of the section (its pulley radius and inertia).
     energy : float
         Energy of the section in J.
     fixed : tuple of dict

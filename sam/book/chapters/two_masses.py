@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from sam.core.integrate import simulate
-from sam.core.params import check_finite, check_positive
+from sam.core.params import check_fields, check_finite, check_positive, check_sequence
 from sam.core.runspec import DT, G, R0, T_MAX, THRESHOLD
 from sam.core.twoswing import (TwoSwingTrajectory, build_twoswing_run, draw_twoswing, simulate_twoswing,
                                simulate_twoswing_reference)
@@ -54,19 +54,10 @@ class TwoSwingChapter:
     gallery_theta2_deg: tuple = (0.0,)
 
     def __post_init__(self):
-        for name in ("theta1_deg", "theta2_deg", "thetadot1_deg", "thetadot2_deg", "r1dot0"):
-            object.__setattr__(self, name, check_finite(name, getattr(self, name)))
-        for name in ("d", "reference_t_max"):
-            object.__setattr__(self, name, check_positive(name, getattr(self, name)))
-        try:
-            angles = tuple(self.gallery_theta2_deg)
-        except TypeError:
-            raise ValueError(f"gallery_theta2_deg must be a sequence of angles in deg "
-                             f"(got {self.gallery_theta2_deg!r})") from None
-        if not angles:
-            raise ValueError("gallery_theta2_deg must hold at least one angle (got an empty sequence)")
-        object.__setattr__(self, "gallery_theta2_deg",
-                           tuple(check_finite("gallery_theta2_deg", a) for a in angles))
+        check_fields(self, check_finite, ("theta1_deg", "theta2_deg", "thetadot1_deg", "thetadot2_deg", "r1dot0"))
+        check_fields(self, check_positive, ("d", "reference_t_max"))
+        object.__setattr__(self, "gallery_theta2_deg", check_sequence("gallery_theta2_deg", self.gallery_theta2_deg,
+                                                                      check_finite, "angles in deg", "angle"))
         build_twoswing_run(self.m1, self.m2, self.r1_0, self.r2_0, self.r1dot0, 0.0, 0.0, 0.0, 0.0, self.g,
                            self.t_max, self.dt, self.threshold)  # validates the physical and run parameters, naming the bad one
 
