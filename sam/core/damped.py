@@ -49,7 +49,7 @@ from sam.core.models import SAM_KEYWORDS, Keywords, Model, check_engine, check_t
 from sam.core.params import InitialState, RunConfig, SAMParams
 from sam.core.rk4 import first_length, rk4_loop
 from sam.core.runspec import G, check_finite
-from sam.core.trajectory import Trajectory
+from sam.core.trajectory import Trajectory, pointwise
 
 __all__ = [
     "GAMMA_MAX",
@@ -157,9 +157,7 @@ class DampedTrajectory(Trajectory):
     params: DampedParams
     method: str = "rk4-damped"
 
-    def energy_rate(self) -> np.ndarray:
-        """``dE/dt = -gamma r'^2`` at every point (W/kg)."""
-        return damped_energy_rate(self.state, self.params)
+    energy_rate = pointwise(damped_energy_rate, "``dE/dt = -gamma r'^2`` at every point (W/kg).")
 
     def string_tension(self) -> np.ndarray:
         """String tension per unit swinging mass (N/kg) at the swinging mass, ``T/m = r theta'^2 + g cos theta

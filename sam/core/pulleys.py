@@ -59,7 +59,7 @@ from sam.core.models import SAM_KEYWORDS, Model, check_tolerance, dop853_on_grid
 from sam.core.params import InitialState, RunConfig, check_finite, check_positive
 from sam.core.rk4 import first_length, rk4_loop, rk4_step
 from sam.core.runspec import G, check_nonnegative
-from sam.core.trajectory import PolarTrajectory
+from sam.core.trajectory import PolarTrajectory, pointwise
 
 __all__ = [
     "PulleyParams",
@@ -280,13 +280,8 @@ class PulleyTrajectory(PolarTrajectory):
     initial: InitialState
     method: str = "rk4-pulleys"
 
-    def energy(self) -> np.ndarray:
-        """Total energy in J at every point."""
-        return pulley_energy(self.state, self.params)
-
-    def p_r(self) -> np.ndarray:
-        """Canonical momentum ``p_r`` in kg m/s at every point."""
-        return momentum_r(self.state, self.params)
+    energy = pointwise(pulley_energy, "Total energy in J at every point.")
+    p_r = pointwise(momentum_r, "Canonical momentum ``p_r`` in kg m/s at every point.")
 
     def position(self):
         """``(x, y)`` of the swinging mass in m (see :func:`mass_position`)."""

@@ -13,7 +13,7 @@ from sam.core.csvfile import write_csv
 from sam.core.params import InitialState, RunConfig, SAMParams, forwarded
 from sam.core.rk4 import STATUSES  # the outcomes of a run (one home: sam.core.rk4)
 
-__all__ = ["GridTrajectory", "PolarTrajectory", "Trajectory", "STATUSES", "paper_message"]
+__all__ = ["GridTrajectory", "PolarTrajectory", "Trajectory", "STATUSES", "paper_message", "pointwise"]
 
 
 def paper_message(status: str, t_end: float, config: RunConfig, r0: float) -> str:
@@ -49,6 +49,24 @@ def paper_message(status: str, t_end: float, config: RunConfig, r0: float) -> st
             "have been abandoned to avoid an erroneous display."
         )
     return "Calculation was successful."
+
+
+def pointwise(fn, doc: str):
+    """A trajectory method that returns ``fn(self.state, self.params)``: a quantity of the model at every point.
+
+    Parameters
+    ----------
+    fn : callable
+        ``fn(state, params)`` of the model (its energy, tension, momentum, ...), ``state`` of shape (k, n).
+    doc : str
+        The method's docstring (what it returns, with its unit).
+    """
+
+    def method(self) -> np.ndarray:
+        return fn(self.state, self.params)
+
+    method.__doc__ = doc
+    return method
 
 
 def _frozen(a) -> np.ndarray:
@@ -186,17 +204,10 @@ class Trajectory(PolarTrajectory):
     params: SAMParams
     initial: InitialState
 
-    def energy(self) -> np.ndarray:
-        """Energy per unit swinging mass at every point (J/kg)."""
-        return model.energy(self.state, self.params)
-
-    def tufillaro_invariant(self) -> np.ndarray:
-        """Tufillaro's invariant at every point (conserved only at mu = 3)."""
-        return model.tufillaro_invariant(self.state, self.params)
-
-    def string_tension(self) -> np.ndarray:
-        """String tension per unit swinging mass at every point (N/kg)."""
-        return model.string_tension(self.state, self.params)
+    energy = pointwise(model.energy, "Energy per unit swinging mass at every point (J/kg).")
+    tufillaro_invariant = pointwise(model.tufillaro_invariant,
+                                    "Tufillaro's invariant at every point (conserved only at mu = 3).")
+    string_tension = pointwise(model.string_tension, "String tension per unit swinging mass at every point (N/kg).")
 
     def energy_bound(self) -> float:
         """Largest r allowed by energy conservation (``inf`` for mu <= 1)."""

@@ -43,7 +43,7 @@ from sam.core.models import GRID_KEYWORDS, REQUIRED, Keywords, Model, dataclass_
 from sam.core.params import RunConfig, check_angle, check_fields, check_finite, check_positive
 from sam.core.rk4 import rk4_loop
 from sam.core.runspec import G, R0
-from sam.core.trajectory import GridTrajectory
+from sam.core.trajectory import GridTrajectory, pointwise
 
 __all__ = [
     "TwoSwingParams",
@@ -218,9 +218,7 @@ class TwoSwingTrajectory(GridTrajectory):
         """``ell - r1`` (m)."""
         return self.params.ell - self.r1
 
-    def energy(self) -> np.ndarray:
-        """Total energy in J at every point."""
-        return twoswing_energy(self.state, self.params)
+    energy = pointwise(twoswing_energy, "Total energy in J at every point.")
 
     def energy_scale(self) -> float:
         """``max(|E0|, g (m1 + m2) ell)`` in J: the scale of :meth:`energy_drift`.
