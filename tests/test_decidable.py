@@ -29,6 +29,8 @@ def _rule_holds(a):
     assert (a.exit_time is not None) == (a.converged == R.SINGULAR)
 
 
+@pytest.mark.slow  # make test only: seconds of its own (issue 23, the fast tier)
+@pytest.mark.slow  # make test only: seconds of its own (issue 23, the fast tier)
 def test_regular_orbit_is_decidable_and_completes():
     a = _answer(2.394, theta0=math.radians(90.0), t_max=80.0)
     _rule_holds(a)
@@ -44,6 +46,8 @@ def test_fast_singular_orbit_is_decidable():
     assert a.exit_time == ends[-1] and a.exit_decimals is not None
 
 
+@pytest.mark.slow  # make test only: seconds of its own (issue 23, the fast tier)
+@pytest.mark.slow  # make test only: seconds of its own (issue 23, the fast tier)
 def test_paper_mu8_6_is_past_its_horizon():
     a = _answer(8.6, **PAPER)
     _rule_holds(a)
