@@ -22,6 +22,9 @@ __all__ = [
     "check_finite",
     "check_positive",
     "check_angle",
+    "check_fields",
+    "check_sequence",
+    "forwarded",
 ]
 
 #: Largest time grid (number of points) a single run may allocate. Five float64
@@ -49,6 +52,46 @@ def check_angle(name: str, value) -> float:
             f"the angle is not reduced modulo 360 degrees: give the equivalent angle in that range"
         )
     return x
+
+
+def check_fields(obj, check, names) -> None:
+    """Validate the fields ``names`` of the frozen dataclass ``obj`` in place (from its ``__post_init__``).
+
+    Each field becomes ``check(name, value)`` (:func:`check_finite`, :func:`check_positive`, ...), in the order
+    given; the first bad one raises its ``ValueError``, naming the field.
+    """
+    for name in names:
+        object.__setattr__(obj, name, check(name, getattr(obj, name)))
+
+
+def check_sequence(name: str, values, check, items: str, item: str, allowed: str = "") -> tuple:
+    """``values`` as a non-empty tuple, each element ``check(name, value)``; else ``ValueError`` naming ``name``.
+
+    Parameters
+    ----------
+    name : str
+        The parameter as the user typed it.
+    values : iterable
+        Its value.
+    check : callable
+        ``check(name, value)`` of one element (:func:`check_finite`, ...).
+    items, item : str
+        What the elements are, in the plural (``"angles in deg"``) and in the singular (``"angle"``).
+    allowed : str, default ""
+        Appended to the message of an empty sequence (``"; allowed range: [0, inf)"``).
+    """
+    try:
+        seq = tuple(values)
+    except TypeError:
+        raise ValueError(f"{name} must be a sequence of {items} (got {values!r})") from None
+    if not seq:
+        raise ValueError(f"{name} must hold at least one {item} (got an empty sequence){allowed}")
+    return tuple(check(name, v) for v in seq)
+
+
+def forwarded(owner: str, name: str) -> property:
+    """A read-only property that returns ``self.<owner>.<name>`` (a result's view of a field of what it holds)."""
+    return property(lambda self: getattr(getattr(self, owner), name), doc=f"``{owner}.{name}``.")
 
 
 def _checked(name: str, value) -> float:
