@@ -270,3 +270,104 @@ def test_every_module_is_in_a_layer_and_imports_none_above_it():
             if _rank(other) > _rank(mod):
                 upward.append(f"{mod} imports {other}")
     assert not upward, "imports of a higher layer: " + "; ".join(sorted(upward))
+
+
+def _import_graph(root: Path) -> dict:
+    """``{module: {modules it imports}}`` of the package ``root`` (a ``sam/`` folder), read by ``ast``: every
+    ``import``/``from ... import`` of a ``sam`` module anywhere in a module, at its top or inside a function
+    (absolute or relative). An import names the most precise module it reaches: ``from sam.core import
+    runspec`` is ``sam.core.runspec``; ``from sam.core.params import SAMParams`` is ``sam.core.params``."""
+    files = {}
+    for path in sorted(root.rglob("*.py")):
+        if "__pycache__" in path.parts:
+            continue
+        rel = path.relative_to(root.parent).with_suffix("").parts
+        files[".".join(rel[:-1] if rel[-1] == "__init__" else rel)] = path
+    graph = {}
+    for mod, path in files.items():
+        package = mod if path.name == "__init__.py" else mod.rpartition(".")[0]
+        edges = set()
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Import):
+                targets = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom):
+                base = node.module or ""
+                if node.level:
+                    up = package.split(".")[: len(package.split(".")) - (node.level - 1)]
+                    base = ".".join(up + ([base] if base else []))
+                targets = [f"{base}.{a.name}" if f"{base}.{a.name}" in files else base for a in node.names]
+            else:
+                continue
+            for t in targets:
+                while t and t not in files:  # `import sam.core.params as p`: the module itself
+                    t = t.rpartition(".")[0]
+                if t and t != mod:
+                    edges.add(t)
+        graph[mod] = edges
+    return graph
+
+
+def _import_cycles(graph: dict) -> list:
+    """The import cycles of ``graph``: one sorted list of modules per strongly connected component of more than
+    one module (Tarjan's algorithm, iterative)."""
+    index, low, on, stack, out, counter = {}, {}, set(), [], [], [0]
+    for start in sorted(graph):
+        if start in index:
+            continue
+        work = [(start, iter(sorted(graph[start])))]
+        index[start] = low[start] = counter[0]
+        counter[0] += 1
+        stack.append(start)
+        on.add(start)
+        while work:
+            v, it = work[-1]
+            w = next(it, None)
+            if w is None:
+                work.pop()
+                if work:
+                    low[work[-1][0]] = min(low[work[-1][0]], low[v])
+                if low[v] == index[v]:
+                    comp = []
+                    while True:
+                        x = stack.pop()
+                        on.discard(x)
+                        comp.append(x)
+                        if x == v:
+                            break
+                    if len(comp) > 1:
+                        out.append(sorted(comp))
+            elif w not in index:
+                index[w] = low[w] = counter[0]
+                counter[0] += 1
+                stack.append(w)
+                on.add(w)
+                work.append((w, iter(sorted(graph.get(w, ())))))
+            elif w in on:
+                low[v] = min(low[v], index[w])
+    return out
+
+
+def test_the_import_graph_has_no_cycle():
+    """No two modules of ``sam/`` import each other, directly or round a loop, at their top or inside a
+    function (issue 23: the gate's ``artifacts`` and ``drift`` did, hidden inside functions)."""
+    graph = _import_graph(REPO / "sam")
+    assert "sam.book.gate.drift" in graph and graph["sam.book.gate.drift"], "the graph reads no import"
+    cycles = _import_cycles(graph)
+    assert not cycles, "import cycles: " + "; ".join(" <-> ".join(c) for c in cycles)
+
+
+def test_the_import_cycle_test_fails_on_a_planted_cycle(tmp_path):
+    """The check above finds a cycle planted in a copy of ``sam/``: a function-level import upward, and a
+    relative one."""
+    import shutil
+
+    shutil.copytree(REPO / "sam", tmp_path / "sam", ignore=shutil.ignore_patterns("__pycache__"))
+    assert not _import_cycles(_import_graph(tmp_path / "sam"))
+    core = tmp_path / "sam" / "core" / "runspec.py"
+    core.write_text(core.read_text(encoding="utf-8") + "\n\ndef _planted():\n    from sam.core.integrate import simulate\n",
+                    encoding="utf-8")
+    cycles = _import_cycles(_import_graph(tmp_path / "sam"))
+    assert any({"sam.core.runspec", "sam.core.integrate"} <= set(c) for c in cycles), cycles
+    core.write_text(core.read_text(encoding="utf-8").replace("from sam.core.integrate import", "from .integrate import"),
+                    encoding="utf-8")
+    assert any({"sam.core.runspec", "sam.core.integrate"} <= set(c) for c in _import_cycles(_import_graph(tmp_path / "sam")))

@@ -13,8 +13,8 @@ outputs* rather than a separate recomputation::
 
 The render draws the trajectory up to its predictability horizon only
 (:func:`drift_span`): the first grid point where the run and the same run at
-``dt/2`` differ by more than 1e-6 (:func:`sam.book.gate.drift.horizon_between`), rounded
-down to a multiple of :data:`sam.book.gate.drift.RENDER_QUANTUM`; the whole run when
+``dt/2`` differ by more than 1e-6 (:func:`sam.book.gate.horizon.horizon_between`), rounded
+down to a multiple of :data:`sam.book.gate.horizon.RENDER_QUANTUM`; the whole run when
 they never do. Past that point a chaotic orbit is round-off noise, so drawing
 it would make the pixels depend on the machine; what is drawn depends on the
 orbit and the figure layer only. Finding the horizon costs one more run at
@@ -41,6 +41,7 @@ from pathlib import Path
 
 import numpy as np
 
+from sam.book.gate.horizon import horizon_between, render_index
 from sam.core.atomicio import atomic_open
 
 __all__ = [
@@ -165,12 +166,10 @@ def drift_span(traj, half=None) -> dict:
     Returns
     -------
     dict
-        ``drift_horizon_index`` (:func:`sam.book.gate.drift.horizon_between`),
+        ``drift_horizon_index`` (:func:`sam.book.gate.horizon.horizon_between`),
         ``drift_horizon_full`` and ``drift_render_index``
-        (:func:`sam.book.gate.drift.render_index`): the render draws points ``0..drift_render_index``.
+        (:func:`sam.book.gate.horizon.render_index`): the render draws points ``0..drift_render_index``.
     """
-    from sam.book.gate.drift import horizon_between, render_index
-
     if half is None:
         from sam.core.models import extra_of, model_of, simulate_model
 
