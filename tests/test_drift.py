@@ -23,7 +23,7 @@ import buildkit
 import sam
 import sam.book.gate.artifacts
 import sam.core.model
-from sam.book.gate import drift
+from sam.book.gate import baselines, compare, drift, ensemble, horizon
 from sam.book.gate.artifacts import write_artifacts
 from sam.book.catalogue import load_catalogue
 from sam.core.trajectory import Trajectory
@@ -61,12 +61,12 @@ def test_real_build_passes_the_gate():
 def test_committed_baselines_cover_the_catalogue_with_its_parameters():
     """Cheap, no build needed: editing figures.yml without `make baselines` fails here."""
     manifest = json.loads((BASELINES / "manifest.json").read_text())
-    assert manifest["format"] == drift.FORMAT, "tests/baselines are in an older format: run `make baselines`"
+    assert manifest["format"] == baselines.FORMAT, "tests/baselines are in an older format: run `make baselines`"
     entries = load_catalogue()
     assert sorted(manifest["figures"]) == sorted(e.id for e in entries)
     for e in entries:
         meta = manifest["figures"][e.id]
-        assert meta["params"] == drift.entry_params(e), e.id
+        assert meta["params"] == horizon.entry_params(e), e.id
         assert (BASELINES / f"{e.id}.npz").exists()
         assert meta["png"] is None or (BASELINES / meta["png"]).exists()
         assert 0 < meta["horizon"]["time"] <= meta["invariants"]["t_end"]
@@ -76,7 +76,7 @@ def test_the_gate_reads_the_file_the_ledger_writes():
     from sam.book.chapters import conclusions as conclusionschapter
     from sam.book.ledger import claims as ledger
 
-    assert drift.LEDGER_NAME == ledger.LEDGER_FILE == conclusionschapter.LEDGER_FILE == ledger.LEDGER_PATH.name
+    assert baselines.LEDGER_NAME == ledger.LEDGER_FILE == conclusionschapter.LEDGER_FILE == ledger.LEDGER_PATH.name
 
 
 def test_committed_baselines_are_small():
@@ -128,7 +128,7 @@ def test_unchanged_build_passes_repeatedly(build, catalogue):
 
 def test_horizon_is_where_dt_and_half_dt_first_differ_by_more_than_1e_6():
     entry = next(e for e in load_catalogue() if e.id == "paper-mu10")
-    hz = drift.predictability_horizon(entry)
+    hz = horizon.predictability_horizon(entry)
     kw = entry.simulate_kwargs()
     a = sam.simulate(entry.mu, **kw)
     b = sam.simulate(entry.mu, **{**kw, "dt": kw["dt"] / 2})
@@ -348,15 +348,15 @@ def test_report_folder_is_replaced_and_cleared_after_a_pass(build, catalogue, tm
 # -- the round-off ensemble ----------------------------------------------------------
 def test_unperturbed_member_is_simulate_bit_for_bit_and_members_differ_at_round_off_only():
     entry = next(e for e in load_catalogue() if e.id == "paper-mu10")
-    p = drift.entry_params(entry)
+    p = horizon.entry_params(entry)
     ref = entry.simulate()
-    assert np.array_equal(drift.run_member(p, -1).state, ref.state)
-    for m, (name, _, _) in enumerate(drift.ENSEMBLE):
-        x = drift.run_member(p, m)
+    assert np.array_equal(ensemble.run_member(p, -1).state, ref.state)
+    for m, (name, _, _) in enumerate(ensemble.ENSEMBLE):
+        x = ensemble.run_member(p, m)
         d = np.abs(x.r[:1000] - ref.r[:1000]).max()
         assert 0 < d < 1e-12, (name, d)
     with pytest.raises(ValueError, match="member"):
-        drift.run_member(p, len(drift.ENSEMBLE))
+        ensemble.run_member(p, len(ensemble.ENSEMBLE))
 
 
 def test_the_manifest_stores_per_check_whether_round_off_leaves_it_unchanged(pristine):
@@ -365,9 +365,9 @@ def test_the_manifest_stores_per_check_whether_round_off_leaves_it_unchanged(pri
                 "energy_final", "render_span", "pixels"}
     for fid, meta in manifest["figures"].items():
         assert set(meta["robust"]) == expected, fid
-        assert meta["ensemble"]["members"] == [m[0] for m in drift.ENSEMBLE]
+        assert meta["ensemble"]["members"] == [m[0] for m in ensemble.ENSEMBLE]
         for check, r in meta["robust"].items():
-            assert r["robust"] == (r["spread"] <= drift.ROBUST_FRACTION * r["tol"]), (fid, check)
+            assert r["robust"] == (r["spread"] <= ensemble.ROBUST_FRACTION * r["tol"]), (fid, check)
         # these three are short or regular runs: round-off leaves every check unchanged,
         # the render of the predictable span is byte-identical for every member
         assert all(r["robust"] for r in meta["robust"].values()), fid
@@ -377,9 +377,9 @@ def test_the_manifest_stores_per_check_whether_round_off_leaves_it_unchanged(pri
 
 def test_energy_tolerance_has_a_round_off_floor():
     """The issue's case: pivot-mu2's final energy error -2.048e-13 on another machine, -2.28e-13 here."""
-    assert drift.energy_tolerance(7.33e-13, 49999) > abs(-2.048e-13 - -2.28e-13)
-    assert drift.energy_tolerance(7.33e-13, 49999) < 1e-10  # an integrator change (16x per dt halving) still fails
-    assert drift.energy_tolerance(1e-3, 10) == pytest.approx(1e-5 + 10 * drift.ENERGY_EPS)
+    assert compare.energy_tolerance(7.33e-13, 49999) > abs(-2.048e-13 - -2.28e-13)
+    assert compare.energy_tolerance(7.33e-13, 49999) < 1e-10  # an integrator change (16x per dt halving) still fails
+    assert compare.energy_tolerance(1e-3, 10) == pytest.approx(1e-5 + 10 * compare.ENERGY_EPS)
 
 
 def test_a_non_robust_check_is_compared_only_through_physics(build, catalogue):
@@ -491,7 +491,7 @@ def test_an_orbit_change_before_the_horizon_fails_in_arrays_and_pixels(build, ca
 
 
 def test_a_changed_part_verdict_fails_even_when_the_claim_verdict_does_not():
-    from sam.book.gate.drift import compare_ledger
+    from sam.book.gate.compare import compare_ledger
 
     def ledger(part2):
         return {"claims": [{"id": "c", "verdict": "partly", "measured": {"n": 2},

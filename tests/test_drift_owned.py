@@ -16,7 +16,7 @@ import pytest
 
 import standin
 
-from sam.book.gate import drift
+from sam.book.gate import baselines, drift, report
 
 from doors_helpers import tree
 
@@ -89,7 +89,7 @@ def test_report_owns_its_files_and_deletes_only_them(build, catalogue, tmp_path,
     args = ("--generated", gen, "--baselines", bl, "--catalogue", catalogue, "--report", rep)
     assert cli(capsys, *args)[0] == 1
     first = tree(rep)
-    assert "report.txt" in first and drift.REPORT_MARKER in first
+    assert "report.txt" in first and report.REPORT_MARKER in first
     assert cli(capsys, *args)[0] == 1  # its own report is replaced
     assert tree(rep) == first
     (rep / "mine.txt").write_text("added by the user")
@@ -118,8 +118,8 @@ def test_a_report_with_figure_images_is_replaced_whole(build, catalogue, tmp_pat
     res = drift.check(gen, bl, catalogue=catalogue, report_dir=rep)
     assert not res.ok and (rep / "paper-mu10" / "expected.png").exists()
     assert stat.S_IMODE(rep.stat().st_mode) == 0o755
-    marker = json.loads((rep / drift.REPORT_MARKER).read_text())
-    assert sorted(marker["files"]) == sorted(p for p in tree(rep) if (rep / p).is_file() and p != drift.REPORT_MARKER)
+    marker = json.loads((rep / report.REPORT_MARKER).read_text())
+    assert sorted(marker["files"]) == sorted(p for p in tree(rep) if (rep / p).is_file() and p != report.REPORT_MARKER)
 
 
 def test_report_through_a_symlink_keeps_the_link(build, catalogue, tmp_path):
@@ -146,7 +146,7 @@ def test_regenerate_refuses_the_build_as_baselines(build, catalogue, capsys):
 def test_regenerate_refuses_a_folder_that_is_not_baselines(build, catalogue, tmp_path, capsys, monkeypatch):
     gen, _ = build
     called = []
-    monkeypatch.setattr(drift, "_ensemble", lambda *a, **k: called.append(1))
+    monkeypatch.setattr(baselines, "_ensemble", lambda *a, **k: called.append(1))
     for files in (("notes.txt",), ("manifest.json", "notes.txt")):
         mine = _user_folder(tmp_path, f"mine{len(files)}", files)
         before = snapshot(mine)
@@ -180,14 +180,14 @@ def test_a_failed_regenerate_leaves_the_old_set_untouched(build, catalogue, caps
     gen, bl = build
     before = snapshot(bl)
     if where == "ensemble":
-        monkeypatch.setattr(drift, "_ensemble", lambda *a, **k: (_ for _ in ()).throw(RuntimeError("boom")))
+        monkeypatch.setattr(baselines, "_ensemble", lambda *a, **k: (_ for _ in ()).throw(RuntimeError("boom")))
     elif where == "stale":
         (gen / "paper-mu10.drift.png").write_bytes(b"\x89PNG not what this checkout draws")
     else:
         from sam.core import atomicio
 
         real = atomicio.write_text
-        name = drift.LEDGER_NAME if where == "ledger" else drift.MANIFEST_NAME
+        name = baselines.LEDGER_NAME if where == "ledger" else baselines.MANIFEST_NAME
 
         def full(path, text, *a, **k):
             if os.path.basename(path) == name:

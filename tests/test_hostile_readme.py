@@ -20,7 +20,7 @@ import pytest
 import standin
 
 from sam.book.build import bookbuild, pdf
-from sam.book.gate import drift
+from sam.book.gate import compare, drift
 
 
 # -- the book build's --outdir ---------------------------------------------------------------
@@ -91,7 +91,7 @@ def test_a_corrupt_npz_is_refused_naming_it(how, tmp_path):
     np.savez(p, r=np.linspace(0, 1, 1000), mu=np.float64(2.0))
     _corrupt(p, how)
     with pytest.raises(ValueError) as exc:
-        drift._load_npz(p)
+        compare._load_npz(p)
     assert str(p) in str(exc.value) and "\n" not in str(exc.value)
 
 

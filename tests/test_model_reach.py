@@ -83,7 +83,8 @@ def test_the_readme_row_for_a_model_names_exactly_the_files_the_damped_model_tou
 
 def test_the_drift_artifacts_cut_any_models_state_and_record_its_extra_parameters(tmp_path):
     from sam.book.gate.artifacts import _head, write_artifacts
-    from sam.book.gate.drift import entry_params, run_member
+    from sam.book.gate.ensemble import run_member
+    from sam.book.gate.horizon import entry_params
     from sam.core.twoswing import simulate_twoswing
 
     two = simulate_twoswing(1.0, 2.0, theta1_0=0.5, theta2_0=0.3, t_max=0.1)  # other state names than r, rdot, theta, thetadot

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import sam
-from sam.book.gate import drift
+from sam.book.gate import ensemble
 from sam.core import rk4
 from sam.core.integrate import SAM
 from sam.core.models import GRID_KEYWORDS, REQUIRED, SAM_KEYWORDS, Keywords, Model
@@ -120,8 +120,8 @@ def test_the_reference_follows_the_rk4_run(model):
 def test_the_reverse_update_differs_only_in_rounding():
     params, initial, config = _run_args(SAM)
     y0, p, n, stops = initial.as_tuple(), SAM.pack(params), config.n_points, SAM.stops(initial, config)
-    a, m, code = drift._rk4_member(y0, p, config.dt, n, stops, False, 0)
-    b, m2, code2 = drift._rk4_member(y0, p, config.dt, n, stops, True, 0)
+    a, m, code = ensemble._rk4_member(y0, p, config.dt, n, stops, False, 0)
+    b, m2, code2 = ensemble._rk4_member(y0, p, config.dt, n, stops, True, 0)
     plain, _, _ = SAM.kernel(y0, p, config.dt, n, stops)
     assert np.array_equal(a, plain)  # the ensemble's unperturbed member is the paper's loop
     assert m == m2 == n and code == code2 == 0

@@ -10,7 +10,7 @@ import yaml
 
 import sam
 from sam.book import catalogue
-from sam.book.gate import drift
+from sam.book.gate import compare
 from sam.book.pages import staticexplorer
 from sam.book.pages import report
 from sam.core import runspec
@@ -158,7 +158,7 @@ def test_the_explorer_sliders_use_the_schema():
 
 
 def test_drift_compares_the_schema_parameters():
-    assert drift.PARAM_KEYS == runspec.SI_ORDER
+    assert compare.PARAM_KEYS == runspec.SI_ORDER
 
 
 def test_runspec_validates_in_the_order_of_the_run():

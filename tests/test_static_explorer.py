@@ -10,7 +10,7 @@ run here on the same values:
 
 * same outcome, same t_end, same number of points;
 * r and theta within :data:`TOL` (1e-9 m, 1e-9 rad) up to the predictability horizon
-  (:func:`sam.book.gate.drift.horizon_between`: the first time the runs at dt and dt/2
+  (:func:`sam.book.gate.horizon.horizon_between`: the first time the runs at dt and dt/2
   differ by 1e-6); beyond it the orbit is chaotic and round-off decides;
 * the readout, field for field, equal to the Python explorer's readout
   (:func:`sam.book.chapters.explorer.readout_fields`) of the same arrays, and equal to the
@@ -37,7 +37,7 @@ import browserkit as bk
 import sam
 from sam.book.chapters import explorer as ex
 from sam.book.pages import staticexplorer as SE
-from sam.book.gate.drift import HORIZON_TOL, horizon_between
+from sam.book.gate.horizon import HORIZON_TOL, horizon_between
 from sam.core import runspec
 from sam.core.integrate import EquilibriumWarning, build_run
 from sam.core.trajectory import Trajectory

@@ -147,7 +147,7 @@ def test_the_caches_are_keyed_on_their_inputs():
 
 
 def test_a_failing_run_keeps_the_drift_report():
-    from sam.book.gate.drift import REPORT_DIR
+    from sam.book.gate.report import REPORT_DIR
 
     upload = steps_using(load()["jobs"]["test"], "actions/upload-artifact")
     assert len(upload) == 1 and upload[0]["if"] == "failure()"

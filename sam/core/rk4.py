@@ -35,7 +35,7 @@ kernel made by a factory closure would not be cacheable: numba keys the cache
 of a closure by its cell contents, and a dispatcher pickles with a fresh
 random id in every process). ``sam.core.integrate._rk4_paper``,
 ``sam.core.damped._rk4_damped``, ``sam.core.pulleys._rk4_pulleys``, ``sam.core.twoswing._rk4_twoswing`` and the drift
-gate's ``sam.book.gate.drift._rk4_member`` are those kernels.
+gate's ``sam.book.gate.ensemble._rk4_member`` are those kernels.
 """
 from __future__ import annotations
 
@@ -113,7 +113,7 @@ def rk4_update(y, k1, k2, k3, k4, reverse=False):
 
     ``reverse=True`` sums ``y + k4/6 + k3/3 + k2/3 + k1/6`` instead:
     mathematically equal, different in the last bits (the drift gate's
-    round-off ensemble, :mod:`sam.book.gate.drift`).
+    round-off ensemble, :mod:`sam.book.gate.ensemble`).
     """
     z = y
     for j in range(len(y)):

@@ -17,7 +17,7 @@ command-line flag and help. Everything else is derived from it:
   :data:`sam.book.pages.report.PARAMETER_DOC` (the parameter table of a figure page) and
   :func:`sam.book.pages.report.validate_parameters` (the checks of the notebook parameters);
 * the explorer's slider names and units (:data:`sam.book.pages.staticexplorer.PARAMETERS`);
-* the drift gate's parameter list (:data:`sam.book.gate.drift.PARAM_KEYS`).
+* the drift gate's parameter list (:data:`sam.book.gate.compare.PARAM_KEYS`).
 
 The defaults, settled once
 --------------------------
