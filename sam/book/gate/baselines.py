@@ -43,6 +43,7 @@ __all__ = ["LEDGER_NAME", "MANIFEST_NAME", "FORMAT"]
 #: :data:`sam.book.ledger.claims.LEDGER_FILE`, written again so that the gate does not import the ledger's
 #: analyses (a test checks the two agree).
 LEDGER_NAME = "ledger.json"
+#: The baselines' manifest, and the format of it this gate reads (another is refused: exit 2).
 MANIFEST_NAME = "manifest.json"
 FORMAT = 2
 

@@ -176,6 +176,7 @@ __all__ = [
 ]
 
 
+#: Where the gate looks by default: the build's outputs (``--generated``) and the baselines (``--baselines``).
 GENERATED_DIR = REPO_ROOT / "book" / "generated"
 BASELINE_DIR = REPO_ROOT / "tests" / "baselines"
 

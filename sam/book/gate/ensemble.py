@@ -40,6 +40,7 @@ ROBUST_FRACTION = 0.1
 SPAN_FRACTION = 0.01
 #: At most this many stored sample points per figure (plus the last point of the span).
 MAX_SAMPLES = 2000
+
 #: The round-off perturbations measured at baseline time: (name, kind, argument).
 #: ``ulp``: one unit in the last place added to initial coordinate ``argument``
 #: (r0, rdot0, theta0, thetadot0; a zero coordinate gets the ulp of its natural

@@ -19,6 +19,7 @@ from sam.book.catalogue import REPO_ROOT
 __all__ = ["REPORT_DIR", "REPORT_MARKER"]
 
 
+#: The default report folder (``--report``).
 REPORT_DIR = REPO_ROOT / "_build" / "drift-report"
 #: The drift report's record of the files it wrote (JSON ``{"kind", "files"}``): the only files a
 #: later run deletes from the report folder.
