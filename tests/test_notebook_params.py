@@ -5,7 +5,7 @@ import re
 import numpy as np
 import pytest
 
-from sam.book.pages.report import validate_parameters
+from sam.book.chapters.trajectory import validate_parameters
 
 from doors_helpers import REPO, run
 

@@ -9,6 +9,7 @@ import yaml
 
 import sam
 from sam.book.pages import report
+from sam.book.chapters import trajectory
 from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT, load_catalogue, load_groups
 from sam.core.params import InitialState, RunConfig, SAMParams
 from sam.core.trajectory import Trajectory
@@ -20,7 +21,7 @@ TEMPLATE = REPO_ROOT / "notebooks" / "trajectory.ipynb"
 def test_identical_curves_agree_over_the_whole_span():
     t = np.arange(10) * 0.5
     a = np.sin(t)
-    agr = report.agreement_time(t, a, a.copy(), 1e-6)
+    agr = trajectory.agreement_time(t, a, a.copy(), 1e-6)
     assert agr.time == 4.5 and agr.span == 4.5
     assert not agr.diverged and math.isnan(agr.first_exceed)
     assert agr.max_diff == 0.0
@@ -32,7 +33,7 @@ def test_first_exceedance_sets_the_agreement_time():
     b = np.zeros(10)
     b[6:] = 1e-3
     b[3] = 5e-7  # within tolerance: does not count
-    agr = report.agreement_time(t, a, b, 1e-6)
+    agr = trajectory.agreement_time(t, a, b, 1e-6)
     assert agr.diverged
     assert agr.time == pytest.approx(0.5) and agr.first_exceed == pytest.approx(0.6)
     assert agr.max_diff == 5e-7
@@ -43,26 +44,26 @@ def test_nan_counts_as_disagreement_and_lengths_may_differ():
     a = np.zeros(8)
     b = np.zeros(5)
     b[2] = np.nan
-    agr = report.agreement_time(t, a, b, 1e-6)
+    agr = trajectory.agreement_time(t, a, b, 1e-6)
     assert agr.diverged and agr.time == 1.0 and agr.span == 4.0
-    agr = report.agreement_time(t, a, np.zeros(5), 1e-6)
+    agr = trajectory.agreement_time(t, a, np.zeros(5), 1e-6)
     assert not agr.diverged and agr.time == 4.0
 
 
 def test_disagreement_at_the_first_point():
-    agr = report.agreement_time([0.0, 1.0], [0.0, 0.0], [1.0, 1.0], 1e-6)
+    agr = trajectory.agreement_time([0.0, 1.0], [0.0, 0.0], [1.0, 1.0], 1e-6)
     assert agr.diverged and agr.time == 0.0 and agr.first_exceed == 0.0
 
 
 @pytest.mark.parametrize("tol", [0, -1, float("nan"), float("inf"), "x"])
 def test_bad_tolerance_is_a_value_error(tol):
     with pytest.raises(ValueError, match="tol"):
-        report.agreement_time([0.0], [0.0], [0.0], tol)
+        trajectory.agreement_time([0.0], [0.0], [0.0], tol)
 
 
 def test_empty_curve_is_a_value_error():
     with pytest.raises(ValueError, match="common grid point"):
-        report.agreement_time([], [], [], 1e-6)
+        trajectory.agreement_time([], [], [], 1e-6)
 
 
 # -- trajectory_report ---------------------------------------------------------
@@ -71,7 +72,7 @@ KW = dict(theta0=math.radians(60.0), t_max=2.0)
 
 def test_report_of_a_bounded_run():
     traj, ref = sam.simulate(3.0, **KW), sam.simulate_reference(3.0, **KW)
-    rep = report.trajectory_report(traj, ref)
+    rep = trajectory.trajectory_report(traj, ref)
     assert rep["status"] == traj.status == "completed"
     assert rep["message"] == traj.message
     assert rep["n_points"] == len(traj)
@@ -86,24 +87,24 @@ def test_report_of_a_bounded_run():
 
 def test_report_of_an_unbounded_run_has_no_bound():
     traj, ref = sam.simulate(0.9, **KW), sam.simulate_reference(0.9, **KW)
-    rep = report.trajectory_report(traj, ref)
+    rep = trajectory.trajectory_report(traj, ref)
     assert rep["energy_bound"] is None and rep["energy_bounded"] is False and rep["within_bound"] is None
     json.dumps(rep, allow_nan=False)
 
 
 def test_page_sections_glue_the_gallery_values_and_print_the_tables():
     traj, ref = sam.simulate(3.0, **KW), sam.simulate_reference(3.0, **KW)
-    rep = report.trajectory_report(traj, ref, tol=1e-15)  # diverged: the verdict names the time
-    glued, table = report.page_section("outcome", rep, 0.001)
+    rep = trajectory.trajectory_report(traj, ref, tol=1e-15)  # diverged: the verdict names the time
+    glued, table = trajectory.page_section("outcome", rep, 0.001)
     assert list(glued) == ["status", "t_end", "message"] and glued["status"] == "completed"
     assert glued["message"].data == traj.message  # Markdown, as the gallery pastes it
     assert f"| grid points computed | {len(traj):,} |" in table and f"{traj.t_end:.3f} s" in table
-    glued, table = report.page_section("radius", rep, 0.001)
+    glued, table = trajectory.page_section("radius", rep, 0.001)
     assert glued["r_max"] == traj.r.max() and glued["energy_bound"].data == f"{traj.energy_bound():.6g} m"
     assert "| largest r within the bound | yes |" in table
-    glued, table = report.page_section("energy", rep, 0.0025)
+    glued, table = trajectory.page_section("energy", rep, 0.0025)
     assert glued == {"energy_drift": rep["energy_drift"]} and "dt = 0.0025 s" in table
-    glued, table = report.page_section("agreement", rep, 0.001)
+    glued, table = trajectory.page_section("agreement", rep, 0.001)
     assert glued == {"agreement_time": rep["agreement_time"], "agreement_tol": 1e-15}
     assert f"from t = {rep['agreement_time']:.3f} s on" in table
     assert [line.count("|") for line in table.splitlines()] == [3] * 8  # header, rule, 6 rows
@@ -119,24 +120,24 @@ def test_display_figures_closes_every_figure(capsys):
 
 def test_page_section_of_an_undefined_energy_drift_says_so():
     traj, ref = sam.simulate(3.0, **KW), sam.simulate_reference(3.0, **KW)
-    rep = {**report.trajectory_report(traj, ref), "energy_drift": None}  # an overflowed run's
-    glued, table = report.page_section("energy", rep, 0.001)
+    rep = {**trajectory.trajectory_report(traj, ref), "energy_drift": None}  # an overflowed run's
+    glued, table = trajectory.page_section("energy", rep, 0.001)
     assert glued == {"energy_drift": None} and "| paper's RK4, dt = 0.001 s | n/a |" in table
 
 
 def test_page_sections_of_an_unbounded_run_and_a_bad_name():
     traj, ref = sam.simulate(0.9, **KW), sam.simulate_reference(0.9, **KW)
-    glued, table = report.page_section("radius", report.trajectory_report(traj, ref), 0.001)
+    glued, table = trajectory.page_section("radius", trajectory.trajectory_report(traj, ref), 0.001)
     assert glued["energy_bound"].data.startswith("none ($\\mu \\le 1$")
     assert "| largest r within the bound | not applicable |" in table
     with pytest.raises(ValueError, match="section must be one of outcome, radius, energy, agreement"):
-        report.page_section("summary", {}, 0.001)
+        trajectory.page_section("summary", {}, 0.001)
 
 
 def test_a_tight_tolerance_gives_an_earlier_agreement_time():
     traj, ref = sam.simulate(3.0, **KW), sam.simulate_reference(3.0, **KW)
-    loose = report.trajectory_report(traj, ref, tol=1e-6)
-    tight = report.trajectory_report(traj, ref, tol=1e-15)
+    loose = trajectory.trajectory_report(traj, ref, tol=1e-6)
+    tight = trajectory.trajectory_report(traj, ref, tol=1e-15)
     assert tight["agreement_diverged"] and tight["agreement_time"] < loose["agreement_time"]
 
 
@@ -144,14 +145,14 @@ def test_report_refuses_different_grids():
     a = sam.simulate(3.0, theta0=1.0, t_max=1.0, dt=0.01)
     b = sam.simulate_reference(3.0, theta0=1.0, t_max=1.0, dt=0.02)
     with pytest.raises(ValueError, match="grid"):
-        report.trajectory_report(a, b)
+        trajectory.trajectory_report(a, b)
 
 
 def test_write_report_is_deterministic(tmp_path):
     traj, ref = sam.simulate(3.0, **KW), sam.simulate_reference(3.0, **KW)
-    rep = report.trajectory_report(traj, ref)
-    p1 = report.write_report(rep, "x-1", tmp_path / "a", {"mu": 3.0})
-    p2 = report.write_report(rep, "x-1", tmp_path / "b", {"mu": 3.0})
+    rep = trajectory.trajectory_report(traj, ref)
+    p1 = trajectory.write_report(rep, "x-1", tmp_path / "a", {"mu": 3.0})
+    p2 = trajectory.write_report(rep, "x-1", tmp_path / "b", {"mu": 3.0})
     assert p1.name == "x-1.json" and p1.read_bytes() == p2.read_bytes()
     data = json.loads(p1.read_text())
     assert data["figure_id"] == "x-1" and data["report"]["status"] == "completed"
@@ -164,14 +165,14 @@ def test_page_figure_of_an_overflow_run_still_has_an_image():
     traj = Trajectory(t=np.arange(n) * 0.1, r=np.ones(n), rdot=np.zeros(n), theta=np.zeros(n),
                       thetadot=np.zeros(n), status="overflow", t_end=0.2, params=SAMParams(2.0),
                       initial=InitialState(1.0, 0.0, 0.5, 0.0), config=RunConfig(1.0, 0.1, 0.01))
-    fig = report.page_figure(traj)
+    fig = trajectory.page_figure(traj)
     assert "No figure" in fig.axes[0].get_title()
     assert not fig.axes[0].lines  # the paper draws no trajectory for an overflow
 
 
 # -- parameters ----------------------------------------------------------------
 def test_validate_parameters_converts_degrees():
-    kw = report.validate_parameters("a", 2.0, 90.0, 1.0, 0.0, 180.0, 10.0, 0.01, 0.01, 9.8)
+    kw = trajectory.validate_parameters("a", 2.0, 90.0, 1.0, 0.0, 180.0, 10.0, 0.01, 0.01, 9.8)
     assert kw["theta0"] == pytest.approx(math.pi / 2) and kw["thetadot0"] == pytest.approx(math.pi)
 
 
@@ -188,13 +189,13 @@ def test_validate_parameters_converts_degrees():
 )
 def test_validate_parameters_names_the_bad_one(args, name):
     with pytest.raises(ValueError, match=name):
-        report.validate_parameters(*args)
+        trajectory.validate_parameters(*args)
 
 
 def test_template_parameters_match_the_documented_units():
     """papermill --help-notebook documents each parameter with the unit of PARAMETER_DOC."""
     inferred = papermill.inspect_notebook(str(TEMPLATE))
-    doc = {name: unit for name, unit, _ in report.PARAMETER_DOC + report.MODEL_DOC}
+    doc = {name: unit for name, unit, _ in trajectory.PARAMETER_DOC + trajectory.MODEL_DOC}
     assert set(doc) <= set(inferred)
     assert set(inferred) - set(doc) == {"outdir"}
     for name, unit in doc.items():
@@ -206,7 +207,7 @@ def test_template_parameters_are_the_catalogue_parameters():
     from sam.book.catalogue import PARAMETERS
 
     inferred = papermill.inspect_notebook(str(TEMPLATE))
-    model = {name for name, _, _ in report.MODEL_DOC}  # the model and its extra parameters (catalogue key model:)
+    model = {name for name, _, _ in trajectory.MODEL_DOC}  # the model and its extra parameters (catalogue key model:)
     assert set(PARAMETERS) | {"figure_id", "outdir"} | model == set(inferred)
     assert set(load_catalogue()[0].parameters()) | {"outdir"} | model == set(inferred)
     assert {k for e in load_catalogue() for k in e.parameters()} | {"outdir"} == set(inferred)
@@ -229,11 +230,11 @@ def test_template_is_committed_without_outputs():
 
 
 def test_parameter_rows():
-    rows = report.parameter_rows({"mu": 2.0, "theta0": 90.0})
+    rows = trajectory.parameter_rows({"mu": 2.0, "theta0": 90.0})
     assert rows == [("mu", 2.0, "-", "mass ratio M/m"), ("theta0", 90.0, "deg",
                                                          "initial angle from the downward vertical")]
     with pytest.raises(ValueError, match="unknown parameters"):
-        report.parameter_rows({"nu": 1})
+        trajectory.parameter_rows({"nu": 1})
 
 
 def test_markdown_table_escapes_pipes():

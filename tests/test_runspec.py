@@ -12,7 +12,7 @@ import sam
 from sam.book import catalogue
 from sam.book.gate import drift
 from sam.book.pages import staticexplorer
-from sam.book.pages import report
+from sam.book.chapters import trajectory
 from sam.core import runspec
 from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT, SCHEMA_PATH
 from sam.cli import build_parser
@@ -60,7 +60,7 @@ def test_the_notebook_parameters_cell_agrees_with_the_schema():
     for node in tree.body:
         assert isinstance(node, ast.AnnAssign), ast.dump(node)
         cell[node.target.id] = (node.annotation.id, ast.literal_eval(node.value))
-    model = [n for n, _, _ in report.MODEL_DOC]  # the model parameters (sam.book.pages.report.MODEL_DOC), after the run's
+    model = [n for n, _, _ in trajectory.MODEL_DOC]  # the model parameters (sam.book.chapters.trajectory.MODEL_DOC), after the run's
     names = [n for n in cell if n not in ("figure_id", "outdir", *model)]
     assert tuple(names) == runspec.TEMPLATE_ORDER
     assert [n for n in cell if n in model] == model
@@ -85,7 +85,7 @@ def test_papermill_reads_the_schema_units():
 
 
 def test_report_parameter_doc_is_the_schema():
-    doc = report.PARAMETER_DOC
+    doc = trajectory.PARAMETER_DOC
     assert doc[0][0] == "figure_id"
     assert doc[1:] == tuple((n, runspec.parameter(n).display_unit, runspec.parameter(n).meaning)
                             for n in runspec.TEMPLATE_ORDER)

@@ -14,8 +14,8 @@ command-line flag and help. Everything else is derived from it:
   sam trajectory | sweep | pulleys | classify`` (flags, help texts, defaults)
   and :func:`to_si` converts their degrees;
 * :data:`sam.book.catalogue.PARAMETERS` (the catalogue's keys and order),
-  :data:`sam.book.pages.report.PARAMETER_DOC` (the parameter table of a figure page) and
-  :func:`sam.book.pages.report.validate_parameters` (the checks of the notebook parameters);
+  :data:`sam.book.chapters.trajectory.PARAMETER_DOC` (the parameter table of a figure page) and
+  :func:`sam.book.chapters.trajectory.validate_parameters` (the checks of the notebook parameters);
 * the explorer's slider names and units (:data:`sam.book.pages.staticexplorer.PARAMETERS`);
 * the drift gate's parameter list (:data:`sam.book.gate.drift.PARAM_KEYS`).
 

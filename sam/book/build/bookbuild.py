@@ -28,7 +28,7 @@
 Every notebook runs with the working directory ``<outdir>`` and the
 environment variables ``SAM_BOOK_OUTDIR`` (absolute ``<outdir>``) and
 ``SAM_CATALOGUE`` (absolute catalogue path), in the venv's ``python3``
-kernel. The figure template writes ``<id>.json`` (:func:`sam.book.pages.report.write_report`),
+kernel. The figure template writes ``<id>.json`` (:func:`sam.book.chapters.trajectory.write_report`),
 ``<id>.npz`` and ``<id>.drift.png`` (:func:`sam.book.gate.artifacts.write_artifacts`)
 next to the executed notebook.
 
@@ -990,7 +990,7 @@ def _launch_table(members, catalogue=None) -> list[str]:
     from the catalogue's ``defaults:`` (the paper's), with units."""
     from sam.book import yamlfile
     from sam.book.catalogue import PARAMETERS
-    from sam.book.pages.report import PARAMETER_DOC
+    from sam.book.chapters.trajectory import PARAMETER_DOC
 
     defaults = yamlfile.read_yaml(catalogue or CATALOGUE_PATH).get("defaults", {})
     units = {n: u for n, u, _ in PARAMETER_DOC}
