@@ -237,6 +237,8 @@ def _with(argv, flag, value):
 
 def _valid(parser, action, value: str, argv) -> bool | None:
     """Whether ``value`` of ``action`` is valid by a declared range: True, False, or None (none declared)."""
+    if not ASCII_NUMBER.fullmatch(value):
+        return False  # a number in another notation (digit separators, other scripts): refused as it is
     try:
         x = action.type(value)
     except (TypeError, ValueError):
@@ -387,7 +389,11 @@ def _assert_case(case, prog, argv, tmp, monkeypatch, flags, expect, allowed_new=
 # --------------------------------------------------------------------------
 # the generated cases
 # --------------------------------------------------------------------------
-NUMBER_VALUES = ("nan", "inf", "-inf", "0", "-1", "1e308", "5e-324", "", "abc", "True")
+#: Bad numbers: non-finite, zero, negative, huge, subnormal, empty, text, a boolean word, and two that Python's
+#: float() reads as another number than the user sees (``2_0`` is twenty; ``٢`` is an Arabic-Indic two).
+NUMBER_VALUES = ("nan", "inf", "-inf", "0", "-1", "1e308", "5e-324", "", "abc", "True", "2_0", "\u0662")
+#: How a number is written for a command line: ASCII, no digit separators (sam.core.argparsing).
+ASCII_NUMBER = re.compile(r"\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*|\s*[-+]?(inf|infinity|nan)\s*", re.I | re.A)
 HUGE_COUNT = "1000000000000"
 TEXT_VALUES = ("", "abc", "True")
 PATHS = ("missing/x", "file/x", "file", "dir", "/dev/null", "fifo", "link", "dangling", "n" * 300,
