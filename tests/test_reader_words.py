@@ -267,3 +267,16 @@ def test_built_page_has_no_text_seams(page):
     short = stopped_short(page.read_text(encoding="utf-8"))
     assert found == [] and short == [], (f"{page.name}: " + "; ".join(f"{w} {m!r} in ...{c}..." for w, m, c in found[:6])
                                          + "".join(f"; stops short: ...{t}" for t in short[:4]))
+
+
+def test_templates_write_prose_through_say():
+    """Prose reaches a page through ``say`` (which typesets e-notation and keeps maths whole), never through a
+    bare ``display(Markdown(...))``: the class of defect that left raw ``1e-09`` on the pulleys and two-masses
+    pages."""
+    bare = re.compile(r"display\(\s*Markdown\(")
+    found = []
+    for nb in sorted(NOTEBOOKS.glob("*.ipynb")):
+        for cell in json.loads(nb.read_text(encoding="utf-8"))["cells"]:
+            src = "".join(cell["source"]) if cell["cell_type"] == "code" else ""
+            found += [f"{nb.name}: {line.strip()}" for line in src.splitlines() if bare.search(line)]
+    assert not found, found
