@@ -122,3 +122,41 @@ def test_the_command_line_refuses_a_folder_not_its_own_at_the_door(folder, tmp_p
     lines = err.getvalue().strip().splitlines()
     assert status == 2 and len(lines) == 1 and "mine.txt" in lines[0] and "Traceback" not in err.getvalue(), lines
     assert (target / "mine.txt").read_text() == "the user's"
+
+
+def _fake_singlehtml(calls):
+    def run(cmd, cwd=None, **kw):
+        calls.append(cmd)
+        page = Path(cwd) / "_build" / "singlehtml" / "intro.html"
+        page.parent.mkdir(parents=True, exist_ok=True)
+        page.write_text(f"{len(calls)}")
+        (page.parent / ".buildinfo").write_text("sphinx")
+        return subprocess.CompletedProcess(cmd, 0, "", "")
+    return run
+
+
+def _pdf_repo(tmp_path):
+    (tmp_path / "_toc.yml").write_text("format: jb-book\nroot: intro\n")
+    (tmp_path / "intro.md").write_text("# Intro\n")
+    return tmp_path
+
+
+def test_the_single_page_build_deletes_only_what_it_wrote(tmp_path, monkeypatch):
+    """``python -m sam book pdf`` rebuilt ``_build/singlehtml`` by deleting the whole folder; now, like the
+    HTML build, it deletes the files its record lists and refuses a folder holding another."""
+    from sam.book.build import pdf
+
+    calls = []
+    monkeypatch.setattr(pdf.subprocess, "run", _fake_singlehtml(calls))
+    repo = _pdf_repo(tmp_path)
+    single = repo / "_build" / "singlehtml"
+    (repo / "_build").mkdir()
+    (repo / "_build" / "notes.txt").write_text("the user's")
+    assert pdf.build_singlehtml(repo, log=lambda *a: None).read_text() == "1"
+    assert pdf.build_singlehtml(repo, log=lambda *a: None).read_text() == "2"  # its own files replaced
+    (single / "mine.html").write_text("the user's")
+    with pytest.raises(ValueError) as exc:
+        pdf.build_singlehtml(repo, log=lambda *a: None)
+    assert "\n" not in str(exc.value) and "mine.html" in str(exc.value) and len(calls) == 2
+    assert (single / "mine.html").read_text() == "the user's" and (single / "intro.html").read_text() == "2"
+    assert (repo / "_build" / "notes.txt").read_text() == "the user's"

@@ -37,7 +37,6 @@ from __future__ import annotations
 
 import base64
 import os
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -45,6 +44,7 @@ import time
 from pathlib import Path
 
 from sam.book.catalogue import REPO_ROOT
+from sam.book.owned import clear_owned, files_in, read_record, write_record
 from sam.core.atomicio import check_output_file, write_bytes, write_text
 
 __all__ = ["PDF_PATH", "SINGLE_HTML", "LONG_TABLE_ROWS", "PAPER", "build_singlehtml", "title_page_html",
@@ -80,18 +80,37 @@ def _toc_root(repo: Path) -> str:
     return str(root).removesuffix(".md").removesuffix(".ipynb")
 
 
+#: The record of the files the single-page build wrote under ``_build`` (:mod:`sam.book.owned`): the next
+#: build deletes only those, and refuses a ``_build/singlehtml`` holding a file it did not write.
+SINGLEHTML_RECORD = ".sam-singlehtml.json"
+_SINGLEHTML_KIND = "sam.book.build.pdf singlehtml"
+
+
+def singlehtml_owned(build: Path) -> set | None:
+    """The files under ``build/singlehtml`` the last single-page build wrote (its record), or, for a folder
+    Sphinx wrote before records existed (its ``.buildinfo``), every file in it, once."""
+    rec = read_record(Path(build) / SINGLEHTML_RECORD, _SINGLEHTML_KIND)
+    if rec is None and (Path(build) / "singlehtml" / ".buildinfo").is_file():
+        return files_in(build, ("singlehtml",))
+    return rec
+
+
 def build_singlehtml(repo: Path = REPO_ROOT, log=print) -> Path:
     """``jupyter-book build . --builder singlehtml`` into a clean ``_build/singlehtml``; returns its start page."""
     root = _toc_root(repo)  # an empty or half-made build (no root page) fails here in one line, not in Sphinx
     if not any((repo / f"{root}{ext}").is_file() for ext in (".ipynb", ".md")):
         raise PdfError(f"{root}.ipynb is missing: run `make book` first (the PDF prints the executed notebooks)")
     out = repo / "_build" / "singlehtml"
-    if out.exists():
-        shutil.rmtree(out)
+    build = out.parent
+    owned = singlehtml_owned(build)
+    clear_owned(build, ("singlehtml",), owned, "single-page HTML folder", "the PDF's single-page build")
     exe = Path(sys.executable).parent / "jupyter-book"
     cmd = [str(exe) if exe.exists() else "jupyter-book", "build", ".", "--builder", "singlehtml", "--keep-going"]
     log("$ jupyter-book build . --builder singlehtml --keep-going")
     proc = subprocess.run(cmd, cwd=repo, capture_output=True, text=True)
+    # what Sphinx wrote, and the page copied below, are this build's (recorded even when Sphinx failed)
+    write_record(build / SINGLEHTML_RECORD, _SINGLEHTML_KIND,
+                 files_in(build, ("singlehtml",)) | {"singlehtml/sam-report.html"})
     built = out / f"{_toc_root(repo)}.html"  # the single page is written where the book's root page is
     if proc.returncode != 0 or not built.exists():
         raise PdfError(f"the single-page HTML build failed (status {proc.returncode}):\n{proc.stdout[-3000:]}{proc.stderr[-3000:]}")
