@@ -14,6 +14,7 @@ with one line naming it and the budget.
 from __future__ import annotations
 
 import os
+import re
 from pathlib import Path
 
 import yaml
@@ -84,13 +85,29 @@ def _measure(root, name: str) -> None:
 _Loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
+class _StrictNumbers(_Loader):
+    """The loader with YAML 1.2's plain numbers: YAML 1.1 (PyYAML's) reads ``2_0`` as 20, ``1:20`` as 80
+    (base 60) and ``0x10`` as 16, so a typo in a data file ran another value than the one written; here
+    those stay strings (and the schemas refuse them, naming the key), and ``1e-4`` is the number it reads as."""
+
+
+_INT, _FLOAT = "tag:yaml.org,2002:int", "tag:yaml.org,2002:float"
+_StrictNumbers.yaml_implicit_resolvers = {  # a copy: add_implicit_resolver would extend the base's lists
+    ch: [(tag, rx) for tag, rx in rules if tag not in (_INT, _FLOAT)]
+    for ch, rules in _Loader.yaml_implicit_resolvers.items()}
+_StrictNumbers.add_implicit_resolver(_INT, re.compile(r"^[-+]?[0-9]+$"), list("-+0123456789"))
+_StrictNumbers.add_implicit_resolver(
+    _FLOAT, re.compile(r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)"
+                       r"|\.(?:nan|NaN|NAN))$"), list("-+0123456789."))
+
+
 def safe_load(text: str, name: str = "<yaml>"):
     """``yaml.safe_load(text)`` within the budget; :class:`YAMLBudgetError` (a ``ValueError``) naming ``name``
     when over it. YAML syntax errors are raised as by PyYAML (``yaml.YAMLError``)."""
     if len(text) > MAX_BYTES:
         raise YAMLBudgetError(f"{name}: {len(text):,} characters, more than the {MAX_BYTES:,} bytes a YAML data "
                               f"file may have (sam.book.yamlfile.MAX_BYTES); refused before parsing")
-    loader = _Loader(text)
+    loader = _StrictNumbers(text)
     try:
         try:
             node = loader.get_single_node()
