@@ -35,3 +35,26 @@ def private_copy(pristine, tmp_path):
     shutil.copytree(pristine[0], gen)
     shutil.copytree(pristine[1], bl)
     return gen, bl
+
+
+def fixtures(ids, ledger):
+    """The three fixtures of a test module that runs the gate on a stand-in build of the figures ``ids``:
+    ``catalogue`` (module), ``pristine`` (module: the build and its regenerated baselines) and ``build`` (a
+    private copy per test). Use: ``catalogue, pristine, build = standin.fixtures(IDS, LEDGER)``."""
+    import pytest
+
+    @pytest.fixture(scope="module")
+    def catalogue(tmp_path_factory):
+        return trimmed_catalogue(tmp_path_factory.mktemp("cat"), ids)
+
+    @pytest.fixture(scope="module")
+    def pristine(catalogue, tmp_path_factory):
+        """(build dir, baselines dir) of the stand-in, baselines regenerated from it."""
+        return standin_build(tmp_path_factory.mktemp("standin"), catalogue, ledger)
+
+    @pytest.fixture
+    def build(pristine, tmp_path):
+        """A private copy of the stand-in build and its baselines."""
+        return private_copy(pristine, tmp_path)
+
+    return catalogue, pristine, build

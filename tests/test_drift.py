@@ -85,21 +85,7 @@ def test_committed_baselines_are_small():
 
 
 # -- a stand-in build ----------------------------------------------------------
-@pytest.fixture(scope="module")
-def catalogue(tmp_path_factory):
-    return standin.trimmed_catalogue(tmp_path_factory.mktemp("cat"), STANDIN_IDS)
-
-
-@pytest.fixture(scope="module")
-def pristine(catalogue, tmp_path_factory):
-    """(build dir, baselines dir) of the stand-in, baselines regenerated from it."""
-    return standin.standin_build(tmp_path_factory.mktemp("standin"), catalogue, LEDGER)
-
-
-@pytest.fixture
-def build(pristine, tmp_path):
-    """A private copy of the stand-in build and its baselines."""
-    return standin.private_copy(pristine, tmp_path)
+catalogue, pristine, build = standin.fixtures(STANDIN_IDS, LEDGER)
 
 
 def gate(build, catalogue, **kw):

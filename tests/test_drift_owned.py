@@ -24,19 +24,7 @@ IDS = ("paper-mu10",)
 LEDGER = {"claims": [{"id": "bounded-r", "verdict": "reproduced", "measured": {"r_max": 1.0}}]}
 
 
-@pytest.fixture(scope="module")
-def catalogue(tmp_path_factory):
-    return standin.trimmed_catalogue(tmp_path_factory.mktemp("cat"), IDS)
-
-
-@pytest.fixture(scope="module")
-def pristine(catalogue, tmp_path_factory):
-    return standin.standin_build(tmp_path_factory.mktemp("standin"), catalogue, LEDGER)
-
-
-@pytest.fixture
-def build(pristine, tmp_path):
-    return standin.private_copy(pristine, tmp_path)
+catalogue, pristine, build = standin.fixtures(IDS, LEDGER)
 
 
 def snapshot(folder):
