@@ -346,7 +346,32 @@ def perform_claim(copy: Path, outdir: Path):
     text = claims.read_text(encoding="utf-8")
     assert text.rstrip().splitlines()[-1].startswith(" "), "claims.yml does not end inside its claims: list"
     append(claims, CLAIM)
+    seed_ledger_reads(copy, outdir)
     return build(copy, outdir, "ledger")
+
+
+def ledger_reads() -> tuple:
+    """The files the ledger reads from earlier chapters of the build (each ``<chapter>.json``)."""
+    from sam.book.build import bookbuild
+
+    reads = getattr(bookbuild, "CHAPTER_READS", {}).get("ledger")
+    return tuple(reads) if reads else ("collisions.json", "periodic_orbits.json", "poincare.json", "robustness.json")
+
+
+def seed_ledger_reads(copy: Path, outdir: Path) -> None:
+    """What the ledger reads from earlier chapters, in ``outdir`` before it runs (without them it recomputes
+    every figure's robustness study, many minutes): from this tree's built book when there is one (``make
+    test`` builds it first), else built in the copy (``--only`` each chapter that writes one)."""
+    from sam.book.build.bookbuild import HASHES
+
+    built = REPO / "book" / "generated"
+    reads = ledger_reads()
+    if (built / HASHES).is_file() and all((built / f).is_file() for f in reads):
+        outdir.mkdir(parents=True)
+        for f in (HASHES, *reads):
+            shutil.copy2(built / f, outdir / f)
+    else:
+        build(copy, outdir, *(Path(f).stem for f in reads))
 
 
 @pytest.fixture(scope="module")
@@ -367,7 +392,7 @@ def test_claim_row(claim_done, table):
 # a chapter: a notebook, its chapter module, its test, its place in the book ---------------------------
 
 CHAPTER = NAMES["<name>"]
-CHAPTER_MODULE = f'''"""A newcomer's chapter (``notebooks/{CHAPTER}.ipynb``): how far the string moves in one second."""
+CHAPTER_MODULE = f'''"""A newcomer's chapter (``notebooks/{CHAPTER}.ipynb``): how far the string moves in 0.2 s."""
 from __future__ import annotations
 
 import math
@@ -377,7 +402,7 @@ from sam.core.integrate import simulate
 __all__ = ["travel", "travel_markdown"]
 
 
-def travel(mu: float, theta0_deg: float, t_max: float = 1.0) -> float:
+def travel(mu: float, theta0_deg: float, t_max: float = 0.2) -> float:
     """Largest change of the string's length ``max |r - r0|`` (m) in ``t_max`` s from rest at ``r0 = 1`` m."""
     tr = simulate(mu, theta0=math.radians(theta0_deg), t_max=t_max)
     return float(abs(tr.r - tr.r[0]).max())
@@ -385,9 +410,13 @@ def travel(mu: float, theta0_deg: float, t_max: float = 1.0) -> float:
 
 def travel_markdown(mu: float, theta0_deg: float) -> str:
     """One sentence on :func:`travel`."""
-    return f"NEWCOMER: in 1 s from rest at {{theta0_deg:g}} deg with mu = {{mu:g}} the string moves {{travel(mu, theta0_deg):.4f}} m."
+    return f"NEWCOMER: in 0.2 s from rest at {{theta0_deg:g}} deg with mu = {{mu:g}} the string moves {{travel(mu, theta0_deg):.4f}} m."
 '''
-CHAPTER_TEST = f'''from sam.book.chapters import {CHAPTER} as N
+CHAPTER_TEST = f'''import pytest
+
+from sam.book.chapters import {CHAPTER} as N
+
+pytestmark = pytest.mark.filterwarnings("ignore::sam.core.integrate.EquilibriumWarning")
 
 
 def test_travel_is_zero_at_equal_masses_on_the_vertical():
@@ -401,7 +430,7 @@ def test_travel_grows_with_the_mass_ratio():
 
 def perform_chapter(copy: Path, outdir: Path):
     write_notebook(copy / "notebooks" / f"{CHAPTER}.ipynb", [
-        ("markdown", "# A newcomer's chapter\n\nHow far the string moves in one second.", ()),
+        ("markdown", "# A newcomer's chapter\n\nHow far the string moves in 0.2 s.", ()),
         ("code", "# Parameters of this page\nmu: float = 2.0  # mass ratio M/m [-]\n"
                  "theta0_deg: float = 30.0  # initial angle [deg]", ("parameters",)),
         ("code", "from sam.book.pages.report import check_parameters, say\ncheck_parameters(globals())\n"
@@ -425,7 +454,7 @@ def test_chapter_row(chapter_done, table):
     copy, outdir, _ = chapter_done
     executed = outdir / f"{CHAPTER}.ipynb"
     assert executed.is_file(), f"the build wrote no {executed.name}"
-    assert "NEWCOMER: in 1 s from rest at 30 deg with mu = 2" in executed.read_text(encoding="utf-8")
+    assert "NEWCOMER: in 0.2 s from rest at 30 deg with mu = 2" in executed.read_text(encoding="utf-8")
     toc = (copy / "_toc.yml").read_text(encoding="utf-8")
     assert f"book/generated/{CHAPTER}" in toc
     res = run_in(copy, "-m", "pytest", "-q", "-p", "no:cacheprovider", f"tests/test_{CHAPTER}.py")
