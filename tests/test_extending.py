@@ -160,9 +160,25 @@ def run_in(copy: Path, *argv: str, timeout: float = 600) -> subprocess.Completed
                           timeout=timeout, check=False)
 
 
-def build(copy: Path, outdir: Path, *ids: str) -> subprocess.CompletedProcess:
+def needed(copy: Path, rel: str, probe: str) -> None:
+    """The edit of ``rel`` is needed: ``python -c probe`` in ``copy`` succeeds with it and fails with ``rel``
+    as committed (the edit is put back afterwards). So a named file is not an overcount the test hides by
+    editing it anyway."""
+    res = run_in(copy, "-c", probe)
+    assert res.returncode == 0, f"probe for {rel} fails with every edit done:\n{res.stderr[-2000:]}"
+    path = copy / rel
+    edited = path.read_bytes()
+    _git(copy, "checkout", "--", rel)
+    try:
+        res = run_in(copy, "-c", probe)
+    finally:
+        path.write_bytes(edited)
+    assert res.returncode != 0, f"{rel} as committed passes the probe: the row's edit of it is not needed"
+
+
+def build(copy: Path, outdir: Path, *ids: str, jobs: int = 1) -> subprocess.CompletedProcess:
     only = [a for i in ids for a in ("--only", i)]
-    res = run_in(copy, "-m", "sam", "book", "build", *only, "--no-html", "--jobs", "1", "--outdir", str(outdir))
+    res = run_in(copy, "-m", "sam", "book", "build", *only, "--no-html", "--jobs", str(jobs), "--outdir", str(outdir))
     assert res.returncode == 0, f"build of {ids} in the copy failed:\n{res.stdout[-3000:]}\n{res.stderr[-3000:]}"
     return res
 
@@ -371,7 +387,7 @@ def seed_ledger_reads(copy: Path, outdir: Path) -> None:
         for f in (HASHES, *reads):
             shutil.copy2(built / f, outdir / f)
     else:
-        build(copy, outdir, *(Path(f).stem for f in reads))
+        build(copy, outdir, *(Path(f).stem for f in reads), jobs=2)
 
 
 @pytest.fixture(scope="module")
@@ -387,6 +403,7 @@ def test_claim_row(claim_done, table):
     assert mine, f"{CLAIM_ID} is not in ledger.json"
     assert mine[0]["verdict"] == "reproduced", mine[0]
     check_touched("a claim", expected_files(table["a claim"]), touched_files(copy))
+    needed(copy, "sam/book/ledger/checks.py", "from sam.book.ledger.claims import load_claims; load_claims()")
 
 
 # a chapter: a notebook, its chapter module, its test, its place in the book ---------------------------
@@ -460,6 +477,18 @@ def test_chapter_row(chapter_done, table):
     res = run_in(copy, "-m", "pytest", "-q", "-p", "no:cacheprovider", f"tests/test_{CHAPTER}.py")
     assert res.returncode == 0, res.stdout[-2000:]
     check_touched("a chapter", expected_files(table["a chapter"]), touched_files(copy))
+    # its place: without book/chapters.yml's line the chapter lands in the part of unlisted chapters
+    needed(copy, "book/chapters.yml", CHAPTER_IN_ITS_PART)
+
+
+#: The generated table of contents puts the new chapter in the part book/chapters.yml names ("Further work").
+CHAPTER_IN_ITS_PART = f"""
+from sam.book.build.bookbuild import toc_yaml
+toc = toc_yaml().splitlines()
+i = next(i for i, line in enumerate(toc) if line.strip() == "- file: book/generated/{CHAPTER}")
+caption = next(line for line in reversed(toc[:i]) if "caption:" in line)
+assert "Further work" in caption, caption
+"""
 
 
 # a model: a copy of the damped SAM under a new name, with its own extra parameter and default ----------
@@ -558,3 +587,23 @@ def test_model_row(model_done, table):
     res = run_in(copy, "-m", "pytest", "-q", "-p", "no:cacheprovider", f"tests/test_{MODEL}.py")
     assert res.returncode == 0, res.stdout[-3000:]
     check_touched("a model", expected_files(table["a model"]), touched_files(copy))
+    catalogue = "from sam.book.catalogue import load_catalogue; load_catalogue()"
+    needed(copy, "sam/core/models.py", catalogue)  # model: drag is not a registered model
+    needed(copy, "sam/book/figures.schema.json", catalogue)  # kappa: an unknown key
+    needed(copy, "sam/book/pages/report.py",  # the page's parameter table does not know kappa
+           "from sam.book.catalogue import get_entry; from sam.book.pages import report; "
+           f"report.parameter_rows(get_entry({MODEL_FIGURE!r}).parameters())")
+    needed(copy, "notebooks/trajectory.ipynb", TEMPLATE_TAKES_KAPPA)  # papermill's kappa: undeclared
+
+
+#: The figure template's parameters cell, then papermill's injected ``kappa``, through its ``check_parameters``.
+TEMPLATE_TAKES_KAPPA = """
+import json
+from sam.book.pages.report import check_parameters
+nb = json.load(open("notebooks/trajectory.ipynb", encoding="utf-8"))
+cell = next(c for c in nb["cells"] if "parameters" in c.get("metadata", {}).get("tags", []))
+ns = {}
+exec("".join(cell["source"]), ns)
+ns["kappa"] = 0.2
+check_parameters(ns)
+"""
