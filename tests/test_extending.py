@@ -14,7 +14,18 @@ The files a row names are the ones written in bold code in its "touch" cell (``*
 there is a reference (an example to copy, a schema that validates the file). Placeholders ``<name>`` and
 ``<model>`` stand for the new chapter's and the new model's names. The paths are parsed from README.md,
 so a row that changes is followed; a row that names too few or too many files fails
-(:func:`touched_mismatch`, proved by :func:`test_mismatch_planted_extra_file`).
+(:func:`touched_mismatch`, proved by :func:`test_mismatch_planted_extra_file`), and for the claim, chapter and
+model rows each edited file is shown to be needed (:func:`needed`: a quick probe passes with the edit and fails
+with the file as committed), so a named file cannot hide as an edit the test makes anyway.
+
+What each row performs: a figure, one catalogue entry (1 s run); a claim judged by a new check (the row's "if no
+existing check fits" case, so both its files); a chapter (notebook, chapter module, its test, its line in
+``book/chapters.yml``) that reads and writes nothing of the output folder (the row's clause on ``CHAPTER_READS``
+/ ``CHAPTER_WRITES`` is not performed); a model, ``sam/core/damped.py`` copied as ``drag`` with its extra
+parameter renamed ``kappa`` (default 0.05), registered, tested (``tests/test_damped.py`` renamed), and a figure of
+it built by the figure template, then classified and swept in the copy. The ledger reads earlier chapters'
+files (:func:`seed_ledger_reads`): taken from this tree's built book when there is one (``make test``), else
+built in the copy first (about 3 more minutes).
 """
 from __future__ import annotations
 
