@@ -618,3 +618,21 @@ exec("".join(cell["source"]), ns)
 ns["kappa"] = 0.2
 check_parameters(ns)
 """
+
+
+def test_needed_fails_on_an_edit_the_probe_does_not_need(tmp_path):
+    """:func:`needed` passes for an edit the probe depends on, fails for one it does not, and puts the edit back."""
+    copy = tmp_path / "repo"
+    copy.mkdir()
+    for name in ("a.txt", "b.txt"):
+        (copy / name).write_text("old\n")
+    _git(copy, "init", "-q")
+    _git(copy, "add", "-A")
+    _git(copy, "commit", "-q", "-m", "c")
+    for name in ("a.txt", "b.txt"):
+        (copy / name).write_text("new\n")
+    probe = "import pathlib; assert pathlib.Path('a.txt').read_text() == 'new\\n'"
+    needed(copy, "a.txt", probe)
+    with pytest.raises(AssertionError, match="not needed"):
+        needed(copy, "b.txt", probe)
+    assert (copy / "a.txt").read_text() == (copy / "b.txt").read_text() == "new\n"
