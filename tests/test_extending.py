@@ -520,6 +520,13 @@ def renamed(text: str) -> str:
     return text
 
 
+def model_doc_file(row: dict) -> str:
+    """The file the model row names for ``MODEL_DOC`` (the figure page's table of the model's parameters)."""
+    found = re.findall(r"`MODEL_DOC` of \*\*`([^`]+)`\*\*", row["touch"])
+    assert len(found) == 1, f"the model row names no file (or several) for MODEL_DOC: {found}"
+    return found[0]
+
+
 def perform_model(copy: Path, outdir: Path):
     # its module: sam/core/<model>.py, the damped SAM's with another name, extra parameter and default
     module = renamed((copy / "sam" / "core" / "damped.py").read_text(encoding="utf-8"))
@@ -551,13 +558,12 @@ def perform_model(copy: Path, outdir: Path):
         if "gamma: float = 0.0" in src:
             src = src.replace("outdir: str", f"kappa: float = 0.0  # a newcomer's damping rate [1/s], >= 0 "
                                               f"(model {MODEL} only)\noutdir: str")
-        return src.replace("report.validate_model(model, gamma=gamma)",
-                           "report.validate_model(model, gamma=gamma, kappa=kappa)")
+        return src.replace(".validate_model(model, gamma=gamma)", ".validate_model(model, gamma=gamma, kappa=kappa)")
 
     trajectory = copy / "notebooks" / "trajectory.ipynb"
     edit_notebook(trajectory, template)
     assert "kappa=kappa" in trajectory.read_text(encoding="utf-8")
-    replace_once(copy / "sam" / "book" / "pages" / "report.py",
+    replace_once(copy / model_doc_file(_table()["a model"]),
                  '    ("gamma", "1/s", "damping rate of the string, >= 0 (model damped only)"),\n',
                  '    ("gamma", "1/s", "damping rate of the string, >= 0 (model damped only)"),\n'
                  f'    ("kappa", "1/s", "a newcomer\'s damping rate, >= 0 (model {MODEL} only)"),\n')
@@ -601,9 +607,11 @@ def test_model_row(model_done, table):
     catalogue = "from sam.book.catalogue import load_catalogue; load_catalogue()"
     needed(copy, "sam/core/models.py", catalogue)  # model: drag is not a registered model
     needed(copy, "sam/book/figures.schema.json", catalogue)  # kappa: an unknown key
-    needed(copy, "sam/book/pages/report.py",  # the page's parameter table does not know kappa
-           "from sam.book.catalogue import get_entry; from sam.book.pages import report; "
-           f"report.parameter_rows(get_entry({MODEL_FIGURE!r}).parameters())")
+    doc = model_doc_file(table["a model"])
+    module = doc.removesuffix(".py").replace("/", ".")
+    needed(copy, doc,  # the page's parameter table does not know kappa
+           f"from sam.book.catalogue import get_entry; import {module} as m; "
+           f"m.parameter_rows(get_entry({MODEL_FIGURE!r}).parameters())")
     needed(copy, "notebooks/trajectory.ipynb", TEMPLATE_TAKES_KAPPA)  # papermill's kappa: undeclared
 
 

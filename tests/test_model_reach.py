@@ -71,7 +71,7 @@ def test_the_readme_row_for_a_model_names_exactly_the_files_the_damped_model_tou
     named = set(re.findall(r"`([\w./<>-]+\.(?:py|yml|json|ipynb))`", row))
     touched = {p.replace("damped", "<model>") for p in (
         "sam/core/damped.py", "sam/core/models.py", "tests/test_damped.py", "book/figures.yml",
-        "sam/book/figures.schema.json", "notebooks/trajectory.ipynb", "sam/book/pages/report.py", "_toc.yml")}
+        "sam/book/figures.schema.json", "notebooks/trajectory.ipynb", "sam/book/chapters/trajectory.py", "_toc.yml")}
     examples = {"sam/core/damped.py", "notebooks/two_masses.ipynb", "sam/cli.py"}  # examples and options named
     assert named - examples == touched, named
     for p in touched:
