@@ -233,4 +233,3 @@ def simulate_damped_reference(mu, *, rtol=1e-12, atol=1e-12, engine="scipy", **r
     check_tolerance("atol", atol)
     check_engine(engine)
     return DAMPED.reference(params, initial, config, rtol, atol, engine=engine)
-
