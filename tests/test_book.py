@@ -14,7 +14,8 @@ from urllib.parse import unquote, urlsplit
 
 import pytest
 
-from sam.book.build.bookbuild import CDN_RE, chapter_names
+from sam.book.build.html import CDN_RE
+from sam.book.build.plan import chapter_names
 from sam.book.catalogue import REPO_ROOT, load_catalogue
 
 pytestmark = pytest.mark.build

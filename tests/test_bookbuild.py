@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from sam.book.build import bookbuild as bb
+from sam.book.build import bookbuild, execute, html, plan, structure
 from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT, load_catalogue, load_groups
 
 
@@ -24,12 +24,12 @@ def _catalogue_copy(tmp_path, edit=None, keep=None) -> Path:
 # -- table of contents ---------------------------------------------------------
 def test_committed_toc_is_the_generated_one():
     """_toc.yml is generated from the catalogue (python -m sam book build --write-toc)."""
-    assert (REPO_ROOT / "_toc.yml").read_text() == bb.toc_yaml(), (
+    assert (REPO_ROOT / "_toc.yml").read_text() == structure.toc_yaml(), (
         "_toc.yml is out of date: run `python -m sam book build --write-toc` and commit it")
 
 
 def test_toc_lists_every_catalogue_entry_once_grouped():
-    toc = yaml.safe_load(bb.toc_yaml())
+    toc = yaml.safe_load(structure.toc_yaml())
     # the landing page (the book's findings) is the root; the former root page is the first of the intro part
     assert toc["root"] == "book/generated/findings"
     files = [c["file"] for part in toc["parts"] for c in part["chapters"]]
@@ -41,7 +41,7 @@ def test_toc_lists_every_catalogue_entry_once_grouped():
     for g in load_groups().values():
         assert f"Figures: {g.title}" in captions
     # every chapter template is listed, and nothing that does not exist
-    for name in bb.chapter_names():
+    for name in plan.chapter_names():
         assert f"book/generated/{name}" in files + [toc["root"]]
     for f in files:
         name = f.rsplit("/", 1)[1]
@@ -54,14 +54,14 @@ def test_toc_lists_every_catalogue_entry_once_grouped():
 
 def test_toc_follows_a_catalogue_change(tmp_path):
     cat = _catalogue_copy(tmp_path, keep={"wiki-mu21", "paper-mu10"})
-    toc = yaml.safe_load(bb.toc_yaml(cat))
+    toc = yaml.safe_load(structure.toc_yaml(cat))
     files = [c["file"] for part in toc["parts"] for c in part["chapters"]]
     assert "book/generated/wiki-mu21" in files and "book/generated/wiki-mu24" not in files
 
 
 # -- gallery -------------------------------------------------------------------
 def test_gallery_shows_every_entry_grouped_with_sources():
-    md = bb.gallery_markdown()
+    md = structure.gallery_markdown()
     assert md.startswith("# Gallery\n")
     for e in load_catalogue():
         assert f"```{{glue:any}} {e.id}/figure\n:doc: {e.id}.ipynb" in md
@@ -77,47 +77,47 @@ def test_gallery_shows_every_entry_grouped_with_sources():
 
 # -- change detection (pure) ---------------------------------------------------
 def test_one_changed_parameter_changes_exactly_one_hash(tmp_path):
-    before = {j.name: j.input_hash for j in bb.figure_jobs(_catalogue_copy(tmp_path))}
+    before = {j.name: j.input_hash for j in plan.figure_jobs(_catalogue_copy(tmp_path))}
 
     def edit(data):
         for f in data["figures"]:
             if f["id"] == "gallery-mu5":
                 f["mu"] = 5.5
 
-    after = {j.name: j.input_hash for j in bb.figure_jobs(_catalogue_copy(tmp_path, edit))}
+    after = {j.name: j.input_hash for j in plan.figure_jobs(_catalogue_copy(tmp_path, edit))}
     assert before.keys() == after.keys()
     assert [k for k in before if before[k] != after[k]] == ["gallery-mu5"]
 
 
 def test_figures_run_after_the_ledger_and_before_the_conclusions():
-    assert all(j.wave == bb.FIGURE_WAVE for j in bb.figure_jobs())
-    waves = {j.name: j.wave for j in bb.chapter_jobs()}
-    assert waves["robustness"] < waves["analysis"] == waves["ledger"] < bb.FIGURE_WAVE < waves["conclusions"]
+    assert all(j.wave == plan.FIGURE_WAVE for j in plan.figure_jobs())
+    waves = {j.name: j.wave for j in plan.chapter_jobs()}
+    assert waves["robustness"] < waves["analysis"] == waves["ledger"] < plan.FIGURE_WAVE < waves["conclusions"]
 
 
 def test_a_changed_default_changes_every_hash_that_uses_it(tmp_path):
-    before = {j.name: j.input_hash for j in bb.figure_jobs(_catalogue_copy(tmp_path))}
-    after = {j.name: j.input_hash for j in bb.figure_jobs(
+    before = {j.name: j.input_hash for j in plan.figure_jobs(_catalogue_copy(tmp_path))}
+    after = {j.name: j.input_hash for j in plan.figure_jobs(
         _catalogue_copy(tmp_path, lambda d: d["defaults"].update(g=9.81)))}
     assert all(before[k] != after[k] for k in before)
 
 
 def test_needs_run(tmp_path):
-    job = bb.Job("a", "figure", bb.TEMPLATE, tmp_path / "a.ipynb", {}, "h1", outputs=("a.npz",))
+    job = plan.Job("a", "figure", plan.TEMPLATE, tmp_path / "a.ipynb", {}, "h1", outputs=("a.npz",))
     job.output.write_text("{}")
     (tmp_path / "a.npz").write_bytes(b"npz")
-    rec = {"input": "h1", "outputs": {"a.ipynb": bb._file_sha(job.output), "a.npz": bb._file_sha(tmp_path / "a.npz")}}
-    assert not bb.needs_run(job, {"a": rec})
-    assert bb.needs_run(job, {"a": dict(rec, input="h0")}) and bb.needs_run(job, {})
-    assert bb.needs_run(job, {"a": "h1"})  # a record of the old format (the input hash only) checks no output
+    rec = {"input": "h1", "outputs": {"a.ipynb": plan._file_sha(job.output), "a.npz": plan._file_sha(tmp_path / "a.npz")}}
+    assert not plan.needs_run(job, {"a": rec})
+    assert plan.needs_run(job, {"a": dict(rec, input="h0")}) and plan.needs_run(job, {})
+    assert plan.needs_run(job, {"a": "h1"})  # a record of the old format (the input hash only) checks no output
     (tmp_path / "a.npz").write_bytes(b"other npz")
-    assert bb.needs_run(job, {"a": rec})  # an output that is not what the last run wrote
+    assert plan.needs_run(job, {"a": rec})  # an output that is not what the last run wrote
     (tmp_path / "a.npz").unlink()
-    assert bb.needs_run(job, {"a": rec})  # an output that is gone
+    assert plan.needs_run(job, {"a": rec})  # an output that is gone
 
 
 def test_common_inputs_cover_the_pins_and_code_inputs_the_imported_modules(tmp_path):
-    assert bb.common_inputs() == bb.common_inputs()
+    assert plan.common_inputs() == plan.common_inputs()
     (tmp_path / "sam" / "book" / "build").mkdir(parents=True)
     (tmp_path / "sam" / "__init__.py").write_text("")
     (tmp_path / "sam" / "book" / "__init__.py").write_text("")
@@ -128,37 +128,37 @@ def test_common_inputs_cover_the_pins_and_code_inputs_the_imported_modules(tmp_p
     nb = tmp_path / "page.ipynb"
     nb.write_text(json.dumps({"cells": [{"cell_type": "code", "source": "from sam import model\n"
                                                                       "from sam.book.build import bookbuild\n"}]}))
-    c0, h0 = bb.common_inputs(tmp_path), bb.code_inputs(nb, tmp_path)
+    c0, h0 = plan.common_inputs(tmp_path), plan.code_inputs(nb, tmp_path)
     (tmp_path / "sam" / "book" / "build" / "bookbuild.py").write_text("# edited build script\n")
-    assert bb.code_inputs(nb, tmp_path) == h0  # see EXECUTION_VERSION
+    assert plan.code_inputs(nb, tmp_path) == h0  # see EXECUTION_VERSION
     (tmp_path / "sam" / "model.py").write_text("a = 2\n")
-    h1 = bb.code_inputs(nb, tmp_path)
-    assert h1 != h0 and bb.common_inputs(tmp_path) == c0  # an imported module: its notebooks, not all
+    h1 = plan.code_inputs(nb, tmp_path)
+    assert h1 != h0 and plan.common_inputs(tmp_path) == c0  # an imported module: its notebooks, not all
     (tmp_path / "requirements.txt").write_text("numpy==2\n")
-    assert bb.common_inputs(tmp_path) != c0
+    assert plan.common_inputs(tmp_path) != c0
     (tmp_path / "sam" / "new.py").write_text("")
-    assert bb.code_inputs(nb, tmp_path) == h1  # a module the page does not import
+    assert plan.code_inputs(nb, tmp_path) == h1  # a module the page does not import
     nb.write_text(json.dumps({"cells": [{"cell_type": "code", "source": "import sam.nowhere\n"}]}))
-    h2 = bb.code_inputs(nb, tmp_path)  # an import that cannot be resolved: the whole package
+    h2 = plan.code_inputs(nb, tmp_path)  # an import that cannot be resolved: the whole package
     (tmp_path / "sam" / "new.py").write_text("b = 1\n")
-    assert bb.code_inputs(nb, tmp_path) != h2
+    assert plan.code_inputs(nb, tmp_path) != h2
 
 
 def test_chapters_exclude_the_template_and_the_final_ones():
-    names = bb.chapter_names()
+    names = plan.chapter_names()
     assert "trajectory" not in names and "provenance" not in names
     assert "derivation" in names
 
 
 def test_bad_options_exit_2(capsys):
     with pytest.raises(SystemExit) as info:
-        bb.main(["--jobs", "two"])
+        bookbuild.main(["--jobs", "two"])
     assert info.value.code == 2
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "--jobs" in err and "usage:" not in err
-    assert bb.main(["--jobs", "0"]) == 2
-    assert bb.main(["--catalogue", "/nonexistent/figures.yml"]) == 2
-    assert bb.main(["--only", "no-such-figure", "--no-html"]) == 2
+    assert bookbuild.main(["--jobs", "0"]) == 2
+    assert bookbuild.main(["--catalogue", "/nonexistent/figures.yml"]) == 2
+    assert bookbuild.main(["--only", "no-such-figure", "--no-html"]) == 2
     assert "no-such-figure" in capsys.readouterr().err
 
 
@@ -167,7 +167,7 @@ def test_bad_options_exit_2(capsys):
 def test_an_impossible_outdir_exits_2_before_any_notebook(tmp_path, capsys, outdir, needle):
     (tmp_path / "f").write_text("x")
     target = outdir if outdir.startswith("/") else str(tmp_path / outdir)
-    assert bb.main(["--outdir", target, "--no-html", "--no-chapters", "--only", "wiki-mu21"]) == 2
+    assert bookbuild.main(["--outdir", target, "--no-html", "--no-chapters", "--only", "wiki-mu21"]) == 2
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "--outdir" in err and needle in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["f"]
@@ -178,10 +178,10 @@ def test_cdn_addresses_are_made_local(tmp_path):
     p = tmp_path / "x.js"
     p.write_text('let a="https://cdn.jsdelivr.net/npm/",b="https://unpkg.com/x",c="//fonts.googleapis.com";'
                  'd="https://example.org/ok"')
-    assert bb._patch_cdn(p) == 2
+    assert html._patch_cdn(p) == 2
     text = p.read_text()
     assert "jsdelivr" not in text and "unpkg" not in text and "https://example.org/ok" in text
-    assert bb.LOCAL_FALLBACK in text
+    assert html.LOCAL_FALLBACK in text
 
 
 # -- real executions (papermill) -----------------------------------------------
@@ -201,14 +201,14 @@ def _executed(out: str) -> list[str]:
 def test_changing_one_parameter_re_executes_exactly_that_notebook(tmp_path, capsys, monkeypatch):
     # Other sessions may edit sam/*.py in a shared checkout while this runs: pin
     # the package part of the hash (its own test is above) to the value now.
-    fixed = bb.common_inputs()
-    monkeypatch.setattr(bb, "common_inputs", lambda repo=REPO_ROOT: fixed)
+    fixed = plan.common_inputs()
+    monkeypatch.setattr(plan, "common_inputs", lambda repo=REPO_ROOT: fixed)
     keep = {"wiki-mu21", "paper-mu10"}
     cat = _catalogue_copy(tmp_path, _tiny, keep)
     out = tmp_path / "gen"
     args = ["--catalogue", str(cat), "--outdir", str(out), "--no-html", "--no-chapters"]
 
-    assert bb.main(args) == 0
+    assert bookbuild.main(args) == 0
     assert sorted(_executed(capsys.readouterr().out)) == sorted(keep)
     for fid in keep:
         assert (out / f"{fid}.ipynb").exists() and (out / f"{fid}.json").exists()
@@ -216,7 +216,7 @@ def test_changing_one_parameter_re_executes_exactly_that_notebook(tmp_path, caps
     prov = json.loads((out / "provenance.json").read_text())["notebooks"]
     assert set(prov) == keep and all(v["seconds"] > 0 for v in prov.values())
 
-    assert bb.main(args) == 0
+    assert bookbuild.main(args) == 0
     text = capsys.readouterr().out
     assert _executed(text) == [] and len(re.findall(r"\] \S+ skipped \(unchanged\)", text)) == 2
 
@@ -225,7 +225,7 @@ def test_changing_one_parameter_re_executes_exactly_that_notebook(tmp_path, caps
         data["figures"][[f["id"] for f in data["figures"]].index("paper-mu10")]["mu"] = 11.0
 
     _catalogue_copy(tmp_path, lambda d: edit(d), keep)
-    assert bb.main(args) == 0
+    assert bookbuild.main(args) == 0
     assert _executed(capsys.readouterr().out) == ["paper-mu10"]
     rep = json.loads((out / "paper-mu10.json").read_text())
     assert rep["parameters"]["mu"] == 11.0
@@ -240,11 +240,11 @@ def test_changing_one_parameter_re_executes_exactly_that_notebook(tmp_path, caps
 
 @pytest.mark.slow
 def test_a_failing_notebook_stops_the_build_with_its_name_and_error(tmp_path):
-    job = bb.Job("bad-mu", "figure", bb.TEMPLATE, tmp_path / "bad-mu.ipynb",
+    job = plan.Job("bad-mu", "figure", plan.TEMPLATE, tmp_path / "bad-mu.ipynb",
                  {"figure_id": "bad-mu", "mu": -1.0, "outdir": "."}, "h")
     (tmp_path / "bad-mu.ipynb").write_text("the last good output")
-    with pytest.raises(bb.BuildError) as info:
-        bb.run_jobs([job], tmp_path, n_jobs=1, log=lambda s: None)
+    with pytest.raises(plan.BuildError) as info:
+        execute.run_jobs([job], tmp_path, n_jobs=1, log=lambda s: None)
     msg = str(info.value)
     # written whole or not at all: the final name keeps the last good output, the failed
     # execution is kept aside for inspection, no temporary file is left
@@ -273,32 +273,32 @@ def _fake_execute(job, env=None):
 
 
 def _jobs(tmp_path, spec):
-    return [bb.Job(n, k, bb.TEMPLATE, tmp_path / f"{n}.ipynb", {}, f"h-{n}", wave=w) for n, k, w in spec]
+    return [plan.Job(n, k, plan.TEMPLATE, tmp_path / f"{n}.ipynb", {}, f"h-{n}", wave=w) for n, k, w in spec]
 
 
 def test_schedule_is_longest_first_within_each_wave(tmp_path):
-    (tmp_path / bb.PROVENANCE).write_text(json.dumps({"notebooks": {
+    (tmp_path / plan.PROVENANCE).write_text(json.dumps({"notebooks": {
         "f1": {"seconds": 1}, "f2": {"seconds": 5}, "c1": {"seconds": 2}, "c2": {"seconds": 9},
         "late": {"seconds": 99}}}))
     jobs = _jobs(tmp_path, [("c2", "chapter", 0), ("late", "chapter", 1), ("f1", "figure", 0),
                             ("c1", "chapter", 0), ("f2", "figure", 0), ("new", "chapter", 0)])
     # "new" has no recorded time: COLD_GUESS["chapter"] (10 s) puts it before c2 (9 s)
-    assert bb.COLD_GUESS["chapter"] > 9
-    assert [j.name for j in bb.schedule(jobs, tmp_path)] == ["new", "c2", "f2", "c1", "f1", "late"]
+    assert execute.COLD_GUESS["chapter"] > 9
+    assert [j.name for j in execute.schedule(jobs, tmp_path)] == ["new", "c2", "f2", "c1", "f1", "late"]
 
 
 def test_cold_schedule_starts_the_long_chapters_first(tmp_path):
     jobs = _jobs(tmp_path, [("fig-a", "figure", 0), ("ledger", "chapter", 1), ("explorer", "chapter", 0),
                             ("periodic_orbits", "chapter", 0), ("atlas", "chapter", 0), ("fig-b", "figure", 0)])
-    order = [j.name for j in bb.schedule(jobs, tmp_path)]
+    order = [j.name for j in execute.schedule(jobs, tmp_path)]
     assert order == ["atlas", "periodic_orbits", "explorer", "fig-a", "fig-b", "ledger"]
 
 
 def test_later_waves_wait_for_earlier_ones_and_hashes_are_recorded(tmp_path, monkeypatch):
-    monkeypatch.setattr(bb, "execute_job", _fake_execute)
+    monkeypatch.setattr(execute, "execute_job", _fake_execute)
     jobs = _jobs(tmp_path, [("f1", "figure", 0), ("f2", "figure", 0), ("c1", "chapter", 0),
                             ("ledger", "chapter", 1), ("concl", "chapter", 2)])
-    done = bb.run_jobs(jobs, tmp_path, n_jobs=2, log=lambda s: None)
+    done = execute.run_jobs(jobs, tmp_path, n_jobs=2, log=lambda s: None)
     assert sorted(done) == sorted(j.name for j in jobs)
     rows = {n: (int(w), float(a), float(b)) for n, w, a, b in
             (line.split() for line in (tmp_path / "log.txt").read_text().splitlines())}
@@ -306,18 +306,18 @@ def test_later_waves_wait_for_earlier_ones_and_hashes_are_recorded(tmp_path, mon
         for other, (w2, _, end2) in rows.items():
             if w2 < w:
                 assert start >= end2, f"{name} (wave {w}) started before {other} (wave {w2}) ended"
-    assert {k: v["input"] for k, v in json.loads((tmp_path / bb.HASHES).read_text()).items()} == {
+    assert {k: v["input"] for k, v in json.loads((tmp_path / plan.HASHES).read_text()).items()} == {
         j.name: j.input_hash for j in jobs}
     # nothing changed: nothing runs
-    assert bb.run_jobs(jobs, tmp_path, n_jobs=2, log=lambda s: None) == []
+    assert execute.run_jobs(jobs, tmp_path, n_jobs=2, log=lambda s: None) == []
 
 
 def test_a_failure_stops_new_starts_and_keeps_what_succeeded(tmp_path, monkeypatch):
-    monkeypatch.setattr(bb, "execute_job", _fake_execute)
+    monkeypatch.setattr(execute, "execute_job", _fake_execute)
     jobs = _jobs(tmp_path, [("boom", "figure", 0), ("ok", "figure", 0), ("after", "chapter", 1)])
-    with pytest.raises(bb.BuildError, match="notebook boom .* ValueError: boom"):
-        bb.run_jobs(jobs, tmp_path, n_jobs=2, log=lambda s: None)
-    hashes = json.loads((tmp_path / bb.HASHES).read_text())
+    with pytest.raises(plan.BuildError, match="notebook boom .* ValueError: boom"):
+        execute.run_jobs(jobs, tmp_path, n_jobs=2, log=lambda s: None)
+    hashes = json.loads((tmp_path / plan.HASHES).read_text())
     assert {k: v["input"] for k, v in hashes.items()} == {"ok": "h-ok"}  # the failed one is not recorded,
     # the later wave never started
 
@@ -327,9 +327,9 @@ def test_the_template_runs_with_defaults_from_any_directory(tmp_path):
     """`papermill notebooks/trajectory.ipynb out.ipynb -p mu 3.3` works and writes to ./out/."""
     import papermill
 
-    papermill.execute_notebook(str(bb.TEMPLATE), str(tmp_path / "out.ipynb"),
+    papermill.execute_notebook(str(plan.TEMPLATE), str(tmp_path / "out.ipynb"),
                                parameters={"mu": 3.3, "t_max": 0.5}, cwd=str(tmp_path),
-                               kernel_name=bb.KERNEL, progress_bar=False)
+                               kernel_name=execute.KERNEL, progress_bar=False)
     data = json.loads((tmp_path / "out" / "custom.json").read_text())
     assert data["parameters"]["mu"] == 3.3 and data["report"]["status"] == "completed"
     assert (tmp_path / "out" / "custom.npz").exists() and (tmp_path / "out" / "custom.drift.png").exists()
@@ -341,9 +341,9 @@ def test_the_template_renders_an_overflowed_run(tmp_path):
     the page says n/a and writes its files instead of stopping with a TypeError."""
     import papermill
 
-    nb = papermill.execute_notebook(str(bb.TEMPLATE), str(tmp_path / "out.ipynb"),
+    nb = papermill.execute_notebook(str(plan.TEMPLATE), str(tmp_path / "out.ipynb"),
                                     parameters={"mu": 10.0, "theta0": -90.0, "threshold": 0.0}, cwd=str(tmp_path),
-                                    kernel_name=bb.KERNEL, progress_bar=False)
+                                    kernel_name=execute.KERNEL, progress_bar=False)
     tables = ["".join(o["data"]["text/markdown"]) for c in nb.cells for o in c.get("outputs", [])
               if "text/markdown" in o.get("data", {})]
     assert any("| status | `overflow` |" in t for t in tables)
@@ -353,27 +353,25 @@ def test_the_template_renders_an_overflowed_run(tmp_path):
 
 
 def test_prune_forgets_notebooks_no_longer_planned(tmp_path):
-    (tmp_path / bb.HASHES).write_text(json.dumps({"a": "1", "gone": "2"}))
-    (tmp_path / bb.PROVENANCE).write_text(json.dumps({"notebooks": {"a": {}, "gone": {}}}))
-    bb._prune(tmp_path, {"a", "provenance"})
-    assert json.loads((tmp_path / bb.HASHES).read_text()) == {"a": "1"}
-    assert json.loads((tmp_path / bb.PROVENANCE).read_text()) == {"notebooks": {"a": {}}}
+    (tmp_path / plan.HASHES).write_text(json.dumps({"a": "1", "gone": "2"}))
+    (tmp_path / plan.PROVENANCE).write_text(json.dumps({"notebooks": {"a": {}, "gone": {}}}))
+    execute._prune(tmp_path, {"a", "provenance"})
+    assert json.loads((tmp_path / plan.HASHES).read_text()) == {"a": "1"}
+    assert json.loads((tmp_path / plan.PROVENANCE).read_text()) == {"notebooks": {"a": {}}}
 
 
 def test_the_structure_is_data_and_a_bad_file_names_the_entry(tmp_path):
-    from sam.book.build import bookbuild as B
-
-    intro, parts = B.load_structure()
+    intro, parts = structure.load_structure()
     assert intro[0] and "methods" in intro[1]
-    assert sum(names is B.UNLISTED for _, names in parts) == 1
+    assert sum(names is structure.UNLISTED for _, names in parts) == 1
     assert ("Conclusions", ("conclusions",)) in parts
     bad = tmp_path / "chapters.yml"
     bad.write_text("intro: {caption: X, pages: [methods]}\nparts:\n  - {caption: A, chapters: x}\n  - {caption: M, unlisted: true}\n")
     with pytest.raises(ValueError, match=r"parts\[0\] \(A\)\.chapters must be a list"):
-        B.load_structure(bad)
+        structure.load_structure(bad)
     bad.write_text("intro: {caption: X, pages: [methods]}\nparts:\n  - {caption: A, chapters: [a]}\n")
     with pytest.raises(ValueError, match="exactly one part"):
-        B.load_structure(bad)
+        structure.load_structure(bad)
     bad.write_text("intro: [")
     with pytest.raises(ValueError, match="cannot be read as YAML"):
-        B.load_structure(bad)
+        structure.load_structure(bad)

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from sam.book.build import bookbuild as bb
+from sam.book.build import plan
 from sam.core import imports as I
 
 REPO = Path(__file__).resolve().parent.parent
@@ -107,7 +107,7 @@ def test_every_template_has_a_closure_and_none_is_the_whole_package():
     """Today every template's imports resolve (a fall-back to the whole package would be silent otherwise)."""
     index = I.PackageIndex()
     for name in TEMPLATES:
-        got = I.closure_of_sources(bb._code_cells(REPO / "notebooks" / f"{name}.ipynb"), index)
+        got = I.closure_of_sources(plan._code_cells(REPO / "notebooks" / f"{name}.ipynb"), index)
         assert got is not None, name
         assert "sam.core.rk4" in got and len(got) < len(index.files), (name, len(got))
 
@@ -121,8 +121,8 @@ def _copy(tmp_path) -> Path:
 
 
 def _hashes(repo: Path) -> dict:
-    index = bb._code_index(repo)
-    return {n: bb.code_inputs(repo / "notebooks" / f"{n}.ipynb", repo, index) for n in TEMPLATES}
+    index = plan._code_index(repo)
+    return {n: plan.code_inputs(repo / "notebooks" / f"{n}.ipynb", repo, index) for n in TEMPLATES}
 
 
 def _append(path: Path, text: str) -> None:
@@ -159,10 +159,10 @@ def test_an_unresolvable_import_hashes_the_whole_package(tmp_path):
 def test_the_plan_re_executes_only_what_an_edit_reaches(tmp_path, monkeypatch):
     """Through the build's plan: an edit of the ledger's module changes the ledger's job, not the derivation's."""
     repo = _copy(tmp_path)
-    monkeypatch.setattr(bb, "REPO_ROOT", repo)
-    before = {j.name: j.input_hash for j in bb.plan(outdir=tmp_path / "gen")}
+    monkeypatch.setattr(plan, "REPO_ROOT", repo)
+    before = {j.name: j.input_hash for j in plan.plan(outdir=tmp_path / "gen")}
     _append(repo / "sam" / "book" / "ledger" / "claims.py", "\n# an edit\n")
-    after = {j.name: j.input_hash for j in bb.plan(outdir=tmp_path / "gen")}
+    after = {j.name: j.input_hash for j in plan.plan(outdir=tmp_path / "gen")}
     changed = {n for n in before if before[n] != after[n]}
     assert "ledger" in changed and "derivation" not in changed and "paper_code" not in changed
 
@@ -201,7 +201,7 @@ def test_the_closure_holds_every_module_a_notebooks_imports_load():
     index = I.PackageIndex()
     codes = {}
     for name in TEMPLATES:
-        cells = bb._code_cells(REPO / "notebooks" / f"{name}.ipynb")
+        cells = plan._code_cells(REPO / "notebooks" / f"{name}.ipynb")
         stmts = [n for c in cells for n in ast.parse(I._python_of_cell(c)).body
                  if isinstance(n, (ast.Import, ast.ImportFrom))]
         codes[name] = "\n".join(ast.unparse(s) for s in stmts)
@@ -214,6 +214,6 @@ def test_the_closure_holds_every_module_a_notebooks_imports_load():
     for name in TEMPLATES:
         mods = loaded[name]
         assert mods and not mods[0].startswith("!"), (name, mods)
-        closure = I.closure_of_sources(bb._code_cells(REPO / "notebooks" / f"{name}.ipynb"), index)
+        closure = I.closure_of_sources(plan._code_cells(REPO / "notebooks" / f"{name}.ipynb"), index)
         missing = {index.real(m) for m in mods} - closure
         assert not missing, (name, sorted(missing))

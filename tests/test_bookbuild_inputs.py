@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from sam.book.build import bookbuild as bb
+from sam.book.build import bookbuild, execute, html, plan
 from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT, CatalogueError, load_catalogue
 
 
@@ -44,8 +44,8 @@ def test_a_figure_id_that_a_chapter_writes_is_refused(tmp_path, fid):
 
 def test_the_build_refuses_a_reserved_id_with_one_line(tmp_path, capsys, monkeypatch):
     cat = _catalogue(tmp_path, ids={"wiki-mu21"}, rename={"wiki-mu21": "robustness"})
-    monkeypatch.setattr(bb, "run_jobs", lambda *a, **k: pytest.fail("a notebook ran"))
-    assert bb.main(["--catalogue", str(cat), "--outdir", str(tmp_path / "gen"), "--no-html"]) == 2
+    monkeypatch.setattr(bookbuild, "run_jobs", lambda *a, **k: pytest.fail("a notebook ran"))
+    assert bookbuild.main(["--catalogue", str(cat), "--outdir", str(tmp_path / "gen"), "--no-html"]) == 2
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "'robustness'" in err and "reserved" in err
 
@@ -57,12 +57,12 @@ def test_reserved_names_are_the_files_the_chapters_write():
     from sam.book.chapters.periodic_orbits import ORBITS_CSV, SCAN_FILE
     from sam.book.chapters.robustness import STUDIES_FILE
 
-    written = {f for names in bb.CHAPTER_WRITES.values() for f in names}
+    written = {f for names in plan.CHAPTER_WRITES.values() for f in names}
     assert written == {LIMITS_FILE, STUDIES_FILE, LEDGER_FILE, SURVEY_FILE, REPORT_FILE, SCAN_FILE, ORBITS_CSV}
     from sam.book.catalogue import RESERVED_IDS
 
     assert {Path(f).stem for f in written} <= RESERVED_IDS
-    assert set(bb.chapter_names()) <= bb.reserved_ids()
+    assert set(plan.chapter_names()) <= plan.reserved_ids()
 
 
 # -- the hash covers what a page reads -----------------------------------------------------------
@@ -85,13 +85,13 @@ def fake_build(tmp_path, monkeypatch):
     """A planned build of two figures and every chapter, executed by a fake executor in this process."""
     import concurrent.futures as cf
 
-    fixed = bb.common_inputs()
-    monkeypatch.setattr(bb, "common_inputs", lambda repo=REPO_ROOT: fixed)
-    monkeypatch.setattr(bb, "execute_job", _fake_execute)
-    monkeypatch.setattr(bb, "ProcessPoolExecutor", cf.ThreadPoolExecutor)
+    fixed = plan.common_inputs()
+    monkeypatch.setattr(plan, "common_inputs", lambda repo=REPO_ROOT: fixed)
+    monkeypatch.setattr(execute, "execute_job", _fake_execute)
+    monkeypatch.setattr(execute, "ProcessPoolExecutor", cf.ThreadPoolExecutor)
     claims = tmp_path / "claims.yml"
-    shutil.copy(bb.REPO_INPUTS["ledger"][0], claims)
-    monkeypatch.setitem(bb.REPO_INPUTS, "ledger", (claims,))
+    shutil.copy(plan.REPO_INPUTS["ledger"][0], claims)
+    monkeypatch.setitem(plan.REPO_INPUTS, "ledger", (claims,))
     FAKE_CONTENT.clear()
     cat = _catalogue(tmp_path, ids={"wiki-mu21", "paper-mu10"})
     out = tmp_path / "gen"
@@ -99,9 +99,9 @@ def fake_build(tmp_path, monkeypatch):
     def build():
         log = out / "executed.txt"
         log.unlink(missing_ok=True)
-        jobs = bb.plan(cat, out)
-        bb.run_jobs(jobs, out, n_jobs=2, log=lambda s: None)
-        bb.run_jobs(bb.final_jobs(out), out, n_jobs=1, log=lambda s: None)
+        jobs = plan.plan(cat, out)
+        execute.run_jobs(jobs, out, n_jobs=2, log=lambda s: None)
+        execute.run_jobs(plan.final_jobs(out), out, n_jobs=1, log=lambda s: None)
         # provenance reports every execution, so it runs again whenever another notebook did
         return sorted(set(log.read_text().split()) - {"provenance"}) if log.exists() else []
 
@@ -133,11 +133,11 @@ def test_an_earlier_chapters_json_is_an_input_of_the_page_that_reads_it(fake_bui
     build()
     (out / name).write_text('{"edited": true}\n')
     got = build()
-    writer = next(c for c, names in bb.CHAPTER_WRITES.items() if name in names)
+    writer = next(c for c, names in plan.CHAPTER_WRITES.items() if name in names)
     assert got == [writer]  # its output is not what it recorded; it writes the same again, so the reader skips
     FAKE_CONTENT[name] = '{"new": 1}\n'
     (out / name).unlink()
-    readers = {j.name for j in bb.plan(out.parent / "figures.yml", out) if name in j.reads}
+    readers = {j.name for j in plan.plan(out.parent / "figures.yml", out) if name in j.reads}
     assert reader in readers
     assert set(build()) == {writer} | readers  # a new content reaches every page that reads it
 
@@ -176,8 +176,8 @@ def test_a_deleted_chapter_output_re_executes_that_chapter(fake_build):
 def test_a_record_of_the_old_format_re_executes(fake_build):
     build, out, _ = fake_build
     build()
-    rec = json.loads((out / bb.HASHES).read_text())
-    (out / bb.HASHES).write_text(json.dumps({k: v["input"] for k, v in rec.items()}))
+    rec = json.loads((out / plan.HASHES).read_text())
+    (out / plan.HASHES).write_text(json.dumps({k: v["input"] for k, v in rec.items()}))
     assert "paper-mu10" in build()
 
 
@@ -185,34 +185,34 @@ def test_chapters_yml_is_an_input_of_the_html(tmp_path):
     for rel in ("_config.yml", "_toc.yml", "book/chapters.yml"):
         (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
         (tmp_path / rel).write_text("x: 1\n")
-    h0 = bb.html_inputs_hash(tmp_path)
+    h0 = html.html_inputs_hash(tmp_path)
     (tmp_path / "book" / "chapters.yml").write_text("x: 2\n")
-    assert bb.html_inputs_hash(tmp_path) != h0
+    assert html.html_inputs_hash(tmp_path) != h0
 
 
 # -- the build's output folder -------------------------------------------------------------------
 @pytest.mark.parametrize("rel", ["notebooks", "sam", "tests", "tests/baselines", "sam/book/x", "notebooks/gen",
                                  "."])
 def test_outdir_inside_the_sources_is_refused_before_any_work(rel, capsys, monkeypatch):
-    monkeypatch.setattr(bb, "plan", lambda *a, **k: pytest.fail("planned"))
+    monkeypatch.setattr(bookbuild, "plan", lambda *a, **k: pytest.fail("planned"))
     before = {p: p.stat().st_mtime_ns for p in (REPO_ROOT / "notebooks").iterdir()}
-    assert bb.main(["--outdir", str(REPO_ROOT / rel), "--no-html"]) == 2
+    assert bookbuild.main(["--outdir", str(REPO_ROOT / rel), "--no-html"]) == 2
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "--outdir" in err, err
     assert {p: p.stat().st_mtime_ns for p in (REPO_ROOT / "notebooks").iterdir()} == before
 
 
 def test_outdir_through_a_symlink_into_the_sources_is_refused(tmp_path, capsys, monkeypatch):
-    monkeypatch.setattr(bb, "plan", lambda *a, **k: pytest.fail("planned"))
+    monkeypatch.setattr(bookbuild, "plan", lambda *a, **k: pytest.fail("planned"))
     (tmp_path / "gen").symlink_to(REPO_ROOT / "notebooks")
-    assert bb.main(["--outdir", str(tmp_path / "gen"), "--no-html"]) == 2
+    assert bookbuild.main(["--outdir", str(tmp_path / "gen"), "--no-html"]) == 2
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "--outdir" in err and "notebooks" in err
 
 
 def test_outdir_in_the_book_or_elsewhere_is_allowed():
-    for ok in (bb.DEFAULT_OUTDIR, REPO_ROOT / "book" / "other", Path("/tmp/sam-gen")):
-        bb.check_outdir(ok)
+    for ok in (plan.DEFAULT_OUTDIR, REPO_ROOT / "book" / "other", Path("/tmp/sam-gen")):
+        bookbuild.check_outdir(ok)
 
 
 @pytest.mark.slow
@@ -220,19 +220,19 @@ def test_a_real_build_re_executes_a_figure_whose_npz_was_deleted(tmp_path, capsy
     """The issue's case with papermill: after the npz and png were deleted, "skipped (unchanged)" recreated none."""
     import re
 
-    fixed = bb.common_inputs()
-    monkeypatch.setattr(bb, "common_inputs", lambda repo=REPO_ROOT: fixed)
+    fixed = plan.common_inputs()
+    monkeypatch.setattr(plan, "common_inputs", lambda repo=REPO_ROOT: fixed)
     data = yaml.safe_load(CATALOGUE_PATH.read_text())
     data["figures"] = [dict(f, t_max=0.3, dt=0.01) for f in data["figures"] if f["id"] in ("paper-mu10", "wiki-mu21")]
     cat = tmp_path / "figures.yml"
     cat.write_text(yaml.safe_dump(data, sort_keys=False))
     out = tmp_path / "gen"
     args = ["--catalogue", str(cat), "--outdir", str(out), "--no-html", "--no-chapters"]
-    assert bb.main(args) == 0
+    assert bookbuild.main(args) == 0
     capsys.readouterr()
     (out / "paper-mu10.npz").unlink()
     (out / "paper-mu10.drift.png").unlink()
-    assert bb.main(args) == 0
+    assert bookbuild.main(args) == 0
     text = capsys.readouterr().out
     assert re.findall(r"\] (\S+) executed in", text) == ["paper-mu10"], text
     assert "wiki-mu21 skipped (unchanged)" in text

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from sam.book.build import bookbuild
+from sam.book.build import bookbuild, html, plan
 
 
 def _node_modules(tmp: Path, version: str = "1") -> Path:
@@ -35,12 +35,12 @@ def test_vendoring_records_what_it_copied_and_replaces_only_that(tmp_path):
     nm, dest = _node_modules(tmp_path), tmp_path / "static" / "vendor"
     (tmp_path / "static").mkdir()
     (tmp_path / "static" / "mine.css").write_text("keep")  # beside the folder
-    bookbuild.vendor_assets(nm, dest, log=lambda *a: None)
+    html.vendor_assets(nm, dest, log=lambda *a: None)
     assert (dest / "require.min.js").read_text() == "// require 1\n"
-    assert (dest / "mathjax" / "tex-chtml.js").read_text() == f"load('{bookbuild.LOCAL_FALLBACK}x')\n"
-    assert bookbuild.vendor_owned(dest) >= {"require.min.js", "mathjax/input/tex.js", bookbuild.VENDOR_RECORD}
+    assert (dest / "mathjax" / "tex-chtml.js").read_text() == f"load('{html.LOCAL_FALLBACK}x')\n"
+    assert html.vendor_owned(dest) >= {"require.min.js", "mathjax/input/tex.js", html.VENDOR_RECORD}
     _node_modules(tmp_path, "2")  # a new pinned version: vendored again, whole
-    bookbuild.vendor_assets(nm, dest, log=lambda *a: None)
+    html.vendor_assets(nm, dest, log=lambda *a: None)
     assert (dest / "require.min.js").read_text() == "// require 2\n"
     assert (tmp_path / "static" / "mine.css").read_text() == "keep"
 
@@ -49,13 +49,13 @@ def test_vendoring_records_what_it_copied_and_replaces_only_that(tmp_path):
 def test_vendoring_refuses_a_folder_with_a_file_it_did_not_copy(tmp_path, record):
     nm, dest = _node_modules(tmp_path), tmp_path / "vendor"
     if record:
-        bookbuild.vendor_assets(nm, dest, log=lambda *a: None)
+        html.vendor_assets(nm, dest, log=lambda *a: None)
         _node_modules(tmp_path, "2")  # stale: the build would vendor again
     dest.mkdir(exist_ok=True)
     (dest / "notes.txt").write_text("the user's")
     before = sorted(p.relative_to(dest).as_posix() for p in dest.rglob("*"))
-    with pytest.raises(bookbuild.BuildError) as exc:
-        bookbuild.vendor_assets(nm, dest, log=lambda *a: None)
+    with pytest.raises(plan.BuildError) as exc:
+        html.vendor_assets(nm, dest, log=lambda *a: None)
     msg = str(exc.value)
     assert "\n" not in msg and "notes.txt" in msg and "vendor folder" in msg, msg
     assert (dest / "notes.txt").read_text() == "the user's"
@@ -76,27 +76,27 @@ def _fake_jupyter_book(calls):
 
 def test_the_html_build_leaves_the_users_files_under_build(tmp_path, monkeypatch):
     calls = []
-    monkeypatch.setattr(bookbuild.subprocess, "run", _fake_jupyter_book(calls))
+    monkeypatch.setattr(html.subprocess, "run", _fake_jupyter_book(calls))
     build = tmp_path / "_build"
     (build / "drift-report").mkdir(parents=True)
     (build / "drift-report" / "report.txt").write_text("the gate's")
     (build / "notes.txt").write_text("the user's")
-    assert bookbuild.build_html(tmp_path, log=lambda *a: None, force=True)
-    assert bookbuild.build_html(tmp_path, log=lambda *a: None, force=True)  # the second deletes the first's files
+    assert html.build_html(tmp_path, log=lambda *a: None, force=True)
+    assert html.build_html(tmp_path, log=lambda *a: None, force=True)  # the second deletes the first's files
     assert len(calls) == 2 and (build / "html" / "index.html").read_text() == "2"
     assert (build / "notes.txt").read_text() == "the user's"
     assert (build / "drift-report" / "report.txt").read_text() == "the gate's"
-    assert "html/index.html" in bookbuild.html_owned(build)
+    assert "html/index.html" in html.html_owned(build)
 
 
 def test_the_html_build_refuses_a_folder_holding_a_file_it_did_not_write(tmp_path, monkeypatch):
     calls = []
-    monkeypatch.setattr(bookbuild.subprocess, "run", _fake_jupyter_book(calls))
+    monkeypatch.setattr(html.subprocess, "run", _fake_jupyter_book(calls))
     build = tmp_path / "_build"
-    bookbuild.build_html(tmp_path, log=lambda *a: None, force=True)
+    html.build_html(tmp_path, log=lambda *a: None, force=True)
     (build / "html" / "mine.html").write_text("the user's")
-    with pytest.raises(bookbuild.BuildError) as exc:
-        bookbuild.build_html(tmp_path, log=lambda *a: None, force=True)
+    with pytest.raises(plan.BuildError) as exc:
+        html.build_html(tmp_path, log=lambda *a: None, force=True)
     assert "\n" not in str(exc.value) and "mine.html" in str(exc.value)
     assert len(calls) == 1 and (build / "html" / "mine.html").read_text() == "the user's"
     assert (build / "html" / "index.html").exists()  # nothing of the old build was deleted either
@@ -109,8 +109,8 @@ def test_the_command_line_refuses_a_folder_not_its_own_at_the_door(folder, tmp_p
     target = vendor if folder == "vendor" else build / "html"
     target.mkdir(parents=True)
     (target / "mine.txt").write_text("the user's")
-    monkeypatch.setattr(bookbuild, "VENDOR_DIR", vendor)
-    monkeypatch.setattr(bookbuild, "BUILD_DIR", build)
+    monkeypatch.setattr(html, "VENDOR_DIR", vendor)
+    monkeypatch.setattr(html, "BUILD_DIR", build)
 
     def no_work(*a, **k):
         raise AssertionError("a notebook ran")

@@ -98,7 +98,7 @@ def test_a_figures_catalogue_of_nested_aliases_is_refused_within_a_second(tmp_pa
 
 
 def test_chapters_yml_over_budget_is_refused(tmp_path):
-    from sam.book.build.bookbuild import load_structure
+    from sam.book.build.structure import load_structure
 
     p = tmp_path / "chapters.yml"
     p.write_text(_bomb() + (REPO / "book" / "chapters.yml").read_text(encoding="utf-8"))

@@ -8,7 +8,7 @@ import json
 import pytest
 import yaml
 
-from sam.book.build import bookbuild as bb
+from sam.book.build import plan
 from sam.book.catalogue import CATALOGUE_PATH, SCHEMA_PATH, CatalogueError, load_catalogue
 
 from doors_helpers import assert_refused, run, tree
@@ -122,16 +122,16 @@ def test_booleans_and_strings_never_reach_the_run(tmp_path):
 @pytest.mark.parametrize("name", ["../../evil", "../x", "a/b", "/abs", ".hidden", "", "a" * 101, "x\n"])
 def test_output_path_refuses_names_that_escape(tmp_path, name):
     with pytest.raises(ValueError, match="not allowed|outside"):
-        bb.output_path(tmp_path / "gen", name)
+        plan.output_path(tmp_path / "gen", name)
 
 
 def test_output_path_accepts_catalogue_ids(tmp_path):
     for e in load_catalogue():
-        assert bb.output_path(tmp_path, e.id).parent == tmp_path
+        assert plan.output_path(tmp_path, e.id).parent == tmp_path
 
 
 def test_plan_refuses_an_id_that_is_a_chapter(tmp_path):
     cat = tmp_path / "cat.yml"
     cat.write_text(HEAD + fig(id="ledger"))
     with pytest.raises(ValueError, match="'ledger' is reserved"):
-        bb.plan(cat, tmp_path / "gen")
+        plan.plan(cat, tmp_path / "gen")

@@ -19,7 +19,7 @@ import pytest
 
 import standin
 
-from sam.book.build import bookbuild, pdf
+from sam.book.build import bookbuild, pdf, plan
 from sam.book.gate import drift
 
 
@@ -50,7 +50,7 @@ def test_the_build_accepts_its_own_or_an_empty_folder(record, tmp_path, monkeypa
     out = tmp_path / "g"
     out.mkdir()
     if record:
-        (out / bookbuild.HASHES).write_text("{}")
+        (out / plan.HASHES).write_text("{}")
         (out / "wiki-mu21.ipynb").write_text("{}")
 
     class Ran(Exception):

@@ -8,7 +8,7 @@ import json
 import pytest
 
 import buildkit
-from sam.book.build import bookbuild as B
+from sam.book.build import html as B
 from sam.book.catalogue import REPO_ROOT
 
 PNG = base64.b64encode(b"\x89PNG\r\n\x1a\n" + b"x" * 5000).decode()

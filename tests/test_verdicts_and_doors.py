@@ -149,7 +149,7 @@ def _structure(tmp_path, chapters):
 
 
 def test_a_chapter_listed_twice_is_refused():
-    from sam.book.build import bookbuild as B
+    from sam.book.build import structure as B
 
     import tempfile
     with tempfile.TemporaryDirectory() as d:
@@ -158,7 +158,7 @@ def test_a_chapter_listed_twice_is_refused():
 
 
 def test_a_typo_in_a_chapter_name_is_refused_not_moved():
-    from sam.book.build import bookbuild as B
+    from sam.book.build import structure as B
 
     import tempfile
     with tempfile.TemporaryDirectory() as d:

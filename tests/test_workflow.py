@@ -155,7 +155,7 @@ def test_a_failing_run_keeps_the_drift_report():
 
 
 def test_main_deploys_the_book_to_pages():
-    from sam.book.build.bookbuild import BUILD_DIR
+    from sam.book.build.html import BUILD_DIR
 
     data = load()
     on_main = "github.ref == 'refs/heads/main' && github.event_name == 'push'"

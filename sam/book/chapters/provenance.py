@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 
 from sam.book.build import citation
-from sam.book.build.bookbuild import PROVENANCE
+from sam.book.build.plan import PROVENANCE
 from sam.book.pages.report import execution_rows, npm_versions, package_versions
 from sam.core.paths import REPO_ROOT
 

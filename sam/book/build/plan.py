@@ -1,0 +1,350 @@
+"""The build's plan: one :class:`Job` per notebook (the figure pages, the chapters, the final ones), the hash of
+each one's inputs, and whether it must run (:func:`needs_run`); the chapters' waves and what each reads and
+writes. Executed by :mod:`sam.book.build.execute`; see :mod:`sam.book.build.bookbuild` for the whole build."""
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+import subprocess
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT
+
+__all__ = [
+    "TEMPLATE",
+    "EXCLUDE",
+    "CHAPTER_WAVES",
+    "FIGURE_WAVE",
+    "FINAL",
+    "Job",
+    "BuildError",
+    "common_inputs",
+    "code_inputs",
+    "figure_jobs",
+    "chapter_jobs",
+    "chapter_names",
+    "final_jobs",
+    "plan",
+    "needs_run",
+    "with_reads",
+    "reserved_ids",
+    "output_path",
+]
+
+NOTEBOOKS = REPO_ROOT / "notebooks"
+TEMPLATE = NOTEBOOKS / "trajectory.ipynb"
+DEFAULT_OUTDIR = REPO_ROOT / "book" / "generated"
+HASHES = ".hashes.json"
+PROVENANCE = "provenance.json"
+#: Templates in ``notebooks/`` that are not chapters (never executed as such).
+EXCLUDE = frozenset({"trajectory"})
+#: Chapters that must run after others (they read what those wrote), by wave; every chapter not listed here
+#: is in the first wave (0). The analysis chapter and the ledger read the robustness chapter's studies; the
+#: figure pages (:data:`FIGURE_WAVE`) read those and the ledger (each page's box of the claims that use it);
+#: the conclusions and the landing page (``findings``, the book's root) read the figure pages.
+CHAPTER_WAVES = (("analysis", "ledger"), (), ("conclusions", "findings"))
+#: The wave of the figure pages.
+FIGURE_WAVE = 2
+#: Run last and alone: reports the execution of all the others.
+FINAL = ("provenance",)
+#: What a figure notebook writes next to ``<id>.ipynb`` (its declared outputs, checked by :func:`needs_run`).
+FIGURE_OUTPUTS = (".json", ".npz", ".drift.png")
+#: What each chapter writes into the output folder next to its notebook (its declared outputs,
+#: checked by :func:`needs_run`; their names are reserved: :data:`sam.book.catalogue.RESERVED_IDS`).
+CHAPTER_WRITES = {
+    "collisions": ("collisions.json",),
+    "ledger": ("ledger.json",),
+    "paper_code": ("paper_code.json",),
+    "periodic_orbits": ("periodic_orbits.json", "periodic_orbits.csv"),
+    "poincare": ("poincare.json",),
+    "robustness": ("robustness.json",),
+}
+#: Stands for "the report ``<id>.json`` of every catalogue figure" in :data:`CHAPTER_READS`.
+FIGURE_REPORTS = "<figure>.json"
+#: What a chapter reads from the output folder (written by an earlier wave): hashed, by content, when
+#: the chapter's wave starts (:func:`with_reads`). Found by reading the notebooks and their modules.
+CHAPTER_READS = {
+    "analysis": ("robustness.json",),
+    "ledger": ("collisions.json", "periodic_orbits.json", "poincare.json", "robustness.json"),
+    "conclusions": ("ledger.json", "robustness.json", FIGURE_REPORTS),
+}
+#: What every figure page reads from the output folder: its robustness study and the ledger (for its box).
+FIGURE_READS = ("robustness.json", "ledger.json")
+#: Files of the repository a chapter reads besides its notebook and the catalogue (part of its hash).
+REPO_INPUTS = {"ledger": (REPO_ROOT / "book" / "claims.yml",)}
+
+
+class BuildError(RuntimeError):
+    """A build step failed; the message says which and why (exit status 1)."""
+
+
+@dataclass(frozen=True)
+class Job:
+    """One notebook to execute."""
+
+    name: str
+    kind: str  # "figure", "chapter" or "final"
+    template: Path
+    output: Path
+    parameters: dict = field(default_factory=dict)
+    input_hash: str = ""
+    title: str = ""
+    wave: int = 0
+    #: Files (names in the output folder) the job writes besides ``output``.
+    outputs: tuple = ()
+    #: Files (names in the output folder) the job reads; hashed by :func:`with_reads` when its wave starts.
+    reads: tuple = ()
+
+    def declared(self) -> tuple:
+        """Every output the job declares: its notebook and :attr:`outputs` (names in the output folder)."""
+        return (self.output.name, *self.outputs)
+
+
+#: What a notebook name (a figure id or a chapter name) may be: it names the
+#: output files, so no ``/``, no leading ``.`` (the schema of the catalogue,
+#: ``sam/book/figures.schema.json``, declares the same pattern for figure ids).
+NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]{0,99}$")
+
+
+def output_path(outdir: Path, name: str, suffix: str = ".ipynb") -> Path:
+    """``<outdir>/<name><suffix>``, refused (``ValueError``) unless ``name``
+    matches :data:`NAME_RE` and the resolved path lies directly inside ``outdir``."""
+    if not isinstance(name, str) or not NAME_RE.fullmatch(name):
+        raise ValueError(f"notebook name {name!r} is not allowed: use 1 to 100 letters, digits, '.', '_' or '-', "
+                         f"starting with a letter or digit")
+    out = Path(outdir)
+    path = out / f"{name}{suffix}"
+    if path.resolve().parent != out.resolve():
+        raise ValueError(f"output {path} of notebook {name!r} would lie outside the output folder {out}")
+    return path
+
+
+def _sha(*chunks) -> str:
+    h = hashlib.sha256()
+    for c in chunks:
+        if isinstance(c, str):
+            c = c.encode("utf-8")
+        h.update(hashlib.sha256(c).digest())
+    return h.hexdigest()
+
+
+#: Bump when this module changes how a notebook is executed or post-processed
+#: (its own source is not part of the hash, so editing the build script does
+#: not re-execute every notebook).
+EXECUTION_VERSION = "2"
+
+
+def common_inputs(repo: Path = REPO_ROOT) -> str:
+    """Hash of what every notebook depends on besides the modules it imports (:func:`code_inputs`):
+    :data:`EXECUTION_VERSION` and ``requirements.txt``."""
+    parts = ["execution-version", EXECUTION_VERSION]
+    req = Path(repo) / "requirements.txt"
+    parts += ["requirements.txt", req.read_bytes() if req.exists() else b""]
+    return _sha(*parts)
+
+
+def _code_cells(path: Path) -> list[str]:
+    data = json.loads(Path(path).read_text(encoding="utf-8"))
+    return ["".join(c.get("source", "")) for c in data.get("cells", []) if c.get("cell_type") == "code"]
+
+
+def code_inputs(template: Path, repo: Path = REPO_ROOT, index=None) -> str:
+    """Hash of the package's sources that the notebook ``template`` imports: the import closure of its
+    code cells (:func:`sam.core.imports.closure_of_sources`: followed through the package's modules,
+    relative imports and the lazy names of ``sam/__init__.py`` included), or every source
+    of the package (``sam/**/*.py``) when an import cannot be resolved. This module is left out (see
+    :data:`EXECUTION_VERSION`). ``index``: a :class:`sam.core.imports.PackageIndex` of ``repo/sam``,
+    shared by the notebooks of one plan."""
+    from sam.core.imports import PackageIndex, closure_of_sources, sources_hash
+
+    pkg = Path(repo) / "sam"
+    index = index if index is not None else PackageIndex(pkg)
+    modules = closure_of_sources(_code_cells(template), index)
+    from sam.core.paths import PACKAGE
+
+    own = Path(__file__).resolve().relative_to(PACKAGE)
+    skip = {n for n, f in index.files.items() if f.relative_to(pkg) == own}
+    closure = set(index.files if modules is None else modules) - skip
+    return _sha("modules", "all" if modules is None else "closure", sources_hash(closure, index))
+
+
+def _code_index(repo: Path | None = None):
+    from sam.core.imports import PackageIndex
+
+    return PackageIndex(Path(REPO_ROOT if repo is None else repo) / "sam")
+
+
+def _nb_source(path: Path) -> bytes:
+    """The notebook's cells' sources and tags (not outputs, not metadata noise)."""
+    data = json.loads(path.read_text(encoding="utf-8"))
+    cells = [(c.get("cell_type"), "".join(c.get("source", "")), c.get("metadata", {}).get("tags", []))
+             for c in data.get("cells", [])]
+    return json.dumps(cells, sort_keys=True).encode("utf-8")
+
+
+def figure_jobs(catalogue=None, outdir: Path = DEFAULT_OUTDIR, common: str | None = None) -> list[Job]:
+    """One job per catalogue entry, in catalogue order."""
+    from sam.book.catalogue import load_catalogue
+
+    common = common if common is not None else common_inputs()
+    template = _nb_source(TEMPLATE)
+    code = code_inputs(TEMPLATE, REPO_ROOT, _code_index())
+    jobs = []
+    for e in load_catalogue(catalogue):
+        params = {**e.parameters(), "outdir": "."}
+        # the title is the page's
+        h = _sha("figure", common, code, template, json.dumps(params, sort_keys=True), e.title)
+        jobs.append(Job(e.id, "figure", TEMPLATE, output_path(outdir, e.id), params, h,
+                        title=e.title, wave=FIGURE_WAVE,
+                        outputs=tuple(f"{e.id}{x}" for x in FIGURE_OUTPUTS), reads=FIGURE_READS))
+    return jobs
+
+
+def chapter_names(notebooks: Path = NOTEBOOKS) -> list[str]:
+    """Chapter templates: ``notebooks/*.ipynb`` minus the template, :data:`EXCLUDE`."""
+    return sorted(p.stem for p in notebooks.glob("*.ipynb") if p.stem not in EXCLUDE and p.stem not in FINAL)
+
+
+def _wave(name: str) -> int:
+    for i, wave in enumerate(CHAPTER_WAVES, start=1):
+        if name in wave:
+            return i
+    return 0
+
+
+def chapter_jobs(catalogue=None, outdir: Path = DEFAULT_OUTDIR, common: str | None = None,
+                 notebooks: Path = NOTEBOOKS) -> list[Job]:
+    """One job per chapter template, ordered by wave then name."""
+    from sam.book.catalogue import load_catalogue
+
+    common = common if common is not None else common_inputs()
+    cat = Path(catalogue or CATALOGUE_PATH).read_bytes()
+    reports = None
+    names = sorted(chapter_names(notebooks), key=lambda n: (_wave(n), n))
+    index = _code_index()
+    jobs = []
+    for name in names:
+        w = _wave(name)
+        earlier = [_nb_source(notebooks / f"{n}.ipynb") for n in names if _wave(n) < w]
+        if w > FIGURE_WAVE:  # it reads the figure pages
+            earlier.append(_nb_source(TEMPLATE))
+        repo_files = [x for p in REPO_INPUTS.get(name, ()) for x in (str(p.name), _read_or_missing(p))]
+        code = code_inputs(notebooks / f"{name}.ipynb", REPO_ROOT, index)
+        h = _sha("chapter", common, code, cat, _nb_source(notebooks / f"{name}.ipynb"), *earlier, *repo_files)
+        reads = []
+        for r in CHAPTER_READS.get(name, ()):
+            if r == FIGURE_REPORTS:
+                if reports is None:
+                    reports = [f"{e.id}.json" for e in load_catalogue(catalogue)]
+                reads += reports
+            else:
+                reads.append(r)
+        jobs.append(Job(name, "chapter", notebooks / f"{name}.ipynb", output_path(outdir, name),
+                        {}, h, wave=w, outputs=CHAPTER_WRITES.get(name, ()), reads=tuple(reads)))
+    return jobs
+
+
+def _read_or_missing(path: Path) -> bytes:
+    try:
+        return Path(path).read_bytes()
+    except FileNotFoundError:
+        return b"\0missing"
+
+
+def with_reads(job: Job) -> Job:
+    """``job`` with the content of every file it reads from the output folder (:attr:`Job.reads`) in its hash.
+
+    Called when the job's wave starts, after the earlier waves wrote those files.
+    """
+    if not job.reads:
+        return job
+    from dataclasses import replace
+
+    folder = job.output.parent
+    parts = [x for name in job.reads for x in (name, _read_or_missing(folder / name))]
+    return replace(job, input_hash=_sha("reads", job.input_hash, *parts))
+
+
+def _file_sha(path: Path):
+    """The sha256 of a file, or ``None`` when there is none."""
+    try:
+        with open(path, "rb") as fh:
+            return hashlib.file_digest(fh, "sha256").hexdigest()
+    except (FileNotFoundError, IsADirectoryError, NotADirectoryError):
+        return None
+
+
+def _git_commit(repo: Path = REPO_ROOT) -> str:
+    try:
+        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=repo, capture_output=True, text=True, timeout=10)
+        return out.stdout.strip() or "unknown"
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def final_jobs(outdir: Path = DEFAULT_OUTDIR, common: str | None = None, notebooks: Path = NOTEBOOKS) -> list[Job]:
+    """The :data:`FINAL` notebooks that exist; hashed after the others ran."""
+    common = common if common is not None else common_inputs()
+    jobs = []
+    for name in FINAL:
+        src = notebooks / f"{name}.ipynb"
+        if not src.exists():
+            continue
+        # what the others recorded (not the final notebooks' own entries,
+        # which change each time they run)
+        prov = _load_json(Path(outdir) / PROVENANCE)
+        others = {k: v for k, v in prov.get("notebooks", {}).items() if k not in FINAL}
+        prov_bytes = json.dumps(others, sort_keys=True)
+        code = code_inputs(src, REPO_ROOT, _code_index())
+        h = _sha("final", common, code, _nb_source(src), prov_bytes, _git_commit())
+        jobs.append(Job(name, "final", src, output_path(outdir, name), {}, h, wave=len(CHAPTER_WAVES) + 1))
+    return jobs
+
+
+def plan(catalogue=None, outdir: Path = DEFAULT_OUTDIR, chapters: bool = True) -> list[Job]:
+    """Figure jobs then chapter jobs (the final ones are planned after these ran).
+
+    Every output path is checked (:func:`output_path`) and a figure id may not
+    be a chapter's name, before any notebook runs (``ValueError``).
+    """
+    common = common_inputs()
+    jobs = figure_jobs(catalogue, outdir, common)
+    if chapters:
+        jobs += chapter_jobs(catalogue, outdir, common)
+    reserved = reserved_ids()
+    for j in jobs:
+        if j.kind == "figure" and j.name in reserved:
+            raise ValueError(f"figure id {j.name!r} is reserved (a chapter or page of the book writes that name); "
+                             f"choose another id")
+    return jobs
+
+
+def reserved_ids() -> frozenset:
+    """Names a figure id may not take (:func:`sam.book.catalogue.reserved_ids`, the chapters, the final pages)."""
+    from sam.book.catalogue import reserved_ids as catalogue_reserved
+
+    return catalogue_reserved(NOTEBOOKS) | set(chapter_names()) | set(FINAL) | {"gallery"} | {
+        Path(f).stem for names in CHAPTER_WRITES.values() for f in names}
+
+
+def _load_json(path: Path) -> dict:
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return {}
+
+
+def needs_run(job: Job, hashes: dict) -> bool:
+    """True unless the record of the job's last successful run (``hashes[job.name]``) has the job's
+    input hash and every output the job declares (:meth:`Job.declared`) is as that run left it (the
+    same sha256, or still absent)."""
+    rec = hashes.get(job.name)
+    if not isinstance(rec, dict) or rec.get("input") != job.input_hash:
+        return True
+    outputs = rec.get("outputs")
+    if not isinstance(outputs, dict) or set(outputs) != set(job.declared()) or outputs.get(job.output.name) is None:
+        return True
+    folder = job.output.parent
+    return any(_file_sha(folder / name) != sha for name, sha in outputs.items())

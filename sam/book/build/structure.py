@@ -1,0 +1,260 @@
+"""The book's structure: its parts and chapters (``book/chapters.yml``), the generated ``_toc.yml`` and the
+gallery page (``<outdir>/gallery.md``), written by :mod:`sam.book.build.bookbuild`."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT
+from sam.book.build.plan import DEFAULT_OUTDIR, FINAL, chapter_names
+
+__all__ = [
+    "CHAPTERS_PATH",
+    "UNLISTED",
+    "load_root",
+    "load_structure",
+    "structure_names",
+    "toc_yaml",
+    "gallery_markdown",
+]
+
+#: The book's structure (parts and chapters): data in ``book/chapters.yml``.
+CHAPTERS_PATH = REPO_ROOT / "book" / "chapters.yml"
+#: Caption of the part that collects the chapters ``book/chapters.yml`` does not name.
+UNLISTED = object()
+
+
+def load_root(path=None) -> tuple:
+    """The names of the book's root page, in order of preference, from ``root:`` of ``book/chapters.yml``
+    (a name or a list of names; the first that exists is the root), default ``("intro",)``."""
+    import yaml
+
+    path = Path(path or CHAPTERS_PATH)
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError):
+        return ("intro",)
+    root = data.get("root", "intro") if isinstance(data, dict) else "intro"
+    names = [root] if isinstance(root, str) else root
+    if not isinstance(names, list) or not names or not all(isinstance(n, str) and n for n in names):
+        raise ValueError(f"{path}: root must be a page name or a list of names (got {root!r})")
+    return tuple(names)
+
+
+def structure_names(repo: Path = REPO_ROOT) -> set[str]:
+    """The names ``book/chapters.yml`` may use: the chapter templates ``notebooks/<name>.ipynb``
+    (:func:`chapter_names` and :data:`FINAL`), the pages ``book/<name>.md`` and ``gallery``."""
+    repo = Path(repo)
+    return (set(chapter_names(repo / "notebooks")) | {n for n in FINAL if (repo / "notebooks" / f"{n}.ipynb").exists()}
+            | {p.stem for p in (repo / "book").glob("*.md")} | {"gallery"})
+
+
+def load_structure(path=None, repo=None):
+    """``(intro, parts)`` from ``book/chapters.yml``.
+
+    ``intro`` is ``(caption, page names)``; ``parts`` a tuple of
+    ``(caption, chapter names)`` in order, where the names are
+    :data:`UNLISTED` for the part marked ``unlisted: true``. Raises
+    ``ValueError`` naming the file and the entry when the file is malformed,
+    when a name is listed twice (jupyter-book would fail on the duplicate only
+    at the end of the build), or, for the repository's own file (or with
+    ``repo``), when a name is no chapter or page of ``repo``
+    (:func:`structure_names`): a typo would otherwise move that chapter to the
+    unlisted part without a word.
+    """
+    import yaml
+
+    if repo is None and path is None:
+        repo = REPO_ROOT
+    from sam.book import yamlfile
+
+    path = Path(path or CHAPTERS_PATH)
+    try:
+        data = yamlfile.read_yaml(path)  # within a size and alias budget
+    except yamlfile.YAMLBudgetError:
+        raise
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
+        raise ValueError(f"{path}: cannot be read as YAML ({' '.join(str(exc).split())})") from None
+
+    def names(v, where):
+        if not isinstance(v, list) or not all(isinstance(n, str) and n for n in v):
+            raise ValueError(f"{path}: {where} must be a list of names (got {v!r})")
+        return tuple(v)
+
+    if not isinstance(data, dict) or not isinstance(data.get("intro"), dict) or not isinstance(data.get("parts"), list):
+        raise ValueError(f"{path}: needs 'intro:' (caption, pages) and 'parts:' (a list)")
+    intro = (str(data["intro"].get("caption", "")), names(data["intro"].get("pages"), "intro.pages"))
+    parts, unlisted = [], 0
+    for i, p in enumerate(data["parts"]):
+        if not isinstance(p, dict) or not isinstance(p.get("caption"), str) or not p["caption"]:
+            raise ValueError(f"{path}: parts[{i}] needs a 'caption' (got {p!r})")
+        if p.get("unlisted") is True:
+            unlisted += 1
+            parts.append((p["caption"], UNLISTED))
+        else:
+            parts.append((p["caption"], names(p.get("chapters"), f"parts[{i}] ({p['caption']}).chapters")))
+    if unlisted != 1:
+        raise ValueError(f"{path}: exactly one part must have 'unlisted: true' (found {unlisted})")
+    listed = [(n, "intro.pages") for n in intro[1]] + [
+        (n, f"parts[{i}] ({caption}).chapters") for i, (caption, ns) in enumerate(parts) if ns is not UNLISTED for n in ns]
+    seen = {}
+    for n, where in listed:
+        if n in seen:
+            raise ValueError(f"{path}: {where}: {n!r} is listed twice (also in {seen[n]}); a page has one place")
+        seen[n] = where
+    if repo is not None:
+        known = structure_names(repo)
+        for n, where in listed:
+            if n not in known:
+                raise ValueError(f"{path}: {where}: no chapter or page named {n!r} (a typo?); known: "
+                                 f"{', '.join(sorted(known))}")
+    return intro, tuple(parts)
+
+
+def _md_pages(book: Path) -> set[str]:
+    return {p.stem for p in book.glob("*.md")}
+
+
+def toc_yaml(catalogue=None, repo: Path = REPO_ROOT, chapters=None) -> str:
+    """The ``_toc.yml`` of the book, from the catalogue and the chapters.
+
+    ``chapters`` (names) defaults to every chapter template present in
+    ``notebooks/`` plus the :data:`FINAL` ones.
+    """
+    from sam.book.catalogue import load_catalogue, load_groups
+
+    book = repo / "book"
+    md = _md_pages(book)
+    if chapters is None:
+        chapters = set(chapter_names(repo / "notebooks")) | {
+            n for n in FINAL if (repo / "notebooks" / f"{n}.ipynb").exists()}
+    chapters = set(chapters)
+
+    def page(name):
+        if name == "gallery":
+            return "book/generated/gallery"
+        if name in chapters:
+            return f"book/generated/{name}"
+        if name in md:
+            return f"book/{name}"
+        return None
+
+    root = next((page(n) for n in load_root(repo / "book" / "chapters.yml") if page(n)), "book/intro")
+
+    lines = [
+        "# The book's table of contents. GENERATED by `python -m sam book build --write-toc`",
+        "# (the build rewrites it when it changes) from book/figures.yml and the chapters",
+        "# present in notebooks/, in the parts of book/chapters.yml; a test checks it.",
+        "# To add a chapter: put notebooks/<name>.ipynb in place (and its name in book/chapters.yml",
+        "# for a part other than 'More chapters'), then run the command above.",
+        "format: jb-book",
+        f"root: {root}",
+        "parts:",
+    ]
+
+    def part(caption, files):
+        files = [f for f in files if f]
+        if not files:
+            return
+        lines.append(f"  - caption: {json.dumps(caption)}")
+        lines.append("    chapters:")
+        lines.extend(f"      - file: {f}" for f in files)
+
+    intro, parts = load_structure(repo / "book" / "chapters.yml", repo=repo)
+    part(intro[0], [page(n) for n in intro[1] if page(n) != root])
+    groups = load_groups(catalogue)
+    entries = load_catalogue(catalogue)
+    for gid, g in groups.items():
+        part(f"Figures: {g.title}", [f"book/generated/{e.id}" for e in entries if e.group == gid])
+    named = ({n for _, names in parts if names is not UNLISTED for n in names} | set(intro[1])
+             | set(load_root(repo / "book" / "chapters.yml")))
+    for caption, names in parts:
+        part(caption, [page(n) for n in (sorted(chapters - named) if names is UNLISTED else names)])
+    return "\n".join(lines) + "\n"
+
+
+def _launch_table(members, catalogue=None) -> list[str]:
+    """Markdown lines: each entry's mu, theta0 and the parameters that differ
+    from the catalogue's ``defaults:`` (the paper's), with units."""
+    from sam.book import yamlfile
+    from sam.book.catalogue import PARAMETERS
+    from sam.book.pages.report import PARAMETER_DOC
+
+    defaults = yamlfile.read_yaml(catalogue or CATALOGUE_PATH).get("defaults", {})
+    units = {n: u for n, u, _ in PARAMETER_DOC}
+    rows = []
+    for e in members:
+        fmt = {"-": "{v:g}", "fraction of r0": "{v:g} (fraction of r0)"}
+        other = [fmt.get(units[k], "{v:g} " + units[k]).format(v=getattr(e, k)).join([f"{k} = ", ""])
+                 for k in PARAMETERS if k not in ("mu", "theta0") and k in defaults
+                 and getattr(e, k) != float(defaults[k])]
+        rows.append(f"| [{e.id}]({e.id}.ipynb) | {e.mu:g} | {e.theta0:g} | {', '.join(other) or 'none'} |")
+    return ["| figure | mu | theta0 (deg) | other parameters that differ from the paper's defaults |",
+            "|---|---|---|---|", *rows, ""]
+
+
+def gallery_markdown(catalogue=None, outdir: Path = DEFAULT_OUTDIR) -> str:
+    """The gallery page: the paper's twelve images against this book's (one table, from the homes the figure pages
+    read: :func:`sam.book.pages.figurebox.gallery_table`), then every catalogue figure, grouped, glued from its page."""
+    from sam.book.pages import figurebox
+    from sam.book.catalogue import load_catalogue, load_groups
+    from sam.book.pages.report import markdown_table
+    from sam.book.chapters.robustness import load_studies
+    from sam.core.figures import paper_title
+
+    groups = load_groups(catalogue)
+    entries = load_catalogue(catalogue)
+    table = markdown_table(*figurebox.gallery_table(entries, load_studies(outdir, entries),
+                                                    figurebox.load_ledger(outdir)))
+    out = [
+        "# Gallery",
+        "",
+        "## The paper's twelve images, paper vs here",
+        "",
+        "Each of the seed paper's images in its order (its six reproductions of the Wikipedia article's figures, then "
+        "its six own trajectories): its caption as printed, the claims of the ledger that use it with their verdicts, "
+        "and what this book's rebuilt figure shows, with the robustness verdict of its outcome.",
+        "",
+        table,
+        "",
+        "Every figure of the book, shown as on its own page, grouped as in the catalogue of figures.",
+        "Under each figure: the caption the paper's program puts",
+        "on it (for the paper's figures, the paper's caption), the outcome and the time up to which",
+        "the paper's RK4 and DOP853 agree, all from this build. Click a title for the full page.",
+        "",
+    ]
+    for gid, g in groups.items():
+        members = [e for e in entries if e.group == gid]
+        if not members:
+            continue
+        out += [f"## {g.title}", "", f"Source: {g.source}.", ""]
+        if "INFERRED" in g.source.upper():
+            out += ["```{note}", "The parameters of this group are inferred, not read from the source;"
+                    " see the source line above.", "```", ""]
+        elif "not read from" in g.source:
+            out += ["```{note}", "The parameters of this group are chosen here, not read from the source;"
+                    " see the source line above and the [methods](../methods.md).", "```", ""]
+        out += _launch_table(members, catalogue)
+        out += ["::::{grid} 1 2 2 3", ":gutter: 2", ""]
+        for e in members:
+            caption = paper_title(e.mu, e.r0, e.theta0, e.t_max).replace("$", "")
+            caption = caption.replace("\\mu", "mu").replace("\\theta_0", "theta0").replace("^\\circ", " deg")
+            caption = caption.replace("t_{max}", "t_max")
+            doc = f"{e.id}.ipynb"
+            out += [
+                f":::{{grid-item-card}} [{e.id}]({doc})",
+                "",
+                f"```{{glue:any}} {e.id}/figure",
+                f":doc: {doc}",
+                "```",
+                "",
+                f"{caption}",
+                "",
+                f"Outcome {{glue:text}}`{doc}::{e.id}/status:s` at t = {{glue:text}}`{doc}::{e.id}/t_end:.2f` s; "
+                f"RK4 and DOP853 agree (to the tolerance of its page) up to "
+                f"t = {{glue:text}}`{doc}::{e.id}/agreement_time:.2f` s.",
+                ":::",
+                "",
+            ]
+        out += ["::::", ""]
+    return "\n".join(out)
