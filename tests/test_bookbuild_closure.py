@@ -140,7 +140,8 @@ def test_an_edit_reaches_exactly_the_notebooks_that_import_it(tmp_path):
     _append(repo / "sam" / "core" / "rk4.py", "\n# an edit\n")
     h2 = _hashes(repo)
     assert all(h2[n] != h1[n] for n in TEMPLATES)  # the integrator: every notebook
-    _append(repo / "sam" / "book" / "build" / "bookbuild.py", "\n# an edit\n")  # the build itself: EXECUTION_VERSION
+    for m in plan.BUILD_MODULES:  # the build itself (provenance imports plan): EXECUTION_VERSION
+        _append(repo / "sam" / "book" / "build" / f"{m}.py", "\n# an edit\n")
     assert _hashes(repo) == h2
 
 

@@ -14,7 +14,7 @@ from pathlib import Path
 from sam.core.atomicio import write_bytes, write_text
 from sam.book.owned import check_owned, clear_owned, files_in, read_record, write_record
 from sam.book.catalogue import REPO_ROOT
-from sam.book.build.plan import BuildError, _sha
+from sam.book.build.plan import BUILD_MODULES, BuildError, _sha
 
 __all__ = [
     "vendor_assets",
@@ -153,7 +153,8 @@ def vendor_assets(node_modules: Path = NODE_MODULES, dest: Path = VENDOR_DIR, lo
 def html_inputs_hash(repo: Path = REPO_ROOT) -> str:
     """Hash of every file the Sphinx build reads."""
     files = [repo / "_config.yml", repo / "_toc.yml", repo / "package-lock.json", repo / "requirements.txt",
-             repo / "book" / "chapters.yml", repo / "sam" / "book" / "build" / "bookbuild.py"]
+             repo / "book" / "chapters.yml",
+             *(repo / "sam" / "book" / "build" / f"{m}.py" for m in BUILD_MODULES)]
     book = repo / "book"
     files += sorted(book.glob("*.md"))
     gen = book / "generated"

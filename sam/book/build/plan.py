@@ -130,10 +130,12 @@ def _sha(*chunks) -> str:
     return h.hexdigest()
 
 
-#: Bump when this module changes how a notebook is executed or post-processed
-#: (its own source is not part of the hash, so editing the build script does
+#: Bump when the build changes how a notebook is executed or post-processed
+#: (the sources of :data:`BUILD_MODULES` are not part of the hash, so editing the build does
 #: not re-execute every notebook).
 EXECUTION_VERSION = "2"
+#: The build's own modules in ``sam/book/build/`` (the PDF and the citation, which pages import, are not).
+BUILD_MODULES = ("bookbuild", "structure", "plan", "execute", "html")
 
 
 def common_inputs(repo: Path = REPO_ROOT) -> str:
@@ -154,8 +156,8 @@ def code_inputs(template: Path, repo: Path = REPO_ROOT, index=None) -> str:
     """Hash of the package's sources that the notebook ``template`` imports: the import closure of its
     code cells (:func:`sam.core.imports.closure_of_sources`: followed through the package's modules,
     relative imports and the lazy names of ``sam/__init__.py`` included), or every source
-    of the package (``sam/**/*.py``) when an import cannot be resolved. This module is left out (see
-    :data:`EXECUTION_VERSION`). ``index``: a :class:`sam.core.imports.PackageIndex` of ``repo/sam``,
+    of the package (``sam/**/*.py``) when an import cannot be resolved. The build's own modules
+    (:data:`BUILD_MODULES`) are left out (see :data:`EXECUTION_VERSION`). ``index``: a :class:`sam.core.imports.PackageIndex` of ``repo/sam``,
     shared by the notebooks of one plan."""
     from sam.core.imports import PackageIndex, closure_of_sources, sources_hash
 
@@ -164,8 +166,8 @@ def code_inputs(template: Path, repo: Path = REPO_ROOT, index=None) -> str:
     modules = closure_of_sources(_code_cells(template), index)
     from sam.core.paths import PACKAGE
 
-    own = Path(__file__).resolve().relative_to(PACKAGE)
-    skip = {n for n, f in index.files.items() if f.relative_to(pkg) == own}
+    own = {(Path(__file__).resolve().parent / f"{m}.py").relative_to(PACKAGE) for m in BUILD_MODULES}
+    skip = {n for n, f in index.files.items() if f.relative_to(pkg) in own}
     closure = set(index.files if modules is None else modules) - skip
     return _sha("modules", "all" if modules is None else "closure", sources_hash(closure, index))
 
