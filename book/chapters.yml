@@ -1,5 +1,6 @@
-# The book's parts and chapters: the ONLY place the structure of the book lives.
-# sam/book/build/bookbuild.py reads this file and generates _toc.yml from it, the catalogue's groups
+# The book's manifest: the ONLY place the structure of the book and what its pages read and write live
+# (checked against sam/book/chapters.schema.json).
+# The table of contents (root, intro, parts): sam/book/build/structure.py generates _toc.yml from it, the catalogue's groups
 # (one "Figures: ..." part per group of book/figures.yml, after the intro part) and the chapter
 # templates present in notebooks/. A name is a chapter template notebooks/<name>.ipynb, a page
 # book/<name>.md, or "gallery" (generated); names that do not exist are skipped.
@@ -29,3 +30,36 @@ parts:
     chapters: [derivation, derivation_extensions]
   - caption: Provenance
     chapters: [provenance]
+
+# One entry per executed page, named after its template notebooks/<name>.ipynb (sam/book/build/manifest.py):
+#   parameters  the build's values the page takes as papermill parameters, declared in its parameters cell
+#               (outdir: the output folder; catalogue: the figure catalogue's path)
+#   reads       files of the output folder it reads; another page writes each ("<figure>" stands for every
+#               figure id of book/figures.yml); part of its hash, by content, when its wave starts
+#   writes      files it writes into the output folder besides its notebook <name>.ipynb (<figure>.ipynb for
+#               the figure template); a figure id may not take their names
+#   repo        files of the repository it reads (part of its hash)
+#   figures     the figure template (one page per entry of book/figures.yml)
+#   final       runs last and alone (it reports the execution of the others)
+# The build order follows: a page runs after every page that writes a file it reads. A template of
+# notebooks/ without an entry here is a chapter that reads and writes nothing (it runs first).
+pages:
+  trajectory:
+    figures: true
+    parameters: [catalogue]
+    reads: [robustness.json, ledger.json]
+    writes: [<figure>.json, <figure>.npz, <figure>.drift.png]
+  robustness: {parameters: [outdir, catalogue], writes: [robustness.json]}
+  periodic_orbits: {writes: [periodic_orbits.json, periodic_orbits.csv]}
+  poincare: {writes: [poincare.json]}
+  collisions: {parameters: [outdir], writes: [collisions.json]}
+  paper_code: {parameters: [outdir, catalogue], writes: [paper_code.json]}
+  analysis: {parameters: [outdir], reads: [robustness.json]}
+  ledger:
+    parameters: [outdir]
+    reads: [collisions.json, periodic_orbits.json, poincare.json, robustness.json]
+    writes: [ledger.json]
+    repo: [book/claims.yml]
+  conclusions: {parameters: [outdir, catalogue], reads: [ledger.json, robustness.json, <figure>.json]}
+  findings: {parameters: [outdir, catalogue], reads: [ledger.json, robustness.json, <figure>.ipynb]}
+  provenance: {final: true, parameters: [outdir, catalogue]}

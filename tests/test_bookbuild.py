@@ -90,9 +90,10 @@ def test_one_changed_parameter_changes_exactly_one_hash(tmp_path):
 
 
 def test_figures_run_after_the_ledger_and_before_the_conclusions():
-    assert all(j.wave == plan.FIGURE_WAVE for j in plan.figure_jobs())
+    figure_wave = plan.manifest().wave("trajectory")
+    assert all(j.wave == figure_wave for j in plan.figure_jobs())
     waves = {j.name: j.wave for j in plan.chapter_jobs()}
-    assert waves["robustness"] < waves["analysis"] == waves["ledger"] < plan.FIGURE_WAVE < waves["conclusions"]
+    assert waves["robustness"] < waves["analysis"] == waves["ledger"] < figure_wave < waves["conclusions"]
 
 
 def test_a_changed_default_changes_every_hash_that_uses_it(tmp_path):

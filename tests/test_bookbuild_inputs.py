@@ -57,7 +57,7 @@ def test_reserved_names_are_the_files_the_chapters_write():
     from sam.book.chapters.periodic_orbits import ORBITS_CSV, SCAN_FILE
     from sam.book.chapters.robustness import STUDIES_FILE
 
-    written = {f for names in plan.CHAPTER_WRITES.values() for f in names}
+    written = {f for names in plan.chapter_writes().values() for f in names}
     assert written == {LIMITS_FILE, STUDIES_FILE, LEDGER_FILE, SURVEY_FILE, REPORT_FILE, SCAN_FILE, ORBITS_CSV}
     from sam.book.catalogue import RESERVED_IDS
 
@@ -90,8 +90,10 @@ def fake_build(tmp_path, monkeypatch):
     monkeypatch.setattr(execute, "execute_job", _fake_execute)
     monkeypatch.setattr(execute, "ProcessPoolExecutor", cf.ThreadPoolExecutor)
     claims = tmp_path / "claims.yml"
-    shutil.copy(plan.REPO_INPUTS["ledger"][0], claims)
-    monkeypatch.setitem(plan.REPO_INPUTS, "ledger", (claims,))
+    assert plan.manifest().page("ledger").repo == ("book/claims.yml",)
+    shutil.copy(plan.repo_input("book/claims.yml"), claims)
+    real = plan.repo_input
+    monkeypatch.setattr(plan, "repo_input", lambda rel: claims if rel == "book/claims.yml" else real(rel))
     FAKE_CONTENT.clear()
     cat = _catalogue(tmp_path, ids={"wiki-mu21", "paper-mu10"})
     out = tmp_path / "gen"
@@ -133,7 +135,7 @@ def test_an_earlier_chapters_json_is_an_input_of_the_page_that_reads_it(fake_bui
     build()
     (out / name).write_text('{"edited": true}\n')
     got = build()
-    writer = next(c for c, names in plan.CHAPTER_WRITES.items() if name in names)
+    writer = next(c for c, names in plan.chapter_writes().items() if name in names)
     assert got == [writer]  # its output is not what it recorded; it writes the same again, so the reader skips
     FAKE_CONTENT[name] = '{"new": 1}\n'
     (out / name).unlink()

@@ -42,8 +42,8 @@ CATALOGUE_PATH = REPO_ROOT / "book" / "figures.yml"
 #: ``<id>.drift.png`` for a figure, next to the chapters' notebooks and the files they write (the claims
 #: ledger's ``ledger.json``, the robustness chapter's ``robustness.json``, ...), the gallery page and the
 #: build's provenance. The chapter templates' names (``notebooks/*.ipynb``) are reserved as well
-#: (:func:`reserved_ids`). ``sam.book.build.bookbuild.CHAPTER_WRITES`` lists the chapters' files; a test
-#: checks that each is reserved here.
+#: (:func:`reserved_ids`). The ``writes`` of ``book/chapters.yml`` (:func:`sam.book.build.plan.chapter_writes`)
+#: list the chapters' files; a test checks that each is reserved here.
 RESERVED_IDS = frozenset({"collisions", "ledger", "paper_code", "periodic_orbits", "poincare", "robustness",
                           "provenance", "gallery"})
 

@@ -1,6 +1,6 @@
 """The modules of the package that a piece of code imports: its import closure, found by reading it.
 
-A notebook's hash (:mod:`sam.book.build.bookbuild`) and a stored result's stamp (``robustness.json``,
+A notebook's hash (:mod:`sam.book.build.plan`) and a stored result's stamp (``robustness.json``,
 ``collisions.json``) cover the sources of the modules the code actually imports, not the whole
 package: an edit of a module the code does not reach does not invalidate it.
 

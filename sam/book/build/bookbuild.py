@@ -2,57 +2,56 @@
 
 ``python -m sam book build`` (what ``make book`` runs) does, in order:
 
-1. **Figure notebooks.** Every entry of the catalogue (``book/figures.yml``,
-   :func:`sam.book.catalogue.load_catalogue`) is executed from the template
+1. **The manifest.** ``book/chapters.yml`` (:mod:`sam.book.build.manifest`) names every executed page
+   (``pages:``): its template ``notebooks/<name>.ipynb``, the build's values it takes as papermill
+   parameters (``outdir``, ``catalogue``), the files of the output folder it reads and writes, the
+   repository files it reads. The build order (waves) is derived from the reads and writes; a read no
+   page writes, a cycle or an undeclared parameter is refused (exit 2) before any work.
+2. **Figure notebooks.** Every entry of the catalogue (``book/figures.yml``,
+   :func:`sam.book.catalogue.load_catalogue`) is executed from the figure template
    ``notebooks/trajectory.ipynb`` into ``<outdir>/<id>.ipynb`` with the
    entry's :meth:`~sam.book.catalogue.FigureEntry.parameters` (plus
-   ``outdir="."``), two at a time, in wave :data:`FIGURE_WAVE`.
-2. **Chapter notebooks.** Every other ``notebooks/<name>.ipynb`` (not the
-   template, not in :data:`EXCLUDE`) into ``<outdir>/<name>.ipynb``. The
-   first-wave chapters (the robustness studies among them) run first, longest
-   first (:func:`schedule`); each later wave (:data:`CHAPTER_WAVES`, the
-   figures' :data:`FIGURE_WAVE`) starts only when every notebook of the
-   earlier waves has finished, so it may read what those wrote: the analysis
-   chapter and the ledger, then the figure pages, then the conclusions.
-   ``provenance`` runs last, alone, because it reports the others.
-3. **Pages generated from the catalogue:** ``<outdir>/gallery.md`` and the
-   root ``_toc.yml`` (rewritten only when it changed; a test checks the
+   ``outdir="."`` and the template's build parameters), in the wave its reads give it.
+3. **Chapter notebooks.** Every other ``notebooks/<name>.ipynb`` (not the figure template, not a final
+   page) into ``<outdir>/<name>.ipynb``, two at a time. A wave starts only when every notebook of the
+   earlier waves has finished, so it may read what those wrote: the first-wave chapters (the robustness
+   studies among them) longest first (:func:`sam.book.build.execute.schedule`), then the analysis
+   chapter and the ledger, then the figure pages, then the conclusions and the landing page.
+   ``provenance`` (``final: true``) runs last, alone, because it reports the others.
+4. **Pages generated from the manifest and the catalogue** (:mod:`sam.book.build.structure`):
+   ``<outdir>/gallery.md`` and the root ``_toc.yml`` (rewritten only when it changed; a test checks the
    committed one).
-4. **Offline JavaScript:** MathJax 3, require.js and the ipywidgets HTML
+5. **Offline JavaScript** (:mod:`sam.book.build.html`): MathJax 3, require.js and the ipywidgets HTML
    manager are copied from ``node_modules`` (``npm ci``, pinned in
    ``package.json``/``package-lock.json``) into ``book/_static/vendor/``,
    with the CDN fall-back addresses inside them replaced by local ones.
-5. **HTML:** ``jupyter-book build . -W --keep-going`` from a clean
+6. **HTML:** ``jupyter-book build . -W --keep-going`` from a clean
    ``_build`` (any Sphinx warning fails the build).
 
-Every notebook runs with the working directory ``<outdir>`` and the
-environment variables ``SAM_BOOK_OUTDIR`` (absolute ``<outdir>``) and
-``SAM_CATALOGUE`` (absolute catalogue path), in the venv's ``python3``
-kernel. The figure template writes ``<id>.json`` (:func:`sam.book.pages.report.write_report`),
-``<id>.npz`` and ``<id>.drift.png`` (:func:`sam.book.gate.artifacts.write_artifacts`)
-next to the executed notebook.
+Every notebook runs with the working directory ``<outdir>``, in the venv's ``python3`` kernel, with the
+parameters its manifest entry names: ``outdir`` (absolute ``<outdir>``) and ``catalogue`` (absolute
+catalogue path); no environment variable. The figure template writes ``<id>.json``
+(:func:`sam.book.pages.report.write_report`), ``<id>.npz`` and ``<id>.drift.png``
+(:func:`sam.book.gate.artifacts.write_artifacts`) next to the executed notebook.
 
-**Incremental.** A notebook is skipped when the record of its last
+**Incremental** (:mod:`sam.book.build.plan`). A notebook is skipped when the record of its last
 *successful* execution in ``<outdir>/.hashes.json`` (``{name: {"input": hash,
 "outputs": {file: sha256}}}``) has the hash of its inputs and every output it
-declares (:meth:`Job.declared`: for a figure ``<id>.ipynb``, ``<id>.json``,
-``<id>.npz``, ``<id>.drift.png``; for a chapter its notebook and
-:data:`CHAPTER_WRITES`) is as that execution left it (same sha256, or still
-absent): a deleted or edited output re-executes its notebook. The inputs are:
+declares (:meth:`~sam.book.build.plan.Job.declared`: its notebook and the ``writes`` of its manifest
+entry, for a figure ``<id>.ipynb``, ``<id>.json``, ``<id>.npz``, ``<id>.drift.png``) is as that execution
+left it (same sha256, or still absent): a deleted or edited output re-executes its notebook. The inputs are:
 the sources of the package's modules its code cells import, recursively (its
-import closure, :func:`code_inputs`; every ``sam/**/*.py`` when an import
+import closure, :func:`~sam.book.build.plan.code_inputs`; every ``sam/**/*.py`` when an import
 cannot be resolved) and ``requirements.txt``; for a figure, its
 parameters and the template; for a chapter, its notebook, the catalogue, the
-repository files it reads (:data:`REPO_INPUTS`: ``book/claims.yml`` for the
-ledger), for later waves the notebooks of earlier waves, and the *content* of
-the files it reads from ``<outdir>`` (:data:`CHAPTER_READS`: the JSON of
-earlier chapters and the figure reports), hashed when its wave starts
-(:func:`with_reads`); for ``provenance``, also ``provenance.json`` and the git
+repository files of its entry (``repo``: ``book/claims.yml`` for the ledger), for later waves the notebooks
+of earlier waves, and the *content* of the files it ``reads`` from ``<outdir>``, hashed when its wave starts
+(:func:`~sam.book.build.plan.with_reads`); for ``provenance``, also ``provenance.json`` and the git
 commit. A figure id may not take a name a chapter writes
 (:data:`sam.book.catalogue.RESERVED_IDS`). The HTML step is skipped when none
 of its inputs (the executed notebooks, ``book/**/*.md``, ``book/chapters.yml``,
 ``_config.yml``, ``_toc.yml``, the static files, ``package-lock.json``,
-``requirements.txt``, this module) changed since the last successful HTML
+``requirements.txt``, the build's modules) changed since the last successful HTML
 build (hash stored in ``_build/.sam-html-inputs``); otherwise it rebuilds from
 a clean ``_build``.
 
@@ -97,8 +96,8 @@ from pathlib import Path
 
 from sam.core.atomicio import write_text
 from sam.core.dirlock import LOCK_NAME, check_unlocked, folder_lock
-from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT
-from sam.book.build.plan import DEFAULT_OUTDIR, FINAL, HASHES, NOTEBOOKS, BuildError, final_jobs, plan
+from sam.book.catalogue import REPO_ROOT
+from sam.book.build.plan import DEFAULT_OUTDIR, HASHES, NOTEBOOKS, BuildError, final_jobs, final_names, manifest, plan
 from sam.book.build.execute import BuildInterrupted, _prune, run_jobs
 from sam.book.build.html import build_html, check_html_build, check_vendor_dir, vendor_assets
 from sam.book.build.structure import gallery_markdown, load_structure, toc_yaml
@@ -225,9 +224,10 @@ def main(argv=None, prog: str = "python -m sam book build") -> int:
             print(f"{TOC_PATH.name} {'written' if changed else 'unchanged'}")
             return 0
         load_structure()  # book/chapters.yml: a duplicate or unknown name is refused before any work
+        manifest()  # its pages: a read no page writes, a cycle, an undeclared parameter, refused before any work
         jobs = plan(catalogue, outdir, chapters=not args.no_chapters)
         if args.only:
-            known = {j.name for j in jobs} | set(FINAL)
+            known = {j.name for j in jobs} | set(final_names())
             unknown = sorted(set(args.only) - known)
             if unknown:
                 raise ValueError(f"--only: unknown notebook(s) {unknown}; known: {sorted(known)}")
@@ -272,20 +272,19 @@ def main(argv=None, prog: str = "python -m sam book build") -> int:
 
 def _build_locked(args, outdir, catalogue, jobs, t_start) -> int:
     """The build, once :func:`main` holds the lock of ``outdir`` (:mod:`sam.core.dirlock`)."""
+    final = final_names()
     if not args.only and not args.no_chapters:
-        _prune(outdir, {j.name for j in jobs} | set(FINAL))
+        _prune(outdir, {j.name for j in jobs} | set(final))
     html = not (args.no_html or args.only or outdir != DEFAULT_OUTDIR.resolve())
-    with_final = not args.no_chapters and (not args.only or any(n in FINAL for n in args.only))
-    n_final = sum((NOTEBOOKS / f"{n}.ipynb").exists() for n in FINAL) if with_final else 0
-    env = {"SAM_BOOK_OUTDIR": str(outdir), "SAM_CATALOGUE": str(catalogue or CATALOGUE_PATH)}
+    with_final = not args.no_chapters and (not args.only or any(n in final for n in args.only))
+    n_final = sum((NOTEBOOKS / f"{n}.ipynb").exists() for n in final) if with_final else 0
     total = len(jobs) + n_final
     counter = [0]
     executed = []
     try:
-        executed += run_jobs(jobs, outdir, n_jobs=args.jobs, force=args.force, env=env, counter=counter,
-                             total=total)
+        executed += run_jobs(jobs, outdir, n_jobs=args.jobs, force=args.force, counter=counter, total=total)
         if with_final:
-            executed += run_jobs(final_jobs(outdir), outdir, n_jobs=1, force=args.force, env=env,
+            executed += run_jobs(final_jobs(outdir, catalogue=catalogue), outdir, n_jobs=1, force=args.force,
                                  counter=counter, total=total)
         print(f"notebooks: {len(executed)} executed, {total - len(executed)} skipped (unchanged)")
         if html:
@@ -293,7 +292,7 @@ def _build_locked(args, outdir, catalogue, jobs, t_start) -> int:
             # the chapters this build executed (or found up to date): a
             # template that appeared while it ran waits for the next build
             present = {j.name for j in jobs if j.kind == "chapter" and j.output.exists()}
-            present |= {n for n in FINAL if (outdir / f"{n}.ipynb").exists() and (NOTEBOOKS / f"{n}.ipynb").exists()}
+            present |= {n for n in final if (outdir / f"{n}.ipynb").exists() and (NOTEBOOKS / f"{n}.ipynb").exists()}
             if _write_if_changed(TOC_PATH, toc_yaml(catalogue, chapters=present)):
                 print(f"note: {TOC_PATH.name} was out of date and has been regenerated: commit it")
             vendor_assets()

@@ -286,7 +286,7 @@ def run_jobs(jobs: list[Job], outdir: Path, *, n_jobs: int = 2, force: bool = Fa
 
     A job of wave ``w`` starts only when every job of a lower wave that is
     executed in this run has finished (first-wave chapters are wave 0, the
-    figures :data:`FIGURE_WAVE`), so a worker never idles at a phase boundary without need.
+    figures the wave of their reads in the manifest), so a worker never idles at a phase boundary without need.
     Returns the names executed. Raises :class:`BuildError` at the first
     failure (no new job starts; the running ones finish and are recorded).
     """

@@ -11,13 +11,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT
+from sam.book.build.manifest import CHAPTERS_PATH, FIGURE, Manifest, load_manifest
 
 __all__ = [
     "TEMPLATE",
-    "EXCLUDE",
-    "CHAPTER_WAVES",
-    "FIGURE_WAVE",
-    "FINAL",
+    "manifest",
+    "final_names",
+    "chapter_writes",
     "Job",
     "BuildError",
     "common_inputs",
@@ -38,42 +38,45 @@ TEMPLATE = NOTEBOOKS / "trajectory.ipynb"
 DEFAULT_OUTDIR = REPO_ROOT / "book" / "generated"
 HASHES = ".hashes.json"
 PROVENANCE = "provenance.json"
-#: Templates in ``notebooks/`` that are not chapters (never executed as such).
-EXCLUDE = frozenset({"trajectory"})
-#: Chapters that must run after others (they read what those wrote), by wave; every chapter not listed here
-#: is in the first wave (0). The analysis chapter and the ledger read the robustness chapter's studies; the
-#: figure pages (:data:`FIGURE_WAVE`) read those and the ledger (each page's box of the claims that use it);
-#: the conclusions and the landing page (``findings``, the book's root) read the figure pages.
-CHAPTER_WAVES = (("analysis", "ledger"), (), ("conclusions", "findings"))
-#: The wave of the figure pages.
-FIGURE_WAVE = 2
-#: Run last and alone: reports the execution of all the others.
-FINAL = ("provenance",)
-#: What a figure notebook writes next to ``<id>.ipynb`` (its declared outputs, checked by :func:`needs_run`).
-FIGURE_OUTPUTS = (".json", ".npz", ".drift.png")
-#: What each chapter writes into the output folder next to its notebook (its declared outputs,
-#: checked by :func:`needs_run`; their names are reserved: :data:`sam.book.catalogue.RESERVED_IDS`).
-CHAPTER_WRITES = {
-    "collisions": ("collisions.json",),
-    "ledger": ("ledger.json",),
-    "paper_code": ("paper_code.json",),
-    "periodic_orbits": ("periodic_orbits.json", "periodic_orbits.csv"),
-    "poincare": ("poincare.json",),
-    "robustness": ("robustness.json",),
-}
-#: Stands for "the report ``<id>.json`` of every catalogue figure" in :data:`CHAPTER_READS`.
-FIGURE_REPORTS = "<figure>.json"
-#: What a chapter reads from the output folder (written by an earlier wave): hashed, by content, when
-#: the chapter's wave starts (:func:`with_reads`). Found by reading the notebooks and their modules.
-CHAPTER_READS = {
-    "analysis": ("robustness.json",),
-    "ledger": ("collisions.json", "periodic_orbits.json", "poincare.json", "robustness.json"),
-    "conclusions": ("ledger.json", "robustness.json", FIGURE_REPORTS),
-}
-#: What every figure page reads from the output folder: its robustness study and the ledger (for its box).
-FIGURE_READS = ("robustness.json", "ledger.json")
-#: Files of the repository a chapter reads besides its notebook and the catalogue (part of its hash).
-REPO_INPUTS = {"ledger": (REPO_ROOT / "book" / "claims.yml",)}
+
+
+def manifest(notebooks: Path = NOTEBOOKS) -> Manifest:
+    """The manifest (:func:`sam.book.build.manifest.load_manifest`) of the repository of ``notebooks``: its
+    ``book/chapters.yml``, or the repository's own when it has none (a copy of the templates alone)."""
+    path = Path(notebooks).parent / "book" / "chapters.yml"
+    if not path.is_file():
+        path, notebooks = CHAPTERS_PATH, NOTEBOOKS
+    return load_manifest(path, notebooks)
+
+
+def final_names(notebooks: Path = NOTEBOOKS) -> tuple:
+    """The pages that run last and alone (``final: true`` in the manifest): ``provenance``."""
+    return manifest(notebooks).final
+
+
+def chapter_writes(notebooks: Path = NOTEBOOKS) -> dict:
+    """``{chapter: files}``: what each chapter of the manifest writes besides its notebook."""
+    return {n: p.writes for n, p in manifest(notebooks).pages.items() if p.writes and not p.figures}
+
+
+def repo_input(rel: str) -> Path:
+    """A file of the repository a page reads (``repo:`` of its manifest entry)."""
+    return REPO_ROOT / rel
+
+
+def build_parameters(page, outdir: Path, catalogue=None) -> dict:
+    """The papermill parameters the build gives ``page`` (:class:`sam.book.build.manifest.Page`): those of its
+    ``parameters`` among ``outdir`` (the output folder, absolute) and ``catalogue`` (the catalogue's path)."""
+    values = {"outdir": str(Path(outdir).resolve()), "catalogue": str(catalogue or CATALOGUE_PATH)}
+    return {k: values[k] for k in page.parameters}
+
+
+def _expand(files, entries) -> list:
+    """``files`` with each name holding :data:`FIGURE` replaced by one name per catalogue entry."""
+    out = []
+    for f in files:
+        out += [f.replace(FIGURE, e.id) for e in entries] if FIGURE in f else [f]
+    return out
 
 
 class BuildError(RuntimeError):
@@ -193,27 +196,24 @@ def figure_jobs(catalogue=None, outdir: Path = DEFAULT_OUTDIR, common: str | Non
     common = common if common is not None else common_inputs()
     template = _nb_source(TEMPLATE)
     code = code_inputs(TEMPLATE, REPO_ROOT, _code_index())
+    m = manifest()
+    page = m.figure_page
     jobs = []
     for e in load_catalogue(catalogue):
-        params = {**e.parameters(), "outdir": "."}
+        params = {**e.parameters(), **build_parameters(page, outdir, catalogue), "outdir": "."}
         # the title is the page's
         h = _sha("figure", common, code, template, json.dumps(params, sort_keys=True), e.title)
         jobs.append(Job(e.id, "figure", TEMPLATE, output_path(outdir, e.id), params, h,
-                        title=e.title, wave=FIGURE_WAVE,
-                        outputs=tuple(f"{e.id}{x}" for x in FIGURE_OUTPUTS), reads=FIGURE_READS))
+                        title=e.title, wave=m.wave(page.name),
+                        outputs=tuple(_expand(page.writes, [e])), reads=tuple(_expand(page.reads, [e]))))
     return jobs
 
 
 def chapter_names(notebooks: Path = NOTEBOOKS) -> list[str]:
-    """Chapter templates: ``notebooks/*.ipynb`` minus the template, :data:`EXCLUDE`."""
-    return sorted(p.stem for p in notebooks.glob("*.ipynb") if p.stem not in EXCLUDE and p.stem not in FINAL)
-
-
-def _wave(name: str) -> int:
-    for i, wave in enumerate(CHAPTER_WAVES, start=1):
-        if name in wave:
-            return i
-    return 0
+    """Chapter templates: ``notebooks/*.ipynb`` minus the figure template and the final pages of the manifest."""
+    m = manifest(notebooks)
+    skip = {n for n, p in m.pages.items() if p.figures or p.final}
+    return sorted(p.stem for p in notebooks.glob("*.ipynb") if p.stem not in skip)
 
 
 def chapter_jobs(catalogue=None, outdir: Path = DEFAULT_OUTDIR, common: str | None = None,
@@ -223,28 +223,25 @@ def chapter_jobs(catalogue=None, outdir: Path = DEFAULT_OUTDIR, common: str | No
 
     common = common if common is not None else common_inputs()
     cat = Path(catalogue or CATALOGUE_PATH).read_bytes()
-    reports = None
-    names = sorted(chapter_names(notebooks), key=lambda n: (_wave(n), n))
+    entries = None
+    m = manifest(notebooks)
+    figure_wave = m.wave(m.figure_page.name)
+    names = sorted(chapter_names(notebooks), key=lambda n: (m.wave(n), n))
     index = _code_index()
     jobs = []
     for name in names:
-        w = _wave(name)
-        earlier = [_nb_source(notebooks / f"{n}.ipynb") for n in names if _wave(n) < w]
-        if w > FIGURE_WAVE:  # it reads the figure pages
+        page, w = m.page(name), m.wave(name)
+        earlier = [_nb_source(notebooks / f"{n}.ipynb") for n in names if m.wave(n) < w]
+        if w > figure_wave:  # it reads the figure pages
             earlier.append(_nb_source(TEMPLATE))
-        repo_files = [x for p in REPO_INPUTS.get(name, ()) for x in (str(p.name), _read_or_missing(p))]
+        repo_files = [x for p in map(repo_input, page.repo) for x in (str(p.name), _read_or_missing(p))]
         code = code_inputs(notebooks / f"{name}.ipynb", REPO_ROOT, index)
         h = _sha("chapter", common, code, cat, _nb_source(notebooks / f"{name}.ipynb"), *earlier, *repo_files)
-        reads = []
-        for r in CHAPTER_READS.get(name, ()):
-            if r == FIGURE_REPORTS:
-                if reports is None:
-                    reports = [f"{e.id}.json" for e in load_catalogue(catalogue)]
-                reads += reports
-            else:
-                reads.append(r)
+        if entries is None and any(FIGURE in r for r in page.reads):
+            entries = load_catalogue(catalogue)
         jobs.append(Job(name, "chapter", notebooks / f"{name}.ipynb", output_path(outdir, name),
-                        {}, h, wave=w, outputs=CHAPTER_WRITES.get(name, ()), reads=tuple(reads)))
+                        build_parameters(page, outdir, catalogue), h, wave=w, outputs=page.writes,
+                        reads=tuple(_expand(page.reads, entries or []))))
     return jobs
 
 
@@ -286,9 +283,12 @@ def _git_commit(repo: Path = REPO_ROOT) -> str:
         return "unknown"
 
 
-def final_jobs(outdir: Path = DEFAULT_OUTDIR, common: str | None = None, notebooks: Path = NOTEBOOKS) -> list[Job]:
-    """The :data:`FINAL` notebooks that exist; hashed after the others ran."""
+def final_jobs(outdir: Path = DEFAULT_OUTDIR, common: str | None = None, notebooks: Path = NOTEBOOKS,
+               catalogue=None) -> list[Job]:
+    """The final pages of the manifest (:func:`final_names`) that exist; hashed after the others ran."""
     common = common if common is not None else common_inputs()
+    m = manifest(notebooks)
+    FINAL = m.final
     jobs = []
     for name in FINAL:
         src = notebooks / f"{name}.ipynb"
@@ -301,7 +301,8 @@ def final_jobs(outdir: Path = DEFAULT_OUTDIR, common: str | None = None, noteboo
         prov_bytes = json.dumps(others, sort_keys=True)
         code = code_inputs(src, REPO_ROOT, _code_index())
         h = _sha("final", common, code, _nb_source(src), prov_bytes, _git_commit())
-        jobs.append(Job(name, "final", src, output_path(outdir, name), {}, h, wave=len(CHAPTER_WAVES) + 1))
+        jobs.append(Job(name, "final", src, output_path(outdir, name), build_parameters(m.page(name), outdir, catalogue),
+                        h, wave=m.wave(name)))
     return jobs
 
 
@@ -324,11 +325,12 @@ def plan(catalogue=None, outdir: Path = DEFAULT_OUTDIR, chapters: bool = True) -
 
 
 def reserved_ids() -> frozenset:
-    """Names a figure id may not take (:func:`sam.book.catalogue.reserved_ids`, the chapters, the final pages)."""
+    """Names a figure id may not take (:func:`sam.book.catalogue.reserved_ids`, the chapters, the final pages,
+    the files the chapters write)."""
     from sam.book.catalogue import reserved_ids as catalogue_reserved
 
-    return catalogue_reserved(NOTEBOOKS) | set(chapter_names()) | set(FINAL) | {"gallery"} | {
-        Path(f).stem for names in CHAPTER_WRITES.values() for f in names}
+    return catalogue_reserved(NOTEBOOKS) | set(chapter_names()) | set(final_names()) | {"gallery"} | {
+        Path(f).stem for names in chapter_writes().values() for f in names}
 
 
 def _load_json(path: Path) -> dict:

@@ -6,7 +6,8 @@ import json
 from pathlib import Path
 
 from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT
-from sam.book.build.plan import DEFAULT_OUTDIR, FINAL, chapter_names
+from sam.book.build.manifest import CHAPTERS_PATH
+from sam.book.build.plan import DEFAULT_OUTDIR, chapter_names, final_names
 
 __all__ = [
     "CHAPTERS_PATH",
@@ -18,8 +19,6 @@ __all__ = [
     "gallery_markdown",
 ]
 
-#: The book's structure (parts and chapters): data in ``book/chapters.yml``.
-CHAPTERS_PATH = REPO_ROOT / "book" / "chapters.yml"
 #: Caption of the part that collects the chapters ``book/chapters.yml`` does not name.
 UNLISTED = object()
 
@@ -43,9 +42,10 @@ def load_root(path=None) -> tuple:
 
 def structure_names(repo: Path = REPO_ROOT) -> set[str]:
     """The names ``book/chapters.yml`` may use: the chapter templates ``notebooks/<name>.ipynb``
-    (:func:`chapter_names` and :data:`FINAL`), the pages ``book/<name>.md`` and ``gallery``."""
+    (:func:`chapter_names` and :func:`final_names`), the pages ``book/<name>.md`` and ``gallery``."""
     repo = Path(repo)
-    return (set(chapter_names(repo / "notebooks")) | {n for n in FINAL if (repo / "notebooks" / f"{n}.ipynb").exists()}
+    return (set(chapter_names(repo / "notebooks"))
+            | {n for n in final_names(repo / "notebooks") if (repo / "notebooks" / f"{n}.ipynb").exists()}
             | {p.stem for p in (repo / "book").glob("*.md")} | {"gallery"})
 
 
@@ -119,7 +119,7 @@ def toc_yaml(catalogue=None, repo: Path = REPO_ROOT, chapters=None) -> str:
     """The ``_toc.yml`` of the book, from the catalogue and the chapters.
 
     ``chapters`` (names) defaults to every chapter template present in
-    ``notebooks/`` plus the :data:`FINAL` ones.
+    ``notebooks/`` plus the final ones (:func:`final_names`).
     """
     from sam.book.catalogue import load_catalogue, load_groups
 
@@ -127,7 +127,7 @@ def toc_yaml(catalogue=None, repo: Path = REPO_ROOT, chapters=None) -> str:
     md = _md_pages(book)
     if chapters is None:
         chapters = set(chapter_names(repo / "notebooks")) | {
-            n for n in FINAL if (repo / "notebooks" / f"{n}.ipynb").exists()}
+            n for n in final_names(repo / "notebooks") if (repo / "notebooks" / f"{n}.ipynb").exists()}
     chapters = set(chapters)
 
     def page(name):

@@ -1,7 +1,7 @@
 """The landing page (``notebooks/findings.ipynb``, the book's root): what this book found, on the first screen.
 
 The page runs with the conclusions, after the claims ledger, the robustness studies and the figure pages
-(:data:`sam.book.build.bookbuild.CHAPTER_WAVES`), and says in a few lines what they found: the verdict counts of
+(its ``reads`` in ``book/chapters.yml``, :mod:`sam.book.build.manifest`), and says in a few lines what they found: the verdict counts of
 the ledger, every refuted claim in one line with its id and a link to its entry on the ledger page, the
 robustness verdicts of the figures (:mod:`sam.book.chapters.robustness`), one picture (the page image of a
 figure whose outcome is an artefact of the paper's step, pasted from its page) and the "start here" links.

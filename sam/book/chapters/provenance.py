@@ -4,7 +4,7 @@ The notebook holds the narrative and calls these functions; the facts are
 gathered by :mod:`sam.book.pages.report` (``git_state``, ``package_versions``,
 ``npm_versions``, ``execution_rows``) and :mod:`sam.book.build.citation`, and the
 executions are those the build recorded in ``provenance.json``
-(:data:`sam.book.build.bookbuild.PROVENANCE`). Each function returns the
+(:data:`sam.book.build.plan.PROVENANCE`). Each function returns the
 ``(headers, rows)`` of one table (shown with :func:`sam.book.pages.report.show_table`)
 or Markdown.
 """
