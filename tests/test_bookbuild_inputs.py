@@ -124,8 +124,9 @@ def test_editing_claims_yml_re_executes_the_ledger(fake_build):
     assert build() == ["ledger"]  # its ledger.json came out the same: the conclusions are unchanged
     claims.write_text(claims.read_text() + "\n# another edit\n")
     FAKE_CONTENT["ledger.json"] = '{"claims": ["changed"]}\n'
-    # a new ledger.json reaches the pages that read it: the conclusions and every figure page (its box)
-    assert build() == ["conclusions", "ledger", "paper-mu10", "wiki-mu21"]
+    # a new ledger.json reaches the pages that read it: the conclusions, the landing page (its verdict counts;
+    # declared in book/chapters.yml since the manifest) and every figure page (its box)
+    assert build() == ["conclusions", "findings", "ledger", "paper-mu10", "wiki-mu21"]
 
 
 @pytest.mark.parametrize("name, reader", [("poincare.json", "ledger"), ("collisions.json", "ledger"),
