@@ -52,8 +52,9 @@ def _refs(path: Path):
 
 
 def _is_external(v: str) -> bool:
+    """A reference the browser fetches from elsewhere: any scheme but ``data:`` (an image inside the page)."""
     s = urlsplit(v)
-    return bool(s.scheme) or v.startswith("//")
+    return (bool(s.scheme) and s.scheme != "data") or v.startswith("//")
 
 
 def _page(name: str) -> Path:
