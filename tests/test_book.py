@@ -65,7 +65,8 @@ def test_every_catalogue_entry_has_a_page_with_an_image(html):
     for e in load_catalogue():
         page = _page(e.id)
         assert page.exists(), f"no page for catalogue entry {e.id}"
-        imgs = [v for tag, k, v in _refs(page) if tag == "img" and k == "src" and not _is_external(v)]
+        imgs = [v for tag, k, v in _refs(page) if tag == "img" and k == "src" and not _is_external(v)
+                and not v.startswith("data:")]
         assert imgs, f"page {page.name} has no image"
         for v in imgs:
             assert (page.parent / unquote(urlsplit(v).path)).is_file(), (page.name, v)
