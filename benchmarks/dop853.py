@@ -25,9 +25,9 @@ import tempfile
 os.environ["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="sam-bench-numba-")  # true compile time
 
 import numpy as np  # noqa: E402
+from _timing import BASELINE, interleaved, repeat_options, timed, verdict  # noqa: E402
 
 import sam  # noqa: E402
-from _timing import BASELINE, interleaved, repeat_options, timed, verdict  # noqa: E402
 from sam.core.integrate import reference_summary  # noqa: E402
 
 CASES = ((2.394, 90.0), (8.9, -90.0))

@@ -36,14 +36,14 @@ import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-
 from _timing import repeat_options, timed, timed_cpu  # noqa: E402
+
 import sam  # noqa: E402
+from sam.analysis.paper import program1  # noqa: E402
 from sam.book.chapters import explorer as ex  # noqa: E402
 from sam.book.pages import staticexplorer as SE  # noqa: E402
 from sam.core.figures import paper_figure  # noqa: E402
 from sam.core.integrate import build_run  # noqa: E402
-from sam.analysis.paper import program1  # noqa: E402
 from sam.core.trajectory import Trajectory  # noqa: E402
 
 BUDGET_S = 0.150

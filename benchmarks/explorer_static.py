@@ -34,6 +34,7 @@ import time
 from pathlib import Path
 
 from _timing import repeat_options, timed_cpu
+
 import sam
 from sam.book.chapters import explorer as ex
 from sam.book.pages import staticexplorer as SE

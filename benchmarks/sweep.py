@@ -60,10 +60,19 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import sam  # noqa: E402
-from sam.core.figures import paper_figure  # noqa: E402
 from sam.analysis.classify import LYAP_HORIZON  # noqa: E402
 from sam.analysis.paper import program1  # noqa: E402
-from sam.analysis.sweeps import DEFAULT_CHUNK_SIZE, SWEEP_LANES, MuGrid, PaperImageWriter, SweepRow, read_summary, run_to_directory, summary_rows  # noqa: E402,E501
+from sam.analysis.sweeps import (  # noqa: E402,E501
+    DEFAULT_CHUNK_SIZE,
+    SWEEP_LANES,
+    MuGrid,
+    PaperImageWriter,
+    SweepRow,
+    read_summary,
+    run_to_directory,
+    summary_rows,
+)
+from sam.core.figures import paper_figure  # noqa: E402
 
 SWEEP_BUDGET_S = 60.0
 IMAGE_BUDGET_S = 0.050

@@ -20,18 +20,25 @@ import threading
 import warnings
 from pathlib import Path
 
-from sam.core import runspec
-from sam.core.argparsing import Parser
 from sam.analysis.classify import CHAOS_RATIO, CHAOS_THRESHOLD, LYAP_HORIZON, PERIODIC_TOL, check_lyap_horizon, classify
 from sam.analysis.cluster import add_cluster_arguments, executor_from_args
+from sam.analysis.periodic import CLI_OPTIONS as PERIODIC_OPTIONS
+from sam.analysis.periodic import (
+    brake_scan_estimate,
+    check_periodic_inputs,
+    check_scan_inputs,
+    duration_text,
+    find_periodic_orbit,
+    periodic_estimate,
+    scan_brake_orbits,
+)
+from sam.analysis.sweeps import DEFAULT_CHUNK_SIZE, IMAGE_DPI, IMAGES_DIR, MAX_SWEEP_VALUES, MuGrid, run_to_directory
+from sam.core import runspec
+from sam.core.argparsing import Parser
 from sam.core.csvfile import write_csv
 from sam.core.integrate import simulate
-from sam.analysis.periodic import CLI_OPTIONS as PERIODIC_OPTIONS
-from sam.analysis.periodic import check_periodic_inputs, check_scan_inputs, find_periodic_orbit, scan_brake_orbits
-from sam.analysis.periodic import brake_scan_estimate, duration_text, periodic_estimate
 from sam.core.pulleys import CLI_OPTIONS as PULLEY_OPTIONS
 from sam.core.pulleys import check_pulley_params, simulate_pulleys
-from sam.analysis.sweeps import DEFAULT_CHUNK_SIZE, IMAGE_DPI, IMAGES_DIR, MAX_SWEEP_VALUES, MuGrid, run_to_directory
 from sam.core.twoswing import build_twoswing_run, simulate_twoswing
 
 __all__ = [
@@ -419,7 +426,7 @@ def _cmd_sweep(args) -> int:
 
 def _estimate_sweep(args, grid, kwargs, options) -> str:
     """The sweep's size and time (measured on 3 of its values) as a line; ``ValueError`` over the cap."""
-    from sam.analysis.sweeps.execute import _check_workers, seconds_per_mu, _validated_run
+    from sam.analysis.sweeps.execute import _check_workers, _validated_run, seconds_per_mu
 
     run = _validated_run(grid.start, **kwargs)
     horizon = float(options["lyap_horizon"]) if options["diagnostics"] else None

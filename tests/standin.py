@@ -4,9 +4,9 @@ import shutil
 
 import yaml
 
+from sam.book.catalogue import CATALOGUE_PATH, load_catalogue
 from sam.book.gate import drift
 from sam.book.gate.artifacts import write_artifacts
-from sam.book.catalogue import CATALOGUE_PATH, load_catalogue
 
 
 def trimmed_catalogue(folder, ids):

@@ -3,8 +3,8 @@ import math
 
 import pytest
 
-from sam.book.chapters import analysis as A
 from sam.analysis import classify as C
+from sam.book.chapters import analysis as A
 from sam.book.chapters.periodic_orbits import PRINTED_ROUNDING
 from sam.book.pages.report import fmt, markdown_table
 

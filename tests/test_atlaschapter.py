@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from sam.book.chapters import atlas as A
 from sam.analysis import sweeps
 from sam.analysis.classify import within_radius
+from sam.book.chapters import atlas as A
 
 
 @pytest.fixture(scope="module")

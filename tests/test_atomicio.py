@@ -8,9 +8,8 @@ import time
 import numpy as np
 import pytest
 
-from sam.core import atomicio
-
 from doors_helpers import REPO, tree
+from sam.core import atomicio
 
 
 def test_success_replaces_the_file_and_leaves_no_temporary(tmp_path):

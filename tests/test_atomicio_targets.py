@@ -23,9 +23,8 @@ import threading
 import numpy as np
 import pytest
 
-from sam.core import atomicio
-
 from doors_helpers import REPO, assert_refused, run, tree
+from sam.core import atomicio
 
 root_only = pytest.mark.skipif(os.geteuid() != 0, reason="making device nodes needs root")
 

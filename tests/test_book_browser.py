@@ -10,7 +10,6 @@ file counts as much as a remote one), and none leaves the machine.
 """
 from __future__ import annotations
 
-
 import pytest
 
 import browserkit as bk
@@ -191,8 +190,8 @@ def test_atlas_orbit_browser_works_offline_without_a_kernel(phone, width):
     from selenium.webdriver.common.keys import Keys
 
     import sam
-    from sam.book.pages import orbitbrowser as OB
     from sam.analysis.sweeps import SweepRow
+    from sam.book.pages import orbitbrowser as OB
 
     page = HTML / "book" / "generated" / "atlas.html"
     bk.require_file(page)

@@ -10,7 +10,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from sam.book.build import bookbuild, manifest as M, plan
+from sam.book.build import bookbuild, plan
+from sam.book.build import manifest as M
 from sam.book.catalogue import REPO_ROOT
 
 #: Today's order (issue 23, item 2): the first-wave chapters; the analysis and the ledger after the robustness

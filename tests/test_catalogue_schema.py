@@ -8,10 +8,9 @@ import json
 import pytest
 import yaml
 
+from doors_helpers import assert_refused, run, tree
 from sam.book.build import plan
 from sam.book.catalogue import CATALOGUE_PATH, SCHEMA_PATH, CatalogueError, load_catalogue
-
-from doors_helpers import assert_refused, run, tree
 
 HEAD = """defaults: {r0: 1.0, rdot0: 0.0, thetadot0: 0.0, t_max: 1.0, dt: 0.001, threshold: 0.01, g: 9.8}
 groups:

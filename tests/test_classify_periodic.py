@@ -7,8 +7,16 @@ import pytest
 
 import sam
 from sam.analysis.classify import MOTIONS, Classification, classify
-from sam.analysis.periodic import (EVENT_TOL, MU_RESOLVED, PERIOD_TOL, RETURN_CAP, find_periodic_orbit, minimal_period,
-                          scan_brake_orbits, state_distance)
+from sam.analysis.periodic import (
+    EVENT_TOL,
+    MU_RESOLVED,
+    PERIOD_TOL,
+    RETURN_CAP,
+    find_periodic_orbit,
+    minimal_period,
+    scan_brake_orbits,
+    state_distance,
+)
 
 
 def test_classify_integrable_orbit_is_bounded_regular():
@@ -269,7 +277,13 @@ def test_scan_validates(kwargs, name):
 def test_scan_matches_the_printed_figures(small_scan, tmp_path):
     import json
 
-    from sam.book.chapters.periodic_orbits import PRINTED_ROUNDING, match_printed, nearest_orbits, printed_figures, write_scan_summary
+    from sam.book.chapters.periodic_orbits import (
+        PRINTED_ROUNDING,
+        match_printed,
+        nearest_orbits,
+        printed_figures,
+        write_scan_summary,
+    )
 
     figs = printed_figures(small_scan)
     ids = {e.id for e in figs}

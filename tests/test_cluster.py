@@ -18,8 +18,8 @@ import pytest
 
 import sam
 from sam.analysis import cluster as C
-from sam.cli import main as cli_main
 from sam.analysis.sweeps import MuGrid, run_to_directory
+from sam.cli import main as cli_main
 
 distributed = pytest.importorskip("distributed")
 

@@ -11,8 +11,8 @@ import pytest
 
 from buildkit import require
 from sam.analysis import robustness as R
-from sam.book.chapters import robustness as RC
 from sam.book.catalogue import REPO_ROOT, load_catalogue
+from sam.book.chapters import robustness as RC
 
 pytestmark = pytest.mark.build
 

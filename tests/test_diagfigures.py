@@ -9,9 +9,9 @@ import pytest
 from matplotlib.figure import Figure
 
 import sam
-from sam.book.pages import diagfigures as F
 from sam.analysis import diagnostics as D
 from sam.analysis.collision import collision_peak, collision_return, invariant_drift, invariant_rate_at
+from sam.book.pages import diagfigures as F
 
 
 def _section(mu=2.0):

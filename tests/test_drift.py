@@ -15,17 +15,16 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-import standin
 import yaml
 
 import buildkit
 import sam
 import sam.book.gate.artifacts
 import sam.core.model
+import standin
+from sam.book.catalogue import load_catalogue
 from sam.book.gate import baselines, compare, drift, ensemble, horizon
 from sam.book.gate.artifacts import write_artifacts
-from sam.book.catalogue import load_catalogue
 from sam.core.trajectory import Trajectory
 
 STANDIN_IDS = ("paper-mu10", "pivot-mu6", "pivot-mu3-heart")

@@ -54,9 +54,9 @@ import pytest
 import yaml
 
 import buildkit
-from sam.core import _jit
-from sam.book.gate import drift
 from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT, load_catalogue
+from sam.book.gate import drift
+from sam.core import _jit
 
 PY = sys.executable
 pytestmark = pytest.mark.build

@@ -15,10 +15,8 @@ import stat
 import pytest
 
 import standin
-
-from sam.book.gate import baselines, drift, report
-
 from doors_helpers import tree
+from sam.book.gate import baselines, drift, report
 
 IDS = ("paper-mu10",)
 LEDGER = {"claims": [{"id": "bounded-r", "verdict": "reproduced", "measured": {"r_max": 1.0}}]}

@@ -11,9 +11,9 @@ import nbformat
 import pytest
 
 import sam
+from sam.book.catalogue import load_catalogue
 from sam.book.chapters import explorer as ex
 from sam.book.pages import staticexplorer as SE
-from sam.book.catalogue import load_catalogue
 from sam.core.trajectory import paper_message
 
 # mu = 6 launched at 30 deg with no threshold overflows at the pivot.

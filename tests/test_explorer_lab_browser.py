@@ -22,7 +22,6 @@ import pytest
 import browserkit as bk
 from sam.book.chapters import explorer as ex
 from sam.book.pages import staticexplorer as SE
-
 from test_explorer_browser import _image, _readout, assert_explorer_usable
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow]

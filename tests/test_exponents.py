@@ -4,8 +4,8 @@ import math
 import pytest
 
 from sam.analysis import exponents as X
-from sam.analysis.classify import CHAOS_RATIO
 from sam.analysis import robustness as R
+from sam.analysis.classify import CHAOS_RATIO
 
 PAPER = dict(theta0=math.radians(-90.0), t_max=80.0)
 

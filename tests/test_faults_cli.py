@@ -152,8 +152,9 @@ def test_an_overflowing_run_says_undefined_without_numpy_warnings(tmp_path):
 
 # -- item 9: the CSV is readable by a CSV reader ------------------------------------------------
 def test_pandas_reads_named_columns_with_units(tmp_path):
-    import pandas as pd  # pinned in requirements.txt (a test dependency): the reader users read it with
     import math
+
+    import pandas as pd  # pinned in requirements.txt (a test dependency): the reader users read it with
 
     import sam
 

@@ -8,8 +8,8 @@ matplotlib.use("Agg")
 
 import sam
 from sam.analysis import robustness as R
-from sam.book.pages import figurebox as FB
 from sam.book.catalogue import load_catalogue
+from sam.book.pages import figurebox as FB
 from sam.core.figures import FADED_ALPHA, OverflowTrajectoryError, trust_figure
 
 LEDGER = {"claims": [

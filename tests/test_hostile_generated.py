@@ -57,8 +57,8 @@ import pytest
 import sam
 import sam.cli
 from sam.book.build import bookbuild, pdf
-from sam.book.gate import drift
 from sam.book.chapters import explorer
+from sam.book.gate import drift
 from sam.core import runspec
 
 REPO = Path(__file__).resolve().parent.parent

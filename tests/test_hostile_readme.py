@@ -18,7 +18,6 @@ import numpy as np
 import pytest
 
 import standin
-
 from sam.book.build import bookbuild, pdf, plan
 from sam.book.gate import compare, drift
 

@@ -5,9 +5,8 @@ import re
 import numpy as np
 import pytest
 
-from sam.book.chapters.trajectory import validate_parameters
-
 from doors_helpers import REPO, run
+from sam.book.chapters.trajectory import validate_parameters
 
 GOOD = dict(figure_id="x", mu=2.0, theta0=90.0, r0=1.0, rdot0=0.0, thetadot0=0.0, t_max=20.0, dt=0.001,
             threshold=0.01, g=9.8)

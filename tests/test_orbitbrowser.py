@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 import sam
+from sam.analysis.sweeps import MuGrid
 from sam.book.pages import orbitbrowser as OB
 from sam.core.figures import PAPER_SIGN
-from sam.analysis.sweeps import MuGrid
 
 RUN = dict(theta0=math.radians(90.0), r0=1.0, rdot0=0.0, thetadot0=0.0, g=9.8, t_max=20.0, dt=0.001, threshold=0.01)
 

@@ -8,11 +8,11 @@ import pytest
 
 from sam.analysis import paper
 from sam.book.build import citation
+from sam.book.catalogue import PAPER_ROLES, REPO_ROOT, get_entry, load_catalogue, load_groups
 from sam.book.chapters import conclusions as CC
 from sam.book.chapters import ledger as P
 from sam.book.chapters import paper_code as PC
 from sam.book.chapters import provenance as PV
-from sam.book.catalogue import PAPER_ROLES, REPO_ROOT, get_entry, load_catalogue, load_groups
 from sam.book.ledger.claims import PARTLY, REFUTED, REPRODUCED, UNTESTABLE
 
 NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"

@@ -8,7 +8,6 @@ import pytest
 
 import sam
 from sam.analysis import paper
-from sam.book.catalogue import REPO_ROOT
 from sam.analysis.paper import (
     LISTING_BLOB,
     LISTING_PATH,
@@ -22,6 +21,7 @@ from sam.analysis.paper import (
     patched_listing,
     run_listing,
 )
+from sam.book.catalogue import REPO_ROOT
 from sam.core.trajectory import paper_message
 
 DEG = math.pi / 180

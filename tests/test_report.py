@@ -8,9 +8,9 @@ import pytest
 import yaml
 
 import sam
-from sam.book.pages import report
-from sam.book.chapters import trajectory
 from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT, load_catalogue, load_groups
+from sam.book.chapters import trajectory
+from sam.book.pages import report
 from sam.core.params import InitialState, RunConfig, SAMParams
 from sam.core.trajectory import Trajectory
 

@@ -5,8 +5,8 @@ import json
 import pytest
 
 from sam.analysis import robustness as R
-from sam.book.chapters import robustness as RC
 from sam.book.catalogue import get_entry
+from sam.book.chapters import robustness as RC
 from sam.core import imports
 from sam.core.imports import module_hash
 

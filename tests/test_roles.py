@@ -5,10 +5,10 @@ import pytest
 import yaml
 
 from sam.book import catalogue as CAT
-from sam.book.ledger import claims as L
-from sam.book.ledger import checks as LC
-from sam.book.ledger import rules as LR
 from sam.book.chapters import paper_code as PC
+from sam.book.ledger import checks as LC
+from sam.book.ledger import claims as L
+from sam.book.ledger import rules as LR
 
 
 def _catalogue(tmp_path, change):
@@ -131,7 +131,8 @@ def _path(module: str):
 
 
 def test_the_ledger_reads_chapters_data_and_no_chapter_it_reads_imports_it_back():
-    ledger_modules = {"sam.book.ledger.claims", "sam.book.ledger.rules", "sam.book.ledger.checks"}
+    ledger_modules = {"sam.book.ledger.claims", "sam.book.ledger.rules", "sam.book.ledger.checks",
+                      "sam.book.ledger.pujolchecks"}
     read = set()
     for m in ledger_modules:
         read |= {i for i in _imports(_path(m))

@@ -10,12 +10,12 @@ import yaml
 
 import sam
 from sam.book import catalogue
+from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT, SCHEMA_PATH
+from sam.book.chapters import trajectory
 from sam.book.gate import compare
 from sam.book.pages import staticexplorer
-from sam.book.chapters import trajectory
-from sam.core import runspec
-from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT, SCHEMA_PATH
 from sam.cli import build_parser
+from sam.core import runspec
 from sam.core.params import InitialState, RunConfig, RunSpec, SAMParams
 
 TEMPLATE = REPO_ROOT / "notebooks" / "trajectory.ipynb"

@@ -6,11 +6,10 @@ import pandas as pd  # the reader users read the CSV with (a pinned test depende
 import pytest
 
 import sam
+from doors_helpers import tree
 from sam.cli import main
 from sam.core.pulleys import simulate_pulleys
 from sam.core.twoswing import simulate_twoswing
-
-from doors_helpers import tree
 
 
 def _runs():

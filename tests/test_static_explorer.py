@@ -36,8 +36,8 @@ import pytest
 import browserkit as bk
 import sam
 from sam.book.chapters import explorer as ex
-from sam.book.pages import staticexplorer as SE
 from sam.book.gate.horizon import HORIZON_TOL, horizon_between
+from sam.book.pages import staticexplorer as SE
 from sam.core import runspec
 from sam.core.integrate import EquilibriumWarning, build_run
 from sam.core.trajectory import Trajectory

@@ -1,8 +1,8 @@
 """Issue 22, items 5, 6 and 8: no verdict without its data, one validation for every door, messages
 that name the right thing. Each test failed on the tree before its fix."""
 import math
-from pathlib import Path
 import warnings
+from pathlib import Path
 
 import pytest
 
@@ -149,18 +149,18 @@ def _structure(tmp_path, chapters):
 
 
 def test_a_chapter_listed_twice_is_refused():
-    from sam.book.build import structure as B
-
     import tempfile
+
+    from sam.book.build import structure as B
     with tempfile.TemporaryDirectory() as d:
         with pytest.raises(ValueError, match="'atlas' is listed twice"):
             B.load_structure(_structure(Path(d), "atlas, lyapunov, atlas"))
 
 
 def test_a_typo_in_a_chapter_name_is_refused_not_moved():
-    from sam.book.build import structure as B
-
     import tempfile
+
+    from sam.book.build import structure as B
     with tempfile.TemporaryDirectory() as d:
         with pytest.raises(ValueError, match="no chapter or page named 'atlass'"):
             B.load_structure(_structure(Path(d), "atlass"), repo=B.REPO_ROOT)

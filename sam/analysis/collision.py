@@ -30,7 +30,7 @@ import numpy as np
 from sam.core.integrate import build_run, simulate
 from sam.core.model import rhs, string_tension, tufillaro_invariant, tufillaro_invariant_rate
 from sam.core.params import SAMParams, check_finite, forwarded
-from sam.core.runspec import DT, G, T_MAX
+from sam.core.runspec import DT, T_MAX, G
 
 __all__ = [
     "InvariantDrift",
@@ -414,7 +414,7 @@ class CollisionLimit:
         return asdict(self)
 
     @classmethod
-    def from_dict(cls, data: dict) -> "CollisionLimit":
+    def from_dict(cls, data: dict) -> CollisionLimit:
         """The inverse of :meth:`as_dict` (floats round-trip exactly through JSON)."""
         def rich(d):
             return Richardson(orders=tuple(d["orders"]), order=d["order"], limit=d["limit"], error=d["error"])

@@ -23,11 +23,11 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from sam.core.integrate import build_run, rk4_step
 from sam.core import rk4
+from sam.core.integrate import build_run, rk4_step
 from sam.core.model import accel, accel_yp, energy
 from sam.core.params import SAMParams, check_finite
-from sam.core.runspec import DT, G, THRESHOLD
+from sam.core.runspec import DT, THRESHOLD, G
 
 __all__ = [
     "integrate_to",

@@ -42,7 +42,7 @@ import numpy as np
 from numpy import array, cos, errstate, sin, zeros
 
 from sam.core.paths import REPO_ROOT
-from sam.core.runspec import DT, G, R0, T_MAX, THRESHOLD
+from sam.core.runspec import DT, R0, T_MAX, THRESHOLD, G
 
 __all__ = [
     "program1",

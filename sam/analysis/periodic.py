@@ -38,10 +38,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sam.analysis.diagnostics import EVENT_AXIS, EVENT_TURN, symmetry_events, integrate_to
+from sam.analysis.diagnostics import EVENT_AXIS, EVENT_TURN, integrate_to, symmetry_events
 from sam.core.integrate import build_run
 from sam.core.params import check_finite, forwarded
-from sam.core.runspec import DT, G, THRESHOLD
+from sam.core.runspec import DT, THRESHOLD, G
 
 __all__ = [
     "PeriodicOrbit",

@@ -55,7 +55,7 @@ import numpy as np
 import sam.analysis.decidable as decidable
 from sam.core.integrate import build_run
 from sam.core.params import MAX_POINTS
-from sam.core.runspec import DT, G, THRESHOLD
+from sam.core.runspec import DT, THRESHOLD, G
 
 __all__ = [
     "PROGRAM", "ORBIT", "QUESTIONS", "ROBUST", "ARTEFACT", "UNDECIDABLE", "VERDICTS", "STEP_FACTORS", "RTOLS",
@@ -509,7 +509,7 @@ class SweepVerdict:
                 self.accurate_t_end]
 
     @classmethod
-    def from_csv_fields(cls, values) -> "SweepVerdict":
+    def from_csv_fields(cls, values) -> SweepVerdict:
         orbit, robustness, t_end, horizon, status, ends = values
         if orbit not in (SINGULAR, NONSINGULAR, UNDECIDABLE) or robustness not in VERDICTS:
             raise ValueError(f"robustness columns must name an orbit and a verdict (got {orbit!r}, {robustness!r})")

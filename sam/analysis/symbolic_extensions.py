@@ -27,7 +27,7 @@ the downward vertical. ``d`` drops out of the Lagrangian.
 """
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 import sympy as sp
 
@@ -128,7 +128,7 @@ def pulley_lagrangian():
     return sp.simplify(T - V)
 
 
-@lru_cache(maxsize=None)
+@cache
 def pulley_accelerations():
     """``{"rdd": ..., "thdd": ...}``: the Euler-Lagrange equations solved for ``r''``, ``theta''``.
 
@@ -138,7 +138,7 @@ def pulley_accelerations():
     return {"rdd": rdd, "thdd": thdd}
 
 
-@lru_cache(maxsize=None)
+@cache
 def pulley_linear_system():
     """The Euler-Lagrange equations as ``A (r'', theta'') = b`` and their solution.
 
@@ -151,7 +151,7 @@ def pulley_linear_system():
     return _solve_linear(eqs, [rdd, thdd])
 
 
-@lru_cache(maxsize=None)
+@cache
 def pulley_energy_function():
     """Energy function ``sum q' dL/dq' - L`` in the plain symbols (J)."""
     s, funcs, T, V = _pulley_setup()
@@ -249,14 +249,14 @@ def twoswing_lagrangian():
     return sp.simplify(T - V)
 
 
-@lru_cache(maxsize=None)
+@cache
 def twoswing_accelerations():
     """``{"r1dd", "th1dd", "th2dd"}`` in the plain symbols ``r1, r1d, th1, th1d, th2, th2d, m1, m2, ell, g``."""
     A, b, (r1dd, th1dd, th2dd) = twoswing_linear_system()
     return {"r1dd": r1dd, "th1dd": th1dd, "th2dd": th2dd}
 
 
-@lru_cache(maxsize=None)
+@cache
 def twoswing_linear_system():
     """The Euler-Lagrange equations as ``A (r1'', theta1'', theta2'') = b`` and their solution."""
     s, funcs, T, V = _twoswing_setup()
@@ -266,7 +266,7 @@ def twoswing_linear_system():
     return _solve_linear(eqs, [r1dd, th1dd, th2dd])
 
 
-@lru_cache(maxsize=None)
+@cache
 def twoswing_energy_function():
     """Energy function ``sum q' dL/dq' - L`` (J) in the plain symbols."""
     s, funcs, T, V = _twoswing_setup()

@@ -12,7 +12,6 @@ from pathlib import Path
 import yaml
 
 from sam.book import yamlfile
-
 from sam.core import runspec
 from sam.core.params import RunSpec
 from sam.core.paths import REPO_ROOT

@@ -39,8 +39,8 @@ from __future__ import annotations
 import importlib
 import inspect
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, fields
-from typing import Callable
 
 import numpy as np
 
@@ -78,7 +78,7 @@ def model_names(names=None) -> tuple:
     return tuple(REGISTRY) if names is None else tuple(names)
 
 
-def get_model(model, *, allowed=MU_MODELS, name: str = "model") -> "Model":
+def get_model(model, *, allowed=MU_MODELS, name: str = "model") -> Model:
     """The :class:`Model` named ``model`` (a registered name) or ``model`` itself; ``ValueError`` naming
     ``name`` and the allowed models otherwise (``allowed``: the names accepted, default :data:`MU_MODELS`)."""
     if isinstance(model, Model):
@@ -91,7 +91,7 @@ def get_model(model, *, allowed=MU_MODELS, name: str = "model") -> "Model":
     return getattr(importlib.import_module(module), attr)
 
 
-def model_of(traj) -> "Model":
+def model_of(traj) -> Model:
     """The model of :data:`MU_MODELS` whose trajectory class is exactly ``type(traj)`` (the SAM's
     :class:`sam.core.trajectory.Trajectory`, the damped SAM's subclass of it); ``ValueError`` otherwise."""
     for name in MU_MODELS:
@@ -102,7 +102,7 @@ def model_of(traj) -> "Model":
                      f"(got a {type(traj).__name__})")
 
 
-def extra_of(model: "Model", params) -> dict:
+def extra_of(model: Model, params) -> dict:
     """``{name: value}`` of ``model``'s extra parameters (:attr:`Model.extra`) in ``params``."""
     return {k: getattr(params, k) for k, _ in model.extra}
 
@@ -156,7 +156,7 @@ class Keywords:
 
     items: tuple
 
-    def __add__(self, other: "Keywords") -> "Keywords":
+    def __add__(self, other: Keywords) -> Keywords:
         return Keywords(self.items + other.items)
 
     def bind(self, where: str, given: dict) -> dict:

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 
-from sam.core.runspec import DT, NAMES, G, T_MAX, THRESHOLD, check_finite, check_positive, parameter
+from sam.core.runspec import DT, NAMES, T_MAX, THRESHOLD, G, check_finite, check_positive, parameter
 
 __all__ = [
     "MAX_POINTS",
@@ -221,7 +221,7 @@ class RunSpec:
                 object.__setattr__(self, f.name, getattr(part, f.name))
 
     @classmethod
-    def from_degrees(cls, **values) -> "RunSpec":
+    def from_degrees(cls, **values) -> RunSpec:
         """A run from parameters in display units (``theta0`` in degrees,
         ``thetadot0`` in degrees/s), as the command line, the notebook templates
         and the catalogue give them; missing ones take their defaults."""

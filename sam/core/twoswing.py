@@ -42,7 +42,7 @@ from sam.core.dop853 import dop853_loop
 from sam.core.models import GRID_KEYWORDS, REQUIRED, Keywords, Model, dataclass_defaults
 from sam.core.params import RunConfig, check_angle, check_fields, check_finite, check_positive
 from sam.core.rk4 import rk4_loop
-from sam.core.runspec import G, R0
+from sam.core.runspec import R0, G
 from sam.core.trajectory import GridTrajectory, pointwise
 
 __all__ = [

@@ -101,14 +101,24 @@ The book's atlas figures are in :mod:`sam.book.chapters.atlas` (the book layer).
 """
 from __future__ import annotations
 
+from .directory import SweepReport, run_to_directory
+from .execute import _die_with_parent, _init_worker, sweep  # noqa: F401 (the private two: tests/test_orphans.py)
 from .grid import (
-    DEFAULT_CHUNK_SIZE, DIAGNOSTICS_COLUMNS, IMAGE_DPI, IMAGES_DIR, MAX_SWEEP_VALUES, MuGrid, ROBUSTNESS_COLUMNS,
-    SUMMARY_COLUMNS, SweepRow, as_columns, read_summary, write_summary,
+    DEFAULT_CHUNK_SIZE,
+    DIAGNOSTICS_COLUMNS,
+    IMAGE_DPI,
+    IMAGES_DIR,
+    MAX_SWEEP_VALUES,
+    ROBUSTNESS_COLUMNS,
+    SUMMARY_COLUMNS,
+    MuGrid,
+    SweepRow,
+    as_columns,
+    read_summary,
+    write_summary,
 )
 from .images import PaperImageWriter, image_title
 from .kernel import SWEEP_LANES, point_energy, summary_rows
-from .execute import _die_with_parent, _init_worker, sweep  # noqa: F401 (the private two: tests/test_orphans.py)
-from .directory import SweepReport, run_to_directory
 
 __all__ = [
     "MAX_SWEEP_VALUES", "DEFAULT_CHUNK_SIZE", "IMAGE_DPI", "IMAGES_DIR", "SUMMARY_COLUMNS", "DIAGNOSTICS_COLUMNS",

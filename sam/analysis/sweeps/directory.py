@@ -15,14 +15,39 @@ from pathlib import Path
 
 import numpy as np
 
+from sam.analysis.classify import LYAP_HORIZON, MOTIONS
+from sam.analysis.cluster import SCRATCH_NAME
 from sam.core.atomicio import atomic_open, check_output_dir
 from sam.core.dirlock import LOCK_NAME, check_unlocked, folder_lock
-from sam.analysis.cluster import SCRATCH_NAME
-from sam.analysis.classify import LYAP_HORIZON, MOTIONS
 from sam.core.models import SAM_KEYWORDS
 from sam.core.trajectory import STATUSES
-from .grid import DEFAULT_CHUNK_SIZE, DIAGNOSTICS_COLUMNS, SUMMARY_COLUMNS, IMAGE_DPI, MuGrid, SweepRow, _CHUNKS, _FORMAT, IMAGES_DIR, _MANIFEST, _SUMMARY, _atomic_write, _columns, _csv_text
-from .execute import _ChunkTask, _check_chunk_size, _check_lyap_horizon, _check_robustness, _check_workers, _execute, _max_pending, _validated_run
+
+from .execute import (
+    _check_chunk_size,
+    _check_lyap_horizon,
+    _check_robustness,
+    _check_workers,
+    _ChunkTask,
+    _execute,
+    _max_pending,
+    _validated_run,
+)
+from .grid import (
+    _CHUNKS,
+    _FORMAT,
+    _MANIFEST,
+    _SUMMARY,
+    DEFAULT_CHUNK_SIZE,
+    DIAGNOSTICS_COLUMNS,
+    IMAGE_DPI,
+    IMAGES_DIR,
+    SUMMARY_COLUMNS,
+    MuGrid,
+    SweepRow,
+    _atomic_write,
+    _columns,
+    _csv_text,
+)
 
 __all__ = ["SweepReport", "run_to_directory"]
 

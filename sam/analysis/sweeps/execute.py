@@ -7,19 +7,18 @@ from __future__ import annotations
 import concurrent.futures as cf
 import os
 import signal
-import sys
-import threading
 import time
 from dataclasses import dataclass
 
 import numpy as np
 
 from sam.analysis.classify import LYAP_HORIZON, check_lyap_horizon, classify
-from sam.core.integrate import build_run, simulate
-from sam.core.params import SAMParams, check_finite
 from sam.core.children import die_with_parent
-from sam.core.runspec import ParameterTypeError
+from sam.core.integrate import build_run, simulate
 from sam.core.models import SAM_KEYWORDS
+from sam.core.params import SAMParams, check_finite
+from sam.core.runspec import ParameterTypeError
+
 from .grid import DEFAULT_CHUNK_SIZE, MAX_SWEEP_VALUES, MuGrid, SweepRow
 from .images import PaperImageWriter
 from .kernel import summary_rows
@@ -374,7 +373,6 @@ def sweep(
     run = _validated_run(mus[0], **run)
     extra = tuple(sorted((extra or {}).items()))
     the_model.params(mus[0], run["g"], **dict(extra))  # the extra parameters checked before any work
-    from sam.core.params import SAMParams
 
     if horizon is not None:
         check_lyap_horizon(horizon, run["dt"])

@@ -13,9 +13,9 @@ from pathlib import Path
 
 import numpy as np
 
-from sam.core.atomicio import write_bytes
+from sam.analysis.classify import LYAP_HORIZON, Classification, classify
 from sam.analysis.robustness import SWEEP_COLUMNS, SweepVerdict
-from sam.analysis.classify import Classification, LYAP_HORIZON, classify
+from sam.core.atomicio import write_bytes
 from sam.core.params import check_finite
 from sam.core.trajectory import STATUSES
 
@@ -192,7 +192,7 @@ class SweepRow:
     robustness: SweepVerdict | None = None
 
     @classmethod
-    def from_trajectory(cls, traj, *, diagnostics=False, lyap_horizon=LYAP_HORIZON) -> "SweepRow":
+    def from_trajectory(cls, traj, *, diagnostics=False, lyap_horizon=LYAP_HORIZON) -> SweepRow:
         """The row of a :class:`sam.Trajectory`, from its own methods.
 
         With ``diagnostics``, also ``sam.analysis.classify.classify(traj, lyap_horizon=lyap_horizon)``.
@@ -221,7 +221,7 @@ class SweepRow:
         return fields
 
     @classmethod
-    def from_csv_fields(cls, values) -> "SweepRow":
+    def from_csv_fields(cls, values) -> SweepRow:
         n, nd = len(SUMMARY_COLUMNS), len(SUMMARY_COLUMNS) + len(DIAGNOSTICS_COLUMNS)
         nr = len(ROBUSTNESS_COLUMNS)
         if len(values) not in (n, nd, n + nr, nd + nr):

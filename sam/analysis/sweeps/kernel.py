@@ -13,6 +13,7 @@ from sam.core import rk4
 from sam.core.integrate import STATUS_CODES, build_run, warn_equilibrium
 from sam.core.model import accel_yp, energy_bound
 from sam.core.params import SAMParams
+
 from .grid import SweepRow
 
 __all__ = ["SWEEP_LANES", "point_energy", "summary_rows"]

@@ -94,13 +94,13 @@ import sys
 import time
 from pathlib import Path
 
-from sam.core.atomicio import write_text
-from sam.core.dirlock import LOCK_NAME, check_unlocked, folder_lock
-from sam.book.catalogue import REPO_ROOT
-from sam.book.build.plan import DEFAULT_OUTDIR, HASHES, NOTEBOOKS, BuildError, final_jobs, final_names, manifest, plan
 from sam.book.build.execute import BuildInterrupted, _prune, run_jobs
 from sam.book.build.html import build_html, check_html_build, check_vendor_dir, vendor_assets
+from sam.book.build.plan import DEFAULT_OUTDIR, HASHES, NOTEBOOKS, BuildError, final_jobs, final_names, manifest, plan
 from sam.book.build.structure import gallery_markdown, load_structure, toc_yaml
+from sam.book.catalogue import REPO_ROOT
+from sam.core.atomicio import write_text
+from sam.core.dirlock import LOCK_NAME, check_unlocked, folder_lock
 
 __all__ = [
     "check_outdir",

@@ -8,12 +8,12 @@ import os
 import re
 import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
-from sam.core.atomicio import atomic_path, temp_name, write_text
-from sam.book.catalogue import REPO_ROOT
 from sam.book.build.plan import HASHES, PROVENANCE, BuildError, Job, _file_sha, _load_json, needs_run, with_reads
+from sam.book.catalogue import REPO_ROOT
+from sam.core.atomicio import atomic_path, temp_name, write_text
 
 __all__ = [
     "execute_job",
@@ -115,10 +115,10 @@ def _cpu_seconds() -> float:
 
 
 def _execute(job: Job) -> dict:
+    import warnings
+
     import papermill
     from papermill.exceptions import PapermillExecutionError
-
-    import warnings
 
     t0 = time.perf_counter()
     # Executed into a temporary file next to the output and renamed when
@@ -179,7 +179,7 @@ def _record(outdir: Path, job: Job, result: dict) -> None:
         "template": str(job.template.relative_to(REPO_ROOT)) if job.template.is_relative_to(REPO_ROOT)
         else str(job.template),
         "seconds": round(result["seconds"], 3),
-        "executed_at": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+        "executed_at": datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
         "input_hash": job.input_hash,
     }
     _write_json(outdir / PROVENANCE, prov)

@@ -11,10 +11,10 @@ import sys
 import time
 from pathlib import Path
 
-from sam.core.atomicio import write_bytes, write_text
-from sam.book.owned import check_owned, clear_owned, files_in, read_record, write_record
-from sam.book.catalogue import REPO_ROOT
 from sam.book.build.plan import BUILD_MODULES, BuildError, _sha
+from sam.book.catalogue import REPO_ROOT
+from sam.book.owned import check_owned, clear_owned, files_in, read_record, write_record
+from sam.core.atomicio import write_bytes, write_text
 
 __all__ = [
     "vendor_assets",

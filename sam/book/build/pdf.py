@@ -364,11 +364,10 @@ def fix_outline_titles(pdf: bytes, titles) -> tuple[bytes, int]:
     (once or twice; headings matched in document order) gets that title. Returns the new
     PDF and the number of titles changed."""
     import io
+    import logging
 
     import pypdf
     from pypdf.generic import NameObject, TextStringObject
-
-    import logging
 
     logging.getLogger("pypdf").setLevel(logging.ERROR)   # Chromium's trailer size is one it does not like
     writer = pypdf.PdfWriter(clone_from=io.BytesIO(pdf))

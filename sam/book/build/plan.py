@@ -10,8 +10,8 @@ import subprocess
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT
 from sam.book.build.manifest import CHAPTERS_PATH, FIGURE, Manifest, load_manifest
+from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT
 
 __all__ = [
     "TEMPLATE",

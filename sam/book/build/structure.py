@@ -5,9 +5,9 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT
 from sam.book.build.manifest import CHAPTERS_PATH
 from sam.book.build.plan import DEFAULT_OUTDIR, chapter_names, final_names
+from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT
 
 __all__ = [
     "CHAPTERS_PATH",
@@ -196,10 +196,10 @@ def _launch_table(members, catalogue=None) -> list[str]:
 def gallery_markdown(catalogue=None, outdir: Path = DEFAULT_OUTDIR) -> str:
     """The gallery page: the paper's twelve images against this book's (one table, from the homes the figure pages
     read: :func:`sam.book.pages.figurebox.gallery_table`), then every catalogue figure, grouped, glued from its page."""
-    from sam.book.pages import figurebox
     from sam.book.catalogue import load_catalogue, load_groups
-    from sam.book.pages.report import markdown_table
     from sam.book.chapters.robustness import load_studies
+    from sam.book.pages import figurebox
+    from sam.book.pages.report import markdown_table
     from sam.core.figures import paper_title
 
     groups = load_groups(catalogue)

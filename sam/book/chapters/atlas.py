@@ -14,9 +14,9 @@ import numpy as np
 
 from sam.analysis import sweeps
 from sam.analysis.classify import RADIUS_SLACK, within_radius
-from sam.core.params import check_finite
-from sam.book.pages.report import markdown_table
 from sam.analysis.sweeps import SweepRow, as_columns
+from sam.book.pages.report import markdown_table
+from sam.core.params import check_finite
 from sam.core.trajectory import STATUSES
 
 

@@ -16,9 +16,17 @@ from pathlib import Path
 
 import numpy as np
 
-from sam.analysis.collision import (LIMITS_FILE, check_limit_settings, collision_limit, collision_peak,
-                                    collision_return, first_order_return_time, invariant_drift, invariant_rate_at,
-                                    write_limits)
+from sam.analysis.collision import (
+    LIMITS_FILE,
+    check_limit_settings,
+    collision_limit,
+    collision_peak,
+    collision_return,
+    first_order_return_time,
+    invariant_drift,
+    invariant_rate_at,
+    write_limits,
+)
 from sam.book.catalogue import FigureEntry, get_entry
 from sam.book.pages.report import markdown_table
 from sam.core.integrate import simulate

@@ -16,9 +16,9 @@ import json
 from pathlib import Path
 from typing import NamedTuple
 
+from sam.book.catalogue import load_catalogue, load_groups
 from sam.book.chapters import ledger as P
 from sam.book.ledger.claims import LEDGER_FILE
-from sam.book.catalogue import load_catalogue, load_groups
 from sam.book.pages.report import group_summary, load_reports, markdown_table, outcome_rows, say
 
 __all__ = ["LEDGER_FILE", "NO_LEDGER", "Inputs", "load", "read_ledger", "in_short",

@@ -43,9 +43,9 @@ import sys
 import time
 import urllib.request
 import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Mapping
 
 from sam.book.pages.staticexplorer import DEFAULT_FIGURE, PARAMETERS, SLIDERS, static_explorer_html
 from sam.core import runspec
@@ -333,7 +333,7 @@ class Explorer:
             s.observe(self._on_change, names="value")
 
     @classmethod
-    def from_figure(cls, figure_id: str = DEFAULT_FIGURE, *, parameter: str = "figure_id", **overrides) -> "Explorer":
+    def from_figure(cls, figure_id: str = DEFAULT_FIGURE, *, parameter: str = "figure_id", **overrides) -> Explorer:
         """Start from a catalogue figure (``book/figures.yml``), optionally overriding values.
 
         An unknown ``figure_id`` raises ``ValueError`` (one line) naming ``parameter`` (the
@@ -402,14 +402,13 @@ def print_still_html(png: bytes, caption: str = "") -> str:
     )
 
 
-def print_still(explorer: "Explorer", figure_id: str = DEFAULT_FIGURE, *, parameter: str = "figure_id"):
+def print_still(explorer: Explorer, figure_id: str = DEFAULT_FIGURE, *, parameter: str = "figure_id"):
     """The explorer's still image for print (:func:`print_still_html`) as an ``IPython.display.HTML``: the
     figure ``explorer`` draws for the starting values of catalogue figure ``figure_id``."""
     from IPython.display import HTML
+    from PIL import Image
 
     from sam.book.catalogue import get_entry
-
-    from PIL import Image
 
     entry = get_entry(figure_id, name=parameter)
     buf = io.BytesIO()  # the widget's PNG, in 64 colours: a line drawing, a quarter of the bytes

@@ -9,7 +9,15 @@ from __future__ import annotations
 import math
 import re
 
-from sam.book.ledger.claims import PARTLY, REFUTED, REFUTED_TESTABLE, REPRODUCED, REPRODUCED_TESTABLE, UNTESTABLE, VERDICTS
+from sam.book.ledger.claims import (
+    PARTLY,
+    REFUTED,
+    REFUTED_TESTABLE,
+    REPRODUCED,
+    REPRODUCED_TESTABLE,
+    UNTESTABLE,
+    VERDICTS,
+)
 from sam.book.pages.report import cut, markdown_table
 
 __all__ = ["claim_anchor", "claim_ref", "page_links", "by_source_summary", "verdict_counts_table", "verdict_list", "claim_markdown", "contradicted", "right_and_wrong",

@@ -18,8 +18,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from sam.analysis.periodic import MU_RESOLVED, PERIOD_TOL, BrakeOrbit, BrakeOrbitScan, scan_brake_orbits
-from sam.book.catalogue import PAPER_ROLES, count_words, load_catalogue, load_groups, paper_figures, with_role
 from sam.analysis.vocabulary import PRINTED_ROUNDING  # half a unit of the captions' third decimal
+from sam.book.catalogue import PAPER_ROLES, count_words, load_catalogue, load_groups, paper_figures, with_role
 
 __all__ = ["findings_markdown", "ORBITS_CSV", "CSV_COLUMNS", "orbits_csv", "write_orbits_csv", "collapsed_table",
            "PRINTED_ROLES", "PRINTED_ROUNDING", "printed_figures", "PrintedMatch", "match_printed",

@@ -89,7 +89,7 @@ class Survey:
     summary: dict
 
     @classmethod
-    def from_sections(cls, sections) -> "Survey":
+    def from_sections(cls, sections) -> Survey:
         """The survey of ``sections`` (one per ``mu`` of :data:`SECTION_MUS`, in that order)."""
         sections = list(sections)
         return cls(sections=sections, summary={row["mu"]: row for row in survey_summary(sections)["sections"]})

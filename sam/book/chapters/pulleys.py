@@ -144,7 +144,7 @@ class PulleyChapter:
         """``[r0, 0, theta0, 0]``: the state released from rest."""
         return np.array([self.r0, 0.0, self.theta0, 0.0])
 
-    def section_study(self, R) -> "SectionStudy":
+    def section_study(self, R) -> SectionStudy:
         """:func:`section_study` for radius ``R`` at the energy of the orbit released from rest."""
         p = self.params_for(R)
         y0 = self.initial_state()

@@ -24,9 +24,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sam.book.pages.report import fmt, markdown_table, report_path, say
 from sam.core import runspec
 from sam.core.params import RunSpec, check_finite
-from sam.book.pages.report import fmt, markdown_table, report_path, say
 
 __all__ = ["AGREEMENT_TOL", "BOUND_RTOL", "PARAMETER_DOC", "MODEL_DOC", "validate_model", "Agreement", "agreement_time", "trajectory_agreement", "trajectory_report", "PAGE_SECTIONS", "page_section", "show_page_section", "parameter_rows", "validate_parameters", "page_figure", "write_report"]
 

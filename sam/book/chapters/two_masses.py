@@ -17,9 +17,14 @@ import numpy as np
 
 from sam.core.integrate import simulate
 from sam.core.params import check_fields, check_finite, check_positive, check_sequence
-from sam.core.runspec import DT, G, R0, T_MAX, THRESHOLD
-from sam.core.twoswing import (TwoSwingTrajectory, build_twoswing_run, draw_twoswing, simulate_twoswing,
-                               simulate_twoswing_reference)
+from sam.core.runspec import DT, R0, T_MAX, THRESHOLD, G
+from sam.core.twoswing import (
+    TwoSwingTrajectory,
+    build_twoswing_run,
+    draw_twoswing,
+    simulate_twoswing,
+    simulate_twoswing_reference,
+)
 
 __all__ = ["TwoSwingChapter", "state_gap", "Reduction", "reduction", "reduction_text", "gallery_table",
            "gallery_figure", "gallery_panels"]

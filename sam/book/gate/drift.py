@@ -158,7 +158,14 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from sam.book.catalogue import CATALOGUE_PATH, REPO_ROOT, load_catalogue
-from sam.book.gate.baselines import LEDGER_NAME, MANIFEST_NAME, _baselines_owned, _environment, _read_manifest, _write_into
+from sam.book.gate.baselines import (
+    LEDGER_NAME,
+    MANIFEST_NAME,
+    _baselines_owned,
+    _environment,
+    _read_manifest,
+    _write_into,
+)
 from sam.book.gate.compare import Failure, _compare_params, _load_npz, compare_ledger, compare_run
 from sam.book.gate.horizon import entry_params
 from sam.book.gate.report import REPORT_DIR, _check_report_dir, _clear_report, _write_report

@@ -9,29 +9,48 @@ from __future__ import annotations
 
 import math
 import warnings
-
 from types import SimpleNamespace
 
 import numpy as np
 
-from sam.book.catalogue import REPO_ROOT, count_words
+from sam.analysis import robustness as RB
 from sam.analysis.classify import CHAOS_THRESHOLD, LYAP_MIN_TIME, PERIODIC_TOL, chaos_verdict, within_radius
 from sam.analysis.collision import collision_peak, invariant_drift
 from sam.analysis.diagnostics import integrate_to, lyapunov
-from sam.core.integrate import EquilibriumWarning, simulate
 from sam.analysis.periodic import find_periodic_orbit, state_distance
 from sam.analysis.residuals import euler_lagrange_residual, hamilton_residual
+from sam.analysis.vocabulary import PERIOD_CAP
+from sam.book.catalogue import REPO_ROOT, count_words
 from sam.book.chapters.lyapunov import CHAOTIC_EXAMPLE
 from sam.book.chapters.poincare import SECTION_MUS
-from sam.analysis import robustness as RB
-from sam.analysis.vocabulary import PERIOD_CAP
+from sam.book.ledger.pujolchecks import check_pujol, check_pujol_inertia
+from sam.book.ledger.rules import (
+    MU_ROUNDING,
+    PARTLY,
+    QUESTIONS,
+    REFUTED,
+    REFUTED_TESTABLE,
+    REPRODUCED,
+    REPRODUCED_TESTABLE,
+    REVERSAL_REFINE,
+    TOL_LAW,
+    TOL_RESIDUAL,
+    TOL_RETURN,
+    TOL_SYMMETRY,
+    UNTESTABLE,
+    VERDICTS,
+    Case,
+    Outcome,
+    Part,
+    existential,
+    select_claims,
+    universal,
+    untestable,
+)
 from sam.book.pages.report import fmt
-from sam.book.ledger.rules import (MU_ROUNDING, PARTLY, QUESTIONS, REFUTED, REFUTED_TESTABLE, REPRODUCED,
-                                  REPRODUCED_TESTABLE, REVERSAL_REFINE, TOL_LAW, TOL_PUJOL, TOL_RESIDUAL, TOL_RETURN,
-                                  TOL_SYMMETRY, UNTESTABLE, VERDICTS, Case, Outcome, Part, existential, select_claims,
-                                  universal, untestable)
+from sam.core.integrate import EquilibriumWarning, simulate
 
-__all__ = ["CHECKS", "IDENTITY_MUS", "inspect_default"]
+__all__ = ["CHECKS", "IDENTITY_MUS"]
 
 
 # ----------------------------------------------------------------------------
@@ -548,13 +567,6 @@ def check_images(ctx, spec):
                    {"n_figures": len(es)}, "analysis")
 
 
-def inspect_default(fn, name):
-    """The default value of parameter ``name`` of ``fn`` (the one home of a published input)."""
-    import inspect
-
-    return inspect.signature(fn).parameters[name].default
-
-
 def _claims_as_parts(claims):
     parts = []
     for c in claims:
@@ -625,39 +637,6 @@ def check_nice(ctx, spec):
                       [Case("mu = 4.177 at -90 deg", bool(p.found), f"nearest mu* = {_g(p.mu, '.6f')}, period "
                             f"{_g(p.period, '.4f')} s; closest return of the 80-s run {_g(d, '.2g')}", "analysis")])
     return Outcome("Not computable.", ((part,),), {"mu_star": p.mu, "period": p.period}, "analysis")
-
-
-def check_pujol(ctx, spec):
-    rows = [r for r in ctx.pujol() if r.quantity.startswith("fixed point")]
-    cases = [Case(f"{r.case}: {r.quantity}", abs(r.ours - r.published) <= TOL_PUJOL,
-                  f"published {r.published:.6f}, ours {r.ours:.6f} ({r.digits} digits agree)", "pulleys") for r in rows]
-    part = universal("the fixed point agrees with the published value", f"$|$ours $-$ published$|$ at most {TOL_PUJOL:g} in the "
-                     "published unit", cases)
-    measured = {}
-    for i, r in enumerate(rows):
-        measured[f"ours_{i}"] = r.ours
-        measured[f"published_{i}"] = r.published
-    return Outcome("Their apparatus and release, the Poincare map's fixed point by root finding.", ((part,),), measured,
-                   "pulleys")
-
-
-def check_pujol_inertia(ctx, spec):
-    row = next(r for r in ctx.pujol() if r.quantity.startswith("relative uncertainty of I_p"))
-    ip = next(r for r in ctx.pujol() if r.quantity.startswith("I_p from their"))
-    from sam.analysis.pujol import fall_time_for, ip_from_fall
-
-    fall = fall_time_for(float(ip.printed))
-    printed_fall = inspect_default(ip_from_fall, "fall_time")
-    part = universal("the propagated uncertainty is about the stated 1 %", "computed relative uncertainty at most twice "
-                     "the stated one", [Case(row.quantity, row.ours <= 2 * row.published,
-                                             f"the uncertainty their formula propagates from their 0.01 s timing error is "
-                                             f"{row.ours:.3f} ({row.ours:.1%}), against the stated {row.published:.0%}; "
-                                             f"(context, not the criterion: I_p itself is consistent, since a fall time of "
-                                             f"{fall:.3f} s, {abs(fall - printed_fall):.3f} s from their "
-                                             f"{printed_fall:g} s, gives the printed {ip.printed} kg m$^2$)",
-                                             "pulleys")])
-    return Outcome("Their fall-time formula with their data and its stated timing error, propagated.", ((part,),),
-                   {"relative_uncertainty": row.ours, "stated": row.published, "inertia": ip.ours}, "pulleys")
 
 
 CHECKS = {

@@ -48,20 +48,39 @@ from pathlib import Path
 
 import numpy as np
 
-from sam.book import yamlfile
-
-from sam.core import atomicio
-from sam.book.catalogue import REPO_ROOT
 from sam.analysis.residuals import claimed_hamiltonian, euler_lagrange_residual, hamilton_residual, lagrangian
+from sam.analysis.vocabulary import PERIOD_CAP
+from sam.book import yamlfile
+from sam.book.catalogue import REPO_ROOT
 from sam.book.chapters.lyapunov import CHAOTIC_EXAMPLE
 from sam.book.chapters.poincare import SECTION_MUS, SURVEY_FILE, load_survey, survey_summary, write_survey
-from sam.analysis.vocabulary import PERIOD_CAP
-
-from sam.book.ledger.rules import (BRAKE_SCAN, MU_ROUNDING, PARTLY, QUESTIONS, REFUTED, REFUTED_TESTABLE, REPRODUCED,
-                                  REPRODUCED_TESTABLE, RULES, UNTESTABLE, VERDICTS, Case, Claim, LedgerContext, Outcome,
-                                  Part, Reading, brake_rows, combine, existential, load_brake_orbits, universal,
-                                  untestable)
 from sam.book.ledger.checks import CHECKS
+from sam.book.ledger.rules import (
+    BRAKE_SCAN,
+    MU_ROUNDING,
+    PARTLY,
+    QUESTIONS,
+    REFUTED,
+    REFUTED_TESTABLE,
+    REPRODUCED,
+    REPRODUCED_TESTABLE,
+    RULES,
+    UNTESTABLE,
+    VERDICTS,
+    Case,
+    Claim,
+    LedgerContext,
+    Outcome,
+    Part,
+    Reading,
+    brake_rows,
+    combine,
+    existential,
+    load_brake_orbits,
+    universal,
+    untestable,
+)
+from sam.core import atomicio
 
 __all__ = [
     "VERDICTS",

@@ -17,21 +17,21 @@ from pathlib import Path
 
 import numpy as np
 
-from sam.book.catalogue import load_catalogue, with_role
+from sam.analysis import robustness as RB
 from sam.analysis.classify import classify
 from sam.analysis.diagnostics import section_survey
-from sam.core.integrate import EquilibriumWarning, simulate
 from sam.analysis.periodic import find_periodic_orbit
-from sam.book.chapters.periodic_orbits import SCAN_FILE
-from sam.book.chapters.collisions import COLLISION_ANGLES
-from sam.book.chapters.poincare import SECTION_MUS, load_survey, survey_summary
-from sam.analysis import robustness as RB
 from sam.analysis.vocabulary import PERIOD_CAP, PRINTED_ROUNDING, launched_from_pivot
+from sam.book.catalogue import load_catalogue, with_role
+from sam.book.chapters.collisions import COLLISION_ANGLES
+from sam.book.chapters.periodic_orbits import SCAN_FILE
+from sam.book.chapters.poincare import SECTION_MUS, load_survey, survey_summary
+from sam.core.integrate import EquilibriumWarning, simulate
 
 __all__ = ["REPRODUCED", "REFUTED", "PARTLY", "UNTESTABLE", "REPRODUCED_TESTABLE", "REFUTED_TESTABLE", "VERDICTS",
            "RULES", "MU_ROUNDING", "QUESTIONS", "Case", "Part", "universal", "existential", "untestable", "combine",
            "Reading", "Claim", "LedgerContext", "select_figures", "select_claims", "Outcome", "BRAKE_SCAN",
-           "brake_rows", "load_brake_orbits"]
+           "brake_rows", "load_brake_orbits", "inspect_default"]
 
 REPRODUCED, REFUTED, PARTLY, UNTESTABLE = (
     "reproduced", "refuted", "partly", "not testable by computation")
@@ -432,3 +432,10 @@ def load_brake_orbits(outdir):
             k not in data for k in ("mu_min", "mu_max", "theta0", "max_period", "mu_step", "dt")):
         return None
     return [{k: row[k] for k in _ORBIT_FIELDS} for row in data["orbits"]]
+
+
+def inspect_default(fn, name):
+    """The default value of parameter ``name`` of ``fn`` (the one home of a published input)."""
+    import inspect
+
+    return inspect.signature(fn).parameters[name].default

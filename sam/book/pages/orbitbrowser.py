@@ -212,8 +212,8 @@ def browser_orbits(rows, run: dict, *, every: int = 1, max_points: int = MAX_POI
     """
     from dataclasses import replace
 
-    from sam.core.integrate import simulate
     from sam.analysis.sweeps import SweepRow
+    from sam.core.integrate import simulate
 
     rows = list(rows)
     if not rows:

@@ -15,8 +15,8 @@ from __future__ import annotations
 import html
 import json
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping
 
 from sam.core import runspec
 from sam.core.paths import REPO_ROOT
