@@ -9,7 +9,7 @@ import pytest
 from sam.analysis import robustness as RB
 from sam.book.chapters import findings as FC
 from sam.book.chapters import ledger as P
-from sam.book.ledger.claims import PARTLY, REFUTED, REPRODUCED, UNTESTABLE
+from sam.book.ledger.rules import PARTLY, REFUTED, REPRODUCED, UNTESTABLE
 
 
 def _claim(cid, verdict, source="seed", text=None, counterexample=""):

@@ -11,7 +11,7 @@ import pytest
 import browserkit as bk
 from sam.book.catalogue import REPO_ROOT
 from sam.book.chapters.ledger import claim_anchor
-from sam.book.ledger.claims import REFUTED, REFUTED_TESTABLE
+from sam.book.ledger.rules import REFUTED, REFUTED_TESTABLE
 
 pytestmark = [pytest.mark.browser, pytest.mark.build, pytest.mark.slow]
 

@@ -6,67 +6,69 @@ import pytest
 
 import sam
 from sam.analysis import residuals as R
+from sam.book.chapters import poincare as POI
 from sam.book.ledger import claims as L
+from sam.book.ledger import rules as LR
 
 
 def test_universal_claim_with_one_counterexample_is_refuted_and_names_it():
-    ok = [L.Case(f"fig{i}", True, "fine") for i in range(3)]
-    assert L.universal("every figure is P", "crit", ok).verdict == "reproduced"
-    bad = L.universal("every figure is P", "crit", [*ok, L.Case("fig9", False, "r_max = 4.28 r0", "wiki-mu1.173")])
+    ok = [LR.Case(f"fig{i}", True, "fine") for i in range(3)]
+    assert LR.universal("every figure is P", "crit", ok).verdict == "reproduced"
+    bad = LR.universal("every figure is P", "crit", [*ok, LR.Case("fig9", False, "r_max = 4.28 r0", "wiki-mu1.173")])
     assert bad.verdict == "refuted"
     assert "fig9" in bad.counterexample and "4.28" in bad.counterexample and "wiki-mu1.173" in bad.counterexample
     with pytest.raises(ValueError, match="no case"):
-        L.universal("every figure is P", "crit", [])
+        LR.universal("every figure is P", "crit", [])
 
 
 def test_existential_claim_found_excluded_or_undecided():
-    no = [L.Case("a", False, "x"), L.Case("b", False, "y")]
-    assert L.existential("some X", "crit", [*no, L.Case("c", True, "z")]).verdict == "reproduced"
+    no = [LR.Case("a", False, "x"), LR.Case("b", False, "y")]
+    assert LR.existential("some X", "crit", [*no, LR.Case("c", True, "z")]).verdict == "reproduced"
     # a finite search that finds nothing does not refute existence ...
-    assert L.existential("some X", "crit", no).verdict == "not testable by computation"
+    assert LR.existential("some X", "crit", no).verdict == "not testable by computation"
     # ... but a result that rules every instance out does
-    assert L.existential("some X", "crit", no, excluded_by="energy bound").verdict == "refuted"
+    assert LR.existential("some X", "crit", no, excluded_by="energy bound").verdict == "refuted"
 
 
 def test_claim_that_cannot_be_computed_is_not_testable_with_its_reason():
-    p = L.untestable("the images match Wikipedia's", "the images are not available offline")
+    p = LR.untestable("the images match Wikipedia's", "the images are not available offline")
     assert p.verdict == "not testable by computation" and p.reason
     with pytest.raises(ValueError, match="reason"):
-        L.untestable("x", "")
+        LR.untestable("x", "")
 
 
 def test_partly_only_for_a_mixed_conjunction():
-    R, F, P, U = L.REPRODUCED, L.REFUTED, L.PARTLY, L.UNTESTABLE
-    assert L.combine([R, R]) == R and L.combine([F, F]) == F and L.combine([U, U]) == U
-    assert L.combine([R, F]) == P and L.combine([R, F, U]) == P
+    R, F, P, U = LR.REPRODUCED, LR.REFUTED, LR.PARTLY, LR.UNTESTABLE
+    assert LR.combine([R, R]) == R and LR.combine([F, F]) == F and LR.combine([U, U]) == U
+    assert LR.combine([R, F]) == P and LR.combine([R, F, U]) == P
     # an untestable part never makes a conjunction read as partly false
-    assert L.combine([R, U]) == L.REPRODUCED_TESTABLE and L.combine([F, U]) == L.REFUTED_TESTABLE
-    assert L.combine([R, R, U]) == L.REPRODUCED_TESTABLE
-    part = L.universal("s", "c", [L.Case("a", True, "d")])
-    bad = L.universal("s", "c", [L.Case("a", False, "d")])
+    assert LR.combine([R, U]) == LR.REPRODUCED_TESTABLE and LR.combine([F, U]) == LR.REFUTED_TESTABLE
+    assert LR.combine([R, R, U]) == LR.REPRODUCED_TESTABLE
+    part = LR.universal("s", "c", [LR.Case("a", True, "d")])
+    bad = LR.universal("s", "c", [LR.Case("a", False, "d")])
     # a universal claim (one part) is never "partly": refuted
-    claim = L.Claim("x", "seed", "cite", "III", "quotation", "text", "universal", "check",
-                    (L.Reading("r", "why", (bad,)),), {}, "ledger")
+    claim = LR.Claim("x", "seed", "cite", "III", "quotation", "text", "universal", "check",
+                    (LR.Reading("r", "why", (bad,)),), {}, "ledger")
     assert claim.verdict == "refuted"
     with pytest.raises(ValueError, match="exactly one"):
-        L.Claim("x", "seed", "cite", "III", "quotation", "text", "universal", "check",
-                (L.Reading("r", "why", (part, bad)),), {}, "ledger")
+        LR.Claim("x", "seed", "cite", "III", "quotation", "text", "universal", "check",
+                (LR.Reading("r", "why", (part, bad)),), {}, "ledger")
     with pytest.raises(ValueError, match="at least two"):
-        L.Claim("x", "seed", "cite", "III", "quotation", "text", "conjunction", "check",
-                (L.Reading("r", "why", (part,)),), {}, "ledger")
+        LR.Claim("x", "seed", "cite", "III", "quotation", "text", "conjunction", "check",
+                (LR.Reading("r", "why", (part,)),), {}, "ledger")
 
 
 def test_claim_rejects_invalid_verdicts_rules_and_non_numbers():
     with pytest.raises(ValueError, match="verdict"):
-        L.Part("s", "universal", "c", "true")
+        LR.Part("s", "universal", "c", "true")
     with pytest.raises(ValueError, match="rule"):
-        L.Part("s", "sometimes", "c", "reproduced")
-    part = L.universal("s", "c", [L.Case("a", True, "d")])
+        LR.Part("s", "sometimes", "c", "reproduced")
+    part = LR.universal("s", "c", [LR.Case("a", True, "d")])
     with pytest.raises(ValueError, match="number"):
-        L.Claim("x", "seed", "cite", "III", "quotation", "t", "universal", "c", (L.Reading("r", "w", (part,)),),
+        LR.Claim("x", "seed", "cite", "III", "quotation", "t", "universal", "c", (LR.Reading("r", "w", (part,)),),
                 {"a": "yes"}, "ledger")
     with pytest.raises(ValueError, match="wording"):
-        L.Claim("x", "seed", "cite", "III", "paraphrase", "t", "universal", "c", (L.Reading("r", "w", (part,)),),
+        LR.Claim("x", "seed", "cite", "III", "paraphrase", "t", "universal", "c", (LR.Reading("r", "w", (part,)),),
                 {}, "ledger")
 
 
@@ -135,9 +137,9 @@ def test_ledger_structure_and_json(ledger, tmp_path):
     assert [c["id"] for c in data["claims"]] == [c["id"] for c in L.load_claims()["claims"]]
     assert set(data["sources"]) >= {c["source"] for c in data["claims"]}
     for c in data["claims"]:
-        assert c["verdict"] in L.VERDICTS and c["verdict"] == c["readings"][0]["verdict"]
+        assert c["verdict"] in LR.VERDICTS and c["verdict"] == c["readings"][0]["verdict"]
         for r in c["readings"]:
-            assert r["verdict"] == L.combine(p["verdict"] for p in r["parts"])
+            assert r["verdict"] == LR.combine(p["verdict"] for p in r["parts"])
             for p in r["parts"]:
                 if p["verdict"] == "refuted":
                     assert p["counterexample"]
@@ -179,13 +181,13 @@ def test_ledger_known_outcomes(ledger):
     own = ("paper-equations", "paper-types", "paper-images")
     assert [p.verdict for p in acc.readings[0].parts] == [by[c].verdict for c in own]
     assert [p.verdict for p in acc.readings[1].parts] == [by[f"wiki-{i}"].verdict for i in range(1, 11)]
-    assert acc.verdict == L.combine(by[c].verdict for c in own)
+    assert acc.verdict == LR.combine(by[c].verdict for c in own)
     # every plausible reading is judged: the latter set read loosely (mu = 10, 25) is singular
     assert [r.verdict for r in lat.readings] == ["refuted", "reproduced", "refuted"]
     # each reading of an outcome claim says which question it judges
     assert [r.question for r in lat.readings] == [L.QUESTIONS["program"]] * 2 + [L.QUESTIONS["orbit"]]
     # an untestable part does not make a claim partly false
-    assert by["wiki-10"].verdict == L.REPRODUCED_TESTABLE
+    assert by["wiki-10"].verdict == LR.REPRODUCED_TESTABLE
     # orbits launched from the pivot are never non-singular instances, whatever their run does
     w5 = by["wiki-5"]
     assert [r.question for r in w5.readings] == [L.QUESTIONS["orbit"], L.QUESTIONS["program"]]
@@ -210,17 +212,17 @@ def test_ledger_known_outcomes(ledger):
 def test_ledger_reads_the_survey_written_by_the_poincare_chapter(tmp_path):
     from sam.analysis.diagnostics import SURVEY
 
-    rows = [{"mu": float(m), "n_orbits": 1, "n_chaotic": 0} for m in L.SECTION_MUS]
+    rows = [{"mu": float(m), "n_orbits": 1, "n_chaotic": 0} for m in POI.SECTION_MUS]
     survey = {"survey": dict(SURVEY), "sections": rows}
-    assert L.load_survey(tmp_path) is None  # absent
-    (tmp_path / L.SURVEY_FILE).write_text(json.dumps(survey))
-    assert L.load_survey(tmp_path) == survey
+    assert POI.load_survey(tmp_path) is None  # absent
+    (tmp_path / POI.SURVEY_FILE).write_text(json.dumps(survey))
+    assert POI.load_survey(tmp_path) == survey
     stale = {**survey, "survey": {**survey["survey"], "n_r": 99}}
-    (tmp_path / L.SURVEY_FILE).write_text(json.dumps(stale))
-    assert L.load_survey(tmp_path) is None
+    (tmp_path / POI.SURVEY_FILE).write_text(json.dumps(stale))
+    assert POI.load_survey(tmp_path) is None
     other_mus = {**survey, "sections": rows[:-1]}
-    (tmp_path / L.SURVEY_FILE).write_text(json.dumps(other_mus))
-    assert L.load_survey(tmp_path) is None
+    (tmp_path / POI.SURVEY_FILE).write_text(json.dumps(other_mus))
+    assert POI.load_survey(tmp_path) is None
 
 
 @pytest.mark.build
@@ -235,7 +237,7 @@ def test_built_ledger_lists_every_claim_with_a_verdict():
         pytest.skip("the book is not built (book/generated/ledger.json missing): run `make book`")
     data = json.loads(path.read_text())
     assert [c["id"] for c in data["claims"]] == [c["id"] for c in L.load_claims()["claims"]]
-    assert all(c["verdict"] in L.VERDICTS for c in data["claims"])
+    assert all(c["verdict"] in LR.VERDICTS for c in data["claims"])
     # the verdicts follow from the cases by the rules: recompute them from the JSON
     for c in data["claims"]:
         for r in c["readings"]:
@@ -244,5 +246,5 @@ def test_built_ledger_lists_every_claim_with_a_verdict():
                     assert p["verdict"] == ("reproduced" if all(cs["ok"] for cs in p["cases"]) else "refuted")
                 if p["rule"] == "existential" and any(cs["ok"] for cs in p["cases"]):
                     assert p["verdict"] == "reproduced"
-            assert r["verdict"] == L.combine(p["verdict"] for p in r["parts"])
+            assert r["verdict"] == LR.combine(p["verdict"] for p in r["parts"])
         assert c["verdict"] == c["readings"][0]["verdict"]

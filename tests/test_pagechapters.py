@@ -13,7 +13,7 @@ from sam.book.chapters import conclusions as CC
 from sam.book.chapters import ledger as P
 from sam.book.chapters import paper_code as PC
 from sam.book.chapters import provenance as PV
-from sam.book.ledger.claims import PARTLY, REFUTED, REPRODUCED, UNTESTABLE
+from sam.book.ledger.rules import PARTLY, REFUTED, REPRODUCED, UNTESTABLE
 
 NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
 

@@ -74,19 +74,19 @@ def test_a_figure_added_with_role_paper_own_changes_the_computed_count(tmp_path,
     assert CAT.count_words(n) == "twelve" and CAT.count_words(n + 1) == "thirteen"
 
     # the ledger's sentence of paper-types counts the figures its selector picks (no simulation: parts stubbed)
-    part = L.existential("singular motion occurs", "c", [L.Case("x", True, "d")])
+    part = LR.existential("singular motion occurs", "c", [LR.Case("x", True, "d")])
     monkeypatch.setattr(LC, "_types_parts", lambda ctx, es, kinds, question=None: [part])
     spec = next(c for c in L.load_claims()["claims"] if c["check"] == "paper_types")
-    words = [LC.check_paper_types(L.LedgerContext(entries=es), spec).check for es in (base, more)]
+    words = [LC.check_paper_types(LR.LedgerContext(entries=es), spec).check for es in (base, more)]
     assert "the paper's twelve figures" in words[0] and "the paper's thirteen figures" in words[1]
     # the last figure of the paper is found by its place, not its id
     last = next(c for c in L.load_claims()["claims"] if c["check"] == "last_unbounded")
-    assert L.LedgerContext(entries=more).figure(last, "set").id == "paper-mu7"
-    assert L.LedgerContext(entries=base).figure(last, "set").id == "paper-mu0.9"
+    assert LR.LedgerContext(entries=more).figure(last, "set").id == "paper-mu7"
+    assert LR.LedgerContext(entries=base).figure(last, "set").id == "paper-mu0.9"
 
 
 def _claim(cid, source):
-    return SimpleNamespace(id=cid, source=source, verdict=L.REPRODUCED, claim=f"the claim {cid}", readings=())
+    return SimpleNamespace(id=cid, source=source, verdict=LR.REPRODUCED, claim=f"the claim {cid}", readings=())
 
 
 def test_a_claim_named_wiki_11_of_another_source_does_not_enter_paper_wikipedia_accurate():

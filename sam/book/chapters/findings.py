@@ -16,15 +16,8 @@ from typing import NamedTuple
 
 from sam.book.catalogue import load_catalogue
 from sam.book.chapters import ledger as P
-from sam.book.ledger.claims import (
-    LEDGER_FILE,
-    PARTLY,
-    REFUTED,
-    REFUTED_TESTABLE,
-    REPRODUCED,
-    REPRODUCED_TESTABLE,
-    UNTESTABLE,
-)
+from sam.book.ledger.claims import LEDGER_FILE
+from sam.book.ledger.rules import PARTLY, REFUTED, REFUTED_TESTABLE, REPRODUCED, REPRODUCED_TESTABLE, UNTESTABLE
 
 __all__ = ["Findings", "load", "claim_link", "verdict_sentence", "refuted_lines", "partly_line",
            "robustness_counts", "robustness_sentence", "picture_choice", "picture_markdown", "start_links",

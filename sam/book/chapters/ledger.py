@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 import re
 
-from sam.book.ledger.claims import (
+from sam.book.ledger.rules import (
     PARTLY,
     REFUTED,
     REFUTED_TESTABLE,

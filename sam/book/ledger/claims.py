@@ -48,83 +48,29 @@ from pathlib import Path
 
 import numpy as np
 
-from sam.analysis.residuals import claimed_hamiltonian, euler_lagrange_residual, hamilton_residual, lagrangian
-from sam.analysis.vocabulary import PERIOD_CAP
 from sam.book import yamlfile
 from sam.book.catalogue import REPO_ROOT
-from sam.book.chapters.lyapunov import CHAOTIC_EXAMPLE
-from sam.book.chapters.poincare import SECTION_MUS, SURVEY_FILE, load_survey, survey_summary, write_survey
 from sam.book.ledger.checks import CHECKS
 from sam.book.ledger.rules import (
-    BRAKE_SCAN,
-    MU_ROUNDING,
-    PARTLY,
     QUESTIONS,
-    REFUTED,
-    REFUTED_TESTABLE,
-    REPRODUCED,
-    REPRODUCED_TESTABLE,
     RULES,
-    UNTESTABLE,
-    VERDICTS,
-    Case,
     Claim,
     LedgerContext,
     Outcome,
-    Part,
     Reading,
-    brake_rows,
-    combine,
-    existential,
-    load_brake_orbits,
-    universal,
-    untestable,
 )
 from sam.core import atomicio
 
 __all__ = [
-    "VERDICTS",
-    "REPRODUCED",
-    "REFUTED",
-    "PARTLY",
-    "UNTESTABLE",
-    "REPRODUCED_TESTABLE",
-    "REFUTED_TESTABLE",
-    "RULES",
-    "Case",
-    "Part",
-    "Reading",
-    "Claim",
-    "LedgerContext",
-    "universal",
-    "existential",
-    "untestable",
-    "combine",
     "load_claims",
     "validate_claims",
     "CLAIMS_SCHEMA_PATH",
     "build_ledger",
     "write_ledger",
     "ledger_dict",
-    "lagrangian",
-    "euler_lagrange_residual",
-    "claimed_hamiltonian",
-    "hamilton_residual",
-    "CHAOTIC_EXAMPLE",
     "LEDGER_FILE",
     "LEDGER_PATH",
     "CLAIMS_PATH",
-    "CHECKS",
-    "SECTION_MUS",
-    "SURVEY_FILE",
-    "BRAKE_SCAN",
-    "brake_rows",
-    "load_brake_orbits",
-    "survey_summary",
-    "write_survey",
-    "load_survey",
-    "MU_ROUNDING",
-    "PERIOD_CAP",
 ]
 #: The ledger's file name in a build's output directory (read by the conclusions and the drift gate).
 LEDGER_FILE = "ledger.json"
