@@ -90,7 +90,7 @@ claims:
     source: wikipedia
     where: "Hamiltonian formulation"
     wording: summary
-    text: 'The canonical momenta are $p_r = (M+m)\dot r$ and $p_\theta = m r^2 \dot\theta$, the Hamiltonian $H = p_r^2/(2(M+m)) + p_\theta^2/(2 m r^2) + g r (M - m\cos\theta)$, with four first-order Hamilton equations.'
+    text: 'The canonical momenta are $p_r = (M+m)\dot r$ and $p_\theta = m r^2 \dot\theta$, the Hamiltonian $H = p_r^2/(2(M+m))$ $+\, p_\theta^2/(2 m r^2)$ $+\, g r (M - m\cos\theta)$, with four first-order Hamilton equations.'
     readings:
       - reading: The stated momenta are $\partial L/\partial\dot q$, the stated $H$ is the Legendre transform of $L$, and its Hamilton equations are the flow of the two equations of motion.
         reason: Each statement is a formula; each is checked against the Lagrangian of wiki-1.
