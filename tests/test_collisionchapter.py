@@ -31,9 +31,13 @@ def _parameters_cell():
     return {n.target.id: ast.literal_eval(n.value) for n in tree.body if isinstance(n, ast.AnnAssign)}
 
 
+#: Parameters the book build gives every template that takes them (the manifest's ``parameters``), not the chapter's.
+BUILD_PARAMETERS = ("outdir", "catalogue")
+
+
 def test_compute_takes_exactly_the_notebooks_papermill_parameters():
-    params = _parameters_cell()
-    assert list(inspect.signature(C.compute).parameters) == list(params)
+    params = [n for n in _parameters_cell() if n not in BUILD_PARAMETERS]  # the build's own: where to write
+    assert list(inspect.signature(C.compute).parameters) == params
     assert set(SMALL) == set(params)
 
 

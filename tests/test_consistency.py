@@ -13,6 +13,7 @@ from buildkit import require
 from sam.analysis import robustness as R
 from sam.book.catalogue import REPO_ROOT, load_catalogue
 from sam.book.chapters import robustness as RC
+from sam.book.pages.report import typeset_numbers
 
 pytestmark = pytest.mark.build
 
@@ -58,9 +59,9 @@ def test_every_page_gives_each_figure_its_two_answers(built):
     for e in entries:
         d = studies[e.id]
         program, orbit = RC.program_text(d), RC.orbit_text(d)
-        page = _markdown(e.id)
-        assert f"| {RC.figure_rows(d)[0][0]} | {program} |" in page, e.id
-        assert f"| {RC.figure_rows(d)[1][0]} | {orbit} |" in page, e.id
+        page = _markdown(e.id)  # the page's prose goes through say(), which typesets e-notation
+        assert typeset_numbers(f"| {RC.figure_rows(d)[0][0]} | {program} |") in page, e.id
+        assert typeset_numbers(f"| {RC.figure_rows(d)[1][0]} | {orbit} |") in page, e.id
         for name in ("robustness", "conclusions"):
             assert _row(pages[name], e.id, len(RC.SUMMARY_HEADERS))[1:4] == [program, orbit, d["verdict"]], (name, e.id)
         cells = _row(pages["analysis"], e.id, 9)
