@@ -564,9 +564,9 @@ def perform_model(copy: Path, outdir: Path):
     edit_notebook(trajectory, template)
     assert "kappa=kappa" in trajectory.read_text(encoding="utf-8")
     replace_once(copy / model_doc_file(_table()["a model"]),
-                 '    ("gamma", "1/s", "damping rate of the string, >= 0 (model damped only)"),\n',
-                 '    ("gamma", "1/s", "damping rate of the string, >= 0 (model damped only)"),\n'
-                 f'    ("kappa", "1/s", "a newcomer\'s damping rate, >= 0 (model {MODEL} only)"),\n')
+                 '    ("gamma", "1/s", "damping rate of the string, at least 0 (model damped only)"),\n',
+                 '    ("gamma", "1/s", "damping rate of the string, at least 0 (model damped only)"),\n'
+                 f'    ("kappa", "1/s", "a newcomer\'s damping rate, at least 0 (model {MODEL} only)"),\n')
     return build(copy, outdir, MODEL_FIGURE)
 
 

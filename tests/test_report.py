@@ -192,15 +192,19 @@ def test_validate_parameters_names_the_bad_one(args, name):
         trajectory.validate_parameters(*args)
 
 
+#: The parameters the book build gives the figure template (its manifest entry's ``parameters``), beside the run's.
+BUILD_PARAMETERS = ("outdir", "catalogue")
+
+
 def test_template_parameters_match_the_documented_units():
     """papermill --help-notebook documents each parameter with the unit of PARAMETER_DOC."""
     inferred = papermill.inspect_notebook(str(TEMPLATE))
     doc = {name: unit for name, unit, _ in trajectory.PARAMETER_DOC + trajectory.MODEL_DOC}
     assert set(doc) <= set(inferred)
-    assert set(inferred) - set(doc) == {"outdir"}
+    assert set(inferred) - set(doc) == set(BUILD_PARAMETERS)  # the build's own: where to write, which catalogue
     for name, unit in doc.items():
         assert f"[{unit}]" in inferred[name]["help"], (name, inferred[name]["help"])
-    assert inferred["outdir"]["help"]
+    assert all(inferred[name]["help"] for name in BUILD_PARAMETERS)
 
 
 def test_template_parameters_are_the_catalogue_parameters():
@@ -208,9 +212,9 @@ def test_template_parameters_are_the_catalogue_parameters():
 
     inferred = papermill.inspect_notebook(str(TEMPLATE))
     model = {name for name, _, _ in trajectory.MODEL_DOC}  # the model and its extra parameters (catalogue key model:)
-    assert set(PARAMETERS) | {"figure_id", "outdir"} | model == set(inferred)
-    assert set(load_catalogue()[0].parameters()) | {"outdir"} | model == set(inferred)
-    assert {k for e in load_catalogue() for k in e.parameters()} | {"outdir"} == set(inferred)
+    assert set(PARAMETERS) | {"figure_id", *BUILD_PARAMETERS} | model == set(inferred)
+    assert set(load_catalogue()[0].parameters()) | set(BUILD_PARAMETERS) | model == set(inferred)
+    assert {k for e in load_catalogue() for k in e.parameters()} | set(BUILD_PARAMETERS) == set(inferred)
 
 
 def test_template_defaults_are_the_catalogue_defaults():

@@ -61,7 +61,7 @@ def test_the_notebook_parameters_cell_agrees_with_the_schema():
         assert isinstance(node, ast.AnnAssign), ast.dump(node)
         cell[node.target.id] = (node.annotation.id, ast.literal_eval(node.value))
     model = [n for n, _, _ in trajectory.MODEL_DOC]  # the model parameters (sam.book.chapters.trajectory.MODEL_DOC), after the run's
-    names = [n for n in cell if n not in ("figure_id", "outdir", *model)]
+    names = [n for n in cell if n not in ("figure_id", "outdir", "catalogue", *model)]
     assert tuple(names) == runspec.TEMPLATE_ORDER
     assert [n for n in cell if n in model] == model
     assert cell["model"] == ("str", "sam") and cell["gamma"] == ("float", 0.0)  # the SAM, undamped, by default

@@ -53,7 +53,7 @@ PARAMETER_DOC = (("figure_id", "-", "catalogue id; names the output files"),) + 
 #: ``(name, unit, meaning)``; a page's parameter table shows them for a model other than the SAM.
 MODEL_DOC = (
     ("model", "-", "the model integrated: sam (the paper's) or damped (linear damping on the string)"),
-    ("gamma", "1/s", "damping rate of the string, >= 0 (model damped only)"),
+    ("gamma", "1/s", "damping rate of the string, at least 0 (model damped only)"),
 )
 
 
