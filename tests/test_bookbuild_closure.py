@@ -135,7 +135,8 @@ def test_an_edit_reaches_exactly_the_notebooks_that_import_it(tmp_path):
     _append(repo / "sam" / "book" / "ledger" / "claims.py", "\n# an edit\n")
     h1 = _hashes(repo)
     changed = {n for n in TEMPLATES if h1[n] != h0[n]}
-    assert {"ledger", "conclusions", "trajectory"} <= changed  # the ledger, the pages that import it
+    assert {"ledger", "conclusions"} <= changed  # the ledger, the pages that import it
+    assert "trajectory" not in changed  # the figure pages read the ledger's output (a declared read), not its code
     assert not changed & {"derivation", "derivation_extensions", "paper_code", "explorer"}
     _append(repo / "sam" / "core" / "rk4.py", "\n# an edit\n")
     h2 = _hashes(repo)

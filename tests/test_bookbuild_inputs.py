@@ -54,8 +54,9 @@ def test_reserved_names_are_the_files_the_chapters_write():
     from sam.analysis.collision import LIMITS_FILE
     from sam.book.chapters.paper_code import REPORT_FILE
     from sam.book.chapters.periodic_orbits import ORBITS_CSV, SCAN_FILE
+    from sam.book.chapters.poincare import SURVEY_FILE
     from sam.book.chapters.robustness import STUDIES_FILE
-    from sam.book.ledger.claims import LEDGER_FILE, SURVEY_FILE
+    from sam.book.ledger.claims import LEDGER_FILE
 
     written = {f for names in plan.chapter_writes().values() for f in names}
     assert written == {LIMITS_FILE, STUDIES_FILE, LEDGER_FILE, SURVEY_FILE, REPORT_FILE, SCAN_FILE, ORBITS_CSV}

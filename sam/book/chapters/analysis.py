@@ -13,7 +13,7 @@ from sam.analysis import classify as C
 from sam.analysis import vocabulary as V
 from sam.analysis.diagnostics import LYAP_D0, LYAP_RENORM
 from sam.analysis.vocabulary import PERIOD_CAP, PRINTED_ROUNDING
-from sam.book.ledger.claims import LedgerContext
+from sam.book.ledger.rules import LedgerContext
 from sam.book.pages.report import fmt
 
 __all__ = ["PERIODIC_CHECKS", "context", "criteria_markdown", "figures_table", "figures_summary", "periodic_table",
