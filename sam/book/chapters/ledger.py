@@ -8,7 +8,6 @@ conclusions chapter say the same thing from the same file.
 from __future__ import annotations
 
 import functools
-import math
 import re
 from pathlib import Path
 
@@ -22,7 +21,7 @@ from sam.book.ledger.rules import (
     VERDICTS,
 )
 from sam.book.pages.links import figure_titles, file_stamp, page_link
-from sam.book.pages.report import cut, markdown_table
+from sam.book.pages.report import cut, fmt, markdown_table
 
 __all__ = [
     "claim_anchor",
@@ -60,11 +59,11 @@ VERDICT_MEANING = {
 
 
 def _num(v):
-    if v is None:
-        return "n/a"
-    if isinstance(v, int):
+    """A measured number of an entry: an integer as it is, a float by the book's one rule to six significant
+    digits (:func:`sam.book.pages.report.fmt`), ``n/a`` for none."""
+    if isinstance(v, int) and not isinstance(v, bool):
         return str(v)
-    return "n/a" if not math.isfinite(v) else f"{v + 0.0:.6g}"  # + 0.0: never a signed zero "-0"
+    return fmt(float(v) if v is not None else None, ".6g")
 
 
 def _link(page):

@@ -230,13 +230,10 @@ def write_scan_summary(scan: BrakeOrbitScan, path, figures=None) -> Path:
 # --------------------------------------------------------------------------
 # the chapter's page
 # --------------------------------------------------------------------------
-def figure_link(figure_id: str, title: str) -> str:
-    """A Markdown link to a figure's page, its reader title (the catalogue's ``title``, e.g. "μ = 21, θ₀ = +90°")
-    as the link text; no line breaks beside an ``=`` (a narrow column breaks it only after a comma)."""
-    return f"[{title.replace(' = ', NBSP + '=' + NBSP)}]({figure_id}.ipynb)"
-
-
-NBSP = "\u00a0"
+def figure_link(figure_id: str, titles: dict) -> str:
+    """A Markdown link to a figure's page by its reader title (:func:`sam.book.pages.links.page_link`), no line
+    break beside an ``=`` (a narrow column breaks it only after a comma)."""
+    return page_link(figure_id, titles, nobreak=True)
 
 
 def figure_titles(page) -> dict:
@@ -358,7 +355,7 @@ def prose_values(page: ScanPage) -> dict:
     smiles = sum(b.orbit.turning_points == 2 for b in scan.orbits)
     titles = figure_titles(page)
     figs = ", ".join(
-        f"{figure_link(m.figure_id, titles[m.figure_id])} ($\\mu^*$ = {m.orbit.mu:.{MU_DECIMALS}f}, period "
+        f"{figure_link(m.figure_id, titles)} ($\\mu^*$ = {m.orbit.mu:.{MU_DECIMALS}f}, period "
         f"{m.orbit.period:.{PERIOD_DECIMALS}f} s)"
         for m in shown
     )
@@ -370,7 +367,7 @@ def prose_values(page: ScanPage) -> dict:
     )
     shown_list = "\n".join(
         f"- $\\mu^*$ = {m.orbit.mu:.{MU_DECIMALS}f} (period {m.orbit.period:.{PERIOD_DECIMALS}f} s) is within "
-        f"rounding of the figure {figure_link(m.figure_id, titles[m.figure_id])} ({distance_text(m.distance)} "
+        f"rounding of the figure {figure_link(m.figure_id, titles)} ({distance_text(m.distance)} "
         f"away; group: {page.groups[m.group].title})."
         for m in shown
     )
@@ -418,9 +415,10 @@ def printed_table(page: ScanPage) -> tuple:
         "minimal period (s)",
         "within rounding",
     ]
+    titles = figure_titles(page)
     rows = [
         (
-            figure_link(e.id, e.title),  # the title names the printed mu and theta0
+            figure_link(e.id, titles),  # the title names the printed mu and theta0
             page.groups[e.group].title,
             f"{b.mu:.{MU_DECIMALS}f}",
             distance_text(d),
@@ -436,9 +434,10 @@ def near_table(page: ScanPage) -> tuple:
     """``(headers, rows)``: the printed figures not within rounding of any orbit of the scan, in catalogue order,
     each with the nearest orbit (its ``mu*``, distance and minimal period)."""
     headers = ["figure", "printed $\\mu$", "nearest $\\mu^*$", "$\\mid\\mu^* - \\mu\\mid$", "its period $T$ (s)"]
+    titles = figure_titles(page)
     rows = [
         (
-            figure_link(e.id, e.title),
+            figure_link(e.id, titles),
             f"{e.mu:g}",
             f"{b.mu:.{MU_DECIMALS}f}",
             distance_text(d),

@@ -10,7 +10,10 @@ from __future__ import annotations
 import functools
 from pathlib import Path
 
-__all__ = ["figure_titles", "page_link", "linker", "file_stamp"]
+__all__ = ["figure_titles", "page_link", "linker", "file_stamp", "NBSP"]
+
+#: The no-break space that :func:`page_link` sets around a title's ``=`` when asked (``nobreak=True``).
+NBSP = "\u00a0"
 
 
 def file_stamp(path) -> tuple:
@@ -38,11 +41,16 @@ def figure_titles(entries=None) -> dict:
     return _catalogue_titles(file_stamp(Path(CATALOGUE_PATH)))
 
 
-def page_link(page: str, titles: dict | None = None) -> str:
+def page_link(page: str, titles: dict | None = None, *, nobreak: bool = False) -> str:
     """A Markdown link to the page ``page`` of the book: a figure page by its reader title (``titles``, by default
-    the catalogue's), another page by its own title (the empty link text Sphinx fills with the page's heading)."""
+    the catalogue's), another page by its own title (the empty link text Sphinx fills with the page's heading).
+    ``nobreak``: no line break beside a title's ``=`` (a narrow column then breaks "μ = 21, θ₀ = +90°" only after
+    its comma)."""
     titles = figure_titles() if titles is None else titles
-    return f"[{titles.get(page, '')}]({page}.ipynb)"
+    text = titles.get(page, "")
+    if nobreak:
+        text = text.replace(" = ", NBSP + "=" + NBSP)
+    return f"[{text}]({page}.ipynb)"
 
 
 def linker(entries):
