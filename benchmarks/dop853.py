@@ -32,7 +32,7 @@ import sam  # noqa: E402
 from sam.core.integrate import reference_summary  # noqa: E402
 
 CASES = ((2.394, 90.0), (8.9, -90.0))
-T_MAX, TOL = 80.0, 1e-12
+T_MAX, TOL, DT = 80.0, 1e-12, 0.001
 
 
 def main(argv=None):
@@ -42,7 +42,7 @@ def main(argv=None):
 
     ok = True
     for mu, theta0_deg in CASES:
-        kw = dict(theta0=math.radians(theta0_deg), t_max=T_MAX, rtol=TOL, atol=TOL)
+        kw = dict(theta0=math.radians(theta0_deg), t_max=T_MAX, rtol=TOL, atol=TOL, dt=DT)
         # Interleave them so that other load on the machine hits all alike.
         sam.simulate_reference(mu, engine="compiled", **kw)  # warm: first-call costs out of the timings
         reference_summary(mu, **kw)
@@ -62,7 +62,7 @@ def main(argv=None):
         agree = ours.status == ref.status == s.status and abs(ours.t_end - ref.t_end) <= 1e-9 and len(ours) == len(ref)
         ok = ok and agree
         print(
-            f"case: mu={mu}, theta0={theta0_deg:g} deg, t_max={T_MAX:g} s, rtol=atol={TOL:g}, dt=0.001 s: "
+            f"case: mu={mu}, theta0={theta0_deg:g} deg, t_max={T_MAX:g} s, rtol=atol={TOL:g}, dt={DT:g} s: "
             f"{ours.status} at t_end={ours.t_end:.9f} s, {s.steps:,} steps ({s.rejected} rejected), "
             f"{s.nfev:,} evaluations of f"
         )

@@ -97,8 +97,9 @@ def baseline_update(v):
 def main(argv=None):
     args = repeat_options(__doc__, argv, repeat=30, baseline_repeat=3)
 
+    T_MAX, DT = 80.0, 0.001  # the paper's figure: 80 s at 1 ms
     _, compile_s = timed(lambda: sam.simulate(2.0, theta0=1.0, t_max=0.0025, dt=0.001))
-    e, first_s = timed(lambda: ex.Explorer.from_figure(SE.DEFAULT_FIGURE, t_max=80.0, dt=0.001))
+    e, first_s = timed(lambda: ex.Explorer.from_figure(SE.DEFAULT_FIGURE, t_max=T_MAX, dt=DT))
     v0 = e.values()
 
     # Alternate between nearby mu values so that every update is a real recompute.
@@ -121,7 +122,7 @@ def main(argv=None):
     t_sim = statistics.median(sim_times)
     t_cpu = statistics.median(cpu_times)
     n = len(e.outcome.trajectory)
-    print(f"case: mu near {v0['mu']}, theta0={v0['theta0']:g} deg, t_max=80 s, dt=0.001 s ({n:,} points)")
+    print(f"case: mu near {v0['mu']}, theta0={v0['theta0']:g} deg, t_max={T_MAX:g} s, dt={DT:g} s ({n:,} points)")
     print(machine())
     print(
         f"baseline (plain-Python Program 1 + fresh pyplot figure -> PNG): {t_base * 1e3:9.1f} ms  (median of "

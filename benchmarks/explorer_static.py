@@ -45,6 +45,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from browserkit import CHROMEDRIVER, CHROMIUM, start_chromium  # noqa: E402  (the browser tests' chromium)
 
 BUDGET_MS = 30.0
+#: The case: the paper's figure length and step (s).
+T_MAX, DT = 80.0, 0.001
 
 _ONE = """
 const mu = arguments[0];
@@ -86,7 +88,7 @@ def _process_time(driver) -> float:
 def python_update_times(repeat: int, mus):
     """Median wall and CPU time (s) of the Python explorer's update at the same values."""
     sam.simulate(2.0, theta0=1.0, t_max=0.0025, dt=0.001)  # compile (or load numba's cache)
-    e = ex.Explorer.from_figure(SE.DEFAULT_FIGURE, t_max=80.0, dt=0.001)
+    e = ex.Explorer.from_figure(SE.DEFAULT_FIGURE, t_max=T_MAX, dt=DT)
     wall, cpu = zip(
         *(timed_cpu(lambda i=i: setattr(e.sliders["mu"], "value", mus[i % len(mus)])) for i in range(repeat)),
         strict=True,
@@ -100,7 +102,7 @@ def main(argv=None):
         print(f"error: needs {CHROMIUM} and {CHROMEDRIVER} (apt-get install chromium chromium-driver)", file=sys.stderr)
         return 2
 
-    values = ex.Explorer.from_figure(SE.DEFAULT_FIGURE, t_max=80.0, dt=0.001).values()
+    values = ex.Explorer.from_figure(SE.DEFAULT_FIGURE, t_max=T_MAX, dt=DT).values()
     mus = [round(values["mu"] + 0.001 * k, 6) for k in (1, 2, 3, 4, 5, 6, 7, 8)]
     with tempfile.TemporaryDirectory(prefix="sam-bench-static-") as tmp:
         page = Path(tmp) / "explorer.html"
@@ -144,7 +146,7 @@ def main(argv=None):
     if os.environ.get("SAM_BENCH_DEBUG"):
         print("cpu samples (ms):", sorted(round(c * 1e3, 2) for c in cpu))
     print(
-        f"case: mu near {values['mu']}, theta0 = {values['theta0']:g} deg, t_max = 80 s, dt = 0.001 s "
+        f"case: mu near {values['mu']}, theta0 = {values['theta0']:g} deg, t_max = {T_MAX:g} s, dt = {DT:g} s "
         f"({got['m']:,} points)"
     )
     print(f"{machine()}; headless chromium {version}, canvas {got['canvas'][0]} x {got['canvas'][1]} px")

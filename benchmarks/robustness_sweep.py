@@ -54,7 +54,8 @@ def main(argv=None) -> int:
     n = len(grid)
     counts = {v: sum(r.robustness.robustness == v for r in rob) for v in R.VERDICTS}
     print(
-        f"grid: mu = 1..20 step {grid.step:g} ({n:,} values), from rest at 90 deg, t_max = 80 s, dt = 1 ms; "
+        f"grid: mu = {grid.start:g}..{grid.stop:g} step {grid.step:g} ({n:,} values), from rest at "
+        f"{math.degrees(RUN['theta0']):g} deg, t_max = {RUN['t_max']:g} s, dt = {RUN['dt'] * 1e3:g} ms; "
         f"{args.workers} workers, 1-min load average {load:.2f}"
     )
     print(f"  plain sweep (the paper's RK4)              {t_plain:8.2f} s  {t_plain / n * 1e3:7.2f} ms per mu")

@@ -269,8 +269,8 @@ def main(argv=None):
     ours_mu_img = ours_mu + per_image
     n_full = len(full)
     print(
-        f"case: theta0 = 90 deg from rest, t_max = 80 s, dt = 0.001 s; paper's grid mu = 1..20 step 0.002 "
-        f"({n_full:,} values)"
+        f"case: theta0 = {math.degrees(RUN['theta0']):g} deg from rest, t_max = {RUN['t_max']:g} s, "
+        f"dt = {RUN['dt']:g} s; paper's grid mu = {full.start:g}..{full.stop:g} step {full.step:g} ({n_full:,} values)"
     )
     print(
         f"machine: {os.cpu_count()} CPUs, {args.workers} workers; 1-min load average {load0:.2f} before the sweep, "
