@@ -38,6 +38,7 @@ __all__ = [
     "PIVOT_BACKWARD_FACTOR",
     "PIVOT_FRACTION",
     "TERMS",
+    "motion_word",
     "case_label",
     "launched_from_pivot",
     "term",
@@ -72,6 +73,17 @@ TERMS = {
     f"$r \\le {PIVOT_FRACTION:g}\\, r_0$ within ${PIVOT_BACKWARD_FACTOR:g}\\, r_0 / \\dot r_0$; it is "
     "singular by construction",
 }
+
+
+def motion_word(motion: str) -> str:
+    """The reader's word for a motion of :func:`sam.analysis.classify.classify` (``MOTIONS``): the classifier's
+    ``"periodic"`` (the run comes back within ``PERIODIC_TOL`` of its start) is *recurrent* in the book, because
+    *periodic* is kept for an exactly periodic orbit (:data:`TERMS`); every other motion is its own word.
+
+    >>> motion_word("periodic"), motion_word("chaotic")
+    ('recurrent', 'chaotic')
+    """
+    return "recurrent" if motion == "periodic" else motion
 
 
 #: The time span of a run as the reader's text writes it (the paper sets it as $t_{max}$): ``tₘₐₓ``.

@@ -13,7 +13,7 @@ import math
 from sam.analysis import classify as C
 from sam.analysis import vocabulary as V
 from sam.analysis.diagnostics import LYAP_D0, LYAP_RENORM
-from sam.analysis.vocabulary import PERIOD_CAP, PRINTED_ROUNDING
+from sam.analysis.vocabulary import PERIOD_CAP, PRINTED_ROUNDING, motion_word
 from sam.book.ledger.rules import LedgerContext
 from sam.book.pages.links import figure_titles, page_link
 from sam.book.pages.report import fmt
@@ -95,7 +95,7 @@ def figures_table(ctx: LedgerContext) -> tuple:
         d = ctx.studies[e.id]
         bound = "bounded" if c.bounded is True else ("unbounded" if c.bounded is False else "undetermined")
         pivot = "launched from the pivot; " if ctx.pivot.get(e.id) else ""
-        motion = "recurrent" if c.motion == "periodic" else c.motion
+        motion = motion_word(c.motion)
         rows.append(
             (
                 page_link(e.id, titles),
@@ -122,7 +122,7 @@ def figures_values(ctx: LedgerContext) -> dict:
 
     counts = {}
     for c in ctx.classes.values():
-        m = "recurrent" if c.motion == "periodic" else c.motion
+        m = motion_word(c.motion)
         counts[m] = counts.get(m, 0) + 1
     v = verdict_counts(ctx.studies)
     return {

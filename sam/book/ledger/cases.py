@@ -11,7 +11,7 @@ from types import SimpleNamespace
 
 from sam.analysis import robustness as RB
 from sam.analysis.classify import CHAOS_THRESHOLD, LYAP_MIN_TIME, PERIODIC_TOL
-from sam.analysis.vocabulary import PERIOD_CAP, case_label
+from sam.analysis.vocabulary import PERIOD_CAP, case_label, motion_word
 from sam.book.ledger.rules import (
     MU_ROUNDING,
     QUESTIONS,
@@ -119,12 +119,15 @@ def kind_cases(ctx, entries, kind, question=RB.PROGRAM):
             )
         elif kind == "chaotic":
             ok = bool(c.chaotic)
-            d = f"Lyapunov exponent {num(c.lyapunov, '.3f')} 1/s over {num(c.lyapunov_t, '.0f')} s ({c.motion})"
+            d = (
+                f"Lyapunov exponent {num(c.lyapunov, '.3f')} 1/s over {num(c.lyapunov_t, '.0f')} s "
+                f"({motion_word(c.motion)})"
+            )
         elif kind == "quasiperiodic":
             ok = c.motion == "quasiperiodic"
             d = (
-                f"{c.motion}: exponent {num(c.lyapunov, '.3f')} 1/s over {num(c.lyapunov_t, '.0f')} s, closest return "
-                f"{num(c.return_distance, '.3f')}"
+                f"{motion_word(c.motion)}: exponent {num(c.lyapunov, '.3f')} 1/s over {num(c.lyapunov_t, '.0f')} s, "
+                f"closest return {num(c.return_distance, '.3f')}"
             )
         elif kind == "periodic":
             ok, d = figure_periodic(ctx, e)

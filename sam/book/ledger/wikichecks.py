@@ -12,14 +12,12 @@ from itertools import pairwise
 
 import numpy as np
 
-from sam.analysis.classify import chaos_verdict
 from sam.analysis.collision import collision_peak, invariant_drift
-from sam.analysis.diagnostics import integrate_to, lyapunov
+from sam.analysis.diagnostics import integrate_to
 from sam.analysis.periodic import find_periodic_orbit, state_distance
 from sam.analysis.residuals import euler_lagrange_residual, hamilton_residual
 from sam.analysis.vocabulary import PERIOD_CAP, case_label
 from sam.book.catalogue import REPO_ROOT
-from sam.book.chapters.lyapunov import CHAOTIC_EXAMPLE
 from sam.book.chapters.poincare import SECTION_MUS
 from sam.book.ledger.cases import (
     MU_STAR,
@@ -191,21 +189,8 @@ def check_atwood(ctx, spec):
     )
 
 
-def _chaotic_example():
-    ex = CHAOTIC_EXAMPLE
-    return lyapunov(ex["mu"], theta0=math.radians(ex["theta0_deg"]), t_max=ex["t_max"])
-
-
 def check_motion_types(ctx, spec):
     above = [e for e in ctx.sam_entries() if e.mu > 1]
-    lam, _, chaotic = chaos_verdict(_chaotic_example())
-    ex = CHAOTIC_EXAMPLE
-    ex_case = Case(
-        case_label(ex["mu"], ex["theta0_deg"], rest=True),
-        chaotic,
-        f"Lyapunov exponent {lam:.3f} 1/s over {ex['t_max']:g} s",
-        "lyapunov",
-    )
     orbits = found_orbits(ctx)
 
     def parts_for(unbounded_entries, excluded, question):
@@ -228,8 +213,9 @@ def check_motion_types(ctx, spec):
                 ],
             )
         )
-        chaos = types_parts(ctx, above, ("chaotic",))[0]
-        ps.append(existential(chaos.statement, chaos.criterion, (*chaos.cases, ex_case)))
+        # chaos by the reading's question: for the orbit, each figure's exponent before its converged threshold
+        # crossing (not the paper's RK4 run on past it)
+        ps.append(types_parts(ctx, above, ("chaotic",), question=question)[0])
         ub = types_parts(ctx, unbounded_entries, ("unbounded",), unbounded_excluded=excluded)[0]
         ps.append(ub)
         return tuple(ps)
@@ -241,7 +227,7 @@ def check_motion_types(ctx, spec):
     measured["n_unbounded_mu_le_1"] = sum(c.ok for c in r2[-1].cases)
     return Outcome(
         "Classify every catalogue orbit by the analysis criteria (terminating = singular: stopped at the "
-        "threshold; non-terminating = completed), plus the chaotic example and the brake-orbit scan; each "
+        "threshold; non-terminating = completed), plus the brake-orbit scan; each "
         "kind is a separate part.",
         (r1, r2),
         measured,
