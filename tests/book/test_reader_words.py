@@ -469,3 +469,106 @@ def test_the_link_text_check_catches_an_id_and_not_a_title():
 def test_no_link_of_a_built_page_reads_an_id(page):
     found = id_link_texts(page.read_text(encoding="utf-8"), _ids())
     assert found == [], f"{page.name}: {len(found)} links read an id: " + "; ".join(f"{w} {t!r}" for w, t in found[:8])
+
+
+# -- plain text: a figure or a claim is named by its title in the prose and the tables, never by its id -------------
+def _id_pattern(ids) -> re.Pattern:
+    """A pattern of any of ``ids`` standing as a word: not part of a longer id ("wiki-mu2" in "wiki-mu2.394")."""
+    alts = "|".join(re.escape(i) for i in sorted(ids, key=len, reverse=True))
+    return re.compile(rf"(?<![\w.-])(?:{alts})(?![\w-]|\.\d)")
+
+
+#: What is left out of the prose before looking for ids: code (cell inputs, ``pre``, ``code``), links (their text is
+#: checked by :func:`id_link_texts`, their targets are not read), maths and scripts.
+_NOT_PROSE = "pre, code, a, script, style, .cell_input, .math, mjx-container"
+
+
+def _rerun_rows(article) -> list:
+    """The rows of a figure page's parameters block that give the value a re-run types: the figure's id, beside its
+    name for a re-run (``figure_id``). The one place a figure's id is the reader's word."""
+    return [
+        tr
+        for section in article.select("section#parameters")
+        for tr in section.select("tr")
+        if any(c.get_text().strip() == "figure_id" for c in tr.select("code"))
+    ]
+
+
+def plain_ids(html: str, ids: dict) -> list:
+    """``[(what, id, context)]`` of every identifier of ``ids`` standing as plain text in the article of ``html``:
+    outside code, links, maths and the parameters block's re-run row (:func:`_rerun_rows`)."""
+    from bs4 import BeautifulSoup
+
+    soup = BeautifulSoup(html, "html.parser")
+    article = soup.select_one("article") or soup
+    for tag in _rerun_rows(article) + article.select(_NOT_PROSE):
+        tag.decompose()
+    text = " ".join(article.get_text(" ").split())
+    rx = _id_pattern(ids)
+    return [(ids[m.group(0)], m.group(0), text[max(0, m.start() - 40) : m.end() + 30]) for m in rx.finditer(text)]
+
+
+def _figure_and_claim_ids() -> tuple:
+    """``(figure ids, claim ids)``, each ``{id: what it is}``, read from the book's own files (:func:`_ids`)."""
+    ids = _ids()
+    return (
+        {k: v for k, v in ids.items() if v == "a figure id"},
+        {k: v for k, v in ids.items() if v == "a claim id"},
+    )
+
+
+def test_the_plain_id_check_catches_an_id_in_prose_and_not_in_code_links_or_the_rerun_row():
+    ids = {"wiki-mu2": "a figure id", "wiki-mu2.394": "a figure id", "paper-radius": "a claim id"}
+    rerun = (
+        '<section id="parameters"><table><tr><td><p>figure</p></td><td><p>wiki-mu2</p></td>'
+        "<td><p><code>figure_id</code></p></td></tr></table></section>"
+    )
+    bad = [
+        "<article><p>2 stay within (wiki-mu2.394, gallery) and more.</p></article>",
+        "<article><table><tr><td>wiki-mu2</td><td>μ = 2</td></tr></table></article>",
+        "<article><p>wiki-mu2: run backwards.</p></article>",
+        "<article><p>as the ledger judges them (paper-radius).</p></article>",
+        # the re-run row is exempt only in the parameters block, and only the row that names figure_id
+        "<article><table><tr><td>wiki-mu2</td><td><code>figure_id</code></td></tr></table></article>",
+        f"<article>{rerun}<p>and wiki-mu2 again</p></article>",
+    ]
+    good = [
+        '<article><p>see <a href="wiki-mu2.394.html">μ = 2.394, θ₀ = +90°</a>.</p></article>',
+        "<article><pre>sam figure wiki-mu2</pre><p>run <code>wiki-mu2.394</code></p></article>",
+        '<article><div class="cell_input">x = "wiki-mu2"</div></article>',
+        f"<article>{rerun}</article>",
+        "<article><p>wiki-mu2x and xwiki-mu2 and wiki-mu2-heart</p></article>",
+        "<p>wiki-mu2 outside the article</p><article><p>prose</p></article>",
+    ]
+    assert_catches(lambda s: plain_ids(s, ids), bad, good)
+    # "wiki-mu2" in "wiki-mu2.394" is the longer id, found once
+    assert [i for _, i, _ in plain_ids(bad[0], ids)] == ["wiki-mu2.394"]
+
+
+def _all_book_pages():
+    return [pytest.param(p, id=p.relative_to(HTML).with_suffix("").as_posix()) for p in book_pages(HTML)]
+
+
+@pytest.mark.build
+@pytest.mark.parametrize("page", _all_book_pages())
+def test_no_figure_id_stands_as_plain_text_in_a_built_page(page):
+    """Every page, the provenance record included: its table of executed notebooks names each page by its title (a
+    link); a figure's id is the reader's word only where a re-run types it (the parameters block's re-run row)."""
+    figures, _ = _figure_and_claim_ids()
+    found = plain_ids(page.read_text(encoding="utf-8"), figures)
+    assert found == [], f"{page.name}: {len(found)} figure ids as plain text: " + "; ".join(
+        f"{i!r} in ...{c}..." for _, i, c in found[:6]
+    )
+
+
+@pytest.mark.build
+@pytest.mark.xfail(
+    strict=True,
+    reason="open: claim ids still stand as plain text (the ledger's entry headings '(wiki-1) · reproduced' and the "
+    "claims about claims, the conclusions, the derivation and Poincaré pages' 'claim wiki-10')",
+)
+def test_no_claim_id_stands_as_plain_text_in_the_built_book():
+    buildkit.require((HTML / "index.html").exists(), "the book is not built (make book)")
+    _, claims = _figure_and_claim_ids()
+    found = {p.name: n for p in book_pages(HTML) if (n := len(plain_ids(p.read_text(encoding="utf-8"), claims)))}
+    assert found == {}, found
