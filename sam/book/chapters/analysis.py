@@ -137,6 +137,14 @@ def figures_values(ctx: LedgerContext) -> dict:
     }
 
 
+def _periodic_label(key, spec, entries, link: bool = True) -> str:
+    """How the analysis chapter names one of :data:`PERIODIC_CHECKS`: a catalogue figure by its title (a link to its
+    page when ``link``), Program 1's comment by its case (never by the key, an id)."""
+    if spec is None:
+        return page_link(key, figure_titles(entries)) if link else figure_titles(entries)[key]
+    return f"Program 1's comment, {V.case_label(*spec)}"
+
+
 def periodic_table(ctx: LedgerContext) -> tuple:
     """``(headers, rows)``: for each of :data:`PERIODIC_CHECKS`, the nearest exactly periodic orbit."""
     headers = [
@@ -154,7 +162,7 @@ def periodic_table(ctx: LedgerContext) -> tuple:
     rows = []
     for key, spec in PERIODIC_CHECKS:
         mu, th, d, t_ret, p = ctx.periodic_orbit(key, spec)
-        label = page_link(key, figure_titles(ctx.entries)) if spec is None else f"{key} (Program 1's comment)"
+        label = _periodic_label(key, spec, ctx.entries)
         rows.append(
             (
                 label,
@@ -181,10 +189,11 @@ def periodic_values(ctx: LedgerContext) -> dict:
     def near(mu, p):
         return p.found and abs(p.mu - mu) <= PRINTED_ROUNDING
 
-    inside = [k for k, (mu, _, _, _, p) in found if near(mu, p)]
-    outside = [(k, mu, p) for k, (mu, _, _, _, p) in found if not near(mu, p)]
+    specs = dict(PERIODIC_CHECKS)
+    inside = [_periodic_label(k, specs[k], ctx.entries) for k, (mu, _, _, _, p) in found if near(mu, p)]
+    outside = [(_periodic_label(k, specs[k], ctx.entries), mu, p) for k, (mu, _, _, _, p) in found if not near(mu, p)]
     return {
-        "periodic_inside": ", ".join(inside) or "none",
+        "periodic_inside": "; ".join(inside) or "none",
         "periodic_outside": "; ".join(
             f"{k} (nearest $\\mu^*$ = {p.mu:.5f}, period {p.period:.3f} s, {abs(p.mu - mu):.4f} away)"
             for k, mu, p in outside

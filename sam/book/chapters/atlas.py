@@ -18,6 +18,7 @@ from sam.analysis import sweeps
 from sam.analysis.classify import RADIUS_SLACK, within_radius
 from sam.analysis.sweeps import SweepRow, as_columns
 from sam.book import runstore
+from sam.book.pages.links import linker
 from sam.book.pages.report import markdown_table
 from sam.core.params import check_finite
 from sam.core.trajectory import STATUSES
@@ -189,12 +190,14 @@ def radius_values(atlas: Atlas, theta0_deg: float) -> dict:
         )
     else:
         farthest = "No run of the sweep is completed and bounded."
-    within = [e.id for e, row in atlas.marks if row.status == "completed" and within_radius(row.r_max, r0)]
-    beyond = [e.id for e, row in atlas.marks if row.status == "completed" and not within_radius(row.r_max, r0)]
+    link = linker(e for e, _ in atlas.marks)
+    within = [link(e.id) for e, row in atlas.marks if row.status == "completed" and within_radius(row.r_max, r0)]
+    beyond = [link(e.id) for e, row in atlas.marks if row.status == "completed" and not within_radius(row.r_max, r0)]
     if atlas.marks:
+        # the titles hold commas ("μ = 2, θ₀ = +90°"): the list is parted by semicolons
         figures = (
             f"Of the catalogue figures released this way (table below), {len(within)} stay within $r_0$ "
-            f"({', '.join(within) or 'none'}) and {len(beyond)} go beyond it ({', '.join(beyond) or 'none'})."
+            f"({'; '.join(within) or 'none'}) and {len(beyond)} go beyond it ({'; '.join(beyond) or 'none'})."
         )
     else:
         figures = "No catalogue figure is released this way."
@@ -218,11 +221,12 @@ def marks_table(atlas: Atlas) -> str:
     """Markdown table of the catalogue figures on the atlas (or a sentence when there are none)."""
     if not atlas.marks:
         return "No catalogue figure has this release and a $\\mu$ in the range."
+    link = linker(e for e, _ in atlas.marks)
     return markdown_table(
         ["figure", "$\\mu$", "outcome", "$t_{end}$ (s)", "$r_{min}$ (m)", "$r_{max}$ (m)", "energy bound (m)"],
         [
             (
-                e.id,
+                link(e.id),
                 f"{row.mu:g}",
                 row.status,
                 f"{row.t_end:.3f}",

@@ -30,6 +30,7 @@ from sam.analysis.collision import (
 )
 from sam.book import runstore
 from sam.book.catalogue import FigureEntry, get_entry
+from sam.book.pages.links import figure_titles, page_link
 from sam.book.pages.report import markdown_table
 from sam.core.integrate import simulate
 from sam.core.runspec import DT, T_MAX, check_finite, check_positive
@@ -312,7 +313,7 @@ def first_order(ch: Collisions, c) -> float:
 def sequence_heading(entry: FigureEntry, c) -> str:
     """The line above :func:`sequence_table` for the catalogue launch ``entry`` and its limit ``c``."""
     return (
-        f"**{entry.id}** (launch {entry.theta0:g} deg, $v$ = {c.speed:g} m/s, {len(c.eps)} launches from "
+        f"**{page_link(entry.id, figure_titles([entry]))}** ($v$ = {c.speed:g} m/s, {len(c.eps)} launches from "
         f"$\\varepsilon_0$ = {c.eps[0]:g} m, threshold {c.threshold:g} $\\varepsilon$, DOP853 at rtol {c.rtol:g}):"
     )
 

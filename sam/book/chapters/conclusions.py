@@ -164,7 +164,7 @@ def parting_sentence(rows) -> str | None:
         return None
     return (
         "Where the two integrations part (agreement time as a fraction of the time both reached): "
-        + ", ".join(f"{r['id']} {r['agreement_fraction']:.0%}" for r in short)
+        + "; ".join(f"{P.page_link(r['id'])} {r['agreement_fraction']:.0%}" for r in short)
         + "."
     )
 

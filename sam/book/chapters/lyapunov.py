@@ -16,6 +16,7 @@ from sam.analysis import classify as C
 from sam.analysis.diagnostics import LyapunovResult, lyapunov
 from sam.analysis.vocabulary import case_label
 from sam.book.catalogue import get_entry
+from sam.book.pages.links import figure_titles, page_link
 from sam.core.runspec import check_positive
 
 __all__ = [
@@ -131,12 +132,16 @@ def runs_table(lr: LyapunovRuns) -> tuple:
     :data:`sam.analysis.classify.LYAP_MIN_TIME`)."""
     headers = ["orbit", "run", "T reached (s)", "$\\lambda(T/2)$ (1/s)", "$\\lambda(T)$ (1/s)", "ratio", "verdict"]
     rows = []
+    titles = figure_titles()
     for label, res in lr.runs:
         lam, half, chaotic = C.chaos_verdict(res)
         verdict = "chaotic" if chaotic else ("regular" if res.t_reached >= C.LYAP_MIN_TIME else "undefined (singular)")
+        # a catalogue figure's run ("paper-mu8.9 (μ = 8.9, θ₀ = −90°)", as the figure's legend labels it) is named
+        # in the table by its title, a link to its page
+        fid = label.partition(" (")[0]
         rows.append(
             (
-                label,
+                page_link(fid, titles) if fid in titles else label,
                 res.status,
                 f"{res.t_reached:.1f}",
                 f"{half:.4f}",

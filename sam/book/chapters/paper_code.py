@@ -18,6 +18,7 @@ from sam.analysis import paper
 from sam.analysis.vocabulary import case_label
 from sam.book import runstore
 from sam.book.catalogue import get_entry, load_catalogue, paper_figures
+from sam.book.pages.links import page_link
 
 __all__ = [
     "REPORT_FILE",
@@ -147,7 +148,6 @@ def checks_table(checks) -> tuple:
     ``sam.simulate``."""
     headers = [
         "figure",
-        "caption",
         "grid points computed",
         "outcome",
         "stop index equal",
@@ -155,10 +155,10 @@ def checks_table(checks) -> tuple:
         "bit-identical",
         "listing run time (s)",
     ]
+    titles = {c.figure_id: c.title for c in _checks(checks)}
     return headers, [
         (
-            c.figure_id,
-            c.title,
+            page_link(c.figure_id, titles),
             f"{c.points:,}",
             c.status,
             _yes(c.stop_equal),

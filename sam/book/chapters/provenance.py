@@ -18,6 +18,7 @@ from pathlib import Path
 
 from sam.book.build import citation
 from sam.book.build.plan import PROVENANCE
+from sam.book.pages.links import page_link
 from sam.book.pages.report import execution_rows, npm_versions, package_versions
 from sam.core.paths import REPO_ROOT
 
@@ -107,9 +108,14 @@ def executions_table(prov: dict) -> tuple:
     """``(headers, rows)``: one row per notebook execution recorded in ``prov`` (:func:`read_provenance`),
     in the order of :func:`sam.book.pages.report.execution_rows`."""
     return (
-        ["notebook", "kind", "execution time (s)", "executed at (UTC)"],
-        # the ISO time's "T" as a space: the date and the time may go on two lines of a narrow cell, never a number
-        [(name, kind, f"{sec:.1f}", _when(when)) for name, kind, sec, when in execution_rows(_provenance(prov))],
+        ["page", "kind", "execution time (s)", "executed at (UTC)"],
+        # each executed notebook is the page it made, named by its title (a link: a figure's reader title, a chapter's
+        # heading), not by its run name; the ISO time's "T" as a space: the date and the time may go on two lines of
+        # a narrow cell, never a number
+        [
+            (page_link(name), kind, f"{sec:.1f}", _when(when))
+            for name, kind, sec, when in execution_rows(_provenance(prov))
+        ],
     )
 
 

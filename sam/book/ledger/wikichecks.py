@@ -360,7 +360,7 @@ def check_singular_reversal(ctx, spec):
             )
         piv.append(
             Case(
-                e.id,
+                e.title,
                 b.status == "singular",
                 f"run backwards from $r_0$ = {e.r0:g} m it reaches $r \\le 0.01\\, r_0$ after {b.t_end * 1e3:.3f} ms "
                 f"({b.status})",

@@ -122,7 +122,7 @@ def test_the_sequence_table_has_a_row_per_launch_and_leaves_the_undefined_orders
     assert lines[2].startswith(f"| {c.eps[0]:.4g} | {c.launch_speeds[0]:.6f} | {c.tg_over_v[0]:.7f} | |")
     assert lines[-1].startswith(f"| $\\to 0$ (Richardson) | {c.speed:g} | **{c.tg_over_v_limit:.7f}**")
     assert C.sequence_heading(ch.tear, c).startswith(
-        f"**pivot-mu3-teardrop** (launch 30 deg, $v$ = 3 m/s, {SMALL['limit_halvings'] + 1} launches"
+        f"**[{ch.tear.title}](pivot-mu3-teardrop.ipynb)** ($v$ = 3 m/s, {SMALL['limit_halvings'] + 1} launches"
     )
 
 

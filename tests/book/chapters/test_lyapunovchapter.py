@@ -36,9 +36,17 @@ def test_runs_are_the_five_orbits_with_the_notebooks_parameters(lyap):
 def test_runs_table_has_one_row_per_orbit_with_its_verdict(lyap):
     headers, rows = L.runs_table(lyap)
     assert len(headers) == 7 and len(rows) == 5 and all(len(r) == 7 for r in rows)
+    from sam.book.pages.links import figure_titles
+
+    titles = figure_titles()
+    # a catalogue figure's run is named by its title, a link to its page (its id stays in the figure's legend only)
+    linked = [f"[{titles[fid]}]({fid}.ipynb)" for fid in ("paper-mu8.9", "paper-mu10")]
+    assert [r[0] for r in rows[3:]] == linked
     for (label, res), row in zip(lyap.runs, rows, strict=True):
         lam, half, chaotic = C.chaos_verdict(res)
-        assert row[:5] == (label, res.status, f"{res.t_reached:.1f}", f"{half:.4f}", f"{lam:.4f}")
+        fid = label.partition(" (")[0]
+        want = f"[{titles[fid]}]({fid}.ipynb)" if fid in titles else label
+        assert row[:5] == (want, res.status, f"{res.t_reached:.1f}", f"{half:.4f}", f"{lam:.4f}")
         assert row[6] == (
             "**chaotic**"
             if chaotic

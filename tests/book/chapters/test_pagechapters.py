@@ -106,9 +106,11 @@ def test_paper_entries_are_the_figures_with_the_paper_roles():
 def test_checks_table_and_summary_count_the_fake_checks():
     checks = [_check("paper-mu10", points=1001), _check("wiki-mu2.394", points=2001, identical=False)]
     headers, rows = PC.checks_table(checks)
-    assert len(headers) == 8 and len(rows) == 2
-    assert rows[0][2:7] == ("1,001", "completed", "yes", "0.0", "yes") and rows[0][7] == "1.50"
-    assert rows[1][4] == rows[1][6] == "**no**"
+    # one column names the figure: its title as a link to its page (never its id beside it)
+    assert len(headers) == 7 and len(rows) == 2 and "caption" not in headers
+    assert rows[0][0] == "[title of paper-mu10](paper-mu10.ipynb)"
+    assert rows[0][1:6] == ("1,001", "completed", "yes", "0.0", "yes") and rows[0][6] == "1.50"
+    assert rows[1][3] == rows[1][5] == "**no**"
     s = _paper_code_prose(checks=PC.checks_values(checks))
     assert (
         "**1 of 2** figures bit-identical; verdict *this book's integrator reproduces the paper's program bit for "
@@ -291,7 +293,7 @@ def test_figures_table_sentences_and_counts():
     )
     assert "ladder of four tolerances" in s  # one tolerance is never quoted as the orbit's answer
     assert CC.integrator_sentence([ROWS[0], ROWS[2]]) == "All 2 figures end the same way under both integrators."
-    assert CC.parting_sentence(ROWS).endswith("reached): b 25%, a 50%.")
+    assert CC.parting_sentence(ROWS).endswith("reached): [](b.ipynb) 25%; [](a.ipynb) 50%.")
     assert CC.parting_sentence([ROWS[2]]) is None
 
 
@@ -433,7 +435,10 @@ def test_software_and_npm_tables():
 
 def test_executions_table_and_summary(tmp_path):
     headers, rows = PV.executions_table(PROV)
-    assert len(headers) == 4 and rows == [("a", "figure", "1.2", "t2"), ("b", "chapter", "2.0", "t1")]
+    assert len(headers) == 4 and rows == [
+        ("[](a.ipynb)", "figure", "1.2", "t2"),
+        ("[](b.ipynb)", "chapter", "2.0", "t1"),
+    ]
     values = PV.executions_values(PROV)
     assert chapterprose.pasted("provenance", "provenance") == set(values)
     text = chapterprose.render("provenance", "provenance", values)
