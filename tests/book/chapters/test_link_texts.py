@@ -165,3 +165,91 @@ def test_the_check_finds_an_id_used_as_link_text():
         claims[0],
     ]
     assert link_texts(f"{{ref}}`{claims[1]}`") == [claims[1]]
+
+
+# -- no figure id as plain text: the functions that name figures in sentences and tables ---------------------------
+def _plain(md: str) -> str:
+    """``md`` without its link targets (``](page.ipynb)``), where a figure's id is the page's file name."""
+    return re.sub(r"\]\([^)]*\)", "]", md)
+
+
+def _id_words(md: str, ids) -> list:
+    alts = "|".join(re.escape(i) for i in sorted(ids, key=len, reverse=True))
+    return sorted(set(re.findall(rf"(?<![\w.-])(?:{alts})(?![\w-]|\.\d)", _plain(md))))
+
+
+def _named_figures() -> dict:
+    """``{what: Markdown}``: what each function that names catalogue figures in a sentence or a table writes, fed
+    every figure of the catalogue (so the next figure is checked by itself)."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from sam.analysis import paper
+    from sam.book.chapters import analysis as A
+    from sam.book.chapters import atlas as AT
+    from sam.book.chapters import collisions as CO
+    from sam.book.chapters import conclusions as CC
+    from sam.book.chapters import lyapunov as L
+    from sam.book.chapters import paper_code as PC
+    from sam.book.chapters import provenance as PV
+
+    entries = load_catalogue()
+    n = len(entries)
+    rows = [
+        SimpleNamespace(mu=e.mu, status="completed", t_end=80.0, r_min=0.1, r_max=0.5 + k, energy_bound=9.0)
+        for k, e in enumerate(entries)
+    ]
+    cols = {k: np.array([getattr(r, k) for r in rows]) for k in ("mu", "status", "r_max", "energy_bound")}
+    atlas = SimpleNamespace(cols=cols, r0=1.0, marks=list(zip(entries, rows, strict=True)))
+    limit = SimpleNamespace(speed=3.0, eps=[0.01, 0.005], threshold=0.5, rtol=1e-6)
+    parting = [
+        {"id": e.id, "agrees_throughout": False, "agreement_fraction": (k + 1) / (n + 1)} for k, e in enumerate(entries)
+    ]
+    checks = [
+        paper.FigureCheck(
+            figure_id=e.id,
+            title=e.title,
+            points=11,
+            status="completed",
+            stop_equal=True,
+            max_abs_diff=0.0,
+            bit_identical=True,
+            listing_seconds=0.1,
+            stdout="",
+        )
+        for e in entries
+    ]
+    prov = {"notebooks": {e.id: {"kind": "figure", "seconds": 1.0, "executed_at": "t"} for e in entries}}
+    table = lambda ht: "\n".join(" | ".join(map(str, r)) for r in [ht[0], *ht[1]])  # noqa: E731
+    return {
+        "analysis: periodic labels": "\n".join(
+            [A._periodic_label(k, s, entries) for k, s in A.PERIODIC_CHECKS]
+            + [A._periodic_label(e.id, None, entries) for e in entries]
+        ),
+        "atlas: radius sentence": AT.radius_values(atlas, 90.0)["radius_figures"],
+        "atlas: marks table": AT.marks_table(atlas),
+        "collisions: sequence headings": "\n".join(CO.sequence_heading(e, limit) for e in entries),
+        "conclusions: parting": CC.parting_sentence(parting),
+        "lyapunov: runs table": table(L.runs_table(L.lyapunov_runs(2.0, 0.01, 1e-8, 0.25))),
+        "paper code: checks table": table(PC.checks_table(checks)),
+        "provenance: executions": table(PV.executions_table(prov)),
+    }
+
+
+def test_sentences_and_tables_name_figures_by_their_titles_never_by_their_ids():
+    """A figure is named by its title (a link, or plain), never by its id: "2 stay within $r_0$ (wiki-mu1.667,
+    gallery-mu2)" on the atlas page, a column of ids beside the titles on the paper-code page, the Lyapunov table's
+    "paper-mu8.9 (μ = 8.9, θ₀ = −90°)" and the provenance's run names were such."""
+    from sam.book.chapters.analysis import PERIODIC_CHECKS
+
+    _, figures = _ids()
+    ids = set(figures) | {k for k, _ in PERIODIC_CHECKS}  # "code-mu4.177": Program 1's comment, named by its case
+    named = _named_figures()
+    bad = {what: _id_words(md, ids) for what, md in named.items()}
+    assert {k: v for k, v in bad.items() if v} == {}
+    # the test can fail: every piece names figures, by links whose targets hold the ids left out above
+    assert all(link_texts(md) for md in named.values()), [k for k, md in named.items() if not link_texts(md)]
+    assert _id_words("see wiki-mu21 and [x](wiki-mu2.394.ipynb)", ids) == ["wiki-mu21"]
+    # the Lyapunov table links its two catalogue figures; the other three rows are cases without a page
+    assert sum("](paper-mu" in line for line in named["lyapunov: runs table"].splitlines()) == 2
