@@ -208,7 +208,14 @@ def messages_table(checks, outdir=None) -> tuple:
     ``sam`` prints for the same catalogue figure (its stored run in ``outdir``, :mod:`sam.book.runstore`)."""
     late = [c for c in _checks(checks) if c.status != "completed"]
     runs = runstore.runs_for([get_entry(c.figure_id) for c in late], outdir)
-    rows = [(c.figure_id, " / ".join(c.stdout.strip().splitlines()), runs[c.figure_id].message) for c in late]
+    rows = [
+        (
+            page_link(c.figure_id, {c.figure_id: c.title}),
+            " / ".join(c.stdout.strip().splitlines()),
+            runs[c.figure_id].message,
+        )
+        for c in late
+    ]
     return ["figure", "the listing prints (patched)", "sam prints"], rows
 
 

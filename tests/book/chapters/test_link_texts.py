@@ -181,6 +181,7 @@ def _id_words(md: str, ids) -> list:
 def _named_figures() -> dict:
     """``{what: Markdown}``: what each function that names catalogue figures in a sentence or a table writes, fed
     every figure of the catalogue (so the next figure is checked by itself)."""
+    from dataclasses import replace
     from types import SimpleNamespace
 
     import numpy as np
@@ -233,6 +234,7 @@ def _named_figures() -> dict:
         "conclusions: parting": CC.parting_sentence(parting),
         "lyapunov: runs table": table(L.runs_table(L.lyapunov_runs(2.0, 0.01, 1e-8, 0.25))),
         "paper code: checks table": table(PC.checks_table(checks)),
+        "paper code: messages table": table(PC.messages_table([replace(c, status="singular") for c in checks[:2]])),
         "provenance: executions": table(PV.executions_table(prov)),
     }
 

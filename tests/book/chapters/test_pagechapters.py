@@ -132,7 +132,10 @@ def test_messages_table_only_for_the_runs_that_did_not_complete():
     checks = [_check("wiki-mu2.394"), _check("paper-mu10", status="singular", stdout="first\nsecond\n")]
     headers, rows = PC.messages_table(checks)
     assert headers == ["figure", "the listing prints (patched)", "sam prints"]
-    assert rows == [("paper-mu10", "first / second", get_entry("paper-mu10").simulate().message)]
+    # the figure by its title, a link to its page (never its id)
+    assert rows == [
+        ("[title of paper-mu10](paper-mu10.ipynb)", "first / second", get_entry("paper-mu10").simulate().message)
+    ]
     assert PC.messages_table(checks[:1])[1] == []
 
 
