@@ -19,6 +19,7 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
+from sam.analysis.robustness import STEP_FACTORS
 from sam.analysis.vocabulary import T_MAX_SYMBOL
 from sam.core import runspec
 from sam.core.paths import REPO_ROOT
@@ -38,8 +39,12 @@ __all__ = [
     "standalone_page",
 ]
 
-#: The steps offered for ``dt`` (s): a SelectionSlider over 1e-4 .. 1e-2.
-DT_OPTIONS = (1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2)
+#: The steps offered for ``dt`` (s), a SelectionSlider: every rung of the robustness study's ladder at the paper's
+#: step (:data:`sam.analysis.robustness.STEP_FACTORS` times :data:`sam.core.runspec.DT`: 2, 1, 0.5, 0.25 and
+#: 0.1 ms, so that a reader can redo the ladder of a figure's robustness table), 0.2 ms, and coarser steps to see
+#: the method fail. The ladder's extra rungs (0.05 and 0.025 ms, :data:`sam.analysis.robustness.EXTRA_FACTORS`)
+#: are left out: an 80-s run at them holds 1.6 and 3.2 million states, too many for a phone's browser.
+DT_OPTIONS = tuple(sorted({round(runspec.DT * f, 12) for f in STEP_FACTORS} | {2e-4, 5e-3, 1e-2}))
 
 #: Parameters of a run, in the explorer's (and the catalogue's) units and order:
 #: angles in degrees, thetadot0 in degrees/s, everything else SI (:mod:`sam.core.runspec`).

@@ -293,6 +293,9 @@ def test_typed_values_and_every_outcome(page):
     got = _type(driver, "t_max", "5.01")
     assert got["m"] == int(5.01 / 0.0001) == 50099
     check_against_simulate(got)
+    got = _type(driver, "dt", "0.00025")  # a rung of the robustness ladder (0.25 ms)
+    assert got["m"] == int(5.01 / 0.00025)
+    check_against_simulate(got)
 
     # a value outside the slider's range: one line naming the parameter and the range
     got = _type(driver, "mu", "40")
@@ -300,7 +303,10 @@ def test_typed_values_and_every_outcome(page):
     assert got["readout"] == {"status": "invalid parameters", "error": got["error"]}
     _type(driver, "mu", "3")  # the first bad value is the one named
     got = _type(driver, "dt", "0.003")
-    assert got["error"].startswith("dt must be one of 0.0001, 0.0002, 0.0005, 0.001")
+    assert (
+        got["error"] == f"dt must be one of {', '.join(f'{o:g}' for o in SE.DT_OPTIONS)} for the explorer (got 0.003)"
+    )
+    assert "0.00025" in got["error"]  # the robustness ladder's 0.25 ms rung can be typed
     print(
         f"\nstatic explorer vs sam.simulate up to the horizon, {WORST['cases']} runs so far: "
         f"max |dr| = {WORST['r']:.3g} m, max |dtheta| = {WORST['theta']:.3g} rad"
