@@ -37,7 +37,7 @@ groups:
     source: "Wikipedia's singular and μ = 3 collision orbits (Tufillaro's Type B); launch parameters chosen here, not read from the article"
   extensions:
     title: Extensions of the machine
-    source: "Pujol, Pérez, Ramis, Sierra, Luque, Tufillaro et al., 'Swinging Atwood Machine: experimental and numerical results', Physica D 239 (2010) 1067 (friction on the string; they measure an exponential energy decay); a linear damping rate gamma chosen here, not measured"
+    source: "O. Pujol, J. P. Pérez, J. P. Ramis, C. Simó, S. Simon, J. A. Weil, 'Swinging Atwood Machine: experimental and numerical results, and a theoretical study', Physica D 239 (2010) 1067-1081 (friction on the string; they measure an exponential energy decay); a linear damping rate γ chosen here, not measured"
 
 figures:
   # --- the paper's six Wikipedia comparisons --------------------------------

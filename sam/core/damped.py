@@ -1,8 +1,8 @@
-"""The SAM with linear damping on the string (Pujol et al., Physica D 239 (2010) 1067).
+"""The SAM with linear damping on the string (Pujol et al., Physica D 239 (2010) 1067-1081).
 
 Model
 -----
-Pujol, Pérez, Ramis, Sierra, Luque and Tufillaro measured an exponential decay
+Pujol, Pérez, Ramis, Simó, Simon and Weil measured an exponential decay
 of the energy of their swinging Atwood's machine and modelled the friction
 of the string on its pulleys. The simplest such friction is linear in the
 string's speed ``r'``: a Rayleigh dissipation function ``F = gamma r'^2 / 2``
