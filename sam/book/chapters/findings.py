@@ -33,6 +33,8 @@ __all__ = [
     "partly_line",
     "robustness_counts",
     "robustness_sentence",
+    "source_name",
+    "PARTLY_GLOSS",
     "picture_choice",
     "picture_markdown",
     "start_links",
@@ -94,22 +96,23 @@ def _plural(n: int, one: str, many: str) -> str:
 
 
 def verdict_sentence(ledger: dict) -> str:
-    """One sentence: how many claims the ledger checks and how many got each verdict (the refuted first, bold)."""
+    """One sentence: how many claims the ledger checks and how many got each verdict (the refuted first, bold),
+    each verdict in the ledger's own word (:data:`sam.book.ledger.rules.VERDICTS`; *partly* with a gloss)."""
     claims = ledger["claims"]
     n = {
         v: sum(c["verdict"] == v for c in claims)
         for v in (REPRODUCED, REFUTED, PARTLY, REPRODUCED_TESTABLE, REFUTED_TESTABLE, UNTESTABLE)
     }
     parts = [
-        f"**{n[REFUTED]} {'is' if n[REFUTED] == 1 else 'are'} refuted**",
-        f"{n[PARTLY]} partly right",
-        f"{n[REPRODUCED]} reproduced",
+        f"**{n[REFUTED]} {'is' if n[REFUTED] == 1 else 'are'} {REFUTED}**",
+        f"{n[PARTLY]} {PARTLY} {PARTLY_GLOSS}",
+        f"{n[REPRODUCED]} {REPRODUCED}",
     ]
     if n[REPRODUCED_TESTABLE]:
-        parts.append(f"{n[REPRODUCED_TESTABLE]} reproduced where testable")
+        parts.append(f"{n[REPRODUCED_TESTABLE]} {REPRODUCED_TESTABLE}")
     if n[REFUTED_TESTABLE]:
-        parts.append(f"{n[REFUTED_TESTABLE]} refuted where testable")
-    parts.append(f"{n[UNTESTABLE]} no computation can decide")
+        parts.append(f"{n[REFUTED_TESTABLE]} {REFUTED_TESTABLE}")
+    parts.append(f"{n[UNTESTABLE]} {UNTESTABLE}")
     return (
         f"The [claims ledger](ledger.ipynb) checks {_plural(len(claims), 'claim', 'claims')} by computation: "
         + ", ".join(parts[:-1])
@@ -119,6 +122,9 @@ def verdict_sentence(ledger: dict) -> str:
     )
 
 
+#: The plain-language gloss printed after the ledger's word *partly* (the word itself is the ledger's).
+PARTLY_GLOSS = "(right in part, wrong in part)"
+
 _SOURCE_NAMES = {
     "seed": "the paper",
     "wikipedia": "Wikipedia",
@@ -126,6 +132,13 @@ _SOURCE_NAMES = {
     "tufillaro1986": "Tufillaro",
     "project": "this book",
 }
+
+
+def source_name(claim: dict) -> str:
+    """Whose claim it is, in a few words; "as summarised here" after the source when the ledger's text of the claim
+    is the project's summary (its ``wording`` is not ``"quotation"``), not the source's words."""
+    who = _SOURCE_NAMES.get(claim["source"], claim["source"])
+    return who if claim.get("wording") == "quotation" else f"{who}, as summarised here"
 
 
 def _short(text: str, n: int) -> str:
@@ -216,15 +229,16 @@ def refuted_lines(ledger: dict, width: int = 70) -> list:
     out = []
     for c in ledger["claims"]:
         if c["verdict"] in (REFUTED, REFUTED_TESTABLE):
-            who = _SOURCE_NAMES.get(c["source"], c["source"])
+            who = source_name(c)
             first = _first_sentence(c["claim"])
             refuted = next((p for p in c["readings"][0]["parts"] if p["verdict"] == REFUTED), None)
-            if len(first) <= width or refuted is None:
-                says = f": \u201c{first}\u201d"
+            if len(first) <= width or refuted is None:  # only the source's own words between quotation marks
+                says = f": \u201c{first}\u201d" if c.get("wording") == "quotation" else f": {first}"
             else:
                 says = f": {refuted['statement'].rstrip('. ')}."
             found = refuted_finding(c)
-            tail = f" Refuted: {finish(found)}" if found else " Refuted."
+            word = REFUTED[:1].upper() + REFUTED[1:]
+            tail = f" {word}: {finish(found)}" if found else f" {word}."
             out.append(f"- {claim_link(c['id'], capital=True)} ({who}){says}{tail}")
     return out
 
@@ -236,8 +250,8 @@ def partly_line(ledger: dict) -> str | None:
     if not partly:
         return None
     return (
-        "Partly right, partly refuted: "
-        + "; ".join(f"{claim_link(c['id'])} ({_SOURCE_NAMES.get(c['source'], c['source'])})" for c in partly)
+        f"{PARTLY[:1].upper() + PARTLY[1:]} {PARTLY_GLOSS}: "
+        + "; ".join(f"{claim_link(c['id'])} ({source_name(c)})" for c in partly)
         + "."
     )
 
@@ -255,8 +269,9 @@ def robustness_counts(entries, studies) -> dict | None:
 
 
 def robustness_sentence(entries, studies) -> str:
-    """One sentence on the figures: how many outcomes are robust, artefacts of the paper's step, not decidable,
-    the artefacts linked; or that the robustness studies are not part of this build."""
+    """One sentence on the figures: how many outcomes are robust, artefacts of the paper's step, not decidable (the
+    words of :data:`sam.analysis.robustness.VERDICTS`), the artefacts linked; or that the robustness studies are not
+    part of this build."""
     from sam.analysis import robustness as RB
 
     c = robustness_counts(entries, studies)
@@ -272,9 +287,9 @@ def robustness_sentence(entries, studies) -> str:
     )
     return (
         f"{of}, the outcome (does the mass come within the threshold of the pulley?) of **{c['robust']}** is "
-        f"[robust](robustness.ipynb), **{c['artefact']}** "
-        f"{'is an artefact' if c['artefact'] == 1 else 'are artefacts'} of the paper's time step{which} "
-        f"and **{c['undecidable']}** {'is' if c['undecidable'] == 1 else 'are'} not decidable at this precision."
+        f"[{RB.ROBUST}](robustness.ipynb), **{c['artefact']}** {'is an' if c['artefact'] == 1 else 'are each an'} "
+        f"*{RB.ARTEFACT}*{which} "
+        f"and **{c['undecidable']}** {'is' if c['undecidable'] == 1 else 'are'} *{RB.UNDECIDABLE}*."
     )
 
 

@@ -53,7 +53,7 @@ LEDGER = {
             counterexample="wiki-mu1.173: r_max = 4.28 r0 (page: wiki-mu1.173)",
         ),
         _claim("pujol-x", REFUTED, "pujol2010"),
-        _claim("wiki-4", PARTLY, "wikipedia"),
+        {**_claim("wiki-4", PARTLY, "wikipedia"), "wording": "summary"},
         _claim("paper-nice", UNTESTABLE),
     ],
 }
@@ -144,7 +144,7 @@ def test_signed_zero_is_never_printed():
 def test_verdict_sentence_counts_every_claim():
     s = FC.verdict_sentence(LEDGER)
     assert s.startswith("The [claims ledger](ledger.ipynb) checks 5 claims by computation: **2 are refuted**")
-    assert "1 partly right" in s and "1 reproduced" in s and "1 no computation can decide" in s
+    assert f"1 partly {FC.PARTLY_GLOSS}" in s and "1 reproduced" in s and "1 not testable by computation" in s
     one = {"claims": LEDGER["claims"][1:2]}
     assert "checks 1 claim by computation: **1 is refuted**" in FC.verdict_sentence(one)
 
@@ -160,7 +160,8 @@ def test_each_refuted_claim_in_one_line_with_its_link():
     assert "\n" not in lines[0]
     assert lines[1] == "- {ref}`Pujol-x <pujol-x>` (Pujol et al.): \u201cWhat pujol-x says.\u201d Refuted."
     assert FC.partly_line(LEDGER) == (
-        "Partly right, partly refuted: {ref}`every kind of motion occurs <wiki-4>` (Wikipedia)."
+        "Partly (right in part, wrong in part): {ref}`every kind of motion occurs <wiki-4>` "
+        "(Wikipedia, as summarised here)."
     )
     assert FC.partly_line({"claims": []}) is None
 
@@ -257,8 +258,8 @@ def test_robustness_counts_and_sentence():
     assert FC.robustness_counts(ENTRIES, STUDIES) == {"n": 3, "robust": 1, "artefact": 1, "undecidable": 1}
     s = FC.robustness_sentence(ENTRIES, STUDIES)
     assert s.startswith("Of the 3 rebuilt figures, the outcome")
-    assert "**1** is an artefact of the paper's time step ([\u03bc = 8.9](paper-mu8.9.ipynb))" in s
-    assert "**1** is not decidable" in s
+    assert "**1** is an *artefact of the paper's step* ([\u03bc = 8.9](paper-mu8.9.ipynb))" in s
+    assert "**1** is *not decidable at this precision*" in s
     partial = FC.robustness_sentence(ENTRIES, {"wiki-mu21": STUDIES["wiki-mu21"]})
     assert partial.startswith("Of the 1 rebuilt figures studied (of 3)")
     assert FC.robustness_counts(ENTRIES, {}) is None
@@ -285,7 +286,7 @@ def test_first_screen_blocks_in_order(tmp_path):
     assert blocks[2].startswith("Of the 3 rebuilt figures")
     assert blocks[3].startswith("The [claims ledger]") and blocks[3].endswith("The refuted ones:")
     assert blocks[4].count("\n") == 1  # two refuted claims, one line each
-    assert blocks[5].startswith("Partly right")
+    assert blocks[5].startswith("Partly (right in part")
     assert "not part of this build" in FC.findings_markdown(FC.Findings(ENTRIES, None, {}))[2]
 
 
@@ -297,3 +298,48 @@ def test_load_reads_the_ledger_and_refuses_what_is_not_one(tmp_path):
     (tmp_path / "ledger.json").write_text("[1, 2]")
     with pytest.raises(ValueError, match="not a claims ledger"):
         FC.load(tmp_path)
+
+
+#: Stems of the words a verdict is said in: what remains of them once the homes' own words are taken out is a
+#: second word for a verdict.
+_VERDICT_STEMS = ("partly", "reproduc", "refut", "testable", "decid", "robust", "artefact", "artifact", "right")
+
+
+def _without_homes_words(text: str) -> str:
+    import re
+
+    from sam.book.ledger.rules import VERDICTS
+
+    text = re.sub(r"\]\([^)]*\)|<[^>]*>", "]", text)  # link targets are not read
+    text = text.replace(FC.PARTLY_GLOSS, "")
+    for word in sorted(VERDICTS + RB.VERDICTS, key=len, reverse=True):
+        text = re.sub(re.escape(word), "", text, flags=re.IGNORECASE)
+    return text.lower()
+
+
+def test_every_verdict_word_the_landing_prints_is_a_homes_word():
+    from sam.book.ledger.rules import REFUTED_TESTABLE, REPRODUCED_TESTABLE
+
+    claims = [*LEDGER["claims"], _claim("a", REPRODUCED_TESTABLE), _claim("b", REFUTED_TESTABLE, statement="")]
+    texts = FC.findings_markdown(FC.Findings(ENTRIES, {"sources": {}, "claims": claims}, STUDIES))
+    one = {"wiki-mu21": STUDIES["wiki-mu21"]}
+    texts += [FC.robustness_sentence(ENTRIES, one), FC.verdict_sentence({"claims": claims[1:2]})]
+    left = [(stem, t) for t in texts for stem in _VERDICT_STEMS if stem in _without_homes_words(t)]
+    assert left == []
+    # the check finds the old words
+    for old in (
+        "3 partly right, partly refuted",
+        "2 no computation can decide",
+        "an artefact of the paper's time step",
+    ):
+        assert any(stem in _without_homes_words(old) for stem in _VERDICT_STEMS), old
+
+
+def test_a_summary_is_said_to_be_one_and_never_quoted():
+    summary = {**_claim("wiki-9", REFUTED, "wikipedia", text="Short summary."), "wording": "summary"}
+    quoted = _claim("wiki-8", REFUTED, "wikipedia", text="Short words.")
+    lines = FC.refuted_lines({"claims": [summary, quoted]})
+    assert "(Wikipedia, as summarised here): Short summary." in lines[0] and "\u201c" not in lines[0]
+    assert "(Wikipedia): \u201cShort words.\u201d" in lines[1]
+    partly = FC.partly_line({"claims": [{**summary, "verdict": PARTLY}, {**quoted, "verdict": PARTLY}]})
+    assert "(Wikipedia, as summarised here);" in partly and partly.endswith("(Wikipedia).")
