@@ -20,6 +20,7 @@ from typing import NamedTuple
 from sam.book.catalogue import load_catalogue, load_groups
 from sam.book.chapters import ledger as P
 from sam.book.ledger.claims import LEDGER_FILE
+from sam.book.ledger.rules import PARTLY, REFUTED, REFUTED_TESTABLE, REPRODUCED, REPRODUCED_TESTABLE, UNTESTABLE
 from sam.book.pages.report import group_summary, load_reports, markdown_table, outcome_rows, say
 
 __all__ = [
@@ -29,6 +30,10 @@ __all__ = [
     "load",
     "read_ledger",
     "in_short",
+    "SECTION_OF",
+    "claim_sections",
+    "whole_sentences",
+    "named_claims",
     "wikipedia_sections",
     "published_and_own",
     "figures_table",
@@ -105,6 +110,102 @@ def load(outdir, catalogue=None) -> Inputs:
     return Inputs(entries, groups, rows, read_ledger(outdir))
 
 
+#: The one section of the conclusions each verdict puts a claim in (of :func:`claim_sections`' three): what its
+#: source got right, got wrong, or claims that computation cannot decide.
+SECTION_OF = {
+    REPRODUCED: "right",
+    REPRODUCED_TESTABLE: "right",
+    REFUTED: "wrong",
+    REFUTED_TESTABLE: "wrong",
+    PARTLY: "wrong",
+    UNTESTABLE: "undecided",
+}
+_SECTIONS = ("right", "wrong", "undecided")
+
+
+def whole_sentences(text: str, n: int = 200) -> str:
+    """``text``'s first sentences (ending at a full stop, outside formulas and code), as many as fit in about ``n``
+    characters and at least one; the whole text when it fits. Never a sentence cut short."""
+    text = " ".join(str(text).split())
+    if len(text) <= n:
+        return text
+    math = code = False
+    end = None
+    for i, ch in enumerate(text):
+        if ch == "$" and not code:
+            math = not math
+        elif ch == "`":
+            code = not code
+        elif not (math or code) and text.startswith(". ", i):
+            if end is not None and i + 1 > n:
+                break
+            end = i + 1
+            if i + 1 > n:
+                break
+    return text if end is None else text[:end]
+
+
+def named_claims(text: str, ledger: dict) -> str:
+    """``text`` with every claim id of ``ledger`` in it replaced by a link to the claim named by its reader title
+    (:func:`sam.book.chapters.ledger.claim_ref`), never the id."""
+    import re
+
+    ids = sorted((c["id"] for c in ledger["claims"]), key=len, reverse=True)
+    if not ids:
+        return text
+    pat = re.compile(r"(?<![\w.<-])(" + "|".join(map(re.escape, ids)) + r")(?![\w-]|\.\d)")
+    return pat.sub(lambda m: P.claim_ref(m.group(1)), text)
+
+
+def _why(part: dict) -> str:
+    """What the ledger found for one part, whole: an instance's numbers, the counterexample, or the reason."""
+    if part["verdict"] in (REPRODUCED, REPRODUCED_TESTABLE):
+        inst = next((cs for cs in part["cases"] if cs["ok"]), None)
+        return f"{inst['name']}: {inst['detail']}" if inst else part.get("reason", "")
+    if part["verdict"] == UNTESTABLE:  # the cases shown for context, every one, after the reason
+        shown = "; ".join(f"{cs['name']}: {cs['detail']}" for cs in part["cases"])
+        reason = str(part.get("reason", "")).rstrip(". ")
+        return f"{reason}: {shown}" if shown and reason else reason or shown
+    return part.get("counterexample") or part.get("reason", "")
+
+
+def claim_sections(ledger: dict, source: str) -> tuple[str, str, str]:
+    """For one source: the Markdown lists of the claims it got right, got wrong, and that computation cannot
+    decide. Each claim is in exactly one, chosen by its verdict only (:data:`SECTION_OF`), named by its reader
+    title (a link to its ledger entry); its text between quotation marks only when the ledger quotes the source
+    (``wording: quotation``; whole sentences, :func:`whole_sentences`), else marked as the project's summary; one
+    sub-item per part of its first reading with what was found, whole (claim ids named by their titles), and one
+    per other reading whose verdict differs."""
+    from sam.book.chapters.ledger import finish, page_links
+
+    ledger = _ledger(ledger)
+    lists = {k: [] for k in _SECTIONS}
+    for c in ledger["claims"]:
+        if c["source"] != source:
+            continue
+        text = whole_sentences(c["claim"])
+        said = f"\u201c{text}\u201d" if c.get("wording") == "quotation" else f"as the project summarises it: {text}"
+        lines = [f"- **{P.claim_ref(c['id'])}** (*{c['verdict']}*): {said}"]
+        parts = c["readings"][0]["parts"]
+        for p in parts:
+            why = finish(page_links(named_claims(" ".join(str(_why(p)).split()), ledger)))
+            statement = p["statement"].rstrip(". ")
+            other = next((o["id"] for o in ledger["claims"] if statement.startswith(o["id"] + ": ")), None)
+            if (
+                other is not None
+            ):  # a part that is another claim: named by its title, with its verdict (its entry says why)
+                lines.append(f"  - {P.claim_ref(other)} (*{p['verdict']}*).")
+                continue
+            label = f"{statement} (*{p['verdict']}*): " if len(parts) > 1 else ""
+            if why != "." or label:
+                lines.append(f"  - {label}{why if why != '.' else ''}".rstrip())
+        for k, r in enumerate(c["readings"][1:], 2):
+            if r["verdict"] != c["verdict"]:
+                lines.append(f"  - under reading {k} of the ledger: *{r['verdict']}*.")
+        lists[SECTION_OF[c["verdict"]]].append("\n".join(lines))
+    return tuple("\n".join(lists[k]) or "- none" for k in _SECTIONS)
+
+
 def in_short(ledger) -> list:
     """The paragraphs of "In short": the verdict counts and one sentence per source, or :data:`NO_LEDGER`."""
     if ledger is None:
@@ -115,7 +216,7 @@ def in_short(ledger) -> list:
 
 def wikipedia_sections(ledger) -> list:
     """The Wikipedia article's claims: confirmed, contradicted, not decidable, each under its bold title."""
-    right, wrong, undecided = P.right_and_wrong(_ledger(ledger), "wikipedia")
+    right, wrong, undecided = claim_sections(_ledger(ledger), "wikipedia")
     return [
         "**Confirmed by computation**\n\n" + right,
         "**Contradicted by computation**\n\n" + wrong,
@@ -124,10 +225,10 @@ def wikipedia_sections(ledger) -> list:
 
 
 def published_and_own(ledger, sources=("pujol2010", "project")) -> list:
-    """One paragraph per source of ``sources``: its claims' lists (:func:`sam.book.chapters.ledger.right_and_wrong`),
-    the empty ones left out."""
+    """One paragraph per source of ``sources``: its claims' lists (:func:`claim_sections`), the empty ones left
+    out."""
     ledger = _ledger(ledger)
-    return ["\n".join(x for x in P.right_and_wrong(ledger, src) if x != "- none") for src in sources]
+    return ["\n".join(x for x in claim_sections(ledger, src) if x != "- none") for src in sources]
 
 
 def figures_table(rows, groups) -> str:
