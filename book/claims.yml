@@ -383,14 +383,14 @@ claims:
     check: pujol
     rule: universal
   - id: pujol-inertia-uncertainty
-    title: "the pulleys' inertia, known to about 1 %"
+    title: "the pulleys' inertia, known to about 1%"
     source: pujol2010
     where: "Section 5.1 (the pulleys' moment of inertia from a fall time), as read in the arXiv preprint 0912.5168v1"
     wording: summary
-    text: 'The pulleys'' moment of inertia, from the fall of a known mass, is $I_p = 6.85 \times 10^{-6}$ kg m$^2$ with a relative uncertainty of about 1 %.'
+    text: 'The pulleys'' moment of inertia, from the fall of a known mass, is $I_p = 6.85 \times 10^{-6}$ kg m$^2$ with a relative uncertainty of about 1%.'
     readings:
-      - reading: The uncertainty of $I_p$ that their own formula and stated timing error (0.01 s) imply is about 1 %, i.e. at most twice that.
-        reason: '"About 1 %" is a statement about the propagated error; the formula and the data are printed.'
+      - reading: The uncertainty of $I_p$ that their own formula and stated timing error (0.01 s) imply is about 1%, i.e. at most twice that.
+        reason: '"About 1%" is a statement about the propagated error; the formula and the data are printed.'
     check: pujol_inertia
     rule: universal
   - id: collision-return-time

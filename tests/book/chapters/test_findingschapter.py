@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import json
+import re
 from types import SimpleNamespace
 
 import pytest
@@ -229,8 +230,8 @@ def test_no_refuted_line_ends_cut_mid_sentence():
         "- {ref}`The latter comparison images are singular <paper-latter-singular>` (the paper): \u201cThe latter set "
         "of comparison images exhibit singular motion.\u201d Refuted: 2 of 2 cases fail, e.g. "
         "[\u03bc = 1.173, \u03b8\u2080 = \u221290\u00b0](wiki-mu1.173.ipynb): completed at t = 79.999 s.",
-        "- {ref}`The pulleys' inertia, known to about 1 % <pujol-inertia-uncertainty>` (Pujol et al.): the "
-        "propagated uncertainty is about the stated 1 %. Refuted: their formula propagates 0.183, against the stated "
+        "- {ref}`The pulleys' inertia, known to about 1% <pujol-inertia-uncertainty>` (Pujol et al.): the "
+        "propagated uncertainty is about the stated 1%. Refuted: their formula propagates 0.183, against the stated "
         "1% ([](pulleys.ipynb)).",
     ]
     assert not [line for line in lines if _stops_short(line)]
@@ -343,3 +344,11 @@ def test_a_summary_is_said_to_be_one_and_never_quoted():
     assert "(Wikipedia): \u201cShort words.\u201d" in lines[1]
     partly = FC.partly_line({"claims": [{**summary, "verdict": PARTLY}, {**quoted, "verdict": PARTLY}]})
     assert "(Wikipedia, as summarised here);" in partly and partly.endswith("(Wikipedia).")
+
+
+def test_a_percentage_is_written_one_way():
+    claim = _claim("pujol-x", REFUTED, "pujol2010", text="About 1 %.", statement="about the stated 1 %")
+    claim["readings"][0]["parts"][0]["cases"] = [_case("c", False, "18.3%, against the stated 1 %", "pulleys")]
+    (line,) = FC.refuted_lines({"claims": [claim]})
+    assert re.findall(r"\d+(?:\.\d+)? ?%", line) == ["1%", "18.3%", "1%"]
+    assert FC.percent_one_way("$a % b$ and 2 %") == "$a % b$ and 2%"
