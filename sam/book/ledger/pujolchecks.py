@@ -46,7 +46,7 @@ def check_pujol_inertia(ctx, spec):
     fall = fall_time_for(float(ip.printed))
     printed_fall = inspect_default(ip_from_fall, "fall_time")
     part = universal(
-        "the propagated uncertainty is about the stated 1 %",
+        f"the propagated uncertainty is about the stated {row.published:.0%}",
         "computed relative uncertainty at most twice the stated one",
         [
             Case(
