@@ -23,6 +23,10 @@ __all__ = [
     "COMMONS_SEARCH",
     "commons_url",
     "claims_using",
+    "claim_specs",
+    "selecting_claims",
+    "figure_uses",
+    "figure_roles",
     "paper_box",
     "load_ledger",
     "page_box",
@@ -50,19 +54,125 @@ def load_ledger(outdir):
         return None
 
 
-def claims_using(ledger: dict, figure_id: str) -> list:
-    """``[(claim id, verdict, counterexample)]``: the claims whose first reading has a case on ``figure_id``;
-    ``counterexample`` when such a case fails in a universal part the ledger refuted (an existential part has no
-    counterexample: it is refuted by a result that excludes every instance)."""
+def claim_specs(path=None) -> list:
+    """The claims of ``book/claims.yml`` (:func:`sam.book.ledger.claims.load_claims`), each with its ``figures:``
+    selectors; [] when the file cannot be read."""
+    from sam.book.ledger.claims import load_claims
+
+    try:
+        return list(load_claims(path)["claims"])
+    except (OSError, ValueError):
+        return []
+
+
+def selecting_claims(entry, entries, specs) -> set:
+    """The ids of the claims whose ``figures:`` selectors (any of them, every reading's) pick ``entry``
+    (:func:`sam.book.ledger.rules.select_figures` over the catalogue ``entries``)."""
+    from sam.book.ledger.rules import select_figures
+
+    out = set()
+    for spec in specs:
+        for name, sel in (spec.get("figures") or {}).items():
+            if any(e.id == entry.id for e in select_figures(entries, sel, f"claim {spec['id']}: figures: {name}")):
+                out.add(spec["id"])
+    return out
+
+
+def _figure_cases(claim, figure_id, label=None, ids=()) -> list:
+    """``[(reading index, part, case)]``: the cases of ``claim`` on the figure: those whose evidence is the
+    figure's page and, when ``label`` is given (the claim selects the figure), those named by the figure's case
+    label whose evidence is another page that is no figure (a check that cites the page it read, such as the
+    periodic orbits')."""
+    out = []
+    for k, r in enumerate(claim.get("readings", [])):
+        for p in r["parts"]:
+            for cs in p["cases"]:
+                ev = cs.get("evidence")
+                if ev == figure_id or (label is not None and cs.get("name") == label and ev not in ids):
+                    out.append((k, p, cs))
+    return out
+
+
+def _role(part, case) -> str:
+    """How one case enters its part: a failing case of a universal statement is a counterexample, a passing one an
+    instance; a case of an existential statement is an instance or was checked and is not one."""
+    rule = part.get("rule")
+    if rule == "universal":
+        if not case["ok"] and part.get("verdict") == "refuted":
+            return "a counterexample"
+        return "an instance" if case["ok"] else "a case that fails"
+    if rule == "existential":
+        return "an instance" if case["ok"] else "checked, not an instance"
+    return "a case that holds" if case["ok"] else "a case that fails"
+
+
+#: The word that ties a role (:func:`_role`) to the statement it is a role in.
+_OF = {
+    "an instance": "of",
+    "a counterexample": "to",
+    "checked, not an instance": "of",
+    "a case that holds": "for",
+    "a case that fails": "for",
+}
+
+
+def figure_roles(cases, n_readings: int = 1) -> str:
+    """How the figure enters a claim, from its cases (``[(reading index, part, case)]``, :func:`_figure_cases`):
+    "an instance of “A”; checked, not an instance of “B” and “C”", per reading (of ``n_readings``) unless the figure
+    enters every reading the same way."""
+    by_reading = {}
+    for k, p, cs in cases:
+        roles = by_reading.setdefault(k, {})
+        st = p.get("statement")
+        roles.setdefault(_role(p, cs), [])
+        if st and st not in roles[_role(p, cs)]:
+            roles[_role(p, cs)].append(st)
+
+    def joined(sts):
+        q = [f"\u201c{s}\u201d" for s in sts]
+        return q[0] if len(q) == 1 else ", ".join(q[:-1]) + " and " + q[-1]
+
+    def words(roles):
+        return "; ".join(role + (f" {_OF[role]} " + joined(sts) if sts else "") for role, sts in roles.items())
+
+    texts = {k: words(v) for k, v in sorted(by_reading.items())}
+    if n_readings <= 1 or (len(texts) == n_readings and len(set(texts.values())) == 1):
+        return next(iter(texts.values()))
+    return "; ".join(f"reading {k + 1}: {t}" for k, t in texts.items())
+
+
+def figure_uses(ledger: dict, entry, entries=(), specs=()) -> list:
+    """``[(claim id, verdict, counterexample, roles)]``: every claim of the ledger that has a case on ``entry`` (in
+    any reading) or whose ``figures:`` selectors in ``specs`` (``book/claims.yml``) pick it, in ledger order;
+    ``roles`` says how the figure enters it (:func:`figure_roles`; for a claim that selects the figure but has no
+    case of it, that its check uses the figure without judging it on its own), ``counterexample`` whether it fails
+    a universal statement (an existential one has no counterexample: it is refuted by a result that excludes every
+    instance)."""
+    from sam.book.ledger.cases import label
+
+    entries = list(entries)
+    selected = selecting_claims(entry, entries, specs) if entries else set()
+    ids = {e.id for e in entries}
     out = []
     for c in ledger.get("claims", []):
-        cases = [(p, cs) for p in c["readings"][0]["parts"] for cs in p["cases"] if cs.get("evidence") == figure_id]
+        cases = _figure_cases(c, entry.id, label(entry) if c["id"] in selected else None, ids)
         if cases:
-            counter = any(
-                not cs["ok"] and p["verdict"] == "refuted" and p.get("rule") == "universal" for p, cs in cases
-            )
-            out.append((c["id"], c["verdict"], counter))
+            counter = any(_role(p, cs) == "a counterexample" for _, p, cs in cases)
+            out.append((c["id"], c["verdict"], counter, figure_roles(cases, len(c.get("readings", [])))))
+        elif c["id"] in selected:
+            out.append((c["id"], c["verdict"], False, "one of the figures its check uses, with no case of its own"))
     return out
+
+
+def claims_using(ledger: dict, figure_id: str, entries=(), specs=()) -> list:
+    """``[(claim id, verdict, counterexample)]``: :func:`figure_uses` without the roles; with no ``entries``, the
+    claims with a case on the figure's page."""
+    entry = next((e for e in entries if e.id == figure_id), None)
+    if entry is None:
+        from types import SimpleNamespace
+
+        entry, entries = SimpleNamespace(id=figure_id, mu=float("nan"), theta0=float("nan")), ()
+    return [u[:3] for u in figure_uses(ledger, entry, entries, specs)]
 
 
 def _paper_role(entry):
@@ -109,12 +219,12 @@ def _claim_items(used) -> str:
     return " ".join(f"*{verdict}*: {'; '.join(items)}." for verdict, items in groups.items())
 
 
-def _claims_text(ledger: dict | None, figure_id: str, shared=()) -> str:
+def _claims_text(ledger: dict | None, figure_id: str, shared=(), entries=(), specs=()) -> str:
     """What the ledger makes of the figure, in a gallery row: the claims it is a counterexample to, with their
     verdicts, and the claims that use it besides ``shared`` (the claims of its set, listed under the set's rows)."""
     if ledger is None:
         return "the ledger was not computed"
-    used = claims_using(ledger, figure_id)
+    used = claims_using(ledger, figure_id, entries, specs)
     if not used:
         return "no claim of the ledger uses it"
     from sam.book.chapters.ledger import claim_ref
@@ -154,7 +264,7 @@ def _place(e, entries) -> str:
     return f"**Image {e.paper['position']} of {n}** ({kind}, {k} of {len(same)})"
 
 
-def _row(e, entries, studies: dict, ledger: dict | None, titles: dict, shared=()) -> tuple:
+def _row(e, entries, studies: dict, ledger: dict | None, titles: dict, shared=(), specs=()) -> tuple:
     from sam.book.pages.links import page_link
 
     url = commons_url(e)
@@ -168,10 +278,10 @@ def _row(e, entries, studies: dict, ledger: dict | None, titles: dict, shared=()
         if d is not None
         else f"{page_link(e.id, titles)}: not computed"
     )
-    return (image, here, _claims_text(ledger, e.id, shared))
+    return (image, here, _claims_text(ledger, e.id, shared, entries, specs))
 
 
-def gallery_table(entries, studies: dict, ledger: dict | None) -> tuple:
+def gallery_table(entries, studies: dict, ledger: dict | None, specs=None) -> tuple:
     """``(headers, rows)``: one row per image of the paper (the entries with ``paper:``, in the paper's order), from
     the same homes as each figure page's box: its place and caption (the catalogue) with, for the Wikipedia
     comparisons, a Commons search for the article's image; the rebuilt figure (linked by its title) with its
@@ -179,7 +289,8 @@ def gallery_table(entries, studies: dict, ledger: dict | None) -> tuple:
     verdicts, linked to their entries by their reader titles, and those it is a counterexample to."""
     entries = list(entries)
     titles = {e.id: e.title for e in entries}
-    return list(GALLERY_HEADERS), [_row(e, entries, studies, ledger, titles) for e in _paper_images(entries)]
+    specs = claim_specs() if specs is None else specs
+    return list(GALLERY_HEADERS), [_row(e, entries, studies, ledger, titles, (), specs) for e in _paper_images(entries)]
 
 
 def _span(positions) -> str:
@@ -208,7 +319,7 @@ def gallery_sets(entries) -> list:
     return sets
 
 
-def gallery_markdown(entries, studies: dict, ledger: dict | None) -> str:
+def gallery_markdown(entries, studies: dict, ledger: dict | None, specs=None) -> str:
     """The paper-vs-here block of the gallery: for each run of images of which the paper says the same
     (:func:`gallery_sets`), the table of their rows (:data:`GALLERY_HEADERS`: each row names the claims the image is
     a counterexample to and those it alone of its set is a case of), then under the rows the claims of the ledger
@@ -217,15 +328,16 @@ def gallery_markdown(entries, studies: dict, ledger: dict | None) -> str:
 
     entries = list(entries)
     titles = {e.id: e.title for e in entries}
+    specs = claim_specs() if specs is None else specs
     blocks = []
     for images, quotes, earlier in gallery_sets(entries):
         span = _span([e.paper["position"] for e in images])
         shared = []
         if ledger is not None and len(images) > 1:
-            uses = [claims_using(ledger, e.id) for e in images]
+            uses = [claims_using(ledger, e.id, entries, specs) for e in images]
             ids = [set(cid for cid, _, _ in u) for u in uses]
             shared = [u for u in uses[0] if all(u[0] in i for i in ids)]
-        rows = [_row(e, entries, studies, ledger, titles, {cid for cid, _, _ in shared}) for e in images]
+        rows = [_row(e, entries, studies, ledger, titles, {cid for cid, _, _ in shared}, specs) for e in images]
         blocks.append(markdown_table(GALLERY_HEADERS, rows))
         if shared:
             blocks.append(f"The claims of the ledger that use each of {span}: {_claim_items(shared)}")
@@ -242,8 +354,11 @@ def gallery_markdown(entries, studies: dict, ledger: dict | None) -> str:
     return "\n\n".join(blocks)
 
 
-def paper_box(entry, entries, study: dict | None, ledger: dict | None) -> str:
-    """The box (MyST Markdown) of ``entry``'s page; ``entries`` the whole catalogue (for the counts)."""
+def paper_box(entry, entries, study: dict | None, ledger: dict | None, specs=None) -> str:
+    """The box (MyST Markdown) of ``entry``'s page; ``entries`` the whole catalogue (for the counts and the claims'
+    ``figures:`` selectors), ``specs`` the claims of ``book/claims.yml`` (read when None). Each claim that uses the
+    figure says how the figure enters it (:func:`figure_uses`): an instance, a counterexample, checked and not an
+    instance, never only the claim's verdict, which a non-instance does not support."""
     from sam.book.chapters.ledger import claim_reader_title, claim_ref
 
     lines = [_where(entry, entries)]
@@ -267,12 +382,9 @@ def paper_box(entry, entries, study: dict | None, ledger: dict | None) -> str:
             f"is **{study['verdict']}**."
         )
     if ledger is not None:
-        used = claims_using(ledger, entry.id)
+        used = figure_uses(ledger, entry, entries, claim_specs() if specs is None else specs)
         if used:
-            items = [
-                f"{claim_ref(cid)} ({verdict}{'; this figure is a counterexample' if counter else ''})"
-                for cid, verdict, counter in used
-            ]
+            items = [f"{claim_ref(cid)} ({verdict}; this figure: {roles})" for cid, verdict, _, roles in used]
             lines.append("Claims of the ledger that use it: " + "; ".join(items) + ".")
         else:
             lines.append("No claim of the ledger uses it as a case.")

@@ -82,8 +82,8 @@ def test_the_box_of_a_paper_figure():
     assert "\u201cFor bounded cases we see that the radius is equal to or less than one radius unit.\u201d" in box
     from sam.book.chapters.ledger import claim_ref
 
-    assert f"{claim_ref('paper-radius')} (refuted; this figure is a counterexample)" in box
-    assert f"{claim_ref('paper-first-few')} (reproduced)" in box
+    assert f"{claim_ref('paper-radius')} (refuted; this figure: a counterexample)" in box
+    assert f"{claim_ref('paper-first-few')} (reproduced; this figure: a case that holds)" in box
     assert "the outcome is **robust**" in box and FB.ARTICLE_URL in box
 
 
@@ -94,6 +94,71 @@ def test_the_box_of_a_gallery_figure_says_inferred_and_a_page_run_by_hand_has_no
     assert "**inferred**" in box and "image" not in box.split("\n")[3]
     assert FB.page_box("custom", STUDY, tmp_path) is None
     assert "No claim of the ledger uses it" in FB.paper_box(g, entries, None, {"claims": []})
+
+
+def _real_ledger():
+    import json
+
+    from sam.book.catalogue import REPO_ROOT
+
+    return json.loads((REPO_ROOT / "tests" / "baselines" / "ledger.json").read_text(encoding="utf-8"))
+
+
+def test_every_claim_whose_figures_select_a_figure_is_in_its_box_and_the_gallery():
+    """The boxes of images 1-4 quoted "In some cases this periodicity is rather complex ..." but never listed the
+    claim, whose cases cite the periodic-orbits page, not the figure: a box lists every claim whose ``figures:``
+    selectors (book/claims.yml, over the catalogue) pick the figure and every claim with a case on its page."""
+    from sam.book.chapters.ledger import claim_ref
+    from sam.book.ledger.claims import load_claims
+    from sam.book.ledger.rules import select_figures
+
+    entries, ledger = load_catalogue(), _real_ledger()
+    specs = load_claims()["claims"]
+    judged = {c["id"] for c in ledger["claims"]}
+    for e in entries:
+        expected = {
+            s["id"]
+            for s in specs
+            if any(e.id in [x.id for x in select_figures(entries, sel)] for sel in (s.get("figures") or {}).values())
+        }
+        expected |= {
+            c["id"]
+            for c in ledger["claims"]
+            for r in c["readings"]
+            for p in r["parts"]
+            for cs in p["cases"]
+            if cs["evidence"] == e.id
+        }
+        box = FB.paper_box(e, entries, None, ledger, specs)
+        for cid in sorted(expected & judged):
+            assert f"{claim_ref(cid)} (" in box, (e.id, cid)
+        assert {u[0] for u in FB.figure_uses(ledger, e, entries, specs)} == expected & judged, e.id
+    assert "paper-complex-periodicity" in {u[0] for u in FB.figure_uses(ledger, entries[0], entries, specs)}
+    md = FB.gallery_markdown(entries, {}, ledger, specs)
+    line = next(x for x in md.splitlines() if x.startswith("The claims of the ledger that use each of images 1\u2013"))
+    assert claim_ref("paper-complex-periodicity") in line, line
+
+
+def test_a_box_says_how_the_figure_enters_each_claim_never_implying_support():
+    """The mu = 8.9 and mu = 10 boxes listed "non-singular orbits exist (reproduced)" for two singular orbits: each
+    claim says, from the ledger's cases on the figure, whether it is an instance, a counterexample or checked and
+    not an instance, per reading when the readings differ."""
+    from sam.book.chapters.ledger import claim_ref
+
+    entries, ledger = load_catalogue(), _real_ledger()
+    box = {e.id: FB.paper_box(e, entries, None, ledger) for e in entries}
+    stmt = next(c for c in ledger["claims"] if c["id"] == "wiki-5")["readings"][0]["parts"][0]["statement"]
+    assert (
+        f"{claim_ref('wiki-5')} (reproduced; this figure: checked, not an instance of \u201c{stmt}\u201d)"
+        in (box["paper-mu10"])
+    )
+    assert (
+        f"{claim_ref('wiki-5')} (reproduced; this figure: reading 1: checked, not an instance of"
+        in (box["paper-mu8.9"])
+    )
+    assert f"{claim_ref('paper-radius')} (refuted; this figure: a counterexample to" in box["wiki-mu2.394"]
+    for b in box.values():  # never a bare verdict
+        assert f"{claim_ref('wiki-5')} (reproduced)" not in b
 
 
 def test_the_gallery_table_has_the_paper_s_twelve_images_in_order_from_the_box_s_homes():
@@ -116,7 +181,13 @@ def test_the_gallery_table_has_the_paper_s_twelve_images_in_order_from_the_box_s
         f"A counterexample to {claim_ref('paper-radius')} (*refuted*). A case of *partly*: {claim_ref('wiki-4')}. "
         f"*reproduced*: {claim_ref('paper-first-few')}."
     ), row[2]
-    assert rows[[e.id for e in papers].index("paper-mu10")][2] == "no claim of the ledger uses it"
+    # paper-radius's second reading selects every figure of the paper (claims.yml), so mu = 10 is one of its cases
+    assert (
+        rows[[e.id for e in papers].index("paper-mu10")][2]
+        == f"A counterexample to none. A case of *refuted*: {claim_ref('paper-radius')}."
+    )
+    no_specs = FB.gallery_table(entries, studies, LEDGER, [])[1]
+    assert no_specs[[e.id for e in papers].index("paper-mu10")][2] == "no claim of the ledger uses it"
     assert FB.gallery_table(entries, {}, None)[1][0][1:] == (
         "[\u03bc = 21, \u03b8\u2080 = +90\u00b0](wiki-mu21.ipynb): not computed",
         "the ledger was not computed",
