@@ -203,12 +203,13 @@ def gallery_markdown(catalogue=None, outdir: Path = DEFAULT_OUTDIR) -> str:
     from sam.analysis.sweeps.images import image_title
     from sam.analysis.vocabulary import T_MAX_SYMBOL
     from sam.book.catalogue import load_catalogue, load_groups
-    from sam.book.chapters.robustness import load_studies
+    from sam.book.chapters.robustness import card_text, load_studies
     from sam.book.pages import figurebox
 
     groups = load_groups(catalogue)
     entries = load_catalogue(catalogue)
-    table = figurebox.gallery_markdown(entries, load_studies(outdir, entries), figurebox.load_ledger(outdir))
+    studies = load_studies(outdir, entries)
+    table = figurebox.gallery_markdown(entries, studies, figurebox.load_ledger(outdir))
     out = [
         "# Gallery",
         "",
@@ -228,7 +229,7 @@ def gallery_markdown(catalogue=None, outdir: Path = DEFAULT_OUTDIR) -> str:
         "Every figure of the book, shown as on its own page, grouped as in the catalogue of figures.",
         "Under each figure: the caption the paper's program puts",
         "on it (for the paper's figures, the paper's caption), the outcome and the time up to which",
-        "the paper's RK4 and DOP853 agree, all from this build. Click a title for the full page.",
+        "the paper's curve follows the orbit, where the figure's solid curve ends. Click a title for the full page.",
         "",
     ]
     for gid, g in groups.items():
@@ -266,9 +267,10 @@ def gallery_markdown(catalogue=None, outdir: Path = DEFAULT_OUTDIR) -> str:
                 "",
                 f"{caption}",
                 "",
-                f"Outcome {{glue:text}}`{doc}::{e.id}/status:s` at t = {{glue:text}}`{doc}::{e.id}/t_end:.3f` s; "
-                f"RK4 and DOP853 agree (to the tolerance of its page) up to "
-                f"t = {{glue:text}}`{doc}::{e.id}/agreement_time:.2f` s.",
+                # the time the figure is drawn solid to, named as on its page (one measure, one home)
+                card_text(studies[e.id])
+                if e.id in studies
+                else f"Outcome {{glue:text}}`{doc}::{e.id}/status:s` at t = {{glue:text}}`{doc}::{e.id}/t_end:.3f` s.",
                 ":::",
                 "",
             ]

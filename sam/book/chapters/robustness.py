@@ -30,6 +30,10 @@ __all__ = [
     "outcome_words",
     "program_text",
     "orbit_text",
+    "pivot_sentence",
+    "follows_label",
+    "follows_value",
+    "card_text",
     "figure_rows",
     "figure_table",
     "summary_rows",
@@ -92,6 +96,37 @@ def orbit_text(d: dict) -> str:
     return run
 
 
+def pivot_sentence(d: dict) -> str:
+    """For an orbit launched from the pivot (``d["pivot"]``), in one sentence: singular by construction, and how
+    its run ended ("Singular by construction (launched from the pivot); its run completed at t = 5.000 s.")."""
+    paper = next(r for r in d["steps"] if r["dt"] == d["inputs"]["dt"])
+    if R.outcome_class(paper["status"]) == R.SINGULAR:
+        end = f"its run stopped at the threshold at t = {paper['t_end']:.3f} s"
+    else:
+        end = f"its run completed at t = {paper['t_end']:.3f} s"
+    return f"Singular by construction (launched from the pivot); {end}."
+
+
+def follows_label(d: dict) -> str:
+    """The name of the time up to which the paper's curve can be trusted, the time the figure is drawn solid to
+    (:func:`sam.book.chapters.trajectory.page_figure` with ``program_agreement``): every place that says it uses
+    these words."""
+    return f"the paper's curve follows the orbit (within {d['agreement_tol']:.1g} m) up to"
+
+
+def follows_value(d: dict) -> str:
+    """That time (``program_agreement``, to 2 decimals as the figure's legend), or "the end of the run"."""
+    return "the end of the run" if d["program_agreement"] is None else f"{d['program_agreement']:.2f} s"
+
+
+def card_text(d: dict) -> str:
+    """A gallery card's line under the figure: the outcome (for an orbit launched from the pivot,
+    :func:`pivot_sentence`) and the time the figure is drawn solid to, named as on the figure page."""
+    head = pivot_sentence(d) if d.get("pivot") else f"The paper's program: {program_text(d)}."
+    tail = follows_label(d)
+    return f"{head} {tail[0].upper()}{tail[1:]} {follows_value(d)}."
+
+
 def _step_decimals(dt: float) -> int:
     """Decimals that show a time on the grid of step ``dt`` (at least 3)."""
     return max(3, min(9, len(f"{dt:.9f}".rstrip("0").split(".")[1])))
@@ -146,10 +181,7 @@ def figure_rows(d: dict) -> list:
             f"predictability horizon (the two most accurate runs part by more than {d['agreement_tol']:.1g} m)",
             "not reached: they agree to the end of the run" if d["horizon"] is None else f"{d['horizon']:.2f} s",
         ),
-        (
-            f"the paper's curve follows the orbit (within {d['agreement_tol']:.1g} m) up to",
-            "the end of the run" if d["program_agreement"] is None else f"{d['program_agreement']:.2f} s",
-        ),
+        (follows_label(d), follows_value(d)),
     ]
     x = d.get("exponent")
     if x is not None:

@@ -326,9 +326,9 @@ def page_section(section: str, rep: dict, dt: float) -> tuple[dict, str]:
         )
     if section == "agreement":
         verdict = (
-            "the runs differ by more than the tolerance from t = %.3f s on" % rep["agreement_time"]
+            "the runs are more than the tolerance apart from t = %.3f s on" % rep["agreement_time"]
             if rep["agreement_diverged"]
-            else "the runs agree within the tolerance over the whole common span"
+            else "the runs stay within the tolerance over the whole common span"
         )
         return (
             {"agreement_time": rep["agreement_time"], "agreement_tol": rep["agreement_tol"]},
@@ -341,8 +341,9 @@ def page_section(section: str, rep: dict, dt: float) -> tuple[dict, str]:
                         "ladder of four and the orbit's answer)",
                         f"{rep['ref_status']}, ran to {rep['ref_t_end']:.3f} s",
                     ),
-                    ("agreement time in $r$", f"{rep['agreement_time_r']:.3f} s"),
-                    ("agreement time in $\\theta$", f"{rep['agreement_time_theta']:.3f} s"),
+                    # not "agree": the time the paper's curve can be trusted is the figure's (robustness table)
+                    ("RK4 within the tolerance of DOP853 in $r$ up to", f"{rep['agreement_time_r']:.3f} s"),
+                    ("RK4 within the tolerance of DOP853 in $\\theta$ up to", f"{rep['agreement_time_theta']:.3f} s"),
                     ("common span of both runs", f"{rep['agreement_span']:.3f} s"),
                     ("verdict", verdict),
                 ],

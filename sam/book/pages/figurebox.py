@@ -16,7 +16,7 @@ import json
 from pathlib import Path
 
 from sam.book.catalogue import PAPER_ROLES
-from sam.book.chapters.robustness import orbit_text, program_text
+from sam.book.chapters.robustness import orbit_text, pivot_sentence, program_text
 
 __all__ = [
     "ARTICLE_URL",
@@ -377,8 +377,9 @@ def paper_box(entry, entries, study: dict | None, ledger: dict | None, specs=Non
                 "What the paper says about it:\n\n" + "\n".join(f"> \u201c{q}\u201d\n>" for q in says).rstrip(">\n")
             )
     if study is not None:
+        pivot = f"{pivot_sentence(study)} " if study.get("pivot") else ""
         lines.append(
-            f"Here: the paper's program: {program_text(study)}; the orbit: {orbit_text(study)}; the outcome "
+            f"Here: {pivot}The paper's program: {program_text(study)}; the orbit: {orbit_text(study)}; the outcome "
             f"is **{study['verdict']}**."
         )
     if ledger is not None:

@@ -4,6 +4,7 @@
 import math
 
 import matplotlib
+import matplotlib.pyplot
 import pytest
 
 matplotlib.use("Agg")
@@ -266,3 +267,51 @@ def test_trust_figure_fades_after_the_agreement_time_and_draws_the_bound():
     assert over.status == "overflow"
     with pytest.raises(OverflowTrajectoryError):
         trust_figure(over)
+
+
+def _study(**kw):
+    return {**STUDY, "inputs": {"dt": 0.001}, "agreement_tol": 1e-4, "program_agreement": None, **kw}
+
+
+def test_the_gallery_card_gives_the_time_the_figure_is_drawn_solid_to_named_as_on_its_page(monkeypatch):
+    """The cards said "RK4 and DOP853 agree ... up to t = 6.14 s" (the page's strict cross-check) under a figure
+    solid to 8.96 s: a card gives the figure's fade time, in the words of the figure page's robustness table."""
+    import re
+
+    from sam.book.build import structure
+    from sam.book.chapters import robustness as RC
+
+    entries = load_catalogue()
+    studies = {e.id: _study(program_agreement=1.0 + 0.37 * k) for k, e in enumerate(entries)}
+    studies[entries[0].id] = _study()  # follows the orbit to the end: solid throughout
+    monkeypatch.setattr(RC, "load_studies", lambda outdir, es: studies)
+    md = structure.gallery_markdown()
+    assert "DOP853 agree" not in md
+    traj = sam.simulate(2.0, theta0=math.radians(90.0), t_max=12.0, dt=0.01)
+    for e in entries:
+        d = studies[e.id]
+        card = md.split(f":::{{grid-item-card}} [{e.title}]({e.id}.ipynb)", 1)[1].split("\n:::\n", 1)[0]
+        label = RC.follows_label(d)  # the row of the figure page's robustness table
+        assert f"{label[0].upper()}{label[1:]} {RC.follows_value(d)}." in card, (e.id, card)
+        if d["program_agreement"] is None:
+            assert "the end of the run" in card
+            continue
+        fig = trust_figure(traj, solid_until=d["program_agreement"])
+        legend = " ".join(t.get_text() for t in fig.axes[0].get_legend().get_texts())
+        fade = re.search(r"after ([0-9.]+) s", legend).group(1)
+        assert f"up to {fade} s." in card, (e.id, legend, card)
+        matplotlib.pyplot.close(fig)
+
+
+def test_an_orbit_launched_from_the_pivot_is_said_singular_by_construction_with_how_its_run_ended():
+    d = _study(pivot=True, steps=[{"dt": 0.001, "status": "completed", "t_end": 5.0}])
+    from sam.book.chapters import robustness as RC
+
+    assert (
+        RC.pivot_sentence(d) == "Singular by construction (launched from the pivot); its run completed at t = 5.000 s."
+    )
+    assert RC.card_text(d).startswith(RC.pivot_sentence(d) + " The paper's curve follows the orbit")
+    entries = load_catalogue()
+    e = next(x for x in entries if x.id == "pivot-mu2")
+    assert "Here: " + RC.pivot_sentence(d) in FB.paper_box(e, entries, d, None)
+    assert RC.card_text(_study()).startswith("The paper's program: non-singular (ran to 79.999 s). ")
