@@ -70,7 +70,9 @@ def test_gallery_shows_every_entry_grouped_with_sources():
     assert md.startswith("# Gallery\n")
     for e in load_catalogue():
         assert f"```{{glue:any}} {e.id}/figure\n:doc: {e.id}.ipynb" in md
-        assert f"{e.id}.ipynb::{e.id}/agreement_time" in md
+        # never the page's strict cross-check under the picture (the card's time is the figure's fade time,
+        # tests/book/pages/test_figurebox.py); without a study, the outcome glued from the page
+        assert f"{e.id}.ipynb::{e.id}/agreement_time" not in md
     for g in load_groups().values():
         assert f"## {g.title}" in md and g.source in md
     # the inferred-parameters group says so
