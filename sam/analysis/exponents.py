@@ -24,7 +24,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from sam.analysis.classify import LYAP_HORIZON, LYAP_MIN_TIME, chaos_verdict
+from sam.analysis.classify import CHAOS_RATIO, CHAOS_THRESHOLD, LYAP_HORIZON, LYAP_MIN_TIME, chaos_verdict
 from sam.analysis.diagnostics import LYAP_D0, LYAP_DT, LYAP_RENORM, lyapunov
 
 __all__ = [
@@ -36,6 +36,7 @@ __all__ = [
     "span_of",
     "orbit_exponent",
     "spread_dict",
+    "verdict_text",
     "CHAOTIC",
     "REGULAR",
     "NOT_DECIDABLE",
@@ -203,3 +204,28 @@ def spread_dict(x: ExponentSpread) -> dict:
         "text": x.text(),
         "reached_span": num(x.reached_span) if x.reached else None,
     }
+
+
+def verdict_text(x: dict) -> str:
+    """The verdict of an exponent record (:func:`spread_dict`) as printed beside its value, saying why when the value
+    alone would mislead: a :data:`REGULAR` exponent above :data:`sam.analysis.classify.CHAOS_THRESHOLD` is regular
+    because it decays (below ``CHAOS_RATIO`` times its value at half the run), read from ``exponents`` and
+    ``halves``. The verdict itself is unchanged.
+
+    >>> verdict_text({"verdict": REGULAR, "value": 0.198, "exponents": [0.198], "halves": [0.31]})[:53]
+    'regular (decaying: above the chaos threshold 0.08 1/s'
+    >>> verdict_text({"verdict": REGULAR, "value": 0.03, "exponents": [0.03], "halves": [0.05]})
+    'regular (below the chaos threshold 0.08 1/s)'
+    """
+    v, value = x["verdict"], x.get("value")
+    if v != REGULAR or value is None:
+        return v
+    if value <= CHAOS_THRESHOLD:
+        return f"{v} (below the chaos threshold {CHAOS_THRESHOLD:g} 1/s)"
+    ends, halves = x.get("exponents") or [], x.get("halves") or []
+    if ends and halves and ends[0] is not None and halves[0] is not None and ends[0] < CHAOS_RATIO * halves[0]:
+        return (
+            f"{v} (decaying: above the chaos threshold {CHAOS_THRESHOLD:g} 1/s, but at its end {ends[0]:.3g} 1/s, "
+            f"less than {CHAOS_RATIO:g} times its {halves[0]:.3g} 1/s at half the run)"
+        )
+    return f"{v} (every run below the chaos threshold {CHAOS_THRESHOLD:g} 1/s or decaying)"

@@ -185,7 +185,7 @@ def figure_rows(d: dict) -> list:
     ]
     x = d.get("exponent")
     if x is not None:
-        rows.append((exponent_label(x), f"{x['text']}: {x['verdict']}"))
+        rows.append((exponent_label(x), f"{x['text']}: {X.verdict_text(x)}"))
     return rows
 
 
