@@ -442,5 +442,5 @@ def exponent_rows(entries, studies, link=None) -> list:
     for e in entries:
         x = studies[e.id]["exponent"]
         reached = x.get("reached_span")
-        rows.append((link(e.id), f"{reached:.4g}" if reached is not None else "n/a", x["text"], x["verdict"]))
+        rows.append((link(e.id), f"{reached:.4g}" if reached is not None else "n/a", x["text"], X.verdict_text(x)))
     return rows
