@@ -6,7 +6,7 @@ import socket
 import numpy as np
 import pytest
 
-from doors_helpers import assert_refused, run, tree
+from doors_helpers import assert_refused, run, run_main, tree
 
 TRAJ = ["-m", "sam", "trajectory", "--mu", "2.394", "--theta0", "90"]
 # a long run (20 million points): a refusal must come before it, in well under its time
@@ -14,8 +14,10 @@ LONG = ["--t-max", "20000"]
 
 
 def _refused(tmp_path, argv, *needles):
+    # in this process (sam.cli.main): the point is the message, the status and what is left; the real door (a
+    # child ``python -m sam``) is run by the cases below that call ``run``
     before = tree(tmp_path)
-    proc = run(*argv, cwd=tmp_path)
+    proc = run_main(*argv, cwd=tmp_path)
     err = assert_refused(proc, *needles)
     assert proc.stdout == ""  # nothing ran: no paper's message, no summary
     assert tree(tmp_path) == before, "a file was left behind"
@@ -83,7 +85,7 @@ def test_corrupt_sweep_json_on_resume_names_the_file(tmp_path, content):
     out.mkdir()
     (out / "sweep.json").write_bytes(content.encode("latin-1"))
     before = tree(tmp_path)
-    proc = run(*SWEEP, "--out", "o", "--resume", cwd=tmp_path)
+    proc = run_main(*SWEEP, "--out", "o", "--resume", cwd=tmp_path)
     assert_refused(proc, "--resume", "sweep.json", "corrupt")
     assert tree(tmp_path) == before
 

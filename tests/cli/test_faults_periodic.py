@@ -5,7 +5,7 @@ import re
 
 import pytest
 
-from doors_helpers import assert_refused, run, tree
+from doors_helpers import assert_refused, run_main, tree
 
 PERIODIC = ["-m", "sam", "periodic", "--mu", "2", "--theta0", "90"]
 SCAN = ["-m", "sam", "brake-scan", "--mu-min", "1", "--mu-max", "25"]
@@ -39,7 +39,7 @@ SCAN = ["-m", "sam", "brake-scan", "--mu-min", "1", "--mu-max", "25"]
     ],
 )
 def test_bad_options_are_refused_naming_the_option(tmp_path, argv, needles):
-    proc = run(*argv, cwd=tmp_path)
+    proc = run_main(*argv, cwd=tmp_path)  # in this process: the point is the message and the status
     err = assert_refused(proc, *needles)
     # option names, not the names of parameters the user never typed
     assert not re.search(r"(?<![\w-])(t_max|max_period|half_width|mu_min|mu_max|mu_step)\b", err), err

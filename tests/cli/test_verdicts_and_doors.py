@@ -9,7 +9,7 @@ import pytest
 import sam
 import sam.analysis.sweeps
 import sam.book.catalogue
-from doors_helpers import assert_refused, run
+from doors_helpers import assert_refused, run, run_main
 from sam.analysis import classify as C
 
 
@@ -65,7 +65,7 @@ def test_classify_refuses_a_bad_lyap_horizon(bad):
     ],
 )
 def test_classify_cli_says_undetermined_with_the_reason(argv, needle):
-    proc = run("-m", "sam", "classify", *argv, "--lyap-horizon", "20")
+    proc = run_main("-m", "sam", "classify", *argv, "--lyap-horizon", "20")
     assert proc.returncode == 0, proc.stderr
     (line,) = [x for x in proc.stdout.splitlines() if x.startswith("motion:")]
     assert "undetermined" in line and needle in line
@@ -73,7 +73,7 @@ def test_classify_cli_says_undetermined_with_the_reason(argv, needle):
 
 def test_classify_cli_lyap_horizon_names_itself_before_the_run(tmp_path):
     err = assert_refused(
-        run(*"-m sam classify --mu 1.667 --theta0 90 --t-max 20000 --lyap-horizon 1e12".split(), cwd=tmp_path),
+        run_main(*"-m sam classify --mu 1.667 --theta0 90 --t-max 20000 --lyap-horizon 1e12".split(), cwd=tmp_path),
         "--lyap-horizon",
     )
     assert "t_max" not in err and "--dt" not in err
@@ -142,13 +142,13 @@ def test_papermill_refuses_an_undeclared_parameter(tmp_path):
     ],
 )
 def test_cli_messages_name_the_option_as_typed(tmp_path, argv, needle):
-    err = assert_refused(run("-m", "sam", *argv, cwd=tmp_path), needle)
+    err = assert_refused(run_main("-m", "sam", *argv, cwd=tmp_path), needle)
     assert "Traceback" not in err
 
 
 def test_a_300_byte_file_name_is_refused_before_the_run(tmp_path):
     assert_refused(
-        run(*"-m sam trajectory --mu 2 --theta0 90 --t-max 20000 --csv".split(), "n" * 300 + ".csv", cwd=tmp_path),
+        run_main(*"-m sam trajectory --mu 2 --theta0 90 --t-max 20000 --csv".split(), "n" * 300 + ".csv", cwd=tmp_path),
         "--csv",
         "too long",
     )
@@ -157,7 +157,7 @@ def test_a_300_byte_file_name_is_refused_before_the_run(tmp_path):
 
 def test_a_300_byte_folder_name_is_refused_before_the_run(tmp_path):
     assert_refused(
-        run(
+        run_main(
             *"-m sam sweep --mu-start 1 --mu-stop 20 --mu-step 0.002 --theta0 90 --t-max 80 --out".split(),
             "n" * 300,
             cwd=tmp_path,
@@ -170,7 +170,7 @@ def test_a_300_byte_folder_name_is_refused_before_the_run(tmp_path):
 
 def test_a_sweep_grid_too_large_for_decimal_is_refused(tmp_path):
     assert_refused(
-        run(*"-m sam sweep --mu-start 1 --mu-stop 1e308 --mu-step 1 --theta0 90 --out o".split(), cwd=tmp_path),
+        run_main(*"-m sam sweep --mu-start 1 --mu-stop 1e308 --mu-step 1 --theta0 90 --out o".split(), cwd=tmp_path),
         "--mu-stop",
         "cap",
     )
@@ -264,7 +264,7 @@ def test_the_pdf_checks_chromium_and_out_before_the_build(tmp_path, monkeypatch)
 
 def test_a_lyap_horizon_too_short_names_itself_not_renorm(tmp_path):
     err = assert_refused(
-        run(*"-m sam classify --mu 2 --theta0 90 --t-max 0.01 --lyap-horizon 0.02".split(), cwd=tmp_path),
+        run_main(*"-m sam classify --mu 2 --theta0 90 --t-max 0.01 --lyap-horizon 0.02".split(), cwd=tmp_path),
         "--lyap-horizon",
     )
     assert "renorm must" not in err
