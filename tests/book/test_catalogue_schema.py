@@ -10,7 +10,7 @@ import json
 import pytest
 import yaml
 
-from doors_helpers import assert_refused, run, tree
+from doors_helpers import assert_refused, run_main, tree
 from sam.book.build import plan
 from sam.book.catalogue import CATALOGUE_PATH, SCHEMA_PATH, CatalogueError, load_catalogue
 
@@ -109,7 +109,7 @@ def test_bookbuild_refuses_before_any_notebook_runs(tmp_path, name, text, needle
     outdir = tmp_path / "a" / "b"
     before = tree(tmp_path)
     argv = ["book", "build", "--catalogue", str(cat), "--outdir", str(outdir), "--no-html", "--no-chapters"]
-    proc = run("-m", "sam", *argv, cwd=tmp_path)
+    proc = run_main("-m", "sam", *argv, cwd=tmp_path)  # in this process: the message and the status
     assert_refused(proc, "cat.yml", *needles)
     assert tree(tmp_path) == before  # nothing written, in particular no ../../evil.ipynb
 

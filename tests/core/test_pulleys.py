@@ -288,12 +288,12 @@ def test_cli_bad_input_exits_2_naming_the_parameter(argv, name, cli_error):
     ],
 )
 def test_cli_huge_or_tiny_parameters_are_refused_at_the_door_naming_the_option(tmp_path, argv, needles):
-    from doors_helpers import assert_refused, run, tree
+    from doors_helpers import assert_refused, run_main, tree
 
     base = {"--m": "0.118", "--M": "0.35", "--theta0": "90", "--t-max": "20000"}  # a refusal comes before the run
     given = dict(zip(argv[::2], argv[1::2], strict=True))
     args = [x for k, v in {**base, **given}.items() for x in (k, v)]
-    proc = run("-m", "sam", "pulleys", *args, "--csv", "d.csv", "-o", "f.png", cwd=tmp_path)
+    proc = run_main("-m", "sam", "pulleys", *args, "--csv", "d.csv", "-o", "f.png", cwd=tmp_path)  # in this process
     err = assert_refused(proc, *needles)
     assert not re.search(r"\bmu\b", err) and "too large for the computation" not in err
     assert proc.stdout == "" and tree(tmp_path) == set()

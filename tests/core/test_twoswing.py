@@ -171,10 +171,10 @@ _LONG = ["twoswing", "--m1", "0.118", "--m2", "0.2", "--theta1", "90", "--t-max"
     ],
 )
 def test_cli_refuses_at_the_door_before_the_run(tmp_path, argv, needles):
-    from doors_helpers import assert_refused, run, tree
+    from doors_helpers import assert_refused, run_main, tree
 
     (tmp_path / "sub").mkdir()
-    proc = run("-m", "sam", *_LONG, *argv, cwd=tmp_path)
+    proc = run_main("-m", "sam", *_LONG, *argv, cwd=tmp_path)  # in this process: the message and the status
     assert_refused(proc, *needles)
     assert proc.stdout == ""  # nothing ran
     assert tree(tmp_path) == {"sub"}
