@@ -572,3 +572,67 @@ def test_no_claim_id_stands_as_plain_text_in_the_built_book():
     _, claims = _figure_and_claim_ids()
     found = {p.name: n for p in book_pages(HTML) if (n := len(plain_ids(p.read_text(encoding="utf-8"), claims)))}
     assert found == {}, found
+
+
+# -- symbols and units as the reader reads them: μ, γ, θ₀, °, not their ASCII names ---------------------------------
+#: An ASCII name of a symbol or a unit in prose ("for every other mu", "damping rate gamma", "from rest at 90 deg",
+#: a column "return angle (deg)", "mu=3"): the reader reads μ, γ, θ₀ and ° (typeset, or as Unicode). Ids ("wiki-mu21"),
+#: maths ("\mu"), code and the parameters block (whose units are what a re-run types) keep the ASCII.
+SYMBOL_RX = re.compile(
+    r"(?<![\w\\.\-])mu(?:\s*=|(?![\w\-.*(]))|(?<![\w\\.\-])(?:gamma|theta_?0)(?![\w\-(])|(?<![\w\-])deg(?:/s)?(?![\w\-])",
+    re.I,
+)
+#: Pages whose prose another piece of work owns (open there; each is expected to fail until it is fixed).
+SYMBOL_OPEN = {"conclusions", "pulleys", "two_masses", "poincare", "periodic_orbits", "runs"}
+
+
+def ascii_symbols(html: str) -> list:
+    """``[(match, context)]`` of every ASCII symbol or unit name (:data:`SYMBOL_RX`) in the prose of the article of
+    ``html``: outside code, maths, scripts and the parameters block."""
+    from bs4 import BeautifulSoup
+
+    soup = BeautifulSoup(html, "html.parser")
+    article = soup.select_one("article") or soup
+    for tag in article.select("section#parameters, pre, code, script, style, .cell_input, .math, mjx-container"):
+        tag.decompose()
+    text = " ".join(article.get_text(" ").split())
+    return [(m.group(0), text[max(0, m.start() - 40) : m.end() + 30]) for m in SYMBOL_RX.finditer(text)]
+
+
+def test_the_symbol_check_catches_ascii_names_and_not_ids_maths_code_or_parameters():
+    bad = [
+        "<article><p>for every other mu the SAM is non-integrable</p></article>",
+        "<article><p>(mu from the gallery, from rest at 90 deg)</p></article>",
+        "<article><p>a linear damping rate gamma chosen here</p></article>",
+        "<article><table><tr><th>return angle (deg)</th></tr></table></article>",
+        "<article><p>the rate (deg/s) and mu=3 and theta0 here</p></article>",
+    ]
+    good = [
+        "<article><p>μ = 21, θ₀ = +90°, γ chosen here</p></article>",
+        '<article><p>see <a href="wiki-mu21.html">wiki-mu21</a> and pivot-mu3-heart, a degree</p></article>',
+        '<article><p><span class="math">\\(\\mu\\)</span> and <code>mu = 0.9</code></p>'
+        "<pre>theta0 = 90</pre></article>",
+        '<article><section id="parameters"><table><tr><td>90.0 deg</td></tr></table></section></article>',
+        "<article><p>the return angle (°)</p></article>",
+    ]
+    assert_catches(ascii_symbols, bad, good)
+
+
+def _symbol_params():
+    return [
+        pytest.param(
+            p,
+            id=p.relative_to(HTML).with_suffix("").as_posix(),
+            marks=[pytest.mark.xfail(strict=True, reason="open: this page's prose is owned elsewhere")]
+            if p.stem in SYMBOL_OPEN
+            else [],
+        )
+        for p in _pages()
+    ]
+
+
+@pytest.mark.build
+@pytest.mark.parametrize("page", _symbol_params())
+def test_built_page_prose_writes_symbols_and_units_typeset(page):
+    found = ascii_symbols(page.read_text(encoding="utf-8"))
+    assert found == [], f"{page.name}: " + "; ".join(f"{m!r} in ...{c}..." for m, c in found[:8])
