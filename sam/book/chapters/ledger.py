@@ -127,12 +127,23 @@ def verdict_counts_table(ledger: dict) -> str:
     )
 
 
+def summary_words(claim: dict, n: int = 110) -> str:
+    """What a claim says, for the summary table: its words when they fit in about ``n`` characters; else, for a
+    claim with a refuted part, the refuted parts' statements ("refuted: ..."), the part that decides its verdict,
+    which a cut of its words could hide (wiki-4's cut stopped before "bounded or unbounded"); else its words cut
+    at a word with "(shortened)" said. The full words are in the claim's entry, one link away."""
+    words = " ".join(str(claim["claim"]).split())
+    if len(words) <= n:
+        return words
+    refuted = [p["statement"].rstrip(". ") for p in claim["readings"][0]["parts"] if p["verdict"] == REFUTED]
+    if refuted:
+        return "refuted: " + "; ".join(refuted)
+    return cut(words, n, " \u2026 (shortened)")
+
+
 def verdict_list(ledger: dict) -> str:
-    """One line per claim: id, verdict, the claim (shortened)."""
-    rows = []
-    for c in ledger["claims"]:
-        text = cut(c["claim"], 110)
-        rows.append((claim_ref(c["id"]), f"**{c['verdict']}**", text))
+    """One line per claim: its title (a link to its entry), its verdict, what it says (:func:`summary_words`)."""
+    rows = [(claim_ref(c["id"]), f"**{c['verdict']}**", summary_words(c)) for c in ledger["claims"]]
     return markdown_table(["claim", "verdict", "what it says"], rows)
 
 
@@ -261,15 +272,29 @@ def _short(text, n=140):
     return cut(text, n)
 
 
+_FAIL_HEAD = re.compile(r"^(\d+) of (\d+) cases fail: ")
+
+
 def _sentences(text: str, n: int = 300) -> str:
     """``text`` cut after its last whole sentence (or clause) within about ``n`` characters, ending with a full
-    stop: never a sentence that stops short (a single over-long sentence is cut at a word, with "...")."""
+    stop: never a sentence that stops short (a single over-long sentence is cut at a word, with "..."). A list of
+    failing cases ("3 of 4 cases fail: A; B; C") is cut at a whole case and says how many are left out ("and 1
+    more")."""
     text = " ".join(str(text).split())
     if len(text) > n:
         head = text[:n]
         end = max(head.rfind(". "), head.rfind("; "))
+        m = _FAIL_HEAD.match(text)
+        last = head.rfind("); ")
+        if m and last > m.end():
+            left = len(_CASE_SPLIT.split(text[m.end() :])) - len(_CASE_SPLIT.split(head[m.end() : last + 1]))
+            return finish(head[: last + 1] + f"; and {left} more (in the claim's entry)")
         text = head[:end] if end > n // 3 else cut(text, n)
     return finish(text)
+
+
+#: Where one case ends and the next begins in a list of failing cases: after a case's "(page: id)".
+_CASE_SPLIT = re.compile(r"(?<=\)); ")
 
 
 def finish(text: str) -> str:

@@ -43,6 +43,32 @@ def num(x, spec=".4g"):
     return fmt(x, spec)
 
 
+def signed(x, spec=".4g", plus: bool = False) -> str:
+    """``x`` as :func:`num` prints it, a negative number with a true minus sign (U+2212), as text reads it (a
+    hyphen-minus is a hyphen); with ``plus``, a positive one with "+". A number the page typesets as a power of ten
+    (e-notation text) keeps its sign for the maths.
+
+    >>> signed(-3.266666667, ".6g"), signed(0.5, plus=True), signed(-3.78e-8, ".3g")
+    ('\u22123.26667', '+0.5', '-3.78e-08')
+    """
+    text = num(x, spec)
+    if "e" in text or not text[:1].isdigit() and text[:1] != "-":
+        return text
+    if text.startswith("-"):
+        return "\u2212" + text[1:]
+    return ("+" if plus and text != "0" else "") + text
+
+
+def energy_bound_words(bound, r0: float, spec: str = ".4g") -> str:
+    """The energy bound of a case in units of $r_0$, or, where there is none (``inf``: $\\mu \\le 1$, the mass
+    may escape), that said in words."""
+    import math
+
+    if bound is None or not math.isfinite(bound):
+        return "no energy bound ($\\mu \\le 1$)"
+    return f"energy bound {num(bound / r0, spec)} $r_0$"
+
+
 def label(e):
     """A figure's case as the reader reads it (:func:`sam.analysis.vocabulary.case_label`: mu and theta0)."""
     return case_label(e.mu, e.theta0)
@@ -99,7 +125,7 @@ def kind_cases(ctx, entries, kind, question=RB.PROGRAM):
             d = f"{run} ({threshold}; {closest})" if kind == "singular" else f"{run} ({threshold}), {closest}"
         elif kind == "bounded":
             ok = c.bounded is True
-            d = f"$r_{{\\max}}$ = {c.r_max / e.r0:.4f} $r_0$, energy bound {c.energy_bound / e.r0:.4g} $r_0$"
+            d = f"$r_{{\\max}}$ = {c.r_max / e.r0:.4f} $r_0$, {energy_bound_words(c.energy_bound, e.r0)}"
         elif kind == "unbounded":
             ok, d = (
                 bool(c.unbounded),

@@ -205,6 +205,7 @@ def build_ledger(ctx: LedgerContext | None = None, outdir=None, claims_path=None
     """Run every claim's check (in the order of ``book/claims.yml``); returns the claims."""
     data = load_claims(claims_path)
     ctx = ctx or LedgerContext.build(outdir=outdir)
+    ctx.titles.update({c["id"]: c.get("title", c["id"]) for c in data["claims"]})
     out = []
     for spec in data["claims"]:
         claim = _make_claim(spec, data["sources"], CHECKS[spec["check"]](ctx, spec))

@@ -14,6 +14,7 @@ from sam.analysis.vocabulary import PERIOD_CAP, case_label
 from sam.book.catalogue import count_words
 from sam.book.ledger.cases import (
     MU_STAR,
+    energy_bound_words,
     found_orbits,
     label,
     num,
@@ -124,8 +125,8 @@ def _radius_part(ctx, es):
         Case(
             label(e),
             bool(within_radius(ctx.classes[e.id].r_max, e.r0)),
-            f"$r_{{\\max}}$ = {ctx.classes[e.id].r_max / e.r0:.4f} $r_0$ (energy bound "
-            f"{ctx.classes[e.id].energy_bound / e.r0:.4f} $r_0$)",
+            f"$r_{{\\max}}$ = {ctx.classes[e.id].r_max / e.r0:.4f} $r_0$ "
+            f"({energy_bound_words(ctx.classes[e.id].energy_bound, e.r0, '.4f')})",
             e.id,
         )
         for e in es
@@ -242,19 +243,29 @@ def check_images(ctx, spec):
     )
 
 
-def _claims_as_parts(claims):
+def claim_link(claim_id: str, titles: dict) -> str:
+    """A MyST reference to a claim's entry on the ledger page, read as its reader title (``titles``, from
+    ``title:`` of the claims file; its id only when the file has none): how a claim about claims names them."""
+    from docutils.nodes import make_id
+
+    return f"{{ref}}`{titles.get(claim_id, claim_id)} <{make_id(claim_id)}>`"
+
+
+def _claims_as_parts(claims, titles=None):
+    titles = titles or {}
     parts = []
     for c in claims:
-        case = Case(c.id, c.verdict == REPRODUCED, f"its own verdict is {c.verdict}", "ledger")
+        name = claim_link(c.id, titles)
+        case = Case(name, c.verdict == REPRODUCED, f"its own verdict is {c.verdict}", "ledger")
         if c.verdict in (REPRODUCED, REFUTED):
-            parts.append(universal(f"{c.id}: {c.claim}", "the claim's own verdict", [case]))
+            parts.append(universal(name, "the claim's own verdict", [case]))
         elif c.verdict == UNTESTABLE:
-            parts.append(untestable(f"{c.id}: {c.claim}", "the claim is not testable by computation", [case]))
+            parts.append(untestable(name, "the claim is not testable by computation", [case]))
         elif c.verdict in (REPRODUCED_TESTABLE, REFUTED_TESTABLE):
             rest = [f"{p.statement} ({p.reason})" for p in c.readings[0].parts if p.verdict == UNTESTABLE]
             parts.append(
                 Part(
-                    f"{c.id}: {c.claim}",
+                    name,
                     "conjunction",
                     "the claim's own verdict",
                     c.verdict,
@@ -271,7 +282,7 @@ def _claims_as_parts(claims):
             ]
             parts.append(
                 Part(
-                    f"{c.id}: {c.claim}",
+                    name,
                     "conjunction",
                     "the claim's own verdict",
                     PARTLY,
@@ -293,7 +304,7 @@ def check_wikipedia_accurate(ctx, spec):
     measured = {f"n_{v.replace(' ', '_')}": sum(c.verdict == v for c in wiki) for v in VERDICTS}
     return Outcome(
         "The verdicts of the claims the reading names (judged above).",
-        (_claims_as_parts(own), _claims_as_parts(wiki)),
+        (_claims_as_parts(own, ctx.titles), _claims_as_parts(wiki, ctx.titles)),
         measured,
         "ledger",
     )
@@ -306,7 +317,7 @@ def check_complex_periodicity(ctx, spec):
     # only a figure that is periodic in paper-first-set's sense (an exactly periodic orbit within the printed
     # rounding, period at most PERIOD_CAP) can show complex or pendulum-like periodicity
     crit = (
-        f"the exactly periodic orbit within {MU_ROUNDING:g} of the figure's mu, period at most {PERIOD_CAP:g} s "
+        f"the exactly periodic orbit within {MU_ROUNDING:g} of the figure's $\\mu$, period at most {PERIOD_CAP:g} s "
         "(brake-orbit scan; a figure without one is not periodic): angular turning points per period"
     )
 

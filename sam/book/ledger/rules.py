@@ -281,6 +281,8 @@ class LedgerContext:
     periodic: dict = field(default_factory=dict)
     outdir: object = None
     done: dict = field(default_factory=dict)
+    #: ``{claim id: reader title}`` of the claims file (``title:``), for the checks that name other claims
+    titles: dict = field(default_factory=dict)
     _survey: dict | None = None
     _brake: object = None
     _collisions: dict | None = None

@@ -25,6 +25,7 @@ from sam.book.ledger.cases import (
     label,
     num,
     questions,
+    signed,
     types_parts,
 )
 from sam.book.ledger.rules import (
@@ -130,8 +131,8 @@ def check_hamiltonian(ctx, spec):
     crit = f"largest relative error below {TOL_RESIDUAL:g}"
     n = states.shape[1]
     what = {
-        "momenta": "the momenta are dL/dq'",
-        "legendre": "H is the Legendre transform p q' - L",
+        "momenta": "the momenta are $p = \\partial L/\\partial \\dot q$",
+        "legendre": "$H$ is the Legendre transform $p \\dot q - L$",
         "hamilton": "Hamilton's four equations of H are the flow of the equations of motion",
     }
     parts = tuple(
@@ -146,7 +147,8 @@ def check_hamiltonian(ctx, spec):
         for k in ("momenta", "legendre", "hamilton")
     )
     return Outcome(
-        "Momenta dL/dq' by fourth-order central differences against the stated ones; p q' - L against the stated H; "
+        "Momenta $\\partial L/\\partial \\dot q$ by fourth-order central differences against the stated ones; "
+        "$p \\dot q - L$ against the stated $H$; "
         "the four Hamilton equations of the stated H against sam's flow.",
         (parts,),
         {"tolerance": TOL_RESIDUAL, "n_states": n},
@@ -200,7 +202,7 @@ def check_motion_types(ctx, spec):
         ps.append(
             existential(
                 "periodic motion occurs",
-                "an exactly periodic orbit from rest (brake-orbit scan at 90 deg, "
+                "an exactly periodic orbit from rest (brake-orbit scan from rest at \u03b8\u2080 = 90\u00b0, "
                 f"$1 < \\mu \\le 25$, periods up to {PERIOD_CAP:g} s) that returns to its start",
                 [
                     Case(
@@ -295,8 +297,8 @@ def check_periodic_kinds(ctx, spec):
         ),
     )
     return Outcome(
-        "Periodic-orbit finder (root finding on mu, minimal period) near the small-angle smile, and the "
-        "brake-orbit scan from rest at 90 deg.",
+        "Periodic-orbit finder (root finding on $\\mu$, minimal period) near the small-angle smile, and the "
+        "brake-orbit scan from rest at \u03b8\u2080 = 90\u00b0.",
         (parts,),
         {
             "smile_mu": smile.mu,
@@ -384,7 +386,8 @@ def check_collision_symmetric(ctx, spec):
             f"launch at {a:g}\u00b0",
             all(L.returned) and abs(L.asymmetry_limit) + L.asymmetry_error <= TOL_SYMMETRY,
             f"return angle + launch angle extrapolated to $\\varepsilon \\to 0$: {L.asymmetry_limit:+.2e} rad "
-            f"(error estimate {L.asymmetry_error:.1e}; at $\\varepsilon$ = {L.eps[0]:g} m: {L.asymmetry[0]:+.2e} rad)",
+            f"(error estimate {L.asymmetry_error:.1e}; at $\\varepsilon$ = {L.eps[0]:g} m: "
+            f"{signed(L.asymmetry[0], '.3g', plus=True)} rad)",
             "collisions",
         )
         for a, L in lims.items()
@@ -443,7 +446,7 @@ def check_tension(ctx, spec):
             Case(
                 f"{case_label(3)}, launches at 30\u00b0, \u03b5 = 4, 2, 1, 0.5 \u00d7 0.01 m",
                 monotone and slope < -1.0,
-                f"peak tension {peaks[0]:.4g} → {peaks[-1]:.4g} (per unit mass, m/s$^2$), slope {slope:.2f}",
+                f"peak tension {peaks[0]:.4g} → {peaks[-1]:.4g} (per unit mass, m/s$^2$), slope {signed(slope, '.2f')}",
                 "collisions",
             )
         ],
@@ -475,7 +478,7 @@ def check_integrable(ctx, spec):
         Case(
             f"{case_label(mu)}: its change follows the closed-form rate",
             abs(d.measured_rate - d.closed_form_rate) <= 1e-4 * abs(d.closed_form_rate),
-            f"measured {d.measured_rate:.6g}, closed form {d.closed_form_rate:.6g}",
+            f"measured {signed(d.measured_rate, '.6g')}, closed form {signed(d.closed_form_rate, '.6g')}",
             "collisions",
         )
         for mu, d in others.items()
@@ -506,9 +509,9 @@ def check_integrable(ctx, spec):
             cases,
         ),
         untestable(
-            "for every other mu the SAM is non-integrable",
-            "a statement over a continuum of mu proved by Casasayas, Nunes and Tufillaro (1990) and Pujol et al. "
-            "(2010, Theorem 7.6); chaotic orbits at some mu are consistent with it, regular orbits in a finite "
+            "for every other $\\mu$ the SAM is non-integrable",
+            "a statement over a continuum of $\\mu$ proved by Casasayas, Nunes and Tufillaro (1990) and Pujol et al. "
+            "(2010, Theorem 7.6); chaotic orbits at some $\\mu$ are consistent with it, regular orbits in a finite "
             "survey do not contradict it, and no finite computation proves it",
             context,
         ),
