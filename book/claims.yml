@@ -96,7 +96,7 @@ claims:
     text: 'The canonical momenta are $p_r = (M+m)\dot r$ and $p_\theta = m r^2 \dot\theta$, the Hamiltonian $H = p_r^2/(2(M+m))$ $+\, p_\theta^2/(2 m r^2)$ $+\, g r (M - m\cos\theta)$, with four first-order Hamilton equations.'
     readings:
       - reading: The stated momenta are $\partial L/\partial\dot q$, the stated $H$ is the Legendre transform of $L$, and its Hamilton equations are the flow of the two equations of motion.
-        reason: Each statement is a formula; each is checked against the Lagrangian of {ref}`two equations of motion, two derivations <wiki-1>`.
+        reason: 'Each statement is a formula; each is checked against the Lagrangian of {ref}`two equations of motion, two derivations <wiki-1>`.'
     check: hamiltonian
     rule: conjunction
     figures: {states: {role: mechanics-sample}}
@@ -265,8 +265,8 @@ claims:
     wording: quotation
     text: "In some cases this periodicity is rather complex, while in others it appears as though the object is simply swinging back and forth like a pendulum."
     readings:
-      - reading: Among the first set of comparison images, those that are periodic (an exactly periodic orbit within the printed rounding, period at most 15 s, as in {ref}`the first images: non-singular, bounded, periodic <paper-first-set>`) have more than two angular turning points per period for some figures (complex) and exactly two for others (a pendulum-like swing, the smile).
-        reason: The sentence follows the one on the first set and describes its periodicity; a figure that is not periodic in the sense of {ref}`the first images: non-singular, bounded, periodic <paper-first-set>` cannot show either kind, and an orbit outside the printed rounding is another figure's; turning points per period measure how complex a periodic orbit is.
+      - reading: 'Among the first set of comparison images, those that are periodic (an exactly periodic orbit within the printed rounding, period at most 15 s, as in {ref}`the first images: non-singular, bounded, periodic <paper-first-set>`) have more than two angular turning points per period for some figures (complex) and exactly two for others (a pendulum-like swing, the smile).'
+        reason: 'The sentence follows the one on the first set and describes its periodicity; a figure that is not periodic in the sense of {ref}`the first images: non-singular, bounded, periodic <paper-first-set>` cannot show either kind, and an orbit outside the printed rounding is another figure''s; turning points per period measure how complex a periodic orbit is.'
         question: orbit
     check: complex_periodicity
     rule: conjunction
@@ -293,7 +293,7 @@ claims:
     text: "The latter set of comparison images exhibit singular motion. This is evidenced by the path leading to the center of the system (i.e. where r = 0), where the program then exits prematurely."
     readings:
       - reading: The two comparison images released at −90° ($\mu$ = 1.173, 1.555) are singular by the paper's definition, i.e. the program stops before $t_{\max}$ because $r \le 0.01\,r_0$.
-        reason: The "latter set" of the comparison images, after the first set (see {ref}`the first images: non-singular, bounded, periodic <paper-first-set>`); the second sentence gives the paper's own test, the premature exit of its program.
+        reason: 'The "latter set" of the comparison images, after the first set (see {ref}`the first images: non-singular, bounded, periodic <paper-first-set>`); the second sentence gives the paper''s own test, the premature exit of its program.'
         question: program
       - reading: The images that follow the first set in the paper's order of figures that stop early, $\mu$ = 10 and 25 at −90°, are singular by the same test.
         reason: 'Read loosely, "comparison images" could take in the next figures; but the paper itself calls those "the last images (non-comparisons)", so this reading is shown for completeness, not preferred.'
@@ -351,9 +351,9 @@ claims:
     wording: quotation
     text: "With these results, I believe it is appropriate to say with complete confidence that all of the major claims that Wikipedia made were factually accurate."
     readings:
-      - reading: The three claims the paper itself names as the ones it tests (I. IV, The Prime Directive) hold, as the ledger judges them ({ref}`the article's equations of motion are right <paper-equations>`, {ref}`the paper's runs show every kind of motion <paper-types>`, {ref}`the images match Wikipedia's <paper-images>`).
+      - reading: 'The three claims the paper itself names as the ones it tests (I. IV, The Prime Directive) hold, as the ledger judges them ({ref}`the article''s equations of motion are right <paper-equations>`, {ref}`the paper''s runs show every kind of motion <paper-types>`, {ref}`the images match Wikipedia''s <paper-images>`).'
         reason: '"All of the major claims" of its conclusion refers back to the three it lists: the two coupled equations, the kinds of trajectory, and the reproduced images.'
-      - reading: Every Wikipedia claim of this ledger (the ten from {ref}`two equations of motion, two derivations <wiki-1>` to {ref}`integrable at μ = 3 only <wiki-10>`) holds.
+      - reading: 'Every Wikipedia claim of this ledger (the ten from {ref}`two equations of motion, two derivations <wiki-1>` to {ref}`integrable at μ = 3 only <wiki-10>`) holds.'
         reason: '"All of the major claims that Wikipedia made" read as the article''s claims themselves, as this ledger summarises them (three of them in rebuilt wording).'
     check: wikipedia_accurate
     rule: conjunction

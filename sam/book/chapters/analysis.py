@@ -80,7 +80,7 @@ def figures_table(ctx: LedgerContext) -> tuple:
     headers = [
         "figure",
         "$\\mu$",
-        "$\\theta_0$ (deg)",
+        "$\\theta_0$ (°)",
         "the paper's program: run ($r_{min}/r_0$)",
         "the orbit (verdict)",
         "bounded ($r_{max}$ / bound, m)",
@@ -150,7 +150,7 @@ def periodic_table(ctx: LedgerContext) -> tuple:
     headers = [
         "figure",
         "$\\mu$",
-        "$\\theta_0$ (deg)",
+        "$\\theta_0$ (°)",
         "closest return (80 s)",
         "$\\mu^*$",
         "$\\mu^* - \\mu$",

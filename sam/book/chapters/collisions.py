@@ -318,27 +318,39 @@ def sequence_heading(entry: FigureEntry, c) -> str:
     )
 
 
-def sequence_table(c) -> str:
-    """Markdown table of the launches of a CollisionLimit ``c``, one row per ``eps``, and the extrapolated limits.
+#: What a dash in :func:`sequence_table` stands for, said under the table.
+SEQUENCE_DASHES = (
+    "A dash (\u2014) marks a value that does not exist: an observed order needs three launches, so the first two "
+    "have none, and the limit $\\varepsilon \\to 0$ is extrapolated for the return time and the asymmetry only "
+    "(the return angle is their sum with the launch angle, and a limit has no order)."
+)
 
-    An order not defined yet (the first two launches) is an empty cell.
+
+def sequence_table(c) -> str:
+    """Markdown table of the launches of a CollisionLimit ``c``, one row per ``eps``, and the extrapolated limits,
+    then :data:`SEQUENCE_DASHES`.
+
+    A value that does not exist (the order of the first two launches, the limit row's return angle and orders) is
+    a dash, never an empty cell.
     """
+    dash = "\u2014"
     head = [
-        "| $\\varepsilon$ (m) | $v_\\varepsilon$ (m/s) | $Tg/v$ | observed order | return angle (deg) "
-        "| asymmetry (deg) | observed order |",
+        "| $\\varepsilon$ (m) | $v_\\varepsilon$ (m/s) | $Tg/v$ | observed order | return angle (\u00b0) "
+        "| asymmetry (\u00b0) | observed order |",
         "|---|---|---|---|---|---|---|",
     ]
     body = [
         (
             f"| {e:.4g} | {s:.6f} | {t:.7f} | {o1:.4f} | {math.degrees(ra):.5f} | {math.degrees(a):+.6f} | {o2:.4f} |"
-        ).replace("| nan |", "| |")
+        ).replace("| nan |", f"| {dash} |")
         for e, s, t, ra, a, o1, o2 in c.rows()
     ]
     tail = [
         f"| $\\to 0$ (Richardson) | {c.speed:g} | **{c.tg_over_v_limit:.7f}** $\\pm$ {c.tg_over_v_error:.1e} | "
-        f"| | **{math.degrees(c.asymmetry_limit):+.1e}** $\\pm$ {math.degrees(c.asymmetry_error):.1e} | |"
+        f"{dash} | {dash} | **{math.degrees(c.asymmetry_limit):+.1e}** $\\pm$ {math.degrees(c.asymmetry_error):.1e} "
+        f"| {dash} |"
     ]
-    return "\n".join(head + body + tail)
+    return "\n".join(head + body + tail) + "\n\n" + SEQUENCE_DASHES
 
 
 def _launch_table(headers, by_speed, cells) -> str:
@@ -351,15 +363,15 @@ def _launch_table(headers, by_speed, cells) -> str:
 def limits_table(ch: Collisions) -> str:
     """Markdown table of the limits, one row per speed and launch angle (speed by speed)."""
     headers = [
-        "launch angle (deg)",
+        "launch angle (°)",
         "$v$ (m/s)",
         "$Tg/v$ at $\\varepsilon_0$",
         "$Tg/v$, $\\varepsilon \\to 0$",
         "error",
         "order",
-        "asymmetry at $\\varepsilon_0$ (deg)",
-        "asymmetry, $\\varepsilon \\to 0$ (deg)",
-        "error (deg)",
+        "asymmetry at $\\varepsilon_0$ (°)",
+        "asymmetry, $\\varepsilon \\to 0$ (°)",
+        "error (°)",
     ]
     return _launch_table(
         headers,
@@ -382,13 +394,13 @@ def limits_table(ch: Collisions) -> str:
 def returns_table(ch: Collisions) -> str:
     """Markdown table of the catalogue-style launches, one row per speed and launch angle (speed by speed)."""
     headers = [
-        "launch angle (deg)",
+        "launch angle (°)",
         "speed (m/s)",
         "returned",
         "return time (s)",
         "time $\\times g/v$",
-        "return angle (deg)",
-        "return + launch angle (deg)",
+        "return angle (°)",
+        "return + launch angle (°)",
         "first order",
     ]
     return _launch_table(

@@ -58,7 +58,7 @@ def test_radius_findings_use_the_ledger_criterion(atlas):
     assert values["radius_figures"].startswith(figures[0] if atlas.marks else figures[1])
     assert ("the sentence **does not hold" in text) == (over > 0)
     verdict = "holds over the whole sweep" if over == 0 else "does not hold as a statement about bounded orbits"
-    assert f"the sentence **{verdict}** from rest at 90 deg; the bound that holds for every run is the" in text
+    assert f"the sentence **{verdict}** from rest at 90°; the bound that holds for every run is the" in text
     b = A.bound_values(atlas)
     assert b["bound_ok"] == b["bound_n"] and b["bound_ratio"] <= 1.0
 

@@ -114,12 +114,13 @@ def test_a_return_is_the_direct_call_with_its_first_order_time(ch):
     assert C.returns_table(ch).splitlines()[2].endswith(f"| {fo:.4f} |")
 
 
-def test_the_sequence_table_has_a_row_per_launch_and_leaves_the_undefined_orders_empty(ch):
+def test_the_sequence_table_has_a_row_per_launch_and_dashes_the_undefined_values(ch):
     c = ch.limits_shapes[0]
-    lines = C.sequence_table(c).splitlines()
+    lines = C.sequence_table(c).split("\n\n")[0].splitlines()
     assert len(lines) == 2 + len(c.eps) + 1
     assert "nan" not in C.sequence_table(c)
-    assert lines[2].startswith(f"| {c.eps[0]:.4g} | {c.launch_speeds[0]:.6f} | {c.tg_over_v[0]:.7f} | |")
+    assert lines[2].startswith(f"| {c.eps[0]:.4g} | {c.launch_speeds[0]:.6f} | {c.tg_over_v[0]:.7f} | \u2014 |")
+    assert "| |" not in C.sequence_table(c) and C.SEQUENCE_DASHES in C.sequence_table(c)
     assert lines[-1].startswith(f"| $\\to 0$ (Richardson) | {c.speed:g} | **{c.tg_over_v_limit:.7f}**")
     assert C.sequence_heading(ch.tear, c).startswith(
         f"**[{ch.tear.title}](pivot-mu3-teardrop.ipynb)** ($v$ = 3 m/s, {SMALL['limit_halvings'] + 1} launches"
@@ -139,7 +140,7 @@ def test_the_paragraphs_print_the_computed_numbers(ch):
     c = ch.limits_shapes[0]
     assert f"measured at the smallest $\\varepsilon$: {c.time_slope:.4f}" in text
     assert "speeds 2, 3 m/s" in text and f"extrapolated $Tg/v$ = {ch.limit_vertical.tg_over_v_limit:.7f}" in text
-    assert f"at 179.9 deg the launch from $\\varepsilon$ = {ch.limit_near.eps[0]:g} m" in text
+    assert f"at 179.9° the launch from $\\varepsilon$ = {ch.limit_near.eps[0]:g} m" in text
     n = len(COLLISION_ANGLES) * len(SMALL["speeds"])
     assert f"({sum(c.returned for rs in ch.table.values() for c in rs)} of {n})" in text
     assert "from 2 to 3 m/s" in text and f"= {(3 / 2) ** 2:.2f} for" in text
