@@ -31,13 +31,13 @@ groups:
     source: "Seed paper, the images after the comparisons (parameters from the paper's captions)"
   wikipedia-gallery:
     title: Wikipedia's gallery of non-singular orbits, not reproduced by the paper
-    source: "Wikipedia, 'Swinging Atwood's machine', gallery; parameters INFERRED (mu from the gallery, from rest at 90 deg), not read from the article"
+    source: "Wikipedia, 'Swinging Atwood's machine', gallery; parameters INFERRED (μ from the gallery, from rest at θ₀ = 90°), not read from the article"
   pivot:
     title: Orbits launched from the pivot
     source: "Wikipedia's singular and μ = 3 collision orbits (Tufillaro's Type B); launch parameters chosen here, not read from the article"
   extensions:
     title: Extensions of the machine
-    source: "Pujol, Pérez, Ramis, Sierra, Luque, Tufillaro et al., 'Swinging Atwood Machine: experimental and numerical results', Physica D 239 (2010) 1067 (friction on the string; they measure an exponential energy decay); a linear damping rate gamma chosen here, not measured"
+    source: "Pujol, Pérez, Ramis, Sierra, Luque, Tufillaro et al., 'Swinging Atwood Machine: experimental and numerical results', Physica D 239 (2010) 1067 (friction on the string; they measure an exponential energy decay); a linear damping rate γ chosen here, not measured"
 
 figures:
   # --- the paper's six Wikipedia comparisons --------------------------------

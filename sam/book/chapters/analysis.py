@@ -105,7 +105,9 @@ def figures_table(ctx: LedgerContext) -> tuple:
                 f"({fmt(c.r_min / e.r0, '.3g')})",
                 f"{orbit_text(d)} ({d['verdict']})",
                 f"{bound} ({fmt(c.r_max, '.4g')} / {fmt(c.energy_bound, '.4g')})",
-                f"{fmt(c.lyapunov, '.3g')} over {fmt(c.lyapunov_t, '.0f')} s",
+                f"{fmt(c.lyapunov, '.3g')} over {fmt(c.lyapunov_t, '.0f')} s"
+                if fmt(c.lyapunov, ".3g") != "n/a"
+                else f"none: the run ends before {C.LYAP_MIN_TIME:g} s",
                 fmt(c.return_distance, ".2g"),
                 f"**{motion}**",
             )

@@ -255,3 +255,32 @@ def test_sentences_and_tables_name_figures_by_their_titles_never_by_their_ids():
     assert _id_words("see wiki-mu21 and [x](wiki-mu2.394.ipynb)", ids) == ["wiki-mu21"]
     # the Lyapunov table links its two catalogue figures; the other three rows are cases without a page
     assert sum("](paper-mu" in line for line in named["lyapunov: runs table"].splitlines()) == 2
+
+
+# -- claims about claims: a claim that judges other claims names each by its title, never its id --------------------
+def test_a_claim_about_claims_names_each_claim_by_its_title_never_by_its_id():
+    """The paper's "Wikipedia's major claims are accurate" is judged from the other claims' verdicts: each part and
+    each case names one of them. They read as links by title ("paper-equations: its own verdict is reproduced",
+    "wiki-4: The SAM with M > m ..." were ids); the readings of claims.yml that name other claims link them too."""
+    from types import SimpleNamespace
+
+    from sam.book.ledger.paperchecks import _claims_as_parts
+    from sam.book.ledger.rules import Part
+
+    data = load_claims()
+    titles = {c["id"]: c["title"] for c in data["claims"]}
+    claims, _ = _ids()
+    verdicts = (REPRODUCED, REFUTED, UNTESTABLE, PARTLY)
+    sub = Part("s", "universal", "c", REFUTED, (), "why")
+    fake = [
+        SimpleNamespace(id=c, claim="words", verdict=verdicts[k % 4], readings=(SimpleNamespace(parts=(sub,)),))
+        for k, c in enumerate(claims)
+    ]
+    parts = _claims_as_parts(fake, titles)
+    md = "\n".join(f"{p.statement} | {cs.name}" for p in parts for cs in p.cases)
+    assert _id_words(re.sub(r"<[^>`]*>`", "`", md), claims) == []
+    assert sorted(set(link_texts(md))) == sorted(set(titles.values()))
+    # the readings and reasons of claims.yml link the claims they name
+    prose = "\n".join(str(r.get(k, "")) for c in data["claims"] for r in c["readings"] for k in ("reading", "reason"))
+    assert _id_words(re.sub(r"<[^>`]*>`", "`", prose), claims) == []
+    assert _id_words("as in paper-first-set", claims) == ["paper-first-set"]
