@@ -318,17 +318,9 @@ def sequence_heading(entry: FigureEntry, c) -> str:
     )
 
 
-#: What a dash in :func:`sequence_table` stands for, said under the table.
-SEQUENCE_DASHES = (
-    "A dash (\u2014) marks a value that does not exist: an observed order needs three launches, so the first two "
-    "have none, and the limit $\\varepsilon \\to 0$ is extrapolated for the return time and the asymmetry only "
-    "(the return angle is their sum with the launch angle, and a limit has no order)."
-)
-
-
 def sequence_table(c) -> str:
-    """Markdown table of the launches of a CollisionLimit ``c``, one row per ``eps``, and the extrapolated limits,
-    then :data:`SEQUENCE_DASHES`.
+    """Markdown table of the launches of a CollisionLimit ``c``, one row per ``eps``, and the extrapolated limits
+    (the notebook says under the tables what a dash stands for).
 
     A value that does not exist (the order of the first two launches, the limit row's return angle and orders) is
     a dash, never an empty cell.
@@ -350,7 +342,7 @@ def sequence_table(c) -> str:
         f"{dash} | {dash} | **{math.degrees(c.asymmetry_limit):+.1e}** $\\pm$ {math.degrees(c.asymmetry_error):.1e} "
         f"| {dash} |"
     ]
-    return "\n".join(head + body + tail) + "\n\n" + SEQUENCE_DASHES
+    return "\n".join(head + body + tail)
 
 
 def _launch_table(headers, by_speed, cells) -> str:

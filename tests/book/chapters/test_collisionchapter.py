@@ -116,11 +116,11 @@ def test_a_return_is_the_direct_call_with_its_first_order_time(ch):
 
 def test_the_sequence_table_has_a_row_per_launch_and_dashes_the_undefined_values(ch):
     c = ch.limits_shapes[0]
-    lines = C.sequence_table(c).split("\n\n")[0].splitlines()
+    lines = C.sequence_table(c).splitlines()
     assert len(lines) == 2 + len(c.eps) + 1
     assert "nan" not in C.sequence_table(c)
     assert lines[2].startswith(f"| {c.eps[0]:.4g} | {c.launch_speeds[0]:.6f} | {c.tg_over_v[0]:.7f} | \u2014 |")
-    assert "| |" not in C.sequence_table(c) and C.SEQUENCE_DASHES in C.sequence_table(c)
+    assert "| |" not in C.sequence_table(c)
     assert lines[-1].startswith(f"| $\\to 0$ (Richardson) | {c.speed:g} | **{c.tg_over_v_limit:.7f}**")
     assert C.sequence_heading(ch.tear, c).startswith(
         f"**[{ch.tear.title}](pivot-mu3-teardrop.ipynb)** ($v$ = 3 m/s, {SMALL['limit_halvings'] + 1} launches"
