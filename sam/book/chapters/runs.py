@@ -18,7 +18,7 @@ from sam.book.pages.report import fmt
 __all__ = ["HEADERS", "compute", "run_rows", "summary_values"]
 
 #: The columns of :func:`run_rows`.
-HEADERS = ("figure", "model", "μ", "θ₀ (deg)", "RK4 steps", "outcome", "end time (s)", "content hash")
+HEADERS = ("figure", "model", "μ", "θ₀ (°)", "RK4 steps", "outcome", "end time (s)", "content hash")
 
 _MODEL_WORDS = {"sam": "the paper's SAM", "damped": "SAM with a damped string"}
 

@@ -172,7 +172,7 @@ def reduction_text(red: Reduction) -> str:
 def gallery_table(angles, runs) -> str:
     """Markdown table of the gallery: one row per initial ``theta2`` (deg) and its run."""
     lines = [
-        "| $\\theta_2(0)$ (deg) | outcome | t reached (s) | $r_1$ range (m) | energy drift |",
+        "| $\\theta_2(0)$ (°) | outcome | t reached (s) | $r_1$ range (m) | energy drift |",
         "|---|---|---|---|---|",
     ]
     for a, tr in zip(angles, runs, strict=True):

@@ -102,10 +102,10 @@ def slider_unit(name: str) -> str:
 #: The sliders, in display order. Ranges cover every catalogue figure.
 SLIDERS = (
     SliderSpec("mu", "\u03bc = M/m", slider_unit("mu"), 0.05, 30.0, 0.01, ".3f"),
-    SliderSpec("theta0", "\u03b8\u2080 (deg)", slider_unit("theta0"), -180.0, 180.0, 0.5, ".1f"),
+    SliderSpec("theta0", "\u03b8\u2080 (\u00b0)", slider_unit("theta0"), -180.0, 180.0, 0.5, ".1f"),
     SliderSpec("r0", "r\u2080 (m)", slider_unit("r0"), 0.01, 5.0, 0.01, ".2f"),
     SliderSpec("rdot0", "\u1e59\u2080 (m/s)", slider_unit("rdot0"), -10.0, 10.0, 0.01, ".2f"),
-    SliderSpec("thetadot0", "\u03b8\u0307\u2080 (deg/s)", slider_unit("thetadot0"), -720.0, 720.0, 1.0, ".0f"),
+    SliderSpec("thetadot0", "\u03b8\u0307\u2080 (\u00b0/s)", slider_unit("thetadot0"), -720.0, 720.0, 1.0, ".0f"),
     SliderSpec("t_max", f"{T_MAX_SYMBOL} (s)", slider_unit("t_max"), 0.5, 200.0, 0.5, ".1f"),
     SliderSpec("dt", "\u0394t (s)", slider_unit("dt"), options=DT_OPTIONS),
     SliderSpec("threshold", "threshold (\u00d7r\u2080)", slider_unit("threshold"), 0.0, 0.9, 0.001, ".3f"),
