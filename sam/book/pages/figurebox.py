@@ -102,15 +102,19 @@ def _role(part, case) -> str:
             return "a counterexample"
         return "an instance" if case["ok"] else "a case that fails"
     if rule == "existential":
-        return "an instance" if case["ok"] else "checked, not an instance"
+        return "an instance" if case["ok"] else _NOT_INSTANCE
     return "a case that holds" if case["ok"] else "a case that fails"
 
+
+#: The role of a figure checked for an existential part and found not to be an instance (said only when the figure
+#: has no other role in that reading of the claim: :func:`figure_roles`).
+_NOT_INSTANCE = "checked, not an instance"
 
 #: The word that ties a role (:func:`_role`) to the statement it is a role in.
 _OF = {
     "an instance": "of",
     "a counterexample": "to",
-    "checked, not an instance": "of",
+    _NOT_INSTANCE: "of",
     "a case that holds": "for",
     "a case that fails": "for",
 }
@@ -118,8 +122,8 @@ _OF = {
 
 def figure_roles(cases, n_readings: int = 1) -> str:
     """How the figure enters a claim, from its cases (``[(reading index, part, case)]``, :func:`_figure_cases`):
-    "an instance of “A”; checked, not an instance of “B” and “C”", per reading (of ``n_readings``) unless the figure
-    enters every reading the same way."""
+    "an instance of “A”; a counterexample to “B”", per reading (of ``n_readings``) unless the figure enters every
+    reading the same way; "checked, not an instance of “C”" only where the figure is nothing else to that reading."""
     by_reading = {}
     for k, p, cs in cases:
         roles = by_reading.setdefault(k, {})
@@ -133,7 +137,9 @@ def figure_roles(cases, n_readings: int = 1) -> str:
         return q[0] if len(q) == 1 else ", ".join(q[:-1]) + " and " + q[-1]
 
     def words(roles):
-        return "; ".join(role + (f" {_OF[role]} " + joined(sts) if sts else "") for role, sts in roles.items())
+        # a part the figure is not an instance of says something only when it is all the figure is to the claim
+        shown = {r: sts for r, sts in roles.items() if r != _NOT_INSTANCE} or roles
+        return "; ".join(role + (f" {_OF[role]} " + joined(sts) if sts else "") for role, sts in shown.items())
 
     texts = {k: words(v) for k, v in sorted(by_reading.items())}
     if n_readings <= 1 or (len(texts) == n_readings and len(set(texts.values())) == 1):
@@ -385,8 +391,8 @@ def paper_box(entry, entries, study: dict | None, ledger: dict | None, specs=Non
     if ledger is not None:
         used = figure_uses(ledger, entry, entries, claim_specs() if specs is None else specs)
         if used:
-            items = [f"{claim_ref(cid)} ({verdict}; this figure: {roles})" for cid, verdict, _, roles in used]
-            lines.append("Claims of the ledger that use it: " + "; ".join(items) + ".")
+            items = [f"- {claim_ref(cid)} (*{verdict}*): this figure is {roles}." for cid, verdict, _, roles in used]
+            lines.append("Claims of the ledger that use it:\n\n" + "\n".join(items))
         else:
             lines.append("No claim of the ledger uses it as a case.")
     return ":::{admonition} Paper vs here\n:class: note\n\n" + "\n\n".join(lines) + "\n:::"

@@ -83,8 +83,8 @@ def test_the_box_of_a_paper_figure():
     assert "\u201cFor bounded cases we see that the radius is equal to or less than one radius unit.\u201d" in box
     from sam.book.chapters.ledger import claim_ref
 
-    assert f"{claim_ref('paper-radius')} (refuted; this figure: a counterexample)" in box
-    assert f"{claim_ref('paper-first-few')} (reproduced; this figure: a case that holds)" in box
+    assert f"- {claim_ref('paper-radius')} (*refuted*): this figure is a counterexample" in box
+    assert f"- {claim_ref('paper-first-few')} (*reproduced*): this figure is a case that holds" in box
     assert "the outcome is **robust**" in box and FB.ARTICLE_URL in box
 
 
@@ -150,16 +150,21 @@ def test_a_box_says_how_the_figure_enters_each_claim_never_implying_support():
     box = {e.id: FB.paper_box(e, entries, None, ledger) for e in entries}
     stmt = next(c for c in ledger["claims"] if c["id"] == "wiki-5")["readings"][0]["parts"][0]["statement"]
     assert (
-        f"{claim_ref('wiki-5')} (reproduced; this figure: checked, not an instance of \u201c{stmt}\u201d)"
+        f"- {claim_ref('wiki-5')} (*reproduced*): this figure is checked, not an instance of \u201c{stmt}\u201d."
         in (box["paper-mu10"])
     )
     assert (
-        f"{claim_ref('wiki-5')} (reproduced; this figure: reading 1: checked, not an instance of"
+        f"- {claim_ref('wiki-5')} (*reproduced*): this figure is reading 1: checked, not an instance of"
         in (box["paper-mu8.9"])
     )
-    assert f"{claim_ref('paper-radius')} (refuted; this figure: a counterexample to" in box["wiki-mu2.394"]
+    assert f"- {claim_ref('paper-radius')} (*refuted*): this figure is a counterexample to" in box["wiki-mu2.394"]
+    # where the figure is an instance of a part, the parts it is not an instance of are left out (no wall of
+    # "checked, not an instance" beside what the figure shows); alone, a non-instance is said
+    line = next(x for x in box["wiki-mu21"].splitlines() if claim_ref("wiki-4") in x)
+    assert "an instance of" in line and "checked, not an instance" not in line, line
     for b in box.values():  # never a bare verdict
-        assert f"{claim_ref('wiki-5')} (reproduced)" not in b
+        assert f"{claim_ref('wiki-5')} (*reproduced*)." not in b
+        assert all(x.startswith("- ") and ": this figure is " in x for x in b.splitlines() if "{ref}`" in x[:8])
 
 
 def test_the_gallery_table_has_the_paper_s_twelve_images_in_order_from_the_box_s_homes():
