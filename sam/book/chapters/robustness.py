@@ -111,7 +111,9 @@ def follows_label(d: dict) -> str:
     """The name of the time up to which the paper's curve can be trusted, the time the figure is drawn solid to
     (:func:`sam.book.chapters.trajectory.page_figure` with ``program_agreement``): every place that says it uses
     these words."""
-    return f"the paper's curve follows the orbit (within {d['agreement_tol']:.1g} m) up to"
+    from sam.book.pages import numberformat as NF
+
+    return f"the paper's curve follows the orbit (within {NF.mathjax(d['agreement_tol'], 1)} m) up to"
 
 
 def follows_value(d: dict) -> str:
