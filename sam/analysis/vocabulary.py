@@ -39,6 +39,7 @@ __all__ = [
     "PIVOT_FRACTION",
     "TERMS",
     "motion_word",
+    "kind_word",
     "case_label",
     "launched_from_pivot",
     "term",
@@ -84,6 +85,12 @@ def motion_word(motion: str) -> str:
     ('recurrent', 'chaotic')
     """
     return "recurrent" if motion == "periodic" else motion
+
+
+def kind_word(kind: str) -> str:
+    """The reader's word for a kind of motion as the checks name it (``"nonsingular"``, a key of the measured
+    counts): hyphenated as :data:`TERMS` writes it, ``"non-singular"``; every other kind is its own word."""
+    return "non-singular" if kind == "nonsingular" else kind
 
 
 #: The time span of a run as the reader's text writes it (the paper sets it as $t_{max}$): ``tₘₐₓ``.

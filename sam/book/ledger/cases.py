@@ -11,7 +11,7 @@ from types import SimpleNamespace
 
 from sam.analysis import robustness as RB
 from sam.analysis.classify import CHAOS_THRESHOLD, LYAP_MIN_TIME, PERIODIC_TOL
-from sam.analysis.vocabulary import PERIOD_CAP, case_label, motion_word
+from sam.analysis.vocabulary import PERIOD_CAP, case_label, kind_word, motion_word
 from sam.book.ledger.rules import (
     MU_ROUNDING,
     QUESTIONS,
@@ -225,6 +225,8 @@ def types_parts(ctx, entries, kinds, *, unbounded_excluded=False, question=RB.PR
                 "computed orbit with $\\mu > 1$ stays inside its bound (analysis and atlas chapters)"
             )
         parts.append(
-            existential(f"{k} motion occurs", crit[k], kind_cases(ctx, entries, k, question), excluded_by=excl)
+            existential(
+                f"{kind_word(k)} motion occurs", crit[k], kind_cases(ctx, entries, k, question), excluded_by=excl
+            )
         )
     return parts

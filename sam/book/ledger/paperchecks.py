@@ -59,7 +59,7 @@ def check_paper_types(ctx, spec):
     es = ctx.figures(spec, "set")
     kinds = ("nonsingular", "singular", "bounded", "unbounded", "periodic", "chaotic")
     readings = tuple(tuple(types_parts(ctx, es, kinds, question=q)) for q in questions(spec))
-    measured = {f"n_{p.statement.split()[0]}": sum(c.ok for c in p.cases) for p in readings[0]}
+    measured = {f"n_{p.statement.split()[0].replace('-', '')}": sum(c.ok for c in p.cases) for p in readings[0]}
     return Outcome(
         f"Each of the paper's {count_words(len(es))} figures judged for each kind by the analysis criteria, "
         f"singular and "

@@ -225,7 +225,7 @@ def check_motion_types(ctx, spec):
     q1, q2 = questions(spec)
     r1 = parts_for(above, True, q1)
     r2 = parts_for([e for e in ctx.sam_entries() if e.mu <= 1], False, q2)
-    measured = {f"n_{p.statement.split()[0]}": sum(c.ok for c in p.cases) for p in r1}
+    measured = {f"n_{p.statement.split()[0].replace('-', '')}": sum(c.ok for c in p.cases) for p in r1}
     measured["n_unbounded_mu_le_1"] = sum(c.ok for c in r2[-1].cases)
     return Outcome(
         "Classify every catalogue orbit by the analysis criteria (terminating = singular: stopped at the "

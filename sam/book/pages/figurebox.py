@@ -97,6 +97,8 @@ def _role(part, case) -> str:
     """How one case enters its part: a failing case of a universal statement is a counterexample, a passing one an
     instance; a case of an existential statement is an instance or was checked and is not one."""
     rule = part.get("rule")
+    if rule == "untestable":  # its cases are context: none decides it
+        return _CONTEXT
     if rule == "universal":
         if not case["ok"] and part.get("verdict") == "refuted":
             return "a counterexample"
@@ -109,12 +111,15 @@ def _role(part, case) -> str:
 #: The role of a figure checked for an existential part and found not to be an instance (said only when the figure
 #: has no other role in that reading of the claim: :func:`figure_roles`).
 _NOT_INSTANCE = "checked, not an instance"
+#: The role of a figure shown beside a statement no computation decides (a case of an untestable part is context).
+_CONTEXT = "shown for context"
 
 #: The word that ties a role (:func:`_role`) to the statement it is a role in.
 _OF = {
     "an instance": "of",
     "a counterexample": "to",
     _NOT_INSTANCE: "of",
+    _CONTEXT: "beside",
     "a case that holds": "for",
     "a case that fails": "for",
 }

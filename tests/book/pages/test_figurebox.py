@@ -162,6 +162,9 @@ def test_a_box_says_how_the_figure_enters_each_claim_never_implying_support():
     # "checked, not an instance" beside what the figure shows); alone, a non-instance is said
     line = next(x for x in box["wiki-mu21"].splitlines() if claim_ref("wiki-4") in x)
     assert "an instance of" in line and "checked, not an instance" not in line, line
+    # a case of a statement no computation decides is context: it neither holds for it nor fails it
+    line = next(x for x in box["wiki-mu21"].splitlines() if claim_ref("paper-images") in x)
+    assert "this figure is shown for context beside" in line and "holds" not in line, line
     for b in box.values():  # never a bare verdict
         assert f"{claim_ref('wiki-5')} (*reproduced*)." not in b
         assert all(x.startswith("- ") and ": this figure is " in x for x in b.splitlines() if "{ref}`" in x[:8])
