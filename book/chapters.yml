@@ -34,12 +34,13 @@ parts: [Beyond the paper, Sweeps, Explorer, Further work, Conclusions, Appendix,
 # nothing runs first).
 pages:
   # the landing page (the root: no part)
-  findings: {parameters: [outdir, catalogue], reads: [ledger.json, robustness.json, <figure>.ipynb]}
+  findings: {parameters: [outdir, catalogue], reads: [ledger.json, robustness.json, <figure>.ipynb], repo: [book/claims.yml]}
   # the figure pages, one per entry of book/figures.yml
   trajectory:
     figures: true
     parameters: [catalogue]
     reads: [<figure>.run.npz, robustness.json, ledger.json]
+    repo: [book/claims.yml]  # its box: the claims' titles and the figures they select
     writes: [<figure>.json, <figure>.npz, <figure>.drift.png]
   paper_code: {part: Beyond the paper, parameters: [outdir, catalogue], reads: [<figure>.run.npz], writes: [paper_code.json]}
   robustness: {part: Beyond the paper, parameters: [outdir, catalogue], reads: [<figure>.run.npz], writes: [robustness.json]}
@@ -54,11 +55,11 @@ pages:
   lyapunov: {part: Beyond the paper}
   poincare: {part: Beyond the paper, writes: [poincare.json]}
   collisions: {part: Beyond the paper, parameters: [outdir], reads: [<figure>.run.npz], writes: [collisions.json]}
-  atlas: {part: Sweeps, parameters: [outdir], reads: [<figure>.run.npz]}
+  atlas: {part: Sweeps, parameters: [outdir], reads: [<figure>.run.npz], repo: [book/claims.yml]}
   explorer: {part: Explorer}
   pulleys: {part: Further work}
   two_masses: {part: Further work}
-  conclusions: {part: Conclusions, parameters: [outdir, catalogue], reads: [ledger.json, robustness.json, <figure>.json]}
+  conclusions: {part: Conclusions, parameters: [outdir, catalogue], reads: [ledger.json, robustness.json, <figure>.json], repo: [book/claims.yml]}
   derivation: {part: Appendix, parameters: [outdir], reads: [<figure>.run.npz]}
   derivation_extensions: {part: Appendix}
   runs: {part: Provenance, parameters: [outdir, catalogue], writes: [<figure>.run.npz]}

@@ -18,6 +18,7 @@ from sam.core.params import RunSpec
 from sam.core.paths import REPO_ROOT
 
 __all__ = [
+    "select_figures",
     "CATALOGUE_PATH",
     "SCHEMA_PATH",
     "REPO_ROOT",
@@ -458,3 +459,20 @@ def get_entry(figure_id: str, path=None, *, name: str = "figure_id") -> FigureEn
     ids = [e.id for e in entries]
     shown = ", ".join(ids[:12]) + (f", ... ({len(ids)} in all)" if len(ids) > 12 else "")
     raise UnknownFigureError(f"{name}: no figure {figure_id!r} in {path or CATALOGUE_PATH}; known: {shown}")
+
+
+def select_figures(entries, selector, where="figures") -> list:
+    """The catalogue entries a claim's selector picks: ``{role: R or [R, ...]}`` (the figures with one of the
+    roles, :data:`sam.book.catalogue.ROLES`, in catalogue order), optionally ``first: n`` or ``last: n`` (the
+    first or last ``n`` of those in the paper's order, ``paper: position``). Never by id or group."""
+    roles = selector["role"]
+    es = with_role(entries, *([roles] if isinstance(roles, str) else roles))
+    if "first" in selector or "last" in selector:
+        if not all(e.paper for e in es):
+            raise ValueError(
+                f"{where}: first/last order figures by their place in the paper; "
+                f"{next(e.id for e in es if not e.paper)!r} has no paper: position"
+            )
+        es = sorted(es, key=lambda e: e.paper["position"])
+        es = es[: selector["first"]] if "first" in selector else es[len(es) - selector["last"] :]
+    return es

@@ -149,7 +149,10 @@ def test_provenance_lists_every_notebook_and_the_venv_kernel(html):
     prov = json.loads((GENERATED / "provenance.json").read_text())["notebooks"]
     text = _page("provenance").read_text(encoding="utf-8")
     for e in load_catalogue():
-        assert e.id in prov and re.search(rf"<td>(<p>)?{re.escape(e.id)}(</p>)?</td>", text), e.id
+        # each executed page is named by its title, a link to it (never by its id: the reader knows the title)
+        link = rf'<td>(<p>)?<a class="reference internal" href="{re.escape(e.id)}.html">'
+        link += rf"<span[^>]*>{re.escape(e.title)}</span>"
+        assert e.id in prov and re.search(link, text), e.id
     assert ".venv/bin/python" in text, "the kernel did not run the venv's python"
     assert re.search(r"git commit.*?[0-9a-f]{40}", text, re.S)
 

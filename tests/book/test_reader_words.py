@@ -583,7 +583,7 @@ SYMBOL_RX = re.compile(
     re.I,
 )
 #: Pages whose prose another piece of work owns (open there; each is expected to fail until it is fixed).
-SYMBOL_OPEN = {"conclusions", "pulleys", "two_masses", "poincare", "periodic_orbits", "runs"}
+SYMBOL_OPEN = {"pulleys"}  # the Pujol comparison names its quantities "(deg)" (data keys of the ledger)
 
 
 def ascii_symbols(html: str) -> list:

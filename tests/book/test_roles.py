@@ -1,5 +1,6 @@
 """Claims meet figures through declared roles: the catalogue's ``roles:``, the claims' selectors, computed counts."""
 
+import re
 from types import SimpleNamespace
 
 import pytest
@@ -112,11 +113,15 @@ def test_a_claim_named_wiki_11_of_another_source_does_not_enter_paper_wikipedia_
             _claim("an-article-claim", "wikipedia"),
         )
     }
-    out = LC.check_wikipedia_accurate(SimpleNamespace(done=done), spec)
+    out = LC.check_wikipedia_accurate(SimpleNamespace(done=done, titles={}), spec)
     own, article = out.readings
-    assert [p.statement.split(":")[0] for p in own] == ["paper-equations", "paper-types", "paper-images"]
+
+    def named(parts):  # each part names its claim by a link to the claim's entry: {ref}`title <id>`
+        return [re.fullmatch(r"\{ref\}`[^<]*<([^>]+)>`", p.statement).group(1) for p in parts]
+
+    assert named(own) == ["paper-equations", "paper-types", "paper-images"]
     # by its declared source, not its id: wiki-11 (seed) is out, a Wikipedia claim of any name is in
-    assert [p.statement.split(":")[0] for p in article] == ["wiki-1", "an-article-claim"]
+    assert named(article) == ["wiki-1", "an-article-claim"]
     assert out.measured["n_reproduced"] == 2
 
 
@@ -168,7 +173,7 @@ def test_the_ledger_reads_chapters_data_and_no_chapter_it_reads_imports_it_back(
         read |= {
             i for i in _imports(_path(m)) if i.startswith("sam.book.") and i not in ledger_modules and _path(i).exists()
         }
-    assert {"sam.book.chapters.poincare", "sam.book.chapters.collisions", "sam.book.chapters.lyapunov"} <= read
+    assert {"sam.book.chapters.poincare", "sam.book.chapters.collisions"} <= read
     for m in read:
         back = _imports(_path(m)) & ledger_modules
         assert not back, f"{m} imports {back}"

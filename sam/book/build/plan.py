@@ -204,11 +204,13 @@ def figure_jobs(catalogue=None, outdir: Path = DEFAULT_OUTDIR, common: str | Non
     code = code_inputs(TEMPLATE, REPO_ROOT, _code_index())
     m = manifest()
     page = m.figure_page
+    # the repository files the template reads (``repo:`` of its entry), as a chapter's: part of every figure's hash
+    repo_files = [x for p in map(repo_input, page.repo) for x in (str(p.name), _read_or_missing(p))]
     jobs = []
     for e in load_catalogue(catalogue):
         params = {**e.parameters(), **build_parameters(page, outdir, catalogue), "outdir": "."}
         # the title is the page's
-        h = _sha("figure", common, code, template, json.dumps(params, sort_keys=True), e.title)
+        h = _sha("figure", common, code, template, json.dumps(params, sort_keys=True), e.title, *repo_files)
         jobs.append(
             Job(
                 e.id,

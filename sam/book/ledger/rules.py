@@ -24,7 +24,7 @@ from sam.analysis.diagnostics import section_survey
 from sam.analysis.periodic import find_periodic_orbit
 from sam.analysis.vocabulary import PERIOD_CAP, PRINTED_ROUNDING, launched_from_pivot
 from sam.book import runstore
-from sam.book.catalogue import load_catalogue, with_role
+from sam.book.catalogue import load_catalogue, select_figures
 from sam.book.chapters.collisions import COLLISION_ANGLES
 from sam.book.chapters.periodic_orbits import SCAN_FILE
 from sam.book.chapters.poincare import SECTION_MUS, load_survey, survey_summary
@@ -395,23 +395,6 @@ class LedgerContext:
             # the fixed points and the inertia need no long escape scan: one light setting
             self._pujol = pujol_comparison(escape_settings=((50, 1e-3),))
         return self._pujol
-
-
-def select_figures(entries, selector, where="figures") -> list:
-    """The catalogue entries a claim's selector picks: ``{role: R or [R, ...]}`` (the figures with one of the
-    roles, :data:`sam.book.catalogue.ROLES`, in catalogue order), optionally ``first: n`` or ``last: n`` (the
-    first or last ``n`` of those in the paper's order, ``paper: position``). Never by id or group."""
-    roles = selector["role"]
-    es = with_role(entries, *([roles] if isinstance(roles, str) else roles))
-    if "first" in selector or "last" in selector:
-        if not all(e.paper for e in es):
-            raise ValueError(
-                f"{where}: first/last order figures by their place in the paper; "
-                f"{next(e.id for e in es if not e.paper)!r} has no paper: position"
-            )
-        es = sorted(es, key=lambda e: e.paper["position"])
-        es = es[: selector["first"]] if "first" in selector else es[len(es) - selector["last"] :]
-    return es
 
 
 def select_claims(done: dict, selector) -> list:

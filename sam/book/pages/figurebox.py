@@ -55,20 +55,23 @@ def load_ledger(outdir):
 
 
 def claim_specs(path=None) -> list:
-    """The claims of ``book/claims.yml`` (:func:`sam.book.ledger.claims.load_claims`), each with its ``figures:``
-    selectors; [] when the file cannot be read."""
-    from sam.book.ledger.claims import load_claims
+    """The claims of ``book/claims.yml``, each with its ``figures:`` selectors; [] when the file cannot be read.
+    Read as data (the ledger's build validates the file): importing the ledger's code here would make every figure
+    page depend on the checks' code (the import closure of its hash), though it reads only the ledger's output."""
+    from sam.book.catalogue import CLAIMS_PATH
+    from sam.book.yamlfile import read_yaml
 
     try:
-        return list(load_claims(path)["claims"])
-    except (OSError, ValueError):
+        claims = read_yaml(Path(path or CLAIMS_PATH)).get("claims")
+    except (OSError, ValueError, AttributeError):
         return []
+    return [c for c in claims if isinstance(c, dict) and "id" in c] if isinstance(claims, list) else []
 
 
 def selecting_claims(entry, entries, specs) -> set:
     """The ids of the claims whose ``figures:`` selectors (any of them, every reading's) pick ``entry``
-    (:func:`sam.book.ledger.rules.select_figures` over the catalogue ``entries``)."""
-    from sam.book.ledger.rules import select_figures
+    (:func:`sam.book.catalogue.select_figures` over the catalogue ``entries``)."""
+    from sam.book.catalogue import select_figures
 
     out = set()
     for spec in specs:
@@ -159,14 +162,14 @@ def figure_uses(ledger: dict, entry, entries=(), specs=()) -> list:
     case of it, that its check uses the figure without judging it on its own), ``counterexample`` whether it fails
     a universal statement (an existential one has no counterexample: it is refuted by a result that excludes every
     instance)."""
-    from sam.book.ledger.cases import label
+    from sam.analysis.vocabulary import case_label
 
     entries = list(entries)
     selected = selecting_claims(entry, entries, specs) if entries else set()
     ids = {e.id for e in entries}
     out = []
     for c in ledger.get("claims", []):
-        cases = _figure_cases(c, entry.id, label(entry) if c["id"] in selected else None, ids)
+        cases = _figure_cases(c, entry.id, case_label(entry.mu, entry.theta0) if c["id"] in selected else None, ids)
         if cases:
             counter = any(_role(p, cs) == "a counterexample" for _, p, cs in cases)
             out.append((c["id"], c["verdict"], counter, figure_roles(cases, len(c.get("readings", [])))))

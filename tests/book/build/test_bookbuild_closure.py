@@ -256,3 +256,39 @@ def test_the_closure_holds_every_module_a_notebooks_imports_load():
         closure = I.closure_of_sources(plan._code_cells(REPO / "notebooks" / f"{name}.ipynb"), index)
         missing = {index.real(m) for m in mods} - closure
         assert not missing, (name, sorted(missing))
+
+
+#: The repository files a page may read through the package, by the name of the constant that holds their path
+#: (``sam.book.catalogue``): a module of a page's import closure that names the constant reads the file.
+REPO_READS = {"CLAIMS_PATH": "book/claims.yml"}
+
+
+def _uses(source: str, name: str) -> bool:
+    """Whether ``source`` uses the name ``name`` (not only defines it, imports it or lists it in ``__all__``)."""
+    import ast
+
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Name) and node.id == name and isinstance(node.ctx, ast.Load):
+            return True
+    return False
+
+
+def test_a_page_that_reads_a_repository_file_through_its_code_declares_it():
+    """The figure boxes began to read book/claims.yml (the claims' titles and selectors) without the template
+    declaring it (``repo:``), so an edit of a claim's title left 23 figure pages stale: every page whose code reads
+    such a file declares it, found from the page's import closure, not from a list of pages."""
+    from sam.core.imports import closure_of_sources
+
+    index = plan._code_index()
+    m = plan.manifest()
+    checked = 0
+    for name, page in m.pages.items():
+        nb = REPO / "notebooks" / f"{name}.ipynb"
+        modules = closure_of_sources(plan._code_cells(nb), index)
+        assert modules is not None, name
+        for const, rel in REPO_READS.items():
+            readers = sorted(x for x in modules if _uses(index.files[x].read_text(encoding="utf-8"), const))
+            if readers:
+                checked += 1
+                assert rel in page.repo, f"{name} reads {rel} through {readers} but its repo: is {page.repo}"
+    assert checked >= 4  # the ledger, the figure template, the landing page, the conclusions at least

@@ -138,12 +138,20 @@ def test_editing_claims_yml_re_executes_the_ledger(fake_build):
     build, out, claims = fake_build
     build()
     claims.write_text(claims.read_text() + "\n# an edit\n")
-    assert build() == ["ledger"]  # its ledger.json came out the same: the conclusions are unchanged
+    # the ledger, and every page that reads the claims' file itself (repo: book/claims.yml): the claims' titles
+    # and the figures they select, in the figure boxes, the landing page, the atlas and the conclusions
+    readers = sorted(
+        {n for n, p in plan.manifest().pages.items() if "book/claims.yml" in p.repo and not p.figures}
+        | ({"paper-mu10", "wiki-mu21"} if "book/claims.yml" in plan.manifest().figure_page.repo else set())
+    )
+    assert {"ledger", "paper-mu10", "wiki-mu21"} <= set(readers)
+    assert build() == readers  # its ledger.json came out the same: no page re-executes for it alone
     claims.write_text(claims.read_text() + "\n# another edit\n")
     FAKE_CONTENT["ledger.json"] = '{"claims": ["changed"]}\n'
     # a new ledger.json reaches the pages that read it: the conclusions, the landing page (its verdict counts;
-    # declared in book/chapters.yml since the manifest) and every figure page (its box)
-    assert build() == ["conclusions", "findings", "ledger", "paper-mu10", "wiki-mu21"]
+    # declared in book/chapters.yml since the manifest) and every figure page (its box), with the readers of the
+    # claims' file, edited again
+    assert build() == sorted({"conclusions", "findings", "ledger", "paper-mu10", "wiki-mu21", *readers})
 
 
 @pytest.mark.parametrize(
