@@ -88,7 +88,7 @@ def test_the_ledger_judges_each_reading_on_its_question_with_the_same_answers(bu
     for c in ledger["claims"]:
         for r in c["readings"]:
             for p in r["parts"]:
-                kind = p["statement"].split()[0]
+                kind = p["statement"].split()[0].replace("-", "")  # "non-singular motion occurs": nonsingular
                 if kind not in ("singular", "nonsingular") or (
                     not p["statement"].endswith("motion occurs") and not p["statement"].startswith("each is")
                 ):
@@ -113,5 +113,5 @@ def test_pivot_launches_are_never_non_singular_instances(built):
     for c in ledger["claims"]:
         for r in c["readings"]:
             for p in r["parts"]:
-                if p["statement"].startswith("nonsingular") or p["statement"] == "each is non-singular":
+                if p["statement"].startswith("non-singular") or p["statement"] == "each is non-singular":
                     assert not any(cs["ok"] for cs in p["cases"] if re.match(r"pivot-", cs["evidence"])), c["id"]

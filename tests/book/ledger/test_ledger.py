@@ -210,8 +210,8 @@ def test_ledger_known_outcomes(ledger):
         part = next(p for p in reading.parts if p.statement.startswith(kind))
         return next(cs for cs in part.cases if cs.evidence == fid)
 
-    assert case(orbit, "singular", "paper-mu8.9").ok and not case(orbit, "nonsingular", "paper-mu8.9").ok
-    assert case(program, "nonsingular", "paper-mu8.9").ok and not case(program, "singular", "paper-mu8.9").ok
+    assert case(orbit, "singular", "paper-mu8.9").ok and not case(orbit, "non-singular", "paper-mu8.9").ok
+    assert case(program, "non-singular", "paper-mu8.9").ok and not case(program, "singular", "paper-mu8.9").ok
     assert "artefact of the paper's step" in case(orbit, "singular", "paper-mu8.9").detail
 
 
