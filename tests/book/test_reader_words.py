@@ -636,3 +636,56 @@ def _symbol_params():
 def test_built_page_prose_writes_symbols_and_units_typeset(page):
     found = ascii_symbols(page.read_text(encoding="utf-8"))
     assert found == [], f"{page.name}: " + "; ".join(f"{m!r} in ...{c}..." for m, c in found[:8])
+
+
+#: Pages whose images are pasted from the figure pages (``glue:any``), which myst-nb gives no alt text: open.
+ALT_OPEN = {"findings", "gallery"}
+
+_IMG = re.compile(r"<img\b[^>]*>")
+_ALT = re.compile(r'\balt="([^"]*)"')
+
+
+def image_alts_that_are_paths(html: str) -> list:
+    """The ``alt`` texts of the article's images that are a file's path or name (what a screen reader reads out,
+    or a failed image shows, when the cell gave none), or missing."""
+    m = re.search(r"<article\b.*?</article>", html, re.S)
+    bad = []
+    for tag in _IMG.findall(m.group(0) if m else html):
+        alt = _ALT.search(tag)
+        text = alt.group(1) if alt else None
+        if text is None or not text.strip() or "_images/" in text or re.search(r"\.(png|svg|jpe?g)$", text):
+            bad.append(text)
+    return bad
+
+
+def test_the_alt_check_catches_paths_and_not_words():
+    bad = [
+        '<article><img alt="../../_images/955d65.png" src="../../_images/955d65.png" /></article>',
+        '<article><img src="x.png"></article>',
+        '<article><img alt="" src="x.png"></article>',
+    ]
+    good = ['<article><img alt="The rebuilt figure: this orbit" src="../../_images/955d65.png" /></article>']
+    assert all(image_alts_that_are_paths(h) for h in bad) and not any(image_alts_that_are_paths(h) for h in good)
+
+
+def _alt_params():
+    return [
+        pytest.param(
+            p,
+            id=p.relative_to(HTML).with_suffix("").as_posix(),
+            marks=[pytest.mark.xfail(strict=True, reason="open: pasted images get no alt text")]
+            if p.stem in ALT_OPEN
+            else [],
+        )
+        for p in _pages()
+        if "<img" in p.read_text(encoding="utf-8")
+    ]
+
+
+@pytest.mark.build
+@pytest.mark.parametrize("page", _alt_params())
+def test_every_image_of_a_built_page_has_words_for_its_alt_text(page):
+    """Every figure had its file path as alt text ("../../_images/4636c9ba….png"): each image cell of a template
+    says in words what its figure shows (cell metadata ``mystnb: image: alt``)."""
+    bad = image_alts_that_are_paths(page.read_text(encoding="utf-8"))
+    assert bad == [], f"{page.name}: {len(bad)} images without words: {bad[:3]}"

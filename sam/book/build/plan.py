@@ -186,12 +186,14 @@ def _code_index(repo: Path | None = None):
 
 
 def _nb_source(path: Path) -> bytes:
-    """The notebook's cells' sources and tags (not outputs, not metadata noise)."""
+    """The notebook's cells' sources, tags and render options (``mystnb:`` metadata, such as an image's alt text,
+    which change the page), not outputs, not metadata noise."""
     data = json.loads(path.read_text(encoding="utf-8"))
-    cells = [
-        (c.get("cell_type"), "".join(c.get("source", "")), c.get("metadata", {}).get("tags", []))
-        for c in data.get("cells", [])
-    ]
+    cells = []
+    for c in data.get("cells", []):
+        meta = c.get("metadata", {})
+        cell = (c.get("cell_type"), "".join(c.get("source", "")), meta.get("tags", []))
+        cells.append((*cell, meta["mystnb"]) if "mystnb" in meta else cell)
     return json.dumps(cells, sort_keys=True).encode("utf-8")
 
 

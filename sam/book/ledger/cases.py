@@ -129,7 +129,7 @@ def kind_cases(ctx, entries, kind, question=RB.PROGRAM):
         elif kind == "unbounded":
             ok, d = (
                 bool(c.unbounded),
-                f"$r_{{\\max}}$ = {c.r_max / e.r0:.4g} $r_0$ at $t$ = {c.t_end:.3f} s, "
+                f"$r_{{\\max}}$ = {c.r_max / e.r0:.4g} $r_0$ over the run (to $t$ = {c.t_end:.3f} s), "
                 + ("still growing" if c.unbounded else "no longer growing"),
             )
         elif kind == "chaotic" and question == RB.ORBIT:

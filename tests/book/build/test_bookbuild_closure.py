@@ -292,3 +292,32 @@ def test_a_page_that_reads_a_repository_file_through_its_code_declares_it():
                 checked += 1
                 assert rel in page.repo, f"{name} reads {rel} through {readers} but its repo: is {page.repo}"
     assert checked >= 4  # the ledger, the figure template, the landing page, the conclusions at least
+
+
+def test_a_cells_render_options_are_part_of_its_notebooks_hash_and_metadata_noise_is_not(tmp_path):
+    """An image's alt text lives in its cell's metadata (``mystnb: image: alt``): changing it changes the page, so
+    the notebook is executed again; other metadata (``collapsed``, ``execution``) does not."""
+    import json
+
+    nb = json.loads((REPO / "notebooks" / "lyapunov.ipynb").read_text(encoding="utf-8"))
+    path = tmp_path / "x.ipynb"
+
+    def source_with(edit):
+        data = json.loads(json.dumps(nb))
+        edit(data)
+        path.write_text(json.dumps(data), encoding="utf-8")
+        return plan._nb_source(path)
+
+    base = source_with(lambda d: None)
+    image = next(c for c in nb["cells"] if "mystnb" in c.get("metadata", {}))
+    k = nb["cells"].index(image)
+
+    def alt(d):
+        d["cells"][k]["metadata"]["mystnb"]["image"]["alt"] = "another text"
+
+    def noise(d):
+        d["cells"][k]["metadata"]["collapsed"] = True
+        d["cells"][k]["metadata"]["execution"] = {"iopub.status.busy": "2026-12-24T00:00:00Z"}
+
+    assert source_with(alt) != base
+    assert source_with(noise) == base
