@@ -329,6 +329,36 @@ def verdict_counts(studies: dict) -> dict:
     return {v: sum(d["verdict"] == v for d in studies.values()) for v in R.VERDICTS}
 
 
+def method_values() -> dict:
+    """The method's constants as the page's prose states them (glue keys without the ``robustness/`` prefix), read
+    from their homes, never typed: the step ladder's factors (:data:`sam.analysis.robustness.STEP_FACTORS`, and the
+    rungs added when its finest two disagree, ``EXTRA_FACTORS``), the accurate integrator's tolerances
+    (:data:`sam.analysis.robustness.RTOLS`) and the measure of "the same orbit" (a fraction of the threshold radius,
+    :data:`sam.analysis.decidable.AGREEMENT_FRACTION`, in mm for the paper's figures: threshold 0.01 of r0 = 1 m).
+
+    >>> v = method_values(); v["ladder"], v["n_rtols"]
+    ('2, 0.5, 0.25 and 0.1', 'four')
+    """
+    from sam.analysis import decidable as D
+    from sam.book.catalogue import count_words
+    from sam.book.pages import numberformat as NF
+    from sam.core.runspec import R0, THRESHOLD
+
+    def listed(xs):
+        xs = [f"{x:g}" for x in xs]
+        return xs[0] if len(xs) == 1 else ", ".join(xs[:-1]) + " and " + xs[-1]
+
+    rtols = sorted(R.RTOLS, reverse=True)
+    return {
+        "ladder": listed(f for f in R.STEP_FACTORS if f != 1.0),
+        "extra_rungs": listed(R.EXTRA_FACTORS),
+        "n_rtols": count_words(len(R.RTOLS)),
+        "rtols": f"{NF.mathjax(rtols[0], 1)} to {NF.mathjax(rtols[-1], 1)}",
+        "agreement_percent": signed_percent(D.AGREEMENT_FRACTION, 0).lstrip("+"),
+        "agreement_mm": f"{D.AGREEMENT_FRACTION * THRESHOLD * R0 * 1e3:g} mm",
+    }
+
+
 def findings_values(entries, studies) -> dict:
     """The counts the notebook's paragraph of findings pastes (glue keys without the ``robustness/`` prefix): the
     figures, their verdicts, and the runs the paper's program stops at the threshold with how many of their exit

@@ -71,9 +71,15 @@ def test_the_tables_say_both_questions(short, studies):
     assert [r[0] for r in summary] == [f"[{e.title}]({e.id}.ipynb)" for e in short]  # by title, never id
     assert summary[1][1:4] == ("non-singular (ran to 2.999 s)", "non-singular", R.ROBUST)
     assert RC.verdict_counts(studies) == {R.ROBUST: 2, R.ARTEFACT: 0, R.UNDECIDABLE: 0}
-    values = RC.findings_values(short, studies)
+    values = {**RC.findings_values(short, studies), **RC.method_values()}
     assert chapterprose.pasted("robustness", "robustness") == set(values)
     head = chapterprose.render("robustness", "robustness", values)
+    # the method's constants are read from their homes: the ladder, the tolerances, the measure of one orbit
+    ladder = head.split("The paper's RK4 is also run at ", 1)[1].split(" times the figure's step", 1)[0]
+    assert [float(x) for x in ladder.replace(" and ", ", ").split(", ")] == [f for f in R.STEP_FACTORS if f != 1.0]
+    from sam.book.catalogue import count_words
+
+    assert f"{count_words(len(R.RTOLS))} tolerances" in head
     assert "Of the 2 figures, the outcome of **2** is robust" in head
     assert RC.not_robust_markdown(short, studies) == []
     assert len(RC.ladder_figures(short, studies)) == 1  # only the figure that reaches the threshold
