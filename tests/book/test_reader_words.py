@@ -638,8 +638,10 @@ def test_built_page_prose_writes_symbols_and_units_typeset(page):
     assert found == [], f"{page.name}: " + "; ".join(f"{m!r} in ...{c}..." for m, c in found[:8])
 
 
-#: Pages whose images are pasted from the figure pages (``glue:any``), which myst-nb gives no alt text: open.
-ALT_OPEN = {"findings", "gallery"}
+#: Pages whose images are pasted by ``glue:any`` (the landing page and the gallery paste a figure page's image; the
+#: pulleys and two-mass pages paste each panel of a figure, ``diagfigures.glue_panels``), which myst-nb gives no alt
+#: text (only ``glue:figure`` takes ``:alt:``, and it would nest a figure in each panel): open.
+ALT_OPEN = {"findings", "gallery", "pulleys", "two_masses"}
 
 _IMG = re.compile(r"<img\b[^>]*>")
 _ALT = re.compile(r'\balt="([^"]*)"')
