@@ -618,17 +618,22 @@ def test_the_symbol_check_catches_ascii_names_and_not_ids_maths_code_or_paramete
     assert_catches(ascii_symbols, bad, good)
 
 
-def _symbol_params():
+def _page_params(open_pages, reason, keep=lambda page: True):
+    """The built pages as test parameters (``keep``: which ones), those of ``open_pages`` marked strict xfail with
+    ``reason``: a page that passes again is noticed."""
     return [
         pytest.param(
             p,
             id=p.relative_to(HTML).with_suffix("").as_posix(),
-            marks=[pytest.mark.xfail(strict=True, reason="open: this page's prose is owned elsewhere")]
-            if p.stem in SYMBOL_OPEN
-            else [],
+            marks=[pytest.mark.xfail(strict=True, reason=reason)] if p.stem in open_pages else [],
         )
         for p in _pages()
+        if keep(p)
     ]
+
+
+def _symbol_params():
+    return _page_params(SYMBOL_OPEN, "open: this page's prose is owned elsewhere")
 
 
 @pytest.mark.build
@@ -671,17 +676,7 @@ def test_the_alt_check_catches_paths_and_not_words():
 
 
 def _alt_params():
-    return [
-        pytest.param(
-            p,
-            id=p.relative_to(HTML).with_suffix("").as_posix(),
-            marks=[pytest.mark.xfail(strict=True, reason="open: pasted images get no alt text")]
-            if p.stem in ALT_OPEN
-            else [],
-        )
-        for p in _pages()
-        if "<img" in p.read_text(encoding="utf-8")
-    ]
+    return _page_params(ALT_OPEN, "open: pasted images get no alt text", lambda p: "<img" in p.read_text("utf-8"))
 
 
 @pytest.mark.build
