@@ -365,7 +365,7 @@ def classify(traj, *, lyap_horizon=LYAP_HORIZON, model=None) -> Classification:
         )
         lam_status, lam_t = res.status, res.t_reached
         lam, lam_half, chaotic = chaos_verdict(res)
-    dissipating = the_model.dissipates is not None and bool(the_model.dissipates(traj.params))
+    dissipating = the_model.dissipating(traj.params)
     if traj.status == "completed" and not unbounded:
         d_ret, t_ret = return_distance(traj)
         periodic = bool(not chaotic and not dissipating and math.isfinite(d_ret) and d_ret < PERIODIC_TOL)

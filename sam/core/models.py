@@ -379,6 +379,11 @@ class Model:
         if not (isinstance(self.draw, str) and self.draw.count(":") == 1):
             raise ValueError(f"draw must be 'module:function' (got {self.draw!r})")
 
+    def dissipating(self, params) -> bool:
+        """Whether this model's equations take energy out of a run with ``params`` (:attr:`dissipates`; False for
+        a conservative model)."""
+        return self.dissipates is not None and bool(self.dissipates(params))
+
     def params(self, mu, g, **extra):
         """The validated parameters ``parameters(mu=mu, g=g, **extra)``; an extra parameter not given takes
         its default (:attr:`extra`), one the model does not have is a ``TypeError``."""

@@ -340,8 +340,7 @@ def dissipates(traj) -> bool:
     ``gamma > 0``): its page then says that the energy's change is the energy lost, not an integrator's error."""
     from sam.core.models import model_of
 
-    model = model_of(traj)
-    return model.dissipates is not None and bool(model.dissipates(traj.params))
+    return model_of(traj).dissipating(traj.params)
 
 
 def page_section(

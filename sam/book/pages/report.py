@@ -461,7 +461,7 @@ def minus_signs(text: str) -> str:
 def _prose_numbers(text: str) -> str:
     """Prose (no maths, no code): e-notation typeset (:mod:`sam.book.pages.numberformat`, which may write a number
     as a decimal, ``-1.66e-03`` as ``-0.00166``), then every sign outside the maths it wrote a minus sign."""
-    parts = NF.mathjax_text(minus_signs(text)).split("$")
+    parts = NF.mathjax_text(text).split("$")
     return "$".join(minus_signs(x) if i % 2 == 0 else x for i, x in enumerate(parts))
 
 
