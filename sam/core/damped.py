@@ -47,7 +47,7 @@ import numpy as np
 from sam.core import model as sam_model
 from sam.core.dop853 import dop853_loop
 from sam.core.models import SAM_KEYWORDS, Keywords, Model, check_engine, check_tolerance
-from sam.core.params import InitialState, RunConfig, SAMParams
+from sam.core.params import SAMParams, one_mass_run
 from sam.core.rk4 import first_length, rk4_loop
 from sam.core.runspec import G, check_finite
 from sam.core.trajectory import Trajectory, pointwise
@@ -233,10 +233,7 @@ DAMPED_KEYWORDS = Keywords((("gamma", 0.0),)) + SAM_KEYWORDS
 
 
 def _build(mu, gamma, theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold):
-    params = DampedParams(mu=mu, g=g, gamma=gamma)
-    initial = InitialState(r0=r0, rdot0=rdot0, theta0=theta0, thetadot0=thetadot0)
-    config = RunConfig(t_max=t_max, dt=dt, threshold=threshold)
-    return params, initial, config
+    return DampedParams(mu=mu, g=g, gamma=gamma), *one_mass_run(theta0, r0, rdot0, thetadot0, t_max, dt, threshold)
 
 
 @DAMPED_KEYWORDS

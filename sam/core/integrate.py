@@ -35,7 +35,7 @@ from sam.core import rk4
 from sam.core.dop853 import dop853_loop
 from sam.core.model import accel_yp, energy, rhs
 from sam.core.models import SAM_KEYWORDS, Model, check_engine, check_tolerance
-from sam.core.params import InitialState, RunConfig, SAMParams
+from sam.core.params import InitialState, RunConfig, SAMParams, one_mass_run
 from sam.core.rk4 import RK4_C, RK4_STAGE_DIVISORS, RK4_WEIGHT_DIVISORS, STATUSES, first_length, rk4_loop
 from sam.core.trajectory import Trajectory
 
@@ -115,10 +115,7 @@ def build_run(mu, theta0, r0, rdot0, thetadot0, g, t_max, dt, threshold):
 
     Raises ``ValueError`` naming the first bad parameter and its allowed range.
     """
-    params = SAMParams(mu=mu, g=g)
-    initial = InitialState(r0=r0, rdot0=rdot0, theta0=theta0, thetadot0=thetadot0)
-    config = RunConfig(t_max=t_max, dt=dt, threshold=threshold)
-    return params, initial, config
+    return SAMParams(mu=mu, g=g), *one_mass_run(theta0, r0, rdot0, thetadot0, t_max, dt, threshold)
 
 
 def run_keywords(params, initial: InitialState, config: RunConfig) -> dict:

@@ -19,6 +19,7 @@ __all__ = [
     "SAMParams",
     "InitialState",
     "RunConfig",
+    "one_mass_run",
     "RunSpec",
     "check_finite",
     "check_positive",
@@ -189,6 +190,27 @@ class RunConfig:
         return int(self.t_max / self.dt)
 
 
+def one_mass_run(theta0, r0, rdot0, thetadot0, t_max, dt, threshold) -> tuple[InitialState, RunConfig]:
+    """The initial state and the grid of a run of a one-mass model (the SAM, the damped SAM, the pulleys).
+
+    Parameters
+    ----------
+    theta0, r0, rdot0, thetadot0 : float
+        The initial state, as :class:`InitialState` (rad, m, m/s, rad/s).
+    t_max, dt, threshold : float
+        The grid and the threshold, as :class:`RunConfig` (s, s, fraction of ``r0``).
+
+    Returns
+    -------
+    tuple
+        ``(InitialState, RunConfig)``, validated in that order (``ValueError`` naming the first bad parameter).
+    """
+    return (
+        InitialState(r0=r0, rdot0=rdot0, theta0=theta0, thetadot0=thetadot0),
+        RunConfig(t_max=t_max, dt=dt, threshold=threshold),
+    )
+
+
 @dataclass(frozen=True, kw_only=True)
 class RunSpec:
     """One SAM run's parameters, validated, in API units (SI, radians).
@@ -234,10 +256,8 @@ class RunSpec:
 
     def build(self):
         """``(SAMParams, InitialState, RunConfig)`` of this run."""
-        return (
-            SAMParams(mu=self.mu, g=self.g),
-            InitialState(r0=self.r0, rdot0=self.rdot0, theta0=self.theta0, thetadot0=self.thetadot0),
-            RunConfig(t_max=self.t_max, dt=self.dt, threshold=self.threshold),
+        return SAMParams(mu=self.mu, g=self.g), *one_mass_run(
+            self.theta0, self.r0, self.rdot0, self.thetadot0, self.t_max, self.dt, self.threshold
         )
 
     def to_simulate_kwargs(self) -> dict:

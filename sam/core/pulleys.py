@@ -57,7 +57,7 @@ import numpy as np
 from sam.core.dop853 import dop853_loop
 from sam.core.integrate import EquilibriumWarning
 from sam.core.models import SAM_KEYWORDS, Model, check_tolerance, dop853_on_grid  # noqa: F401  (dop853_on_grid: its former home)
-from sam.core.params import InitialState, RunConfig, check_finite, check_positive
+from sam.core.params import InitialState, check_finite, check_positive, one_mass_run
 from sam.core.rk4 import first_length, rk4_loop, rk4_step
 from sam.core.runspec import G, check_nonnegative
 from sam.core.trajectory import PolarTrajectory, pointwise
@@ -395,10 +395,7 @@ PULLEYS = Model(
 
 
 def _build(m, M, R, I_p, g, theta0, r0, rdot0, thetadot0, t_max, dt, threshold):
-    params = PulleyParams(m=m, M=M, R=R, I_p=I_p, g=g)
-    initial = InitialState(r0=r0, rdot0=rdot0, theta0=theta0, thetadot0=thetadot0)
-    config = RunConfig(t_max=t_max, dt=dt, threshold=threshold)
-    return params, initial, config
+    return PulleyParams(m=m, M=M, R=R, I_p=I_p, g=g), *one_mass_run(theta0, r0, rdot0, thetadot0, t_max, dt, threshold)
 
 
 def warn_equilibrium(initial, params):
