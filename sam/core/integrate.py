@@ -147,7 +147,11 @@ def run_keywords(params, initial: InitialState, config: RunConfig) -> dict:
 
 
 def warn_equilibrium(initial: InitialState, stacklevel: int) -> None:
-    # The paper's test, on the angle as given.
+    """Warn (:class:`EquilibriumWarning`) when ``initial`` is at rest at ``theta0 = 0`` or at ``theta0 = pi``.
+
+    The paper's test, on the angle as given; the SAM's and the massive pulleys' (``theta'' = 0`` there for any
+    ``R``) and the sweeps' warning. ``stacklevel`` as :func:`warnings.warn`'s, counted from this function.
+    """
     if (initial.theta0 == 0 and initial.thetadot0 == 0) or initial.theta0 == math.pi:
         warnings.warn(
             "Unstable or stable equilibrium chosen as initial value "

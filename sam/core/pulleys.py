@@ -55,7 +55,7 @@ import numba
 import numpy as np
 
 from sam.core.dop853 import dop853_loop
-from sam.core.integrate import EquilibriumWarning
+from sam.core.integrate import EquilibriumWarning, warn_equilibrium
 from sam.core.models import SAM_KEYWORDS, Model, check_tolerance, dop853_on_grid  # noqa: F401  (dop853_on_grid: its former home)
 from sam.core.params import InitialState, check_finite, check_positive, one_mass_run
 from sam.core.rk4 import first_length, rk4_loop, rk4_step
@@ -398,17 +398,6 @@ def _build(m, M, R, I_p, g, theta0, r0, rdot0, thetadot0, t_max, dt, threshold):
     return PulleyParams(m=m, M=M, R=R, I_p=I_p, g=g), *one_mass_run(theta0, r0, rdot0, thetadot0, t_max, dt, threshold)
 
 
-def warn_equilibrium(initial, params):
-    # theta'' = 0 at rest at theta = 0 or pi (the paper's test), for any R.
-    if (initial.theta0 == 0 and initial.thetadot0 == 0) or initial.theta0 == math.pi:
-        warnings.warn(
-            "Unstable or stable equilibrium chosen as initial value "
-            f"(theta0={initial.theta0!r}, thetadot0={initial.thetadot0!r}). Results may be unintended.",
-            EquilibriumWarning,
-            stacklevel=3,
-        )
-
-
 _KERNELS = ("auto", "pulley")
 
 
@@ -452,9 +441,9 @@ def simulate_pulleys(m, M, *, R=0.0, I_p=0.0, kernel="auto", **run) -> PulleyTra
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", EquilibriumWarning)
             tr = simulate(params.mu, **run_keywords(params, initial, config))
-        warn_equilibrium(initial, params)
+        warn_equilibrium(initial, 3)
         return PulleyTrajectory.from_trajectory(tr, params=params, initial=initial, config=config, method="rk4-paper")
-    warn_equilibrium(initial, params)
+    warn_equilibrium(initial, 3)
     return PULLEYS.simulate(params, initial, config)
 
 
