@@ -19,6 +19,7 @@ import math
 
 import matplotlib.pyplot as plt
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 __all__ = [
     "PAPER_SIGN",
@@ -104,8 +105,13 @@ BOUND_COLOR = "0.45"
 
 def si_title(mu: float, r0: float, theta0_deg: float, t_max: float) -> str:
     """The book's title of a run, with SI units: ``mu = 2.394, r0 = 1 m, theta0 = +90 deg, t_max = 80 s`` in
-    mathtext."""
-    return r"$\mu = %g$, $r_0 = %g$ m, $\theta_0 = %+g^\circ$, $t_{max} = %g$ s" % (mu, r0, theta0_deg, t_max)
+    mathtext: the degree sign set against its number (``^\\circ`` stood apart from it) and the word subscript
+    upright.
+
+    >>> print(si_title(2.394, 1.0, -90.0, 80.0))
+    $\\mu = 2.394$, $r_0 = 1$ m, $\\theta_0 = -90$°, $t_{\\mathrm{max}} = 80$ s
+    """
+    return r"$\mu = %g$, $r_0 = %g$ m, $\theta_0 = %+g$°, $t_{\mathrm{max}} = %g$ s" % (mu, r0, theta0_deg, t_max)
 
 
 def zero_velocity_radius(theta, mu: float, r0: float, theta0: float):
@@ -209,6 +215,12 @@ def trust_figure(traj, *, solid_until: float | None = None, figsize=(6.4, 5.4), 
     ax.set_rmax(r_top)
     ax.set_thetagrids(*theta_ticks())  # the physical angle, not the display angle
     ax.set_rlabel_position(112.5)
+    # Review 12: seven radius labels crowded the pivot, where a chaotic orbit overdraws them: at most four,
+    # none at the pivot, each on a white ground so that it reads over the curve
+    ticks = [t for t in MaxNLocator(nbins=4).tick_values(0.0, r_top) if 0.0 < t <= r_top]
+    ax.set_rticks(ticks)
+    for label in ax.get_yticklabels():
+        label.set_bbox({"facecolor": "white", "edgecolor": "none", "alpha": 0.8, "pad": 1.0})
     ax.text(math.radians(101), r_top * 1.2, "r (m)", ha="center", va="center", fontsize=9)
     ax.grid(True)
     ini = traj.initial
