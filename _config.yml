@@ -77,6 +77,8 @@ sphinx:
       - sphinx_design
       - sphinx_comments
       - sphinx_book_theme
+      # the book's own: a number held to its unit, a percentage one way, on every page (sam/book/build/typography.py)
+      - sam.book.build.typography
     # Markdown outputs of the notebooks (tables) are parsed as MyST, not CommonMark.
     nb_render_markdown_format: myst
     # Everything the pages load is served from _static (no CDN): see

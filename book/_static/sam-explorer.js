@@ -227,17 +227,17 @@
     var bound = mu <= 1 ? Infinity : e0 / (g * (mu - 1)), verdict;
     res.energy_bound = bound;
     if (bound === Infinity) verdict = "no bound: for \u03bc \u2264 1 the energy does not confine r";
-    else if (rmax <= bound) verdict = fmtG(bound, 6) + " m; the largest r is within it (margin " + fmtG(bound - rmax, 3) + " m)";
-    else verdict = fmtG(bound, 6) + " m; the largest r exceeds it by " + fmtG(rmax - bound, 3) + " m";
+    else if (rmax <= bound) verdict = fmtG(bound, 6) + "\u00a0m; the largest r is within it (margin " + fmtG(bound - rmax, 3) + "\u00a0m)";
+    else verdict = fmtG(bound, 6) + "\u00a0m; the largest r exceeds it by " + fmtG(rmax - bound, 3) + "\u00a0m";
     var drift = isFinite(res.energy_drift) ? fmtE(res.energy_drift, 3) : "undefined (the energy overflowed)";
     var fields = [
       ["status", "Outcome", res.status],
-      ["t_end", "Run ends at", fmtF(res.t_end, 3) + " s of the " + fmtG(v.t_max) + " s asked"],
+      ["t_end", "Run ends at", fmtF(res.t_end, 3) + "\u00a0s of the " + fmtG(v.t_max) + "\u00a0s asked"],
       ["message", "Paper's message", paperMessage(res.status, res.t_end, v.threshold, v.r0)],
-      ["r_range", "Range of r", fmtG(rmin, 6) + " m to " + fmtG(rmax, 6) + " m"],
+      ["r_range", "Range of r", fmtG(rmin, 6) + "\u00a0m to " + fmtG(rmax, 6) + "\u00a0m"],
       ["energy_bound", "Energy bound on r", verdict],
       ["energy_drift", "Energy drift, max |E \u2212 E\u2080| / |E\u2080|", drift],
-      ["points", "Grid points", fmtInt(m) + " (dt = " + fmtG(v.dt) + " s)"]
+      ["points", "Grid points", fmtInt(m) + " (dt = " + fmtG(v.dt) + "\u00a0s)"]
     ].map(function (f) { return f[0] === "message" ? f : [f[0], f[1], powers(f[2])]; });
     // sam.core.integrate.warn_equilibrium: the paper's test, on the angle as given
     if ((theta0 === 0 && thetadot0 === 0) || theta0 === Math.PI) {
@@ -277,8 +277,9 @@
     ctx.textAlign = "center";
     ctx.textBaseline = "middle";
     ctx.fillStyle = "#000";
-    var title = "SAM for \u03bc = " + fmtF(v.mu, 3) + ", r\u2080 = " + fmtF(v.r0, 3) + " m, \u03b8\u2080 = " +
-      fmtF(v.theta0, 3) + "\u00b0, t\u2098\u2090\u2093 = " + fmtF(v.t_max, 2) + " s";
+    var title = ("SAM for \u03bc = " + fmtF(v.mu, 3) + ", r\u2080 = " + fmtF(v.r0, 3) + " m, \u03b8\u2080 = " +
+      fmtF(v.theta0, 3) + "\u00b0, t\u2098\u2090\u2093 = " + fmtF(v.t_max, 2) + " s").replace(/-(?=\d)/g, "\u2212");
+    if (res) res.title = title;  // a true minus, as the book writes it; kept for the browser test
     ctx.fillText(title, cssW / 2, font, cssW - 8);
     var top = 2.4 * font, pad = 2.2 * font;
     var R = Math.max(10, Math.min(cssW / 2 - pad, (cssH - top - pad) / 2));

@@ -55,6 +55,10 @@ PATTERNS = (
     # a number's sign as a hyphen ("θ₀ (°): -90" in a table beside "θ₀ = −90°" in its title): the book writes the
     # minus sign U+2212, as MathJax does; ids (pivot-mu2), dates, ranges and e-notation are not signs
     ("a hyphen for a minus sign", r"(?<![\w.\-/#\u2011\u2212+^{_])-\d"),
+    # a quantity a line may break inside ("80" at a line's end, "s" starting the next, on a phone): the space between
+    # a number and its unit is a no-break space; a percentage stands against its number ("1 %" beside "18.3%")
+    ("a unit apart from its number", r"\d (?:s\u207b\u00b9|m/s\u00b2|m/s|mm|kg|m|s|J|rad)(?![\w\u207b\u00b2/])"),
+    ("a percentage apart from its number", r"\d[ \u00a0]%"),
 )
 CASE_SENSITIVE = {"a raw boolean"}
 RX = [(what, re.compile(p, 0 if what in CASE_SENSITIVE else re.I)) for what, p in PATTERNS]
@@ -76,14 +80,24 @@ MATH_PATTERNS = {
     "a code name for a symbol",
     "an ASCII unit",
     "a hyphen for a minus sign",
+    "a unit apart from its number",
+    "a percentage apart from its number",
 }
 
 
-def offences(text: str, code_free: str | None = None) -> list:
+#: Patterns of how a quantity is set (a unit held to its number, a percentage), which the built page applies to
+#: all its text (sam.book.build.typography): checked on the built pages, not in the sources.
+TYPOGRAPHY = {"a unit apart from its number", "a percentage apart from its number"}
+
+
+def offences(text: str, code_free: str | None = None, *, source: bool = False) -> list:
     """``[(what, match, context)]`` of every pattern found in ``text``; the maths patterns in ``code_free`` (the
-    same text without its code) when given."""
+    same text without its code) when given; a ``source`` (a template's Markdown) is not checked for
+    :data:`TYPOGRAPHY`."""
     out = []
     for what, rx in RX:
+        if source and what in TYPOGRAPHY:
+            continue
         searched = code_free if code_free is not None and what in MATH_PATTERNS else text
         for m in rx.finditer(searched):
             out.append((what, m.group(0), searched[max(0, m.start() - 40) : m.end() + 40].replace("\n", " ")))
@@ -137,9 +151,13 @@ def test_the_patterns_catch_what_they_should_and_not_more():
         "g = 9.8 m/s^2",
         "μ = 1.173, θ₀ (°) -90, r from 0.2 m",
         "closest return (-0.567536)",
+        "the run ends at 80 s",
+        "an exponent of 0.281 s\u207b\u00b9",
+        "within 1 % of the threshold",
+        "known to 1\u00a0%",
     ]
     good = [
-        "The mass reaches the pulley at 1.353 s.",
+        "The mass reaches the pulley at 1.353\u00a0s, in 80 steps of 3 mmol.",
         "μ = 21, θ₀ = +90°",
         "Pujol et al. (2010)",
         "the seed paper's Program 1",
@@ -152,9 +170,9 @@ def test_the_patterns_catch_what_they_should_and_not_more():
         "the 2e edition",
         "\u22120.04% over the threshold",
         "μ = 21, θ₀ = +90°: closest return 0.0068",
-        "θ = \u22120.5 rad, from 10-0 to 20-0, pivot-mu2 on 2026-12-24",
-        "largest exponent 0.070 s⁻¹, g = 9.8 m/s²",
-        "a speed of 1 m/s, a rate of 0.1 rad/s",
+        "θ = \u22120.5\u00a0rad, from 10-0 to 20-0, pivot-mu2 on 2026-12-24",
+        "largest exponent 0.070\u00a0s⁻¹, g = 9.8\u00a0m/s²",
+        "a speed of 1\u00a0m/s, a rate of 0.1\u00a0rad/s",
     ]
     assert_catches(offences, bad, good)
 
@@ -175,6 +193,38 @@ class _Prose(HTMLParser):
         self.stack = []  # (tag, skipping)
         self.in_article = 0
         self.parts = []
+        self.inline = []  # the same text as the page sets it: inline elements run on, blocks on their own lines
+
+    #: Elements that start a line of their own: between them a reader sees no space inside a line.
+    BLOCKS = frozenset(
+        {
+            "p",
+            "div",
+            "li",
+            "td",
+            "th",
+            "tr",
+            "table",
+            "dt",
+            "dd",
+            "h1",
+            "h2",
+            "h3",
+            "h4",
+            "h5",
+            "h6",
+            "br",
+            "caption",
+            "figcaption",
+            "section",
+            "blockquote",
+            "summary",
+            "details",
+            "ul",
+            "ol",
+            "dl",
+        }
+    )
 
     VOID = frozenset(
         {
@@ -201,6 +251,8 @@ class _Prose(HTMLParser):
         self.handle_starttag(tag, attrs)
 
     def handle_starttag(self, tag, attrs):
+        if tag in self.BLOCKS:
+            self.inline.append("\n")
         if tag in self.VOID:
             return
         a = dict(attrs)
@@ -222,6 +274,8 @@ class _Prose(HTMLParser):
             self.in_article += 1
 
     def handle_endtag(self, tag):
+        if tag in self.BLOCKS:
+            self.inline.append("\n")
         if tag in self.VOID or all(t != tag for t, _ in self.stack):
             return  # a void element's or a stray end tag: nothing was opened
         while self.stack:
@@ -234,14 +288,19 @@ class _Prose(HTMLParser):
     def handle_data(self, data):
         if self.in_article and not (self.stack and self.stack[-1][1]):
             self.parts.append(data)
+            self.inline.append(data)
 
 
-def html_prose(path, math: bool = False, code: bool = True) -> str:
+def html_prose(path, math: bool = False, code: bool = True, inline: bool = False) -> str:
     """The prose of a built page; its maths left out, or kept as its TeX source when ``math``; its inline code
-    left out unless ``code``."""
+    left out unless ``code``. ``inline``: the text as a reader sees it set, inline elements run on and each block on
+    a line of its own (the default joins every piece of text with a space)."""
     p = _Prose(math, code)
     p.feed(path.read_text(encoding="utf-8"))
-    return " ".join(" ".join(p.parts).split())
+    if inline:
+        return re.sub(r"\n\s*", "\n", re.sub(r"[ \t\r\f\v]+", " ", "".join(p.inline))).strip()
+    # white space folded, a no-break space kept: it is what holds a number to its unit (str.split() would fold it)
+    return re.sub(r"[ \t\n\r\f\v]+", " ", " ".join(p.parts)).strip()
 
 
 def _pages():
@@ -255,8 +314,31 @@ def _pages():
 def test_built_page_prose_names_no_code(page):
     text = html_prose(page)
     assert len(text) > 50, f"{page.name}: no prose found"
-    found = offences(text, html_prose(page, code=False))
+    found = [f for f in offences(text, html_prose(page, code=False)) if f[0] not in TYPOGRAPHY]
     assert found == [], f"{page.name}: " + "; ".join(f"{w} {m!r} in ...{c}..." for w, m, c in found[:8])
+
+
+@pytest.mark.build
+@pytest.mark.parametrize("page", [pytest.param(p, id=p.stem) for p in _pages()])
+def test_built_page_holds_each_number_to_its_unit(page):
+    """Review 12: a phone's line ended on "80" and began the next with "s", and a percentage was "1 %" on one page
+    and "18.3%" on the next. Read as the page sets its text (a pasted number and the unit after it run on; table
+    cells apart), whichever door the text came by: the notebook's Markdown, a pasted value, a table, the ledger."""
+    text = html_prose(page, code=False, inline=True)
+    found = [f for f in offences(text, text) if f[0] in TYPOGRAPHY]
+    assert found == [], f"{page.name}: " + "; ".join(f"{w} {m!r} in ...{c}..." for w, m, c in found[:8])
+
+
+def test_the_inline_reading_runs_inline_elements_on_and_sets_blocks_apart(tmp_path):
+    page = tmp_path / "p.html"
+    page.write_text(
+        '<article><p>up to <span class="pasted-text">80</span> s, (<span>1.5</span>%)</p>'
+        "<table><tr><td>1.0</td><td>m</td></tr></table></article>",
+        encoding="utf-8",
+    )
+    text = html_prose(page, code=False, inline=True)
+    assert text == "up to 80 s, (1.5%)\n1.0\nm", text
+    assert [m for w, m, _ in offences(text, text) if w in TYPOGRAPHY] == ["0 s"]
 
 
 def test_the_prose_parser_reads_past_self_closed_images():
@@ -296,12 +378,12 @@ def _templates():
 def test_chapter_markdown_names_no_code(nb):
     cells = json.loads(nb.read_text(encoding="utf-8"))["cells"]
     text = "\n\n".join(_markdown_prose("".join(c["source"])) for c in cells if c["cell_type"] == "markdown")
-    found = offences(text, re.sub(r"(`+).*?\1", " ", text, flags=re.S))
+    found = offences(text, re.sub(r"(`+).*?\1", " ", text, flags=re.S), source=True)
     assert found == [], f"{nb.name}: " + "; ".join(f"{w} {m!r} in ...{c}..." for w, m, c in found[:8])
 
 
 def test_the_intro_page_names_no_code():
-    found = offences(_markdown_prose((REPO_ROOT / "book" / "intro.md").read_text(encoding="utf-8")))
+    found = offences(_markdown_prose((REPO_ROOT / "book" / "intro.md").read_text(encoding="utf-8")), source=True)
     assert found == [], found
 
 

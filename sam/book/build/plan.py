@@ -141,7 +141,7 @@ def _sha(*chunks) -> str:
 #: not re-execute every notebook).
 EXECUTION_VERSION = "2"
 #: The build's own modules in ``sam/book/build/`` (the PDF and the citation, which pages import, are not).
-BUILD_MODULES = ("bookbuild", "structure", "plan", "execute", "html")
+BUILD_MODULES = ("bookbuild", "structure", "plan", "execute", "html", "typography")
 
 
 def common_inputs(repo: Path = REPO_ROOT) -> str:

@@ -120,7 +120,7 @@ def figures_table(ctx: LedgerContext) -> tuple:
                 f"none: {no_return}" if no_return else fmt(c.return_distance, ".2g"),
                 f"**{motion}**"
                 + (
-                    f" (it loses {100 * C.energy_loss(ctx.trajs[e.id]):.0f}\u00a0% of its energy)"
+                    f" (it loses {100 * C.energy_loss(ctx.trajs[e.id]):.0f}% of its energy)"
                     if c.motion == "damped"
                     else ""
                 ),

@@ -155,21 +155,21 @@ def readout_fields(outcome: Outcome) -> dict:
     if math.isinf(bound):
         verdict = "no bound: for \u03bc \u2264 1 the energy does not confine r"
     elif r_max <= bound:
-        verdict = f"{bound:.6g} m; the largest r is within it (margin {bound - r_max:.3g} m)"
+        verdict = f"{bound:.6g}\u00a0m; the largest r is within it (margin {bound - r_max:.3g}\u00a0m)"
     else:
-        verdict = f"{bound:.6g} m; the largest r exceeds it by {r_max - bound:.3g} m"
+        verdict = f"{bound:.6g}\u00a0m; the largest r exceeds it by {r_max - bound:.3g}\u00a0m"
     drift = traj.energy_drift()
     fields = {
         "status": ("Outcome", traj.status),
-        "t_end": ("Run ends at", f"{traj.t_end:.3f} s of the {traj.config.t_max:g} s asked"),
+        "t_end": ("Run ends at", f"{traj.t_end:.3f}\u00a0s of the {traj.config.t_max:g}\u00a0s asked"),
         "message": ("Paper's message", traj.message),
-        "r_range": ("Range of r", f"{float(traj.r.min()):.6g} m to {r_max:.6g} m"),
+        "r_range": ("Range of r", f"{float(traj.r.min()):.6g}\u00a0m to {r_max:.6g}\u00a0m"),
         "energy_bound": ("Energy bound on r", verdict),
         "energy_drift": (
             "Energy drift, max |E \u2212 E\u2080| / |E\u2080|",
             f"{drift:.3e}" if math.isfinite(drift) else "undefined (the energy overflowed)",
         ),
-        "points": ("Grid points", f"{len(traj):,} (dt = {traj.config.dt:g} s)"),
+        "points": ("Grid points", f"{len(traj):,} (dt = {traj.config.dt:g}\u00a0s)"),
     }
     fields = {k: (label, text if k in ("message",) else powers(text)) for k, (label, text) in fields.items()}
     if outcome.warnings:
@@ -378,7 +378,7 @@ class Explorer:
         params = entry.parameters()
         params.pop("figure_id")
         params.update(overrides)
-        caption = f"Starting values: catalogue figure {entry.id} ({entry.title}, g = {entry.g:g} m/s\u00b2)"
+        caption = f"Starting values: catalogue figure {entry.id} ({entry.title}, g = {entry.g:g}\u00a0m/s\u00b2)"
         if overrides:
             caption += ", changed: " + ", ".join(f"{k} = {v:g}" for k, v in overrides.items())
         return cls(params, caption=caption)
@@ -470,7 +470,7 @@ def static_explorer(figure_id: str = DEFAULT_FIGURE, *, parameter: str = "figure
     params = entry.parameters()
     params.pop("figure_id")
     params.update(overrides)
-    caption = f"Starting values: those of the figure {entry.title} (g = {entry.g:g} m/s\u00b2)"
+    caption = f"Starting values: those of the figure {entry.title} (g = {entry.g:g}\u00a0m/s\u00b2)"
     return HTML(static_explorer_html(params, caption=caption))
 
 

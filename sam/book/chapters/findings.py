@@ -38,7 +38,6 @@ __all__ = [
     "robustness_counts",
     "robustness_sentence",
     "source_name",
-    "percent_one_way",
     "PARTLY_GLOSS",
     "picture_choice",
     "picture_markdown",
@@ -175,13 +174,6 @@ def source_name(claim: dict) -> str:
     return who if claim.get("wording") == "quotation" else f"{who}, as summarised here"
 
 
-def percent_one_way(text: str) -> str:
-    """``text`` with every percentage written one way, the number against its sign (``18.3%``, as
-    :func:`sam.book.pages.report.signed_percent` writes it): ``"1 %"`` becomes ``"1%"``; formulas left whole."""
-    pieces = re.split(r"(\$[^$]*\$)", text)
-    return "".join(p if p.startswith("$") else re.sub(r"(\d) %", r"\1%", p) for p in pieces)
-
-
 def _short(text: str, n: int) -> str:
     from sam.book.pages.report import cut
 
@@ -302,7 +294,7 @@ def refuted_lines(ledger: dict, width: int = 70, captions_caveat: str = "") -> l
             line = f"- {claim_link(c['id'], capital=True)} ({source_name(c)}){says}{tail}" + (
                 f" {more}" if more else ""
             )
-            out.append(percent_one_way(line))
+            out.append(line)
     return out
 
 

@@ -130,7 +130,7 @@ def follows_label(d: dict) -> str:
     radius = "the threshold radius" if d["inputs"].get("threshold") else "the paper's threshold radius"
     return (
         f"the paper's curve follows the orbit (the figure's solid curve: its tolerance, the paper's RK4 within "
-        f"{NF.mathjax(d['agreement_tol'], 1)} m of the orbit, is {fmt(100 * AGREEMENT_FRACTION, 'g')}\u00a0% of "
+        f"{NF.mathjax(d['agreement_tol'], 1)} m of the orbit, is {fmt(100 * AGREEMENT_FRACTION, 'g')}% of "
         f"{radius}) "
         "up to"
     )

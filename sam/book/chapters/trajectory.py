@@ -242,7 +242,7 @@ def excess_note(r_max: float, r0: float, per_pixel: float) -> str | None:
     (:func:`beyond_start`).
 
     >>> print(*excess_note(1.000512, 1.0, 0.0029).split(": "), sep="; ")
-    Its largest radius exceeds $r_0$ by 0.51 mm, 0.051 % of $r_0$; less than one pixel of the figure below, whose \
+    Its largest radius exceeds $r_0$ by 0.51 mm, 0.051% of $r_0$; less than one pixel of the figure below, whose \
 pixel spans 2.9 mm of radius, so the figure cannot show the excess.
     >>> excess_note(1.0209, 1.0, 0.0029).split(": ")[1]
     '7.2 pixels of the figure below, whose pixel spans 2.9 mm of radius.'
@@ -252,7 +252,7 @@ pixel spans 2.9 mm of radius, so the figure cannot show the excess.
     if within_radius(r_max, r0):
         return None
     excess = r_max - r0
-    head = f"Its largest radius {beyond_start(r_max, r0)}, {fmt(100 * excess / r0, '.2g')}\u00a0% of $r_0$"
+    head = f"Its largest radius {beyond_start(r_max, r0)}, {fmt(100 * excess / r0, '.2g')}% of $r_0$"
     if not (math.isfinite(per_pixel) and per_pixel > 0):
         return head + "."
     span = f"whose pixel spans {fmt(per_pixel * 1e3, '.2g')} mm of radius"
@@ -424,7 +424,7 @@ def page_section(
             gap = abs(rep["energy_drift"] - rep["ref_energy_drift"])
             table += (
                 f"\n\nThe string's friction takes energy out of this run: the change, "
-                f"{100 * rep['energy_drift']:.1f}\u00a0%, is the energy the damping removed, not an integrator's "
+                f"{100 * rep['energy_drift']:.1f}%, is the energy the damping removed, not an integrator's "
                 f"error; the two integrators agree on it to {fmt(gap, '.1e')}."
             )
         return {"energy_drift": rep["energy_drift"]}, table

@@ -189,7 +189,7 @@ def test_slider_moves_redraw_figure_and_readout_in_voila(voila_server, browser):
     want = {k: t for k, (_, t) in ex.readout_fields(expected).items()}
     _poll(lambda: _readout(driver) == want, what=f"the readout for mu = {mu_final}")
     assert _readout(driver)["status"] == expected.trajectory.status
-    assert _readout(driver)["t_end"].startswith(f"{expected.trajectory.t_end:.3f} s")
+    assert _readout(driver)["t_end"].startswith(f"{expected.trajectory.t_end:.3f}\u00a0s")
     want_png = ex.FigureRenderer().render(expected)
     _poll(lambda: (_image(driver) or (None, b""))[1] == want_png, what=f"the figure for mu = {mu_final}")
 

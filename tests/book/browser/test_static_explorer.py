@@ -204,7 +204,11 @@ def test_starting_figure_is_sam_simulate_of_the_catalogue_values(page):
     from selenium.webdriver.common.by import By
 
     rows = driver.find_elements(By.CSS_SELECTOR, "table.sam-js-readout tr[data-field]")
-    assert {r.get_attribute("data-field"): r.find_element(By.CSS_SELECTOR, "td").text for r in rows} == got["readout"]
+    # textContent, not .text: WebDriver writes a no-break space as a space
+    cells = {
+        r.get_attribute("data-field"): r.find_element(By.CSS_SELECTOR, "td").get_attribute("textContent") for r in rows
+    }
+    assert cells == got["readout"]
 
 
 @pytest.mark.slow
@@ -474,3 +478,7 @@ def test_the_orbit_is_drawn_the_papers_way_round(page, theta0):
     start = view["cx"] - r[0] * np.sin(th[0]) * view["R"] / view["r_top"]
     assert (start < view["cx"]) == (theta0 > 0)
     assert (x < view["cx"]) == (theta0 > 0) and abs(x - view["cx"]) > 0.1 * view["R"], (x, start, view)
+    # the title writes the angle's sign as the book does: a minus sign, not a hyphen (review 12)
+    title = driver.execute_script("return window.samExplorer.last.title")
+    assert "-" not in title, title
+    assert (f"= \u2212{abs(theta0):.3f}\u00b0" in title) == (theta0 < 0), title

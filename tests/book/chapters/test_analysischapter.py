@@ -34,7 +34,7 @@ def test_figures_table_has_one_row_per_figure_with_its_class(ctx):
         # a damped run says how much energy it loses (the damped figure); no other motion adds words
         assert row[-1].startswith(word) and (row[-1] != word) == (c.motion == "damped"), row[-1]
         if c.motion == "damped":
-            assert f"{100 * C.energy_loss(ctx.trajs[e.id]):.0f}\u00a0% of its energy" in row[-1]
+            assert f"{100 * C.energy_loss(ctx.trajs[e.id]):.0f}% of its energy" in row[-1]
         assert "periodic" not in row[-1] or "quasiperiodic" in row[-1]
         pivot = f"launched from the pivot ($r_0$ = {e.r0:g} m, threshold {e.threshold:g} $r_0$); "
         program = row[3].removeprefix(pivot)

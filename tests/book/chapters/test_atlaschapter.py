@@ -107,7 +107,7 @@ def test_the_robustness_of_the_atlas(atlas):
     assert v["rob_robust_pct"] + v["rob_artefact_pct"] + v["rob_undecidable_pct"] == pytest.approx(100.0)
     text = _prose(A.robustness_ranges(atlas))
     rtols = " and ".join(f"{x:g}" for x in R.SWEEP_RTOLS)
-    assert f"the compiled DOP853 at rtol = atol = {rtols}, each with" in text and "within 1 % of the threshold" in text
+    assert f"the compiled DOP853 at rtol = atol = {rtols}, each with" in text and "within 1% of the threshold" in text
     n = len(A._ranges(atlas, R.ARTEFACT))
     assert f"at {n} {'stretch' if n == 1 else 'stretches'} of the grid: " in text and ("grid: none." in text) == (
         n == 0

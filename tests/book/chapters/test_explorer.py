@@ -74,7 +74,7 @@ def test_compute_agrees_with_simulate():
     assert (out.trajectory.state == ref.state).all()
     fields = ex.readout_fields(out)
     assert fields["status"][1] == ref.status
-    assert fields["t_end"][1].startswith(f"{ref.t_end:.3f} s")
+    assert fields["t_end"][1].startswith(f"{ref.t_end:.3f}\u00a0s")
     assert fields["message"][1] == ref.message
     assert fields["energy_drift"][1] == ex.powers(f"{ref.energy_drift():.3e}")
     assert "e-" not in fields["energy_drift"][1] and "\u00d7 10" in fields["energy_drift"][1]
@@ -234,7 +234,7 @@ def test_notebook_sliders_in_a_live_kernel():
         v = got["values"]
         ref = _simulate(v)  # a fresh run in this process
         assert _field(got["readout"], "status") == ref.status
-        assert _field(got["readout"], "t_end").startswith(f"{ref.t_end:.3f} s")
+        assert _field(got["readout"], "t_end").startswith(f"{ref.t_end:.3f}\u00a0s")
         assert _field(got["readout"], "message") == ref.message
         expected = ex.compute(v)
         assert got["readout"] == ex.readout_html(expected)

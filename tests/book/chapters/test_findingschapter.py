@@ -10,6 +10,7 @@ from types import SimpleNamespace
 import pytest
 
 from sam.analysis import robustness as RB
+from sam.book.build.typography import glued_at_seam
 from sam.book.catalogue import REPO_ROOT
 from sam.book.chapters import findings as FC
 from sam.book.chapters import ledger as P
@@ -479,5 +480,7 @@ def test_a_percentage_is_written_one_way():
     claim = _claim("pujol-x", REFUTED, "pujol2010", text="About 1 %.", statement="about the stated 1 %")
     claim["readings"][0]["parts"][0]["cases"] = [_case("c", False, "18.3%, against the stated 1 %", "pulleys")]
     (line,) = FC.refuted_lines({"claims": [claim]})
-    assert re.findall(r"\d+(?:\.\d+)? ?%", line) == ["1%", "18.3%", "1%"]
-    assert FC.percent_one_way("$a % b$ and 2 %") == "$a % b$ and 2%"
+    # as the page writes it: the built page's rule (sam.book.build.typography) for every text of every page
+    shown = glued_at_seam("", line)
+    assert re.findall(r"\d+(?:\.\d+)?[ \u00a0]?%", shown) == ["1%", "18.3%", "1%"]
+    assert glued_at_seam("", "$a % b$ and 2 %") == "$a % b$ and 2%"

@@ -428,7 +428,7 @@ def test_a_damped_page_calls_its_energy_change_the_energy_lost():
     rep = trajectory.trajectory_report(traj, ref)
     _, energy = trajectory.page_section("energy", rep, 0.001, dissipating=True)
     assert "relative energy change" in energy and "relative energy drift" not in energy
-    assert f"the change, {100 * rep['energy_drift']:.1f}\u00a0%, is the energy the damping removed" in energy
+    assert f"the change, {100 * rep['energy_drift']:.1f}%, is the energy the damping removed" in energy
     _, radius = trajectory.page_section("radius", rep, 0.001, dissipating=True)
     assert "the energy only falls and the bound of a release from rest still holds" in radius
     _, plain = trajectory.page_section("energy", rep, 0.001)

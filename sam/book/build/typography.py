@@ -1,0 +1,97 @@
+"""A Sphinx extension: every page's text writes a quantity one way, whichever door it came in by.
+
+A page's words come from the notebook's Markdown, from values pasted into it, from tables and sentences the
+package writes, from the ledger: a number and its unit were held together by a no-break space in some of them and
+not in others (a phone's line ended on "80" and began the next with "s"), and a percentage was "1 %" on one page
+and "18.3%" on another. This post-transform applies the book's one rule for both
+(:func:`units_glued`) to every text of every page after its pasted values are in place, and
+across the seam of a pasted number and the unit typed after it (``{glue:text}`t:g` s``). Code, maths and raw HTML
+are left as they are: what a program prints is quoted as it prints it.
+
+Registered in ``_config.yml`` (``sphinx: config: extensions``).
+"""
+
+from __future__ import annotations
+
+import re
+
+from docutils import nodes
+from sphinx.transforms.post_transforms import SphinxPostTransform
+
+__all__ = ["UNITS", "units_glued", "glued_at_seam", "GlueUnits", "setup"]
+
+#: The units the book writes after a number: s⁻¹ (a Lyapunov exponent), m/s², m/s, mm, kg, m, s, J, rad; a unit is
+#: a whole word ("80 steps", "3 mmol" keep their spaces).
+UNITS = r"(?:s\u207b\u00b9|m/s\u00b2|m/s|mm|kg|m|s|J|rad)(?![\w\u207b\u00b2/])"
+#: A number's unit after a plain space: the space becomes a no-break space (U+00A0).
+_NUMBER_UNIT = re.compile(r"(?<=\d) (?=" + UNITS + ")")
+#: A percentage after a space ("1 %", "1\u00a0%"): the book writes the number against its sign, as Python's
+#: ``{:%}`` and :func:`sam.book.pages.report.signed_percent` do and as its sources do ("known to about 1%").
+_SPACED_PERCENT = re.compile(r"(?<=\d)[ \u00a0]%")
+#: Text that begins with a unit or a percentage after a space: glued to a number that ends the text before it.
+_LEADING = re.compile(r"^[ \u00a0](?=%)|^ (?=" + UNITS + ")")
+
+
+def units_glued(text: str) -> str:
+    """``text`` (prose, no maths or code) with each number held to its unit by a no-break space, and each percentage
+    written against its number.
+
+    >>> units_glued("after 80 s, 0.281 s⁻¹, 1.5 m/s, 3 steps, 2 % and 3\u00a0%") == (
+    ...     "after 80\u00a0s, 0.281\u00a0s⁻¹, 1.5\u00a0m/s, 3 steps, 2% and 3%")
+    True
+    """
+    return _SPACED_PERCENT.sub("%", _NUMBER_UNIT.sub("\u00a0", text))
+
+
+#: Where words are a program's, not the book's: code, literal blocks (a cell's printed output), raw HTML.
+_VERBATIM = (nodes.literal, nodes.FixedTextElement, nodes.raw, nodes.comment)
+
+
+def glued_at_seam(before: str, text: str) -> str:
+    """``text`` written by the book's rule, its leading unit held to the number that ``before`` (the text before it
+    on the page) ends with.
+
+    >>> glued_at_seam("up to 80", " s, then 2 %") == "\\u00a0s, then 2%"
+    True
+    >>> glued_at_seam("in", " s")
+    ' s'
+    """
+    text = units_glued(text)
+    if before[-1:].isdigit():
+        text = _LEADING.sub(lambda m: "" if text[m.end() : m.end() + 1] == "%" else "\u00a0", text, count=1)
+    return text
+
+
+def _verbatim(node: nodes.Node) -> bool:
+    parent = node.parent
+    while parent is not None:
+        if isinstance(parent, _VERBATIM):
+            return True
+        parent = parent.parent
+    return False
+
+
+class GlueUnits(SphinxPostTransform):
+    """Apply :func:`glued_at_seam` to each text of the page, in reading order (after the pasted values)."""
+
+    default_priority = 900
+
+    def run(self, **kwargs) -> None:
+        before = ""
+        for node in list(self.document.findall(nodes.Text)):
+            text = str(node)
+            if _verbatim(node):
+                before = ""
+                continue
+            if isinstance(node.parent, nodes.math):
+                before = text  # a formula ending in a number ("$t_{\\max} = 80$") holds the unit after it
+                continue
+            new = glued_at_seam(before, text)
+            if new != text:
+                node.parent.replace(node, nodes.Text(new))
+            before = text
+
+
+def setup(app):
+    app.add_post_transform(GlueUnits)
+    return {"parallel_read_safe": True, "parallel_write_safe": True}
