@@ -278,10 +278,10 @@
     ctx.textBaseline = "middle";
     ctx.fillStyle = "#000";
     var title = ("SAM for \u03bc = " + fmtF(v.mu, 3) + ", r\u2080 = " + fmtF(v.r0, 3) + " m, \u03b8\u2080 = " +
-      fmtF(v.theta0, 3) + "\u00b0, t\u2098\u2090\u2093 = " + fmtF(v.t_max, 2) + " s").replace(/-(?=\d)/g, "\u2212");
+      (v.theta0 > 0 ? "+" : "") + fmtF(v.theta0, 3) + "\u00b0, t\u2098\u2090\u2093 = " + fmtF(v.t_max, 2) + " s").replace(/-(?=\d)/g, "\u2212");
     if (res) res.title = title;  // a true minus, as the book writes it; kept for the browser test
     ctx.fillText(title, cssW / 2, font, cssW - 8);
-    var top = 2.4 * font, pad = 2.2 * font;
+    var top = 2.4 * font, pad = 3 * font;  // room below for the "0°" label (2.2 fonts cut it at 420 px)
     var R = Math.max(10, Math.min(cssW / 2 - pad, (cssH - top - pad) / 2));
     var cx = cssW / 2, cy = top + (cssH - top) / 2;
     if (res) res.view = {cx: cx, cy: cy, R: R, width: cssW, height: cssH, ratio: ratio};

@@ -103,15 +103,17 @@ FADED_ALPHA = 0.25
 BOUND_COLOR = "0.45"
 
 
-def si_title(mu: float, r0: float, theta0_deg: float, t_max: float) -> str:
+def si_title(mu: float, r0: float, theta0_deg: float, t_max: float, gamma: float = 0.0) -> str:
     """The book's title of a run, with SI units: ``mu = 2.394, r0 = 1 m, theta0 = +90 deg, t_max = 80 s`` in
     mathtext: the degree sign set against its number (``^\\circ`` stood apart from it) and the word subscript
-    upright.
+    upright; a damped run (``gamma > 0``, 1/s) gives its damping rate.
 
     >>> print(si_title(2.394, 1.0, -90.0, 80.0))
     $\\mu = 2.394$, $r_0 = 1$ m, $\\theta_0 = -90$°, $t_{\\mathrm{max}} = 80$ s
     """
-    return r"$\mu = %g$, $r_0 = %g$ m, $\theta_0 = %+g$°, $t_{\mathrm{max}} = %g$ s" % (mu, r0, theta0_deg, t_max)
+    title = r"$\mu = %g$, $r_0 = %g$ m, $\theta_0 = %+g$°, $t_{\mathrm{max}} = %g$ s" % (mu, r0, theta0_deg, t_max)
+    # a damped run says so: without it, its title was the undamped run's (review 12)
+    return title + (r", $\gamma = %g$ s$^{-1}$" % gamma if gamma else "")
 
 
 def zero_velocity_radius(theta, mu: float, r0: float, theta0: float):
@@ -189,9 +191,9 @@ def trust_figure(traj, *, solid_until: float | None = None, figsize=(6.4, 5.4), 
     ax.set_theta_zero_location(PAPER_ZERO_LOCATION)
     n = len(traj.t) if solid_until is None else int(np.searchsorted(traj.t, solid_until, side="right"))
     th, r = PAPER_SIGN * traj.theta, traj.r
-    ax.plot(
-        th[:n], r[:n], color=PAPER_COLOR, linewidth=PAPER_LINEWIDTH, label="the paper's program, following the orbit"
-    )
+    gamma = float(getattr(traj.params, "gamma", 0.0) or 0.0)  # a damped model's rate (1/s); the paper has none
+    program = "the paper's RK4 with damping" if gamma else "the paper's program"
+    ax.plot(th[:n], r[:n], color=PAPER_COLOR, linewidth=PAPER_LINEWIDTH, label=f"{program}, following the orbit")
     if n < len(traj.t):
         ax.plot(
             th[max(n - 1, 0) :],
@@ -199,7 +201,7 @@ def trust_figure(traj, *, solid_until: float | None = None, figsize=(6.4, 5.4), 
             color=PAPER_COLOR,
             linewidth=PAPER_LINEWIDTH,
             alpha=FADED_ALPHA,
-            label=f"after {solid_until:.2f} s: the paper's program only",
+            label=f"after {solid_until:.2f} s: {program} only",
         )
     if traj.status == "singular":  # where the paper's program stops: the mass came within its threshold
         ax.plot(
@@ -221,10 +223,11 @@ def trust_figure(traj, *, solid_until: float | None = None, figsize=(6.4, 5.4), 
     ax.set_rticks(ticks)
     for label in ax.get_yticklabels():
         label.set_bbox({"facecolor": "white", "edgecolor": "none", "alpha": 0.8, "pad": 1.0})
+    ax.yaxis.set_zorder(2.5)  # the radius labels over the curve (zorder 2), not under it
     ax.text(math.radians(101), r_top * 1.2, "r (m)", ha="center", va="center", fontsize=9)
     ax.grid(True)
     ini = traj.initial
-    ax.set_title(si_title(traj.mu, ini.r0, math.degrees(ini.theta0), traj.config.t_max), y=1.08, fontsize=11)
+    ax.set_title(si_title(traj.mu, ini.r0, math.degrees(ini.theta0), traj.config.t_max, gamma), y=1.08, fontsize=11)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.06), ncol=1, fontsize=8, frameon=False)
     fig.subplots_adjust(bottom=0.2)
     return fig

@@ -152,7 +152,8 @@ def test_provenance_lists_every_notebook_and_the_venv_kernel(html):
     for e in load_catalogue():
         # each executed page is named by its title, a link to it (never by its id: the reader knows the title)
         link = rf'<td>(<p>)?<a class="reference internal" href="{re.escape(e.id)}.html">'
-        link += rf"<span[^>]*>{re.escape(units_glued(e.title))}</span>"  # as every page sets a quantity
+        # as every page sets a quantity (in a table's cell: the unit held to its number, the equals sign free)
+        link += rf"<span[^>]*>{re.escape(units_glued(e.title, equals=False))}</span>"
         assert e.id in prov and re.search(link, text), e.id
     assert ".venv/bin/python" in text, "the kernel did not run the venv's python"
     assert re.search(r"git commit.*?[0-9a-f]{40}", text, re.S)

@@ -16,13 +16,17 @@ from __future__ import annotations
 import re
 
 from docutils import nodes
+from sphinx.transforms import SphinxTransform
 from sphinx.transforms.post_transforms import SphinxPostTransform
 
-__all__ = ["UNITS", "units_glued", "glued_at_seam", "GlueUnits", "setup"]
+__all__ = ["UNITS", "units_glued", "glued_at_seam", "glue_document", "GlueTitles", "GlueUnits", "setup"]
 
-#: The units the book writes after a number: s⁻¹ (a Lyapunov exponent), m/s², m/s, mm, kg, m, s, J, rad; a unit is
-#: a whole word ("80 steps", "3 mmol" keep their spaces).
-UNITS = r"(?:s\u207b\u00b9|m/s\u00b2|m/s|mm|kg|m|s|J|rad)(?![\w\u207b\u00b2/])"
+#: The units the book writes after a number: s⁻¹ (a Lyapunov exponent), m/s², m/s, mm, cm, ms, kg, g, m, s, J, rad;
+#: a unit is a whole word ("80 steps", "3 mmol" keep their spaces).
+UNITS = r"(?:s\u207b\u00b9|m/s\u00b2|m/s|mm|cm|ms|kg|g|m|s|J|rad)(?![\w\u207b\u00b2/])"
+#: An equals sign before a number ("t = 79.999", "θ = +90°"): held to both sides, so a line never ends on "=" or
+#: starts with it.
+_EQUALS = re.compile(r" = (?=[\u2212+-]?\d)")
 #: A number's unit after a plain space: the space becomes a no-break space (U+00A0).
 _NUMBER_UNIT = re.compile(r"(?<=\d) (?=" + UNITS + ")")
 #: A percentage after a space ("1 %", "1\u00a0%"): the book writes the number against its sign, as Python's
@@ -32,22 +36,24 @@ _SPACED_PERCENT = re.compile(r"(?<=\d)[ \u00a0]%")
 _LEADING = re.compile(r"^[ \u00a0](?=%)|^ (?=" + UNITS + ")")
 
 
-def units_glued(text: str) -> str:
+def units_glued(text: str, equals: bool = True) -> str:
     """``text`` (prose, no maths or code) with each number held to its unit by a no-break space, and each percentage
-    written against its number.
+    written against its number; with ``equals``, an equals sign before a number held to both its sides (not in a
+    table's cell, whose column would widen: the fit test found two tables 2 and 7 px too wide).
 
-    >>> units_glued("after 80 s, 0.281 s⁻¹, 1.5 m/s, 3 steps, 2 % and 3\u00a0%") == (
-    ...     "after 80\u00a0s, 0.281\u00a0s⁻¹, 1.5\u00a0m/s, 3 steps, 2% and 3%")
+    >>> units_glued("after 80 s, 0.281 s⁻¹, 1.5 m/s, 3 steps, 2 % and 3\u00a0%, t = 1 ms") == (
+    ...     "after 80\u00a0s, 0.281\u00a0s⁻¹, 1.5\u00a0m/s, 3 steps, 2% and 3%, t\u00a0=\u00a01\u00a0ms")
     True
     """
-    return _SPACED_PERCENT.sub("%", _NUMBER_UNIT.sub("\u00a0", text))
+    text = _SPACED_PERCENT.sub("%", _NUMBER_UNIT.sub("\u00a0", text))
+    return _EQUALS.sub("\u00a0=\u00a0", text) if equals else text
 
 
 #: Where words are a program's, not the book's: code, literal blocks (a cell's printed output), raw HTML.
 _VERBATIM = (nodes.literal, nodes.FixedTextElement, nodes.raw, nodes.comment)
 
 
-def glued_at_seam(before: str, text: str) -> str:
+def glued_at_seam(before: str, text: str, equals: bool = True) -> str:
     """``text`` written by the book's rule, its leading unit held to the number that ``before`` (the text before it
     on the page) ends with.
 
@@ -56,7 +62,7 @@ def glued_at_seam(before: str, text: str) -> str:
     >>> glued_at_seam("in", " s")
     ' s'
     """
-    text = units_glued(text)
+    text = units_glued(text, equals)
     if before[-1:].isdigit():
         text = _LEADING.sub(lambda m: "" if text[m.end() : m.end() + 1] == "%" else "\u00a0", text, count=1)
     return text
@@ -71,27 +77,51 @@ def _verbatim(node: nodes.Node) -> bool:
     return False
 
 
+def _in_table(node: nodes.Node) -> bool:
+    parent = node.parent
+    while parent is not None:
+        if isinstance(parent, nodes.entry):
+            return True
+        parent = parent.parent
+    return False
+
+
+def glue_document(document: nodes.document) -> None:
+    """Apply :func:`glued_at_seam` to each text of ``document``, in reading order."""
+    before = ""
+    for node in list(document.findall(nodes.Text)):
+        text = str(node)
+        if _verbatim(node):
+            before = ""
+            continue
+        if isinstance(node.parent, nodes.math):
+            before = text  # a formula ending in a number ("$t_{\\max} = 80$") holds the unit after it
+            continue
+        new = glued_at_seam(before, text, equals=not _in_table(node))
+        if new != text:
+            node.parent.replace(node, nodes.Text(new))
+        before = text
+
+
+class GlueTitles(SphinxTransform):
+    """At reading time, before the page's title is taken for the navigation (the sidebar gave "tₘₐₓ = 20 / s")."""
+
+    default_priority = 900
+
+    def apply(self, **kwargs) -> None:
+        glue_document(self.document)
+
+
 class GlueUnits(SphinxPostTransform):
-    """Apply :func:`glued_at_seam` to each text of the page, in reading order (after the pasted values)."""
+    """After the pasted values are in place (a value pasted from another page comes in a post-transform)."""
 
     default_priority = 900
 
     def run(self, **kwargs) -> None:
-        before = ""
-        for node in list(self.document.findall(nodes.Text)):
-            text = str(node)
-            if _verbatim(node):
-                before = ""
-                continue
-            if isinstance(node.parent, nodes.math):
-                before = text  # a formula ending in a number ("$t_{\\max} = 80$") holds the unit after it
-                continue
-            new = glued_at_seam(before, text)
-            if new != text:
-                node.parent.replace(node, nodes.Text(new))
-            before = text
+        glue_document(self.document)
 
 
 def setup(app):
+    app.add_transform(GlueTitles)
     app.add_post_transform(GlueUnits)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

@@ -205,12 +205,13 @@ def _num(x: float):
 
 def beyond_start(r_max: float, r0: float) -> str:
     """How far the largest radius of a run lies beyond its start ``r0`` (the paper reads "the radius is equal to or
-    less than one radius unit" from its figures): the excess in mm (two significant digits, so that half a
-    millimetre, a fraction of a line's width on the figure, is still read), or that it does not exceed the start
+    less than one radius unit" from its figures): the excess in mm (three significant digits, as the page's
+    largest $r$ is given to the tenth of a millimetre: 1.3480 m exceeds 1 m by 348 mm, not "350"; half a millimetre,
+    a fraction of a line's width on the figure, is still read), or that it does not exceed the start
     by the one criterion of the ledger and the atlas (:func:`sam.analysis.classify.within_radius`: round-off only).
 
     >>> beyond_start(1.000512, 1.0), beyond_start(1.0, 1.0), beyond_start(2.5, 1.0)
-    ('exceeds $r_0$ by 0.51 mm', 'does not exceed $r_0$ beyond round-off', 'exceeds $r_0$ by 1.5 m')
+    ('exceeds $r_0$ by 0.512 mm', 'does not exceed $r_0$ beyond round-off', 'exceeds $r_0$ by 1.5 m')
     """
     from sam.analysis.classify import within_radius
 
@@ -218,8 +219,8 @@ def beyond_start(r_max: float, r0: float) -> str:
     if within_radius(r_max, r0):
         return "does not exceed $r_0$ beyond round-off"
     if excess < 1.0:
-        return f"exceeds $r_0$ by {fmt(excess * 1e3, '.2g')} mm"
-    return f"exceeds $r_0$ by {fmt(excess, '.2g')} m"
+        return f"exceeds $r_0$ by {fmt(excess * 1e3, '.3g')} mm"
+    return f"exceeds $r_0$ by {fmt(excess, '.3g')} m"
 
 
 def radius_per_pixel(fig) -> float:
@@ -242,7 +243,7 @@ def excess_note(r_max: float, r0: float, per_pixel: float) -> str | None:
     (:func:`beyond_start`).
 
     >>> print(*excess_note(1.000512, 1.0, 0.0029).split(": "), sep="; ")
-    Its largest radius exceeds $r_0$ by 0.51 mm, 0.051% of $r_0$; less than one pixel of the figure below, whose \
+    Its largest radius exceeds $r_0$ by 0.512 mm, 0.0512% of $r_0$; less than one pixel of the figure below, whose \
 pixel spans 2.9 mm of radius, so the figure cannot show the excess.
     >>> excess_note(1.0209, 1.0, 0.0029).split(": ")[1]
     '7.2 pixels of the figure below, whose pixel spans 2.9 mm of radius.'
@@ -252,7 +253,7 @@ pixel spans 2.9 mm of radius, so the figure cannot show the excess.
     if within_radius(r_max, r0):
         return None
     excess = r_max - r0
-    head = f"Its largest radius {beyond_start(r_max, r0)}, {fmt(100 * excess / r0, '.2g')}% of $r_0$"
+    head = f"Its largest radius {beyond_start(r_max, r0)}, {fmt(100 * excess / r0, '.3g')}% of $r_0$"
     if not (math.isfinite(per_pixel) and per_pixel > 0):
         return head + "."
     span = f"whose pixel spans {fmt(per_pixel * 1e3, '.2g')} mm of radius"

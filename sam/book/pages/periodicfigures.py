@@ -193,7 +193,7 @@ def periods_figure(matches, printed, *, width: float = 5.2, height: float = 3.4,
     shape = [orbit_shape(m.orbit.orbit.turning_points, m.orbit.encircles) for m in matches]
     for kind, marker, label in (
         (SHAPES[0], "o", "smile (two turning points, less than a turn)"),
-        (SHAPES[1], "s", "two turning points, round the pivot between"),
+        (SHAPES[1], "s", "two turning points, round the pivot between them"),
         (SHAPES[2], "^", "loops (more turning points)"),
     ):
         group = [m for m, k in zip(matches, shape, strict=True) if k == kind]

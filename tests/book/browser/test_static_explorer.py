@@ -481,4 +481,5 @@ def test_the_orbit_is_drawn_the_papers_way_round(page, theta0):
     # the title writes the angle's sign as the book does: a minus sign, not a hyphen (review 12)
     title = driver.execute_script("return window.samExplorer.last.title")
     assert "-" not in title, title
-    assert (f"= \u2212{abs(theta0):.3f}\u00b0" in title) == (theta0 < 0), title
+    sign = "+" if theta0 > 0 else "\u2212"
+    assert f"= {sign}{abs(theta0):.3f}\u00b0" in title, title  # signed, as the figure pages write it

@@ -104,7 +104,7 @@ def test_page_sections_glue_the_gallery_values_and_print_the_tables():
     assert glued["r_max"] == traj.r.max() and glued["energy_bound"].data == f"{report.length(traj.energy_bound())} m"
     assert "| largest $r$ within the bound | yes |" in table
     # the largest radius against the start, by the ledger's one criterion (this run rises 8 mm above r0)
-    assert f"| largest $r$ against the start $r_0$ | exceeds $r_0$ by {(traj.r.max() - 1.0) * 1e3:.2g} mm |" in table
+    assert f"| largest $r$ against the start $r_0$ | exceeds $r_0$ by {(traj.r.max() - 1.0) * 1e3:.3g} mm |" in table
     glued, table = trajectory.page_section("energy", rep, 0.0025)
     assert glued == {"energy_drift": rep["energy_drift"]} and "dt = 0.0025 s" in table
     glued, table = trajectory.page_section("agreement", rep, 0.001, t_max=KW["t_max"])
