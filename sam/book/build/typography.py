@@ -3,10 +3,12 @@
 A page's words come from the notebook's Markdown, from values pasted into it, from tables and sentences the
 package writes, from the ledger: a number and its unit were held together by a no-break space in some of them and
 not in others (a phone's line ended on "80" and began the next with "s"), and a percentage was "1 %" on one page
-and "18.3%" on another. This post-transform applies the book's one rule for both
-(:func:`units_glued`) to every text of every page after its pasted values are in place, and
-across the seam of a pasted number and the unit typed after it (``{glue:text}`t:g` s``). Code, maths and raw HTML
-are left as they are: what a program prints is quoted as it prints it.
+and "18.3%" on another. Two transforms apply the book's one rule (:func:`units_glued`: the unit held to its
+number, the percentage against it, an equals sign before a number held to both sides outside table cells) to every
+text of every page: one at reading time (:class:`GlueTitles`, so that the navigation's titles have it) and one after
+the pasted values are in place (:class:`GlueUnits`), also across the seam of a pasted number and the unit typed
+after it (``{glue:text}`t:g` s``). Code, maths and raw HTML are left as they are: what a program prints is quoted
+as it prints it; the explorer's widget HTML writes its own no-break spaces.
 
 Registered in ``_config.yml`` (``sphinx: config: extensions``).
 """
