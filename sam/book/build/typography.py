@@ -34,8 +34,9 @@ _NUMBER_UNIT = re.compile(r"(?<=\d) (?=" + UNITS + ")")
 #: A percentage after a space ("1 %", "1\u00a0%"): the book writes the number against its sign, as Python's
 #: ``{:%}`` and :func:`sam.book.pages.report.signed_percent` do and as its sources do ("known to about 1%").
 _SPACED_PERCENT = re.compile(r"(?<=\d)[ \u00a0]%")
-#: Text that begins with a unit or a percentage after a space: glued to a number that ends the text before it.
-_LEADING = re.compile(r"^[ \u00a0](?=%)|^ (?=" + UNITS + ")")
+#: Text that begins with a percentage or a unit after a space: glued to a number that ends the text before it.
+_LEADING_PERCENT = re.compile(r"^[ \u00a0](?=%)")
+_LEADING_UNIT = re.compile(r"^ (?=" + UNITS + ")")
 
 
 def units_glued(text: str, equals: bool = True) -> str:
@@ -66,23 +67,15 @@ def glued_at_seam(before: str, text: str, equals: bool = True) -> str:
     """
     text = units_glued(text, equals)
     if before[-1:].isdigit():
-        text = _LEADING.sub(lambda m: "" if text[m.end() : m.end() + 1] == "%" else "\u00a0", text, count=1)
+        text = _LEADING_UNIT.sub("\u00a0", _LEADING_PERCENT.sub("", text))
     return text
 
 
-def _verbatim(node: nodes.Node) -> bool:
+def _inside(node: nodes.Node, kinds) -> bool:
+    """Whether an ancestor of ``node`` is one of ``kinds``."""
     parent = node.parent
     while parent is not None:
-        if isinstance(parent, _VERBATIM):
-            return True
-        parent = parent.parent
-    return False
-
-
-def _in_table(node: nodes.Node) -> bool:
-    parent = node.parent
-    while parent is not None:
-        if isinstance(parent, nodes.entry):
+        if isinstance(parent, kinds):
             return True
         parent = parent.parent
     return False
@@ -93,13 +86,13 @@ def glue_document(document: nodes.document) -> None:
     before = ""
     for node in list(document.findall(nodes.Text)):
         text = str(node)
-        if _verbatim(node):
+        if _inside(node, _VERBATIM):
             before = ""
             continue
         if isinstance(node.parent, nodes.math):
             before = text  # a formula ending in a number ("$t_{\\max} = 80$") holds the unit after it
             continue
-        new = glued_at_seam(before, text, equals=not _in_table(node))
+        new = glued_at_seam(before, text, equals=not _inside(node, nodes.entry))
         if new != text:
             node.parent.replace(node, nodes.Text(new))
         before = text
